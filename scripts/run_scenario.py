@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""Run a scenario through the three-node ROS 2 graph and leave a run folder.
+
+    scripts/run_scenario.py SCENARIO.yaml [--out DIR] [--mode lockstep|realtime]
+                            [--duration S] [--domain-id N] [--no-plots]
+
+Needs the workspace environment (source scripts/env.sh). The run folder
+(default runs/<scenario>-<timestamp>/) holds bag/ (rosbag2, MCAP),
+metrics.json, plots/*.png, the scenario and parameter files used and each
+node's log. Exit status: 0 completed, 3 a node died, 4 the run stalled,
+5 start-up failed, 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("scenario", type=Path)
+    parser.add_argument("--out", type=Path, default=None, help="run folder (default runs/<scenario>-<time>/)")
+    parser.add_argument("--mode", choices=("lockstep", "realtime"), default=None)
+    parser.add_argument("--duration", type=float, default=None, help="sim seconds (overrides the scenario)")
+    parser.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID (default: a free one)")
+    parser.add_argument("--no-localhost-only", action="store_true", help="discover beyond this machine")
+    parser.add_argument("--no-plots", action="store_true")
+    args = parser.parse_args()
+    try:
+        from marine_bringup.orchestrator import RunOptions, run_scenario
+        from marine_bringup.report import summary_table
+        from marine_bringup.scenario import ScenarioError
+    except ImportError as exc:
+        print(f"run_scenario: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
+        return 2
+    try:
+        result = run_scenario(
+            RunOptions(
+                scenario=args.scenario,
+                out_dir=args.out,
+                mode=args.mode,
+                duration=args.duration,
+                domain_id=args.domain_id,
+                localhost_only=not args.no_localhost_only,
+                plots=not args.no_plots,
+            )
+        )
+    except (ScenarioError, RuntimeError, ValueError) as exc:
+        print(f"run_scenario: {exc}", file=sys.stderr)
+        return 2
+    if result.metrics:
+        print(summary_table(result.metrics))
+        print(f"run folder: {result.out_dir}  (metrics.json, plots/, bag/, logs/)")
+    return result.exit_code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

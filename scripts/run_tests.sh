@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Set up everything if needed (scripts/bootstrap.sh), then run the whole test
+# suite with pytest. Exit status is pytest's (5, "no tests collected", fails).
+#
+#   scripts/run_tests.sh [PYTEST ARGS...]
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+scripts/bootstrap.sh
+# shellcheck source=/dev/null
+source scripts/env.sh
+set +e
+python -m pytest "$@"
+status=$?
+set -e
+if [[ $status -eq 5 ]]; then
+  echo "run_tests: pytest collected no tests" >&2
+fi
+exit $status

@@ -1,0 +1,160 @@
+"""The graph's topics and reading a run's bag back with rosbags.
+
+The bags are rosbag2 directories (metadata.yaml + MCAP) holding the CDR
+each publisher sent, under the real ROS 2 type names; the marine_msgs
+definitions come from the installed .msg files, so readers that know only
+the bag (Foxglove, PlotJuggler, the mcap ROS 2 decoder) decode it too.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from rosbags.highlevel import AnyReader
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+# Every topic of the graph, with its type.
+TOPICS: dict[str, str] = {
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "/odom": "nav_msgs/msg/Odometry",
+    "/applied_wrench": "geometry_msgs/msg/WrenchStamped",
+    "/tau": "geometry_msgs/msg/Wrench",
+    "/controller_state": "marine_msgs/msg/ControllerState",
+    "/allocation_status": "marine_msgs/msg/AllocationStatus",
+    "/thruster_setpoints": "marine_msgs/msg/ThrusterSetpoints",
+    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
+}
+# The control-loop topics, one message per step in lockstep (the "nothing lost" set).
+LOOP_TOPICS = tuple(t for t in TOPICS if t != "/diagnostics")
+
+
+def marine_msgs_dir() -> Path:
+    """Directory of the installed marine_msgs .msg files."""
+    from ament_index_python.packages import get_package_share_directory
+
+    return Path(get_package_share_directory("marine_msgs")) / "msg"
+
+
+def typestore():
+    """rosbags typestore of ROS 2 Jazzy plus marine_msgs."""
+    store = get_typestore(Stores.ROS2_JAZZY)
+    types: dict[str, Any] = {}
+    for path in sorted(marine_msgs_dir().glob("*.msg")):
+        types.update(get_types_from_msg(path.read_text(encoding="utf-8"), f"marine_msgs/msg/{path.stem}"))
+    store.register(types)
+    return store
+
+
+def stamp_s(header: Any) -> float:
+    return header.stamp.sec + header.stamp.nanosec * 1e-9
+
+
+def read_bag(bag_dir: str | Path, topics: tuple[str, ...] | None = None) -> dict[str, list[tuple[int, Any]]]:
+    """{topic: [(bag timestamp ns, decoded message), ...]} in bag order."""
+    out: dict[str, list[tuple[int, Any]]] = defaultdict(list)
+    with AnyReader([Path(bag_dir)], default_typestore=typestore()) as reader:
+        conns = [c for c in reader.connections if topics is None or c.topic in topics]
+        for conn, timestamp, raw in reader.messages(connections=conns):
+            out[conn.topic].append((timestamp, reader.deserialize(raw, conn.msgtype)))
+    return dict(out)
+
+
+def message_counts(bag_dir: str | Path) -> dict[str, int]:
+    """Messages per topic from the bag's own index."""
+    with AnyReader([Path(bag_dir)], default_typestore=typestore()) as reader:
+        counts: dict[str, int] = defaultdict(int)
+        for conn in reader.connections:
+            counts[conn.topic] += conn.msgcount
+        return dict(counts)
+
+
+def _vec(values: Any) -> np.ndarray:
+    return np.asarray(values, dtype=float)
+
+
+def run_arrays(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, Any]:
+    """The recorded signals as arrays keyed by name, each series sorted by its header stamp (s)."""
+    arrays: dict[str, Any] = {}
+    odom = sorted(((stamp_s(m.header), m) for _, m in messages.get("/odom", [])), key=lambda x: x[0])
+    if odom:
+        from marine_common.frames import quaternion_to_yaw
+
+        arrays["odom_t"] = _vec([t for t, _ in odom])
+        arrays["eta"] = _vec(
+            [
+                [
+                    m.pose.pose.position.x,
+                    m.pose.pose.position.y,
+                    quaternion_to_yaw(
+                        m.pose.pose.orientation.x,
+                        m.pose.pose.orientation.y,
+                        m.pose.pose.orientation.z,
+                        m.pose.pose.orientation.w,
+                    ),
+                ]
+                for _, m in odom
+            ]
+        )
+        arrays["nu"] = _vec(
+            [[m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.angular.z] for _, m in odom]
+        )
+    state = sorted(((stamp_s(m.header), m) for _, m in messages.get("/controller_state", [])), key=lambda x: x[0])
+    if state:
+        arrays["state_t"] = _vec([t for t, _ in state])
+        for key in (
+            "eta",
+            "eta_d",
+            "eta_d_dot",
+            "eta_error",
+            "e_c",
+            "eta_c_dot",
+            "eta_c_ddot",
+            "f_hat",
+            "anti_windup_state",
+        ):
+            arrays[f"state_{key}"] = _vec([getattr(m, key) for _, m in state])
+        arrays["tau_commanded"] = _vec(
+            [[m.tau_commanded.force.x, m.tau_commanded.force.y, m.tau_commanded.torque.z] for _, m in state]
+        )
+        arrays["weight_norm"] = _vec([m.weight_norm for _, m in state])
+    status = sorted(((stamp_s(m.header), m) for _, m in messages.get("/allocation_status", [])), key=lambda x: x[0])
+    if status:
+        arrays["alloc_t"] = _vec([t for t, _ in status])
+        for key in ("tau_desired", "tau_achieved", "slack"):
+            arrays[key] = _vec(
+                [[getattr(m, key).force.x, getattr(m, key).force.y, getattr(m, key).torque.z] for _, m in status]
+            )
+        for key in ("combination", "slack_norm", "solve_time_us", "status", "max_region_violation_n", "cost"):
+            arrays[key] = _vec([getattr(m, key) for _, m in status])
+    setpoints = sorted(((stamp_s(m.header), m) for _, m in messages.get("/thruster_setpoints", [])), key=lambda x: x[0])
+    if setpoints:
+        arrays["setpoint_t"] = _vec([t for t, _ in setpoints])
+        names = [sp.name for sp in setpoints[0][1].thrusters]
+        arrays["thruster_names"] = names
+        for i, name in enumerate(names):
+            rows = [m.thrusters[i] for _, m in setpoints]
+            arrays[f"thruster_{name}"] = {
+                "angle_deg": _vec([r.angle_deg for r in rows]),
+                "force_n": _vec([r.force_n for r in rows]),
+                "u": _vec([[r.force_surge_n, r.force_sway_n] for r in rows]),
+                "mode": [r.mode for r in rows],
+                "region": _vec([r.region for r in rows]),
+                "type": rows[0].type,
+            }
+    applied = sorted(((stamp_s(m.header), m) for _, m in messages.get("/applied_wrench", [])), key=lambda x: x[0])
+    if applied:
+        arrays["applied_t"] = _vec([t for t, _ in applied])
+        arrays["applied_tau"] = _vec([[m.wrench.force.x, m.wrench.force.y, m.wrench.torque.z] for _, m in applied])
+    return arrays
+
+
+def last_diagnostics(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, dict[str, str]]:
+    """{node name: {key: value}} from the last /diagnostics message of each node."""
+    last: dict[str, dict[str, str]] = {}
+    for _, msg in messages.get("/diagnostics", []):
+        for status in msg.status:
+            last[status.hardware_id or status.name] = {kv.key: kv.value for kv in status.values}
+    return last

@@ -1,0 +1,129 @@
+"""The numbers of a run, from the recorded signals (pure: numpy arrays in, dict out)."""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from typing import Any
+
+import numpy as np
+
+from marine_common.frames import wrap_angles
+from marine_common.vessel import Vessel
+
+WINDOWS = ((0.0, 30.0), (30.0, 60.0), (60.0, None), (100.0, None))
+
+
+def tracking_errors(arrays: dict[str, Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, position error m, heading error rad) of the plant's pose (/odom) against the reference
+    (/controller_state eta_d) at the stamps both have."""
+    t_odom, t_state = arrays["odom_t"], arrays["state_t"]
+    common, i_odom, i_state = np.intersect1d(
+        np.round(t_odom * 1e9).astype(np.int64), np.round(t_state * 1e9).astype(np.int64), return_indices=True
+    )
+    eta, eta_d = arrays["eta"][i_odom], arrays["state_eta_d"][i_state]
+    position = np.hypot(eta[:, 0] - eta_d[:, 0], eta[:, 1] - eta_d[:, 1])
+    heading = wrap_angles(eta[:, 2] - eta_d[:, 2])
+    return common / 1e9, position, heading
+
+
+def window_metrics(t: np.ndarray, position: np.ndarray, heading: np.ndarray) -> list[dict[str, float]]:
+    end = float(t[-1]) if t.size else 0.0
+    out = []
+    for t0, t1 in WINDOWS:
+        t1 = end if t1 is None else min(t1, end)
+        if t0 >= end:
+            continue
+        mask = (t >= t0) & (t <= t1)
+        if not mask.any():
+            continue
+        out.append(
+            {
+                "t0": t0,
+                "t1": t1,
+                "rms_position_error_m": float(math.sqrt(np.mean(position[mask] ** 2))),
+                "max_position_error_m": float(np.max(position[mask])),
+                "rms_heading_error_deg": float(math.degrees(math.sqrt(np.mean(heading[mask] ** 2)))),
+            }
+        )
+    return out
+
+
+def thruster_metrics(arrays: dict[str, Any]) -> list[dict[str, Any]]:
+    out = []
+    for name in arrays.get("thruster_names", []):
+        th = arrays[f"thruster_{name}"]
+        modes: dict[str, Any] = {}
+        mode_array = np.array(th["mode"])
+        for mode, steps in Counter(th["mode"]).items():
+            sel = mode_array == mode
+            modes[mode] = {
+                "steps": int(steps),
+                "force_min_n": float(th["force_n"][sel].min()),
+                "force_max_n": float(th["force_n"][sel].max()),
+                "angle_min_deg": float(th["angle_deg"][sel].min()),
+                "angle_max_deg": float(th["angle_deg"][sel].max()),
+            }
+        out.append(
+            {
+                "name": name,
+                "type": th["type"],
+                "force_min_n": float(th["force_n"].min()),
+                "force_max_n": float(th["force_n"].max()),
+                "angle_min_deg": float(th["angle_deg"].min()),
+                "angle_max_deg": float(th["angle_deg"].max()),
+                "mode_counts": {m: v["steps"] for m, v in modes.items()},
+                "modes": modes,
+            }
+        )
+    return out
+
+
+def setpoint_region_violation(arrays: dict[str, Any], vessel: Vessel) -> float:
+    """Largest distance (N) of a recorded setpoint from the region piece it names, checked here
+    against the vessel description, independently of the allocator's own report."""
+    worst = 0.0
+    for thruster in vessel.thrusters:
+        th = arrays.get(f"thruster_{thruster.name}")
+        if th is None:
+            continue
+        for piece, u in zip(th["region"].astype(int), th["u"], strict=True):
+            worst = max(worst, thruster.regions[piece].violation(u))
+    return worst
+
+
+def approximation_error(t: np.ndarray, f_hat: np.ndarray, f_true: np.ndarray, after_s: float = 30.0) -> dict:
+    """How well the network output tracks the true f of eq. (15) after the transient."""
+    mask = t >= after_s
+    if not mask.any():
+        return {}
+    diff = np.linalg.norm(f_hat[mask] - f_true[mask], axis=1)
+    scale = np.linalg.norm(f_true[mask], axis=1)
+    return {
+        "after_s": after_s,
+        "rms_error": float(math.sqrt(np.mean(diff**2))),
+        "rms_true": float(math.sqrt(np.mean(scale**2))),
+        "relative_rms_error": float(math.sqrt(np.mean(diff**2)) / max(math.sqrt(np.mean(scale**2)), 1e-12)),
+        "per_axis_relative_rms_error": [
+            float(
+                math.sqrt(np.mean((f_hat[mask, i] - f_true[mask, i]) ** 2))
+                / max(math.sqrt(np.mean(f_true[mask, i] ** 2)), 1e-12)
+            )
+            for i in range(3)
+        ],
+    }
+
+
+def allocation_metrics(arrays: dict[str, Any]) -> dict[str, Any]:
+    if "alloc_t" not in arrays:
+        return {}
+    usage = Counter(int(c) for c in arrays["combination"])
+    times = arrays["solve_time_us"]
+    return {
+        "combination_usage": {str(k): int(v) for k, v in sorted(usage.items())},
+        "max_slack": float(arrays["slack_norm"].max()),
+        "max_abs_slack": [float(x) for x in np.abs(arrays["slack"]).max(axis=0)],
+        "allocation_solve_time_us": {"median": float(np.median(times)), "p99": float(np.percentile(times, 99))},
+        "allocator_max_region_violation_n": float(arrays["max_region_violation_n"].max()),
+        "allocation_status_counts": {str(int(k)): int(v) for k, v in Counter(arrays["status"]).items()},
+    }

@@ -1,0 +1,162 @@
+"""recorder node: every topic of the graph into a rosbag2 directory with MCAP storage.
+
+Subscribes to each topic raw (the serialized CDR as published) with
+reliable QoS and writes it with the rosbags writer, timestamped with the sim
+time (the node runs on use_sim_time, as ``ros2 bag record --use-sim-time``).
+On SIGINT/SIGTERM it takes what is still queued, then closes the bag
+(metadata.yaml and the MCAP summary).
+
+For the orchestrator it prints JSON lines on stdout: ``ready`` once every
+topic has a matched publisher, ``progress`` periodically (sim time, message
+counts, current position error), ``closed`` with the final counts.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.serialization import deserialize_message
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosgraph_msgs.msg import Clock as ClockMsg
+
+from marine_bringup.bag import TOPICS, typestore
+from marine_common.ros.parameters import ConfigurationError, ParameterSet, ParamSpec, positive, text, vector
+from marine_common.ros.qos import control_qos
+from marine_common.ros.runtime import main_exit
+from marine_msgs.msg import ControllerState
+
+SPECS = [
+    ParamSpec("output", "", "Bag directory to create (must not exist)", text(), True),
+    ParamSpec(
+        "topics", [f"{t}:{ty}" for t, ty in TOPICS.items()], "topic:type entries to record", vector(None, text()), True
+    ),
+    ParamSpec("progress_period", 1.0, "Wall seconds between progress lines", positive()),
+    ParamSpec("drain_time", 0.5, "Wall seconds without messages that end the drain at shutdown", positive()),
+]
+
+
+def message_class(msgtype: str) -> type:
+    """The Python class of a 'pkg/msg/Type' name."""
+    package, kind, name = msgtype.split("/")
+    if kind != "msg":
+        raise ValueError("not a message type")
+    return getattr(importlib.import_module(f"{package}.msg"), name)
+
+
+def emit(event: str, **fields: Any) -> None:
+    print(json.dumps({"event": event, **fields}), flush=True)
+
+
+class RecorderNode(Node):
+    def __init__(self, **kwargs: Any) -> None:
+        overrides = list(kwargs.pop("parameter_overrides", []))
+        if not any(p.name == "use_sim_time" for p in overrides):
+            overrides.append(Parameter("use_sim_time", value=True))
+        super().__init__("recorder", parameter_overrides=overrides, **kwargs)
+        self.params = ParameterSet(self, SPECS)
+        if not self.params["output"]:
+            raise ConfigurationError("output: a bag directory is required")
+        topics = []
+        for entry in self.params["topics"]:
+            topic, _, msgtype = entry.partition(":")
+            if not topic.startswith("/") or not msgtype:
+                raise ConfigurationError(f"topics: expected '/topic:pkg/msg/Type', got {entry!r}")
+            topics.append((topic, msgtype))
+        store = typestore()
+        self.writer = Writer(Path(self.params["output"]), version=9, storage_plugin=StoragePlugin.MCAP)
+        self.writer.open()
+        self.counts: dict[str, int] = {}
+        self._subs = []
+        qos = control_qos(depth=10000)
+        for topic, msgtype in topics:
+            try:
+                msg_class = message_class(msgtype)
+            except (AttributeError, ImportError, ValueError) as exc:
+                raise ConfigurationError(f"topics: unknown type {msgtype!r} ({exc})") from None
+            conn = self.writer.add_connection(topic, msgtype, typestore=store)
+            self.counts[topic] = 0
+            self._subs.append(self.create_subscription(msg_class, topic, self._writer_for(topic, conn), qos, raw=True))
+        self._last_clock: bytes | None = None
+        self._clock_span: list[float] = []  # [first sim t, first wall, last sim t, last wall]
+        self._last_state: bytes | None = None
+        self._last_message = time.monotonic()
+        self._ready = False
+        self._wall0 = time.monotonic()
+        wall = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.1, self._check_ready, clock=wall)
+        self.create_timer(self.params["progress_period"], self._progress, clock=wall)
+        self.get_logger().info(f"recording {len(topics)} topics to {self.params['output']}")
+
+    def _writer_for(self, topic: str, conn: Any):
+        writer, counts, clock = self.writer, self.counts, self.get_clock()
+
+        def on_message(data: bytes) -> None:
+            writer.write(conn, clock.now().nanoseconds, data)
+            counts[topic] += 1
+            self._last_message = time.monotonic()
+            if topic == "/controller_state":
+                self._last_state = data
+            elif topic == "/clock":
+                self._last_clock = data
+                self._note_clock(data)
+
+        return on_message
+
+    def _note_clock(self, data: bytes) -> None:
+        c = deserialize_message(data, ClockMsg).clock
+        now, t = time.monotonic(), c.sec + c.nanosec * 1e-9
+        if not self._clock_span:
+            self._clock_span = [t, now, t, now]
+        else:
+            self._clock_span[2:] = [t, now]
+
+    def _check_ready(self) -> None:
+        if not self._ready and all(s.get_publisher_count() > 0 for s in self._subs if s.topic_name != "/diagnostics"):
+            self._ready = True
+            emit("ready", topics=len(self._subs))
+
+    def _progress(self) -> None:
+        t = None
+        if self._last_clock is not None:
+            c = deserialize_message(self._last_clock, ClockMsg).clock
+            t = c.sec + c.nanosec * 1e-9
+        error = None
+        if self._last_state is not None:
+            e = deserialize_message(self._last_state, ControllerState).eta_error
+            error = math.hypot(e[0], e[1])
+        emit("progress", t=t, wall=time.monotonic() - self._wall0, position_error=error, counts=self.counts)
+
+    def drain(self, executor: Any) -> None:
+        """Take what is queued until ``drain_time`` passes without a message (at most 10 s)."""
+        end = time.monotonic() + 10.0
+        self._last_message = time.monotonic()
+        while time.monotonic() < end and time.monotonic() - self._last_message < self.params["drain_time"]:
+            executor.spin_once(timeout_sec=0.05)
+
+    def on_shutdown(self) -> None:
+        self.writer.close()
+        span = self._clock_span
+        emit(
+            "closed",
+            counts=self.counts,
+            clock_span_s=(span[2] - span[0]) if span else None,
+            clock_wall_span_s=(span[3] - span[1]) if span else None,
+        )
+        self.get_logger().info(f"bag closed: {sum(self.counts.values())} messages {self.counts}")
+
+
+def main() -> None:
+    main_exit(RecorderNode, "recorder")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

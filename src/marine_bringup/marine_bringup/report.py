@@ -1,0 +1,152 @@
+"""From a run folder's bag to metrics.json, the figures and a short table."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from marine_bringup import metrics as m
+from marine_bringup.bag import LOOP_TOPICS, last_diagnostics, message_counts, read_bag, run_arrays
+from marine_common.vessel import default_vessel_path, load_vessel
+from marine_sim.disturbance import make_disturbance
+from marine_sim.dynamics import HullModel
+
+
+def effective_params(run_dir: Path, node: str) -> dict[str, Any]:
+    """The node's parameters as the run passed them (base file, then the run's overrides)."""
+    values: dict[str, Any] = {}
+    for name in (f"{node}.yaml", f"{node}.run.yaml"):
+        path = run_dir / "params" / name
+        if path.is_file():
+            data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+            for block in data.values():
+                values.update((block or {}).get("ros__parameters", {}))
+    return values
+
+
+def true_f(arrays: dict[str, Any], sim_params: dict[str, Any]) -> tuple[np.ndarray, np.ndarray] | None:
+    """(t, f) of paper eq. (15) from the recorded state, with marine_sim's model and disturbance."""
+    if "state_t" not in arrays or "odom_t" not in arrays:
+        return None
+    vessel = load_vessel(sim_params.get("vessel_file") or default_vessel_path())
+    hull = HullModel(vessel.rigid_body)
+    disturbance = make_disturbance(
+        sim_params.get("disturbance", "paper"), np.array(sim_params.get("disturbance_constant", [0.0, 0.0, 0.0]))
+    )
+    t_odom = np.round(arrays["odom_t"] * 1e9).astype(np.int64)
+    t_state = np.round(arrays["state_t"] * 1e9).astype(np.int64)
+    common, i_odom, i_state = np.intersect1d(t_odom, t_state, return_indices=True)
+    f = np.empty((common.size, 3))
+    for k, (io, is_) in enumerate(zip(i_odom, i_state, strict=True)):
+        eta, nu = arrays["eta"][io], arrays["nu"][io]
+        f[k] = hull.true_f(
+            arrays["state_eta_c_dot"][is_],
+            arrays["state_eta_c_ddot"][is_],
+            eta[2],
+            nu[2],
+            nu,
+            np.array(disturbance(common[k] / 1e9)),
+        )
+    return common / 1e9, f
+
+
+def compute_metrics(run_dir: Path, recorder_closed: dict | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(metrics, arrays) of the run folder ``run_dir``."""
+    bag_dir = run_dir / "bag"
+    messages = read_bag(bag_dir)
+    arrays = run_arrays(messages)
+    diagnostics = last_diagnostics(messages)
+    sim_params = effective_params(run_dir, "marine_sim")
+    out: dict[str, Any] = {}
+    if "odom_t" in arrays and "state_t" in arrays:
+        t, position, heading = m.tracking_errors(arrays)
+        out["windows"] = m.window_metrics(t, position, heading)
+        out["final_position_error_m"] = float(position[-1]) if position.size else None
+    if recorder_closed and recorder_closed.get("clock_wall_span_s"):
+        out["real_time_factor"] = recorder_closed["clock_span_s"] / recorder_closed["clock_wall_span_s"]
+    else:
+        out["real_time_factor"] = None
+    recorded = message_counts(bag_dir)
+    out["messages_recorded"] = {t: recorded.get(t, 0) for t in sorted(set(recorded) | set(LOOP_TOPICS))}
+    published: dict[str, int] = {}
+    rejected: dict[str, int] = {}
+    events: dict[str, dict[str, int]] = {}
+    for node, values in diagnostics.items():
+        for key, value in values.items():
+            if key.startswith("published."):
+                published[key[len("published.") :]] = published.get(key[len("published.") :], 0) + int(value)
+            elif key.startswith("events."):
+                events.setdefault(node, {})[key[len("events.") :]] = int(value)
+        rejected[node] = int(values.get("rejected_total", 0))
+    out["messages_published"] = dict(sorted(published.items()))
+    out["messages_lost"] = {t: published[t] - recorded.get(t, 0) for t in published if t in LOOP_TOPICS}
+    out.update(m.allocation_metrics(arrays))
+    out["thrusters"] = m.thruster_metrics(arrays)
+    vessel = load_vessel(sim_params.get("vessel_file") or default_vessel_path())
+    out["setpoint_region_violation_max_n"] = m.setpoint_region_violation(arrays, vessel)
+    out["rejected_inputs"] = rejected
+    out["node_events"] = events
+    f = true_f(arrays, sim_params)
+    if f is not None:
+        arrays["true_f_t"], arrays["true_f"] = f
+        t_state = np.round(arrays["state_t"] * 1e9).astype(np.int64)
+        _, _, idx = np.intersect1d(np.round(f[0] * 1e9).astype(np.int64), t_state, return_indices=True)
+        out["nn_approximation"] = m.approximation_error(f[0], arrays["state_f_hat"][idx], f[1])
+    return out, arrays
+
+
+def summary_table(metrics: dict[str, Any]) -> str:
+    lines = ["window        RMS pos [mm]  max pos [mm]  RMS heading [deg]"]
+    for w in metrics.get("windows", []):
+        lines.append(
+            f"{w['t0']:5.0f}-{w['t1']:<6.0f}  {w['rms_position_error_m'] * 1e3:12.3f}  "
+            f"{w['max_position_error_m'] * 1e3:12.3f}  {w['rms_heading_error_deg']:17.4f}"
+        )
+    rtf = metrics.get("real_time_factor")
+    lines.append(f"real-time factor: {rtf:.2f}" if rtf else "real-time factor: n/a")
+    if "combination_usage" in metrics:
+        lines.append(f"combinations used (Table 3): {metrics['combination_usage']}")
+        lines.append(
+            f"max slack |S|: {metrics['max_slack']:.4f}; allocation solve time median "
+            f"{metrics['allocation_solve_time_us']['median']:.0f} us, p99 "
+            f"{metrics['allocation_solve_time_us']['p99']:.0f} us"
+        )
+    for th in metrics.get("thrusters", []):
+        lines.append(
+            f"{th['name']:>15}: force [{th['force_min_n']:6.2f}, {th['force_max_n']:6.2f}] N, angle "
+            f"[{th['angle_min_deg']:6.1f}, {th['angle_max_deg']:6.1f}] deg, modes {th['mode_counts']}"
+        )
+    lines.append(
+        f"setpoint region violation (checked against the vessel file): "
+        f"{metrics.get('setpoint_region_violation_max_n', float('nan')):.2e} N"
+    )
+    lost = metrics.get("messages_lost", {})
+    lines.append("messages lost: " + ("none" if lost and not any(lost.values()) else str(lost)))
+    if metrics.get("nn_approximation"):
+        lines.append(
+            f"NN f_hat vs true f (t >= 30 s): relative RMS error "
+            f"{metrics['nn_approximation']['relative_rms_error']:.3%}"
+        )
+    lines.append(f"rejected inputs: {metrics.get('rejected_inputs')}")
+    return "\n".join(lines)
+
+
+def write_report(run_dir: Path, orchestrator: Any, code: int, reason: str, plots: bool = True) -> dict[str, Any]:
+    metrics, arrays = compute_metrics(run_dir, orchestrator.recorder_closed)
+    metrics["run"] = {
+        "scenario": orchestrator.scenario.name,
+        "mode": orchestrator.scenario.mode,
+        "duration_s": orchestrator.scenario.duration,
+        "exit_code": code,
+        "result": reason,
+    }
+    (run_dir / "metrics.json").write_text(json.dumps(metrics, indent=2), encoding="utf-8")
+    if plots:
+        from marine_bringup.plots import write_figures
+
+        write_figures(arrays, run_dir / "plots", title=orchestrator.scenario.name)
+    return metrics

@@ -1,0 +1,159 @@
+"""Scenario files: what one run is, mapped onto the three nodes' parameters.
+
+A scenario YAML names the duration, dt, mode, initial state, reference,
+disturbance, actuator options and, per node, a parameter file and
+overrides. Paths are relative to the scenario file. See
+``config/scenarios/paper_ellipse.yaml``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+NODES = ("marine_sim", "ship_controller", "thrust_allocator")
+EXECUTABLES = {"marine_sim": "sim_node", "ship_controller": "controller_node", "thrust_allocator": "allocator_node"}
+
+
+class ScenarioError(ValueError):
+    """The scenario file is invalid; the message says where."""
+
+
+@dataclass
+class Scenario:
+    name: str
+    path: Path | None
+    duration: float
+    dt: float
+    mode: str
+    description: str = ""
+    params_files: dict[str, Path | None] = field(default_factory=dict)
+    overrides: dict[str, dict[str, Any]] = field(default_factory=dict)
+    raw: dict[str, Any] = field(default_factory=dict)
+
+    def node_overrides(self, node: str) -> dict[str, Any]:
+        """Parameters the scenario sets on ``node`` (after its parameter file)."""
+        return dict(self.overrides.get(node, {}))
+
+
+def _number(data: dict, key: str, default: float | None, positive: bool = True) -> float:
+    value = data.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ScenarioError(f"'{key}' must be a finite number, got {value!r}")
+    if positive and value <= 0:
+        raise ScenarioError(f"'{key}' must be positive, got {value}")
+    return float(value)
+
+
+def _triple(data: dict, key: str, default: list[float]) -> list[float]:
+    value = data.get(key, default)
+    if not isinstance(value, list) or len(value) != 3:
+        raise ScenarioError(f"'{key}' must be a list of 3 numbers, got {value!r}")
+    out = []
+    for v in value:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ScenarioError(f"'{key}' must hold finite numbers, got {value!r}")
+        out.append(float(v))
+    return out
+
+
+def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
+    if not isinstance(data, dict):
+        raise ScenarioError("a scenario is a mapping")
+    base = path.parent if path is not None else Path.cwd()
+    name = str(data.get("name") or (path.stem if path else "scenario"))
+    mode = data.get("mode", "lockstep")
+    if mode not in ("lockstep", "realtime"):
+        raise ScenarioError(f"'mode' must be lockstep or realtime, got {mode!r}")
+    scenario = Scenario(
+        name=name,
+        path=path,
+        duration=_number(data, "duration", None),
+        dt=_number(data, "dt", 0.01),
+        mode=mode,
+        description=str(data.get("description", "")),
+        raw=data,
+    )
+    sim: dict[str, Any] = {
+        "dt": scenario.dt,
+        "initial_pose": _triple(data, "initial_pose", [0.0, 0.0, math.pi / 3.0]),
+        "initial_velocity": _triple(data, "initial_velocity", [0.0, 0.0, 0.0]),
+    }
+    disturbance = data.get("disturbance", "paper")
+    if isinstance(disturbance, list):
+        sim["disturbance"], sim["disturbance_constant"] = "constant", _triple(data, "disturbance", [])
+    elif disturbance in ("paper", "none"):
+        sim["disturbance"] = disturbance
+    else:
+        raise ScenarioError(f"'disturbance' must be paper, none or [X, Y, N], got {disturbance!r}")
+    actuators = data.get("actuators", {}) or {}
+    if not isinstance(actuators, dict):
+        raise ScenarioError("'actuators' must be a mapping")
+    for key, param in (
+        ("time_constant", "actuator_time_constant"),
+        ("force_rate", "actuator_force_rate"),
+        ("angle_rate", "actuator_angle_rate"),
+    ):
+        if key in actuators:
+            sim[param] = _number(actuators, key, None, positive=False)
+    controller: dict[str, Any] = {}
+    reference = data.get("reference", {"type": "ellipse"})
+    if isinstance(reference, str):
+        reference = {"type": reference}
+    if not isinstance(reference, dict) or reference.get("type") not in ("ellipse", "station_keeping", "waypoints"):
+        raise ScenarioError("'reference' must name a type: ellipse, station_keeping or waypoints")
+    controller["reference"] = reference["type"]
+    for key, value in reference.items():
+        if key != "type":
+            controller[key] = value
+    nodes = data.get("nodes", {}) or {}
+    if not isinstance(nodes, dict) or set(nodes) - set(NODES):
+        raise ScenarioError(f"'nodes' may only name {', '.join(NODES)}")
+    for node in NODES:
+        entry = nodes.get(node, {}) or {}
+        if not isinstance(entry, dict):
+            raise ScenarioError(f"nodes.{node} must be a mapping")
+        params_file = entry.get("params_file")
+        if params_file is not None:
+            resolved = (base / params_file).resolve()
+            if not resolved.is_file():
+                raise ScenarioError(f"nodes.{node}.params_file: no file {resolved}")
+            scenario.params_files[node] = resolved
+        else:
+            scenario.params_files[node] = None
+        own = entry.get("overrides", {}) or {}
+        if not isinstance(own, dict):
+            raise ScenarioError(f"nodes.{node}.overrides must be a mapping")
+        derived = {"marine_sim": sim, "ship_controller": controller, "thrust_allocator": {}}[node]
+        scenario.overrides[node] = {**derived, **own}
+    vessel = data.get("vessel_file")
+    if vessel is not None:
+        resolved = (base / vessel).resolve()
+        if not resolved.is_file():
+            raise ScenarioError(f"vessel_file: no file {resolved}")
+        scenario.overrides["marine_sim"]["vessel_file"] = str(resolved)
+        scenario.overrides["thrust_allocator"]["vessel_file"] = str(resolved)
+    return scenario
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    path = Path(path).resolve()
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ScenarioError(f"cannot read scenario {path}: {exc.strerror}") from None
+    except yaml.YAMLError as exc:
+        raise ScenarioError(f"{path}: not valid YAML ({exc})") from None
+    try:
+        return parse_scenario(data, path)
+    except ScenarioError as exc:
+        raise ScenarioError(f"{path}: {exc}") from None
+
+
+def params_yaml(node: str, values: dict[str, Any]) -> str:
+    """A ROS parameter file (``/**: ros__parameters:``) holding ``values`` for ``node``."""
+    return yaml.safe_dump({"/**": {"ros__parameters": values}}, sort_keys=True)

@@ -1,0 +1,1 @@
+"""Node-side helpers shared by the project's nodes (these import rclpy)."""

@@ -1,0 +1,91 @@
+"""Counting and reporting what a node rejected or had to work around.
+
+Every rejected input is counted by kind and logged with a reason, throttled
+per kind so that a flood of bad messages does not flood the log. The counts
+are published on ``/diagnostics`` (diagnostic_msgs/DiagnosticArray, the
+standard ROS type) once a second of wall time and once more at shutdown.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+
+from marine_common.ros.qos import diagnostics_qos
+
+DIAGNOSTICS_TOPIC = "/diagnostics"
+
+
+class NodeHealth:
+    """Counters of a node, with throttled logging and /diagnostics publication."""
+
+    def __init__(self, node: Node, *, period_s: float = 1.0, throttle_s: float = 2.0) -> None:
+        self._node = node
+        self._throttle_s = throttle_s
+        self._last_log: dict[str, float] = {}
+        self.rejected: Counter[str] = Counter()
+        self.events: Counter[str] = Counter()
+        self.published: Counter[str] = Counter()  # topic -> messages published
+        self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, diagnostics_qos())
+        self._timer = node.create_timer(period_s, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
+
+    @property
+    def rejected_total(self) -> int:
+        return sum(self.rejected.values())
+
+    def _throttled(self, key: str) -> bool:
+        now = time.monotonic()
+        if now - self._last_log.get(key, -1e9) < self._throttle_s:
+            return True
+        self._last_log[key] = now
+        return False
+
+    def reject(self, kind: str, reason: str) -> None:
+        """Count a rejected input of ``kind`` and log why (throttled per kind)."""
+        self.rejected[kind] += 1
+        if not self._throttled("reject:" + kind):
+            self._node.get_logger().warning(f"rejected {kind}: {reason} ({self.rejected[kind]} {kind} rejected so far)")
+
+    def event(self, kind: str, message: str | None = None) -> None:
+        """Count an event (clipping, timeout, fallback); log ``message`` throttled if given."""
+        self.events[kind] += 1
+        if message is not None and not self._throttled("event:" + kind):
+            self._node.get_logger().warning(f"{message} ({self.events[kind]} so far)")
+
+    def publisher(self, msg_type, topic: str, qos) -> CountingPublisher:
+        """A publisher whose messages are counted in ``published`` under ``topic``."""
+        return CountingPublisher(self._node.create_publisher(msg_type, topic, qos), topic, self.published)
+
+    def publish(self) -> None:
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.WARN if self.rejected_total else DiagnosticStatus.OK,
+            name=self._node.get_fully_qualified_name(),
+            message=f"{self.rejected_total} inputs rejected",
+            hardware_id=self._node.get_name(),
+        )
+        values = [KeyValue(key="rejected_total", value=str(self.rejected_total))]
+        values += [KeyValue(key=f"rejected.{k}", value=str(v)) for k, v in sorted(self.rejected.items())]
+        values += [KeyValue(key=f"events.{k}", value=str(v)) for k, v in sorted(self.events.items())]
+        values += [KeyValue(key=f"published.{k}", value=str(v)) for k, v in sorted(self.published.items())]
+        status.values = values
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = self._node.get_clock().now().to_msg()
+        self._pub.publish(msg)
+
+
+class CountingPublisher:
+    """A publisher that counts what it publishes (for "nothing lost" checks against the bag)."""
+
+    def __init__(self, publisher, topic: str, counter: Counter) -> None:
+        self._publish = publisher.publish
+        self.publisher = publisher
+        self._topic = topic
+        self._counter = counter
+
+    def publish(self, msg) -> None:
+        self._publish(msg)
+        self._counter[self._topic] += 1

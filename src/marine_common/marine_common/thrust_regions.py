@@ -1,0 +1,236 @@
+"""Linearized thrust regions of one thruster (paper section 3.2).
+
+Each thruster has one or more convex pieces ("modes"); a non-convex region is
+the union of its pieces (paper section 3.2.2). Two convex shapes:
+
+* :class:`SegmentRegion`: a line segment through the origin, the fixed
+  thruster of eqs. (31)-(32) (also a propeller's reverse mode).
+* :class:`PolygonRegion`: a convex polygon with counter-clockwise vertices,
+  the rotatable thruster of eqs. (34)-(37). :func:`sector_vertices` samples a
+  circular sector (propeller with rudder, forward mode) with a stated error.
+
+Forces are extended thrust pairs u = [u_x, u_y] in N (body frame FRD). The
+plant clips commands with these regions and the allocator constrains its QP
+with them, so both use this one implementation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from marine_common.thruster_geometry import paper_angle_to_direction
+
+
+class RegionError(ValueError):
+    """A thrust region description is invalid."""
+
+
+def _finite(name: str, *values: float) -> None:
+    for value in values:
+        if not math.isfinite(value):
+            raise RegionError(f"{name}: non-finite value {value!r}")
+
+
+@dataclass(frozen=True)
+class SegmentRegion:
+    """Line segment {T d : t_min <= T <= t_max}, d the axis direction (eqs. (31)-(32)).
+
+    ``axis_angle_deg`` is the axis in the paper's angle convention; ``t_min``,
+    ``t_max`` (N) are the thrust limits along it.
+    """
+
+    mode: str
+    axis_angle_deg: float
+    t_min: float
+    t_max: float
+    direction: np.ndarray = field(init=False, repr=False, compare=False)
+
+    kind = "segment"
+
+    def __post_init__(self) -> None:
+        _finite(f"segment '{self.mode}'", self.axis_angle_deg, self.t_min, self.t_max)
+        if not self.t_min <= self.t_max:
+            raise RegionError(f"segment '{self.mode}': limits not ordered (t_min={self.t_min} > t_max={self.t_max})")
+        object.__setattr__(self, "direction", paper_angle_to_direction(self.axis_angle_deg))
+
+    @property
+    def normal(self) -> np.ndarray:
+        """Unit normal (sin a, -cos a) of the axis in (u_x, u_y), shape (2,)."""
+        d = self.direction
+        return np.array([d[1], -d[0]])
+
+    def inequalities(self) -> tuple[np.ndarray, np.ndarray]:
+        """A_f (4, 2) and b_f (4,) with A_f u <= b_f, paper eq. (32)."""
+        d, n = self.direction, self.normal
+        a = np.array([n, -n, d, -d])
+        b = np.array([0.0, 0.0, self.t_max, -self.t_min])
+        return a, b
+
+    def interval_rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The same set as two-sided rows l <= C u <= h: C (2, 2), l (2,), h (2,).
+
+        The zero-width pair of eq. (32) becomes one equality row (l = h = 0).
+        """
+        return np.array([self.normal, self.direction]), np.array([0.0, self.t_min]), np.array([0.0, self.t_max])
+
+    def thrust(self, u: np.ndarray) -> float:
+        """Signed thrust along the axis (N)."""
+        d = self.direction
+        return float(d[0]) * float(u[0]) + float(d[1]) * float(u[1])
+
+    def project(self, u: np.ndarray) -> np.ndarray:
+        """Nearest point of the segment to u (N), shape (2,)."""
+        thrust = min(max(self.thrust(u), self.t_min), self.t_max)
+        return thrust * self.direction
+
+    def violation(self, u: np.ndarray) -> float:
+        """Euclidean distance (N) from u to the segment; 0 inside."""
+        # Scalar arithmetic: called per thruster per step by the plant and the allocator.
+        d0, d1 = float(self.direction[0]), float(self.direction[1])
+        ux, uy = float(u[0]), float(u[1])
+        along = d0 * ux + d1 * uy
+        excess = along - min(max(along, self.t_min), self.t_max)
+        return math.hypot(d1 * ux - d0 * uy, excess)
+
+    def constraint_violation(self, u: np.ndarray) -> float:
+        """Largest residual of the segment's constraints (N); equals the distance here."""
+        return self.violation(u)
+
+
+@dataclass(frozen=True)
+class PolygonRegion:
+    """Convex polygon with counter-clockwise vertices in (u_x, u_y) (eqs. (34)-(37)).
+
+    ``vertices``: (N, 2) in N, N >= 3, counter-clockwise, convex, the closing
+    edge implied. ``approximation_error_n`` states how far inside the true
+    (curved) region boundary the polygon may lie.
+    """
+
+    mode: str
+    vertices: np.ndarray
+    approximation_error_n: float = 0.0
+
+    kind = "polygon"
+
+    def __post_init__(self) -> None:
+        v = np.asarray(self.vertices, dtype=float)
+        if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
+            raise RegionError(f"polygon '{self.mode}': need (N >= 3, 2) vertices, got {v.shape}")
+        if not np.all(np.isfinite(v)):
+            raise RegionError(f"polygon '{self.mode}': non-finite vertex")
+        edges = np.roll(v, -1, axis=0) - v
+        if np.any(np.linalg.norm(edges, axis=1) < 1e-12):
+            raise RegionError(f"polygon '{self.mode}': repeated consecutive vertex")
+        cross = edges[:, 0] * np.roll(edges, -1, axis=0)[:, 1] - edges[:, 1] * np.roll(edges, -1, axis=0)[:, 0]
+        area2 = float(np.sum(v[:, 0] * np.roll(v, -1, axis=0)[:, 1] - np.roll(v, -1, axis=0)[:, 0] * v[:, 1]))
+        if area2 <= 0.0:
+            raise RegionError(
+                f"polygon '{self.mode}': vertices are not counter-clockwise (signed area {area2 / 2:.3g})"
+            )
+        if np.any(cross < -1e-12):
+            raise RegionError(
+                f"polygon '{self.mode}': not convex (a reflex vertex at index {int(np.argmin(cross)) + 1})"
+            )
+        object.__setattr__(self, "vertices", v)
+        # Paper eq. (35), row i from vertices i, i+1: a_1 = y_{i+1} - y_i,
+        # a_2 = x_i - x_{i+1}, b = x_i y_{i+1} - x_{i+1} y_i.
+        nxt = np.roll(v, -1, axis=0)
+        a = np.column_stack([nxt[:, 1] - v[:, 1], v[:, 0] - nxt[:, 0]])
+        b = v[:, 0] * nxt[:, 1] - nxt[:, 0] * v[:, 1]
+        scale = np.linalg.norm(a, axis=1)
+        object.__setattr__(self, "_a", a / scale[:, None])
+        object.__setattr__(self, "_b", b / scale)
+
+    def inequalities(self) -> tuple[np.ndarray, np.ndarray]:
+        """A_r (N, 2) and b_r (N,) with A_r u <= b_r, paper eqs. (35)-(37).
+
+        The rows are the paper's, scaled to unit normals so that a residual
+        reads as a distance in N (the same half-planes).
+        """
+        return self._a.copy(), self._b.copy()
+
+    def contains(self, u: np.ndarray, tol_n: float = 1e-9) -> bool:
+        return bool(np.all(self._a @ u <= self._b + tol_n))
+
+    def project(self, u: np.ndarray) -> np.ndarray:
+        """Nearest point of the polygon to u (N), shape (2,)."""
+        u = np.asarray(u, dtype=float)
+        if self.contains(u):
+            return u.copy()
+        v = self.vertices
+        edge = np.roll(v, -1, axis=0) - v
+        t = np.clip(np.einsum("ij,ij->i", u - v, edge) / np.einsum("ij,ij->i", edge, edge), 0.0, 1.0)
+        candidates = v + t[:, None] * edge
+        return candidates[int(np.argmin(np.linalg.norm(candidates - u, axis=1)))]
+
+    def violation(self, u: np.ndarray) -> float:
+        """Euclidean distance (N) from u to the polygon; 0 inside."""
+        return float(np.linalg.norm(np.asarray(u, dtype=float) - self.project(u)))
+
+    def constraint_violation(self, u: np.ndarray) -> float:
+        """Largest residual of the edge constraints A_r u <= b_r (N, unit normals); 0 inside.
+
+        A lower bound of the distance outside, equal to it where an edge is nearest.
+        """
+        return max(0.0, float(np.max(self._a @ u - self._b)))
+
+
+Region = SegmentRegion | PolygonRegion
+
+
+def sector_vertices(
+    center_angle_deg: float, half_width_deg: float, radius_n: float, max_error_n: float
+) -> tuple[np.ndarray, float]:
+    """Counter-clockwise vertices of a polygon inscribed in a circular sector.
+
+    The sector has its apex at the origin, its axis at ``center_angle_deg``
+    (paper convention), half opening ``half_width_deg`` (<= 90 deg, so that the
+    polygon is convex) and radius ``radius_n`` (N). The arc is split into
+    equal chords so that the radial gap R (1 - cos(delta / 2)) between arc and
+    chord is at most ``max_error_n``. Returns (vertices (N, 2), achieved error N).
+    """
+    _finite("sector", center_angle_deg, half_width_deg, radius_n, max_error_n)
+    if not 0.0 < half_width_deg <= 90.0:
+        raise RegionError(f"sector: half width must be in (0, 90] deg, got {half_width_deg}")
+    if radius_n <= 0.0 or max_error_n <= 0.0:
+        raise RegionError("sector: radius and max error must be positive")
+    if max_error_n >= radius_n:
+        raise RegionError("sector: max error must be smaller than the radius")
+    span = math.radians(2.0 * half_width_deg)
+    max_chord_angle = 2.0 * math.acos(1.0 - max_error_n / radius_n)
+    chords = max(1, math.ceil(span / max_chord_angle - 1e-12))
+    # Math angle theta (from +x toward +y) increases counter-clockwise in (u_x, u_y).
+    theta_c = math.radians(180.0 - center_angle_deg)
+    thetas = theta_c + np.linspace(-0.5 * span, 0.5 * span, chords + 1)
+    arc = radius_n * np.column_stack([np.cos(thetas), np.sin(thetas)])
+    vertices = np.vstack([[0.0, 0.0], arc])
+    error = radius_n * (1.0 - math.cos(0.5 * span / chords))
+    return vertices, error
+
+
+def disk_vertices(radius_n: float, max_error_n: float) -> tuple[np.ndarray, float]:
+    """Counter-clockwise vertices of a regular polygon inscribed in a disk (azimuth thruster).
+
+    Returns (vertices (N, 2), achieved radial error N).
+    """
+    _finite("disk", radius_n, max_error_n)
+    if radius_n <= 0.0 or not 0.0 < max_error_n < radius_n:
+        raise RegionError("disk: need radius > 0 and 0 < max error < radius")
+    sides = max(3, math.ceil(2.0 * math.pi / (2.0 * math.acos(1.0 - max_error_n / radius_n)) - 1e-12))
+    thetas = np.linspace(0.0, 2.0 * math.pi, sides, endpoint=False)
+    vertices = radius_n * np.column_stack([np.cos(thetas), np.sin(thetas)])
+    return vertices, radius_n * (1.0 - math.cos(math.pi / sides))
+
+
+def nearest_piece(regions: tuple[Region, ...], u: np.ndarray) -> tuple[int, np.ndarray, float]:
+    """The piece of a (union) region nearest to u: (index, projected point, distance N)."""
+    best = (0, regions[0].project(u), math.inf)
+    for index, region in enumerate(regions):
+        point = region.project(u)
+        dist = float(np.linalg.norm(np.asarray(u, dtype=float) - point))
+        if dist < best[2]:
+            best = (index, point, dist)
+    return best

@@ -1,0 +1,227 @@
+"""The vessel description: rigid-body data and thrusters, from one YAML file.
+
+The plant (marine_sim) reads all of it; the thrust allocator reads the
+thrusters; the controller reads none of it (paper section 4.1: the model is
+unknown to the control system). See ``config/vessels/cybership2.yaml``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from marine_common.thrust_regions import (
+    PolygonRegion,
+    Region,
+    RegionError,
+    SegmentRegion,
+    disk_vertices,
+    sector_vertices,
+)
+from marine_common.thruster_geometry import configuration_matrix
+
+THRUSTER_TYPES = ("fixed", "rotatable", "propeller_rudder")
+
+
+class VesselError(ValueError):
+    """The vessel description is invalid; the message names the offending key."""
+
+
+@dataclass(frozen=True)
+class RigidBody:
+    """Rigid-body and hydrodynamic data of the 3-DOF model (paper eq. (3), section 4.1).
+
+    ``mass_matrix``: M (3, 3) in kg, kg m, kg m^2. Damping coefficients, each
+    (3,): ``d11`` = [const, |u|, u^2]; ``d22``, ``d23``, ``d32``, ``d33`` =
+    [const, |v|, |r|] (units N s/m, N s^2/m^2 and the like).
+    """
+
+    mass_matrix: np.ndarray
+    d11: np.ndarray
+    d22: np.ndarray
+    d23: np.ndarray
+    d32: np.ndarray
+    d33: np.ndarray
+
+
+@dataclass(frozen=True)
+class Thruster:
+    """One thruster: name, type, position (L_x, L_y) in m, and its convex region pieces."""
+
+    name: str
+    type: str
+    position_m: np.ndarray
+    regions: tuple[Region, ...]
+
+
+@dataclass(frozen=True)
+class Vessel:
+    name: str
+    rigid_body: RigidBody
+    thrusters: tuple[Thruster, ...]
+
+    @property
+    def positions_m(self) -> np.ndarray:
+        """Thruster positions, shape (h, 2), m."""
+        return np.array([t.position_m for t in self.thrusters])
+
+    @property
+    def configuration_matrix(self) -> np.ndarray:
+        """B of paper eq. (30), shape (3, 2h)."""
+        return configuration_matrix(self.positions_m)
+
+    @property
+    def thruster_names(self) -> tuple[str, ...]:
+        return tuple(t.name for t in self.thrusters)
+
+
+def _vector(data: dict[str, Any], key: str, length: int, where: str) -> np.ndarray:
+    if key not in data:
+        raise VesselError(f"{where}: missing '{key}'")
+    try:
+        value = np.asarray(data[key], dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise VesselError(f"{where}.{key}: not a list of numbers ({exc})") from None
+    if value.shape != (length,):
+        raise VesselError(f"{where}.{key}: expected {length} numbers, got shape {value.shape}")
+    if not np.all(np.isfinite(value)):
+        raise VesselError(f"{where}.{key}: non-finite value")
+    return value
+
+
+def _number(data: dict[str, Any], key: str, where: str) -> float:
+    if key not in data:
+        raise VesselError(f"{where}: missing '{key}'")
+    value = data[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise VesselError(f"{where}.{key}: expected a finite number, got {value!r}")
+    return float(value)
+
+
+def _parse_rigid_body(data: Any) -> RigidBody:
+    if not isinstance(data, dict):
+        raise VesselError("rigid_body: expected a mapping")
+    try:
+        mass = np.asarray(data.get("mass_matrix"), dtype=float)
+    except (TypeError, ValueError):
+        raise VesselError("rigid_body.mass_matrix: not a 3x3 list of numbers") from None
+    if mass.shape != (3, 3) or not np.all(np.isfinite(mass)):
+        raise VesselError("rigid_body.mass_matrix: expected a finite 3x3 matrix")
+    if not np.allclose(mass, mass.T):
+        raise VesselError("rigid_body.mass_matrix: not symmetric")
+    if np.min(np.linalg.eigvalsh(mass)) <= 0.0:
+        raise VesselError("rigid_body.mass_matrix: not positive definite")
+    damping = data.get("damping")
+    if not isinstance(damping, dict):
+        raise VesselError("rigid_body.damping: expected a mapping with d11, d22, d23, d32, d33")
+    coeffs = {k: _vector(damping, k, 3, "rigid_body.damping") for k in ("d11", "d22", "d23", "d32", "d33")}
+    return RigidBody(mass_matrix=mass, **coeffs)
+
+
+def _parse_region(data: Any, where: str) -> Region:
+    if not isinstance(data, dict):
+        raise VesselError(f"{where}: expected a mapping")
+    mode = data.get("mode")
+    if not isinstance(mode, str) or not mode:
+        raise VesselError(f"{where}: missing 'mode' name")
+    shape = data.get("shape")
+    try:
+        if shape == "segment":
+            return SegmentRegion(
+                mode, _number(data, "angle_deg", where), _number(data, "t_min", where), _number(data, "t_max", where)
+            )
+        if shape == "sector":
+            vertices, error = sector_vertices(
+                _number(data, "angle_deg", where),
+                _number(data, "half_width_deg", where),
+                _number(data, "radius", where),
+                _number(data, "max_error", where),
+            )
+            return PolygonRegion(mode, vertices, error)
+        if shape == "disk":
+            vertices, error = disk_vertices(_number(data, "radius", where), _number(data, "max_error", where))
+            return PolygonRegion(mode, vertices, error)
+        if shape == "polygon":
+            try:
+                vertices = np.asarray(data.get("vertices"), dtype=float)
+            except (TypeError, ValueError):
+                raise VesselError(f"{where}.vertices: not a list of [u_x, u_y] pairs") from None
+            return PolygonRegion(mode, vertices, 0.0)
+    except RegionError as exc:
+        raise VesselError(f"{where}: {exc}") from None
+    raise VesselError(f"{where}: unknown shape {shape!r} (segment, sector, disk, polygon)")
+
+
+def _parse_thruster(data: Any, index: int) -> Thruster:
+    where = f"thrusters[{index}]"
+    if not isinstance(data, dict):
+        raise VesselError(f"{where}: expected a mapping")
+    name = data.get("name")
+    if not isinstance(name, str) or not name:
+        raise VesselError(f"{where}: missing 'name'")
+    where = f"thrusters[{index}] ({name})"
+    kind = data.get("type")
+    if kind not in THRUSTER_TYPES:
+        raise VesselError(f"{where}: type must be one of {THRUSTER_TYPES}, got {kind!r}")
+    position = _vector(data, "position", 2, where)
+    pieces = data.get("regions")
+    if not isinstance(pieces, list) or not pieces:
+        raise VesselError(f"{where}: 'regions' must be a non-empty list")
+    regions = tuple(_parse_region(p, f"{where}.regions[{i}]") for i, p in enumerate(pieces))
+    modes = [r.mode for r in regions]
+    if len(set(modes)) != len(modes):
+        raise VesselError(f"{where}: duplicate mode names {modes}")
+    return Thruster(name=name, type=kind, position_m=position, regions=regions)
+
+
+def parse_vessel(data: Any) -> Vessel:
+    """Build a :class:`Vessel` from parsed YAML; raises VesselError with a reason."""
+    if not isinstance(data, dict):
+        raise VesselError("vessel description: expected a mapping at the top level")
+    thrusters = data.get("thrusters")
+    if not isinstance(thrusters, list) or not thrusters:
+        raise VesselError("thrusters: expected a non-empty list")
+    parsed = tuple(_parse_thruster(t, i) for i, t in enumerate(thrusters))
+    names = [t.name for t in parsed]
+    if len(set(names)) != len(names):
+        raise VesselError(f"thrusters: duplicate names {names}")
+    return Vessel(
+        name=str(data.get("name", "vessel")),
+        rigid_body=_parse_rigid_body(data.get("rigid_body")),
+        thrusters=parsed,
+    )
+
+
+def load_vessel(path: str | Path) -> Vessel:
+    """Read and validate a vessel description YAML file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise VesselError(f"cannot read vessel description {path}: {exc.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise VesselError(f"{path}: not valid YAML ({exc})") from None
+    try:
+        return parse_vessel(data)
+    except VesselError as exc:
+        raise VesselError(f"{path}: {exc}") from None
+
+
+def default_vessel_path() -> Path:
+    """The Cybership II description shipped with this package (installed share/ or source tree)."""
+    source = Path(__file__).resolve().parent.parent / "config" / "vessels" / "cybership2.yaml"
+    if source.is_file():
+        return source
+    try:
+        from ament_index_python.packages import get_package_share_directory
+
+        return Path(get_package_share_directory("marine_common")) / "config" / "vessels" / "cybership2.yaml"
+    except (ImportError, LookupError):
+        return source

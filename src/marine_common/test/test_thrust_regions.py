@@ -1,0 +1,109 @@
+import math
+
+import numpy as np
+import pytest
+
+from marine_common.thrust_regions import (
+    PolygonRegion,
+    RegionError,
+    SegmentRegion,
+    disk_vertices,
+    nearest_piece,
+    sector_vertices,
+)
+from marine_common.thruster_geometry import (
+    configuration_matrix,
+    direction_to_paper_angle,
+    paper_angle_to_direction,
+)
+
+
+def test_paper_angle_convention():
+    # Section 4.2: 0 deg toward the stern, counter-clockwise seen from above (z down).
+    np.testing.assert_allclose(paper_angle_to_direction(0.0), [-1.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(paper_angle_to_direction(90.0), [0.0, 1.0], atol=1e-15)  # starboard
+    np.testing.assert_allclose(paper_angle_to_direction(180.0), [1.0, 0.0], atol=1e-15)  # ahead
+    np.testing.assert_allclose(paper_angle_to_direction(270.0), [0.0, -1.0], atol=1e-15)  # port
+    for a in (0.0, 35.0, 90.0, 145.0, 180.0, 251.0, 359.0):
+        assert direction_to_paper_angle(*paper_angle_to_direction(a)) == pytest.approx(a, abs=1e-9)
+
+
+def test_configuration_matrix_columns():
+    b = configuration_matrix(np.array([[1.14, 0.0], [-0.54, 0.075]]))
+    # Unit u_x of a thruster at (Lx, Ly): X = 1, Y = 0, N = -Ly; unit u_y: X = 0, Y = 1, N = Lx (eq. 30).
+    np.testing.assert_allclose(b[:, 0], [1.0, 0.0, 0.0])
+    np.testing.assert_allclose(b[:, 1], [0.0, 1.0, 1.14])
+    np.testing.assert_allclose(b[:, 2], [1.0, 0.0, -0.075])
+    np.testing.assert_allclose(b[:, 3], [0.0, 1.0, -0.54])
+
+
+def test_segment_is_eq32():
+    seg = SegmentRegion("fixed", 90.0, -6.62, 6.76)
+    a, b = seg.inequalities()
+    np.testing.assert_allclose(a, [[1, 0], [-1, 0], [0, 1], [0, -1]], atol=1e-15)
+    np.testing.assert_allclose(b, [0, 0, 6.76, 6.62])
+    assert seg.violation(np.array([0.0, 5.0])) == 0.0
+    assert seg.violation(np.array([0.0, 7.76])) == pytest.approx(1.0)
+    assert seg.violation(np.array([0.5, 0.0])) == pytest.approx(0.5)
+    np.testing.assert_allclose(seg.project(np.array([3.0, -9.0])), [0.0, -6.62])
+    assert seg.thrust(np.array([0.0, -2.0])) == pytest.approx(-2.0)
+    with pytest.raises(RegionError, match="not ordered"):
+        SegmentRegion("bad", 0.0, 1.0, -1.0)
+
+
+def test_polygon_is_eq35_ccw_half_planes():
+    square = PolygonRegion("sq", np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]))
+    a, b = square.inequalities()
+    # Edge (0,0)->(1,0): a1 = y2 - y1 = 0, a2 = x1 - x2 = -1, b = 0: -u_y <= 0.
+    np.testing.assert_allclose(a[0], [0.0, -1.0])
+    assert b[0] == pytest.approx(0.0)
+    assert square.contains(np.array([0.5, 0.5]))
+    assert not square.contains(np.array([1.5, 0.5]))
+    np.testing.assert_allclose(square.project(np.array([2.0, 2.0])), [1.0, 1.0])
+    assert square.violation(np.array([1.5, 0.5])) == pytest.approx(0.5)
+    assert square.constraint_violation(np.array([1.5, 0.5])) == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize(
+    "vertices, message",
+    [
+        ([[0, 0], [0, 1], [1, 1], [1, 0]], "counter-clockwise"),
+        ([[0, 0], [2, 0], [1, 0.2], [2, 2], [0, 2]], "not convex"),
+        ([[0, 0], [1, 0]], "N >= 3"),
+        ([[0, 0], [1, 0], [1, 0], [0, 1]], "repeated"),
+        ([[0, 0], [1, float("nan")], [0, 1]], "non-finite"),
+    ],
+)
+def test_polygon_refuses_bad_vertices(vertices, message):
+    with pytest.raises(RegionError, match=message):
+        PolygonRegion("bad", np.array(vertices, dtype=float))
+
+
+def test_sector_error_is_stated_and_met():
+    vertices, error = sector_vertices(180.0, 35.0, 8.0, 0.05)
+    region = PolygonRegion("forward", vertices, error)
+    assert error <= 0.05
+    # Every direction in the sector: the polygon reaches within `error` of the arc and never beyond it.
+    for theta in np.radians(np.linspace(-35.0, 35.0, 141)):
+        d = np.array([math.cos(theta), math.sin(theta)])
+        lo, hi = 0.0, 9.0
+        for _ in range(50):  # bisection for the polygon's reach in direction d
+            lo, hi = ((lo + hi) / 2, hi) if region.contains((lo + hi) / 2 * d, 1e-12) else (lo, (lo + hi) / 2)
+        reach = lo
+        assert 8.0 - error - 1e-3 <= reach <= 8.0 + 1e-9
+    assert not region.contains(np.array([-0.1, 0.0]))  # no astern force in forward mode
+    with pytest.raises(RegionError):
+        sector_vertices(180.0, 120.0, 8.0, 0.05)  # would not be convex
+
+
+def test_disk_and_nearest_piece():
+    vertices, error = disk_vertices(5.0, 0.01)
+    disk = PolygonRegion("azimuth", vertices, error)
+    assert disk.contains(np.array([4.9, 0.0])) and not disk.contains(np.array([5.1, 0.0]))
+    pieces = (
+        PolygonRegion("forward", *sector_vertices(180.0, 35.0, 8.0, 0.05)),
+        SegmentRegion("reverse", 0.0, 0.0, 5.5),
+    )
+    index, point, dist = nearest_piece(pieces, np.array([-3.0, 0.1]))
+    assert index == 1 and dist == pytest.approx(0.1)
+    np.testing.assert_allclose(point, [-3.0, 0.0], atol=1e-12)

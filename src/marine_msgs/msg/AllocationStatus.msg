@@ -1,0 +1,27 @@
+# What the thrust allocator did for one step (paper section 3.3, eq. (38)).
+#
+# header.stamp: sim time of the /tau it answers; header.frame_id: "base_link_frd".
+# Generalized forces are in the body frame FRD: force.x = surge X [N],
+# force.y = sway Y [N], torque.z = yaw moment N [Nm]; other fields are zero.
+
+uint8 STATUS_OPTIMAL=0             # the QP solved to tolerance
+uint8 STATUS_FALLBACK_PREVIOUS=1   # solver failed; previous valid setpoints reused
+uint8 STATUS_FALLBACK_PROJECTED=2  # solver failed; least-squares solution projected into the regions
+uint8 STATUS_REJECTED_INPUT=3      # /tau was malformed (non-finite); previous setpoints repeated
+uint8 STATUS_UNCONSTRAINED=4       # the pinv baseline: regions ignored
+
+std_msgs/Header header
+geometry_msgs/Wrench tau_desired   # the commanded tau from /tau
+geometry_msgs/Wrench tau_achieved  # B U: what the setpoints produce (paper eq. 30)
+geometry_msgs/Wrench slack         # S = B U - tau_desired (paper eq. 38)
+float64 slack_norm                 # Euclidean norm of S (mixed units: N and Nm)
+
+uint8 combination                  # region combination in use, 1-based, paper Table 3 numbering
+float64 cost                       # U^T P U + S^T Q S + beta * ubar of the chosen combination
+string solver                      # "osqp", "daqp" or "pinv"
+uint8 status                       # one of STATUS_*
+string status_text                 # solver's own status words and any fallback reason
+float64 solve_time_us              # wall time of all combinations' solves this step [us]
+uint32 iterations                  # solver iterations summed over the combinations
+float64 max_region_violation_n     # largest region constraint violation of the setpoints [N]
+uint64 rejected_inputs             # /tau messages rejected since start

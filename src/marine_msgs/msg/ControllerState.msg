@@ -1,0 +1,30 @@
+# Internal state of the ship controller for one step (paper section 2.3).
+#
+# header.stamp: sim time of the /odom it answers; header.frame_id: "world_ned".
+# 3-vectors named eta* / e_c / zeta are [x, y, psi] in the earth frame NED:
+# positions in m, heading in rad; their rates in m/s and rad/s.
+# Generalized forces in the body frame FRD (force.x surge X [N], force.y sway Y [N],
+# torque.z yaw N [Nm]).
+
+std_msgs/Header header
+string law                          # "rbfnn" (paper) or "pid" (baseline)
+
+float64[3] eta                      # measured pose [m, m, rad], heading wrapped to (-pi, pi]
+float64[3] eta_d                    # reference pose [m, m, rad], heading continuous
+float64[3] eta_d_dot                # reference rate [m/s, m/s, rad/s]
+float64[3] eta_error                # eta - eta_d [m, m, rad], heading wrapped to (-pi, pi]
+float64[3] e_c                      # velocity error eta_c_dot - eta_dot, eq. (12) [m/s, m/s, rad/s]
+                                    # (pid: eta_dot - eta_d_dot)
+float64[3] eta_c_dot                # virtual velocity, eq. (10) [m/s, m/s, rad/s] (pid: eta_d_dot)
+float64[3] eta_c_ddot               # its analytic derivative [m/s^2, m/s^2, rad/s^2]; the network input is
+                                    # X = [eta_c_ddot, eta_c_dot] (eq. (15)) before normalization
+float64[3] f_hat                    # NN output W^T r(X), eq. (15), earth frame [N, N, Nm] (pid: zeros)
+
+geometry_msgs/Wrench tau_commanded  # the published /tau: J^-1 tau_eta, eq. (16), after the force box
+geometry_msgs/Wrench tau_attainable # B U reported by the allocator for the previous step's command
+bool tau_attainable_known           # false: no status for that step (tau_attainable is zero then)
+float64[3] anti_windup_state        # rbfnn: zeta, the auxiliary state driven by attainable - commanded
+                                    # [m/s, m/s, rad/s]; pid: integral of the body-frame pose error
+                                    # [m s, m s, rad s]
+float64 weight_norm                 # Frobenius norm of the weight estimate W (n x 3)
+uint64 rejected_inputs              # /odom and status messages rejected since start

@@ -1,0 +1,19 @@
+# marine_sim parameters (see `ros2 param describe /marine_sim <name>`).
+/**:
+  ros__parameters:
+    vessel_file: ""               # empty: marine_common's config/vessels/cybership2.yaml
+    dt: 0.01                      # s, RK4 step
+    mode: lockstep                # lockstep | realtime
+    real_time_factor: 1.0         # realtime mode only
+    autostart: true               # false: wait for ~/start (the orchestrator does this)
+    duration: 0.0                 # s of sim time; 0: run until stopped
+    lockstep_timeout: 2.0         # wall s to wait for the answer to a step
+    lockstep_degraded_timeout: 0.01  # wall s per step after a missed answer
+    command_timeout: 0.5          # sim s; older commands give zero thrust
+    initial_pose: [0.0, 0.0, 1.0471975511965976]   # eta0 = [0, 0, pi/3] (paper section 4.1)
+    initial_velocity: [0.0, 0.0, 0.0]
+    disturbance: paper            # paper | none | constant
+    disturbance_constant: [0.0, 0.0, 0.0]           # N, N, Nm (disturbance: constant)
+    actuator_time_constant: 0.0   # s; 0: no thruster lag (the paper has none)
+    actuator_force_rate: 0.0      # N/s; 0: no limit
+    actuator_angle_rate: 0.0      # deg/s; 0: no limit

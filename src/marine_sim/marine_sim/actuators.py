@@ -1,0 +1,127 @@
+"""The vessel's thrusters as the plant sees them.
+
+Commands are extended thrust pairs U (h, 2) in N (body frame FRD). Each
+command is first limited to its thruster's physical region (the union of its
+convex pieces, the same regions the allocator uses); what lies outside is
+projected onto the nearest piece and counted. Optional actuator dynamics
+(off by default; the paper has none, its section 5 names them as future work):
+a first-order lag per thruster, a force rate limit (N/s) and an angle rate
+limit (deg/s) for thrusters whose force can turn (rudder or azimuth). The
+applied generalized force is tau = B U, paper eq. (30).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from marine_common.thrust_regions import nearest_piece
+from marine_common.vessel import Vessel
+
+# A command may lie this far outside its region before it counts as clipped
+# (the allocator's own solutions satisfy the regions to solver precision).
+CLIP_TOLERANCE_N = 1e-6
+
+
+@dataclass(frozen=True)
+class ActuatorDynamics:
+    """Per-thruster response limits; 0 disables the corresponding limit.
+
+    ``time_constant_s``: first-order lag of the force vector (s).
+    ``force_rate_n_per_s``: largest change of the force vector per second (N/s).
+    ``angle_rate_deg_per_s``: largest turn of the force direction per second (deg/s),
+    applied to thrusters of type rotatable or propeller_rudder in a polygon mode.
+    """
+
+    time_constant_s: float = 0.0
+    force_rate_n_per_s: float = 0.0
+    angle_rate_deg_per_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("time_constant_s", "force_rate_n_per_s", "angle_rate_deg_per_s"):
+            value = getattr(self, name)
+            if not math.isfinite(value) or value < 0.0:
+                raise ValueError(f"actuator dynamics: {name} must be finite and >= 0, got {value}")
+
+    @property
+    def enabled(self) -> bool:
+        return self.time_constant_s > 0.0 or self.force_rate_n_per_s > 0.0 or self.angle_rate_deg_per_s > 0.0
+
+
+class ThrusterBank:
+    """Commanded and actual thruster forces of one vessel."""
+
+    def __init__(self, vessel: Vessel, dynamics: ActuatorDynamics | None = None) -> None:
+        self.vessel = vessel
+        self.dynamics = dynamics or ActuatorDynamics()
+        self.configuration_matrix = vessel.configuration_matrix
+        self.count = len(vessel.thrusters)
+        self._turnable = [t.type in ("rotatable", "propeller_rudder") for t in vessel.thrusters]
+        self.commanded = np.zeros((self.count, 2))
+        self.actual = np.zeros((self.count, 2))
+        self.pieces = [0] * self.count
+        self.clipped_commands = 0
+
+    def reset(self) -> None:
+        self.commanded[:] = 0.0
+        self.actual[:] = 0.0
+        self.pieces = [0] * self.count
+
+    def command(self, forces_n: np.ndarray) -> int:
+        """Set the commanded forces (h, 2) N, limited to each region; returns how many were clipped."""
+        forces_n = np.asarray(forces_n, dtype=float).reshape(self.count, 2)
+        clipped = 0
+        for i, thruster in enumerate(self.vessel.thrusters):
+            piece, point, distance = nearest_piece(thruster.regions, forces_n[i])
+            self.commanded[i] = point
+            self.pieces[i] = piece
+            if distance > CLIP_TOLERANCE_N:
+                clipped += 1
+        self.clipped_commands += clipped
+        if not self.dynamics.enabled:
+            self.actual[:] = self.commanded
+        return clipped
+
+    def advance(self, dt: float) -> np.ndarray:
+        """Move the actual forces toward the commands over dt (s); returns them, (h, 2) N."""
+        if not self.dynamics.enabled:
+            return self.actual
+        dyn = self.dynamics
+        for i, thruster in enumerate(self.vessel.thrusters):
+            current, target = self.actual[i].copy(), self.commanded[i]
+            step = target - current
+            if dyn.time_constant_s > 0.0:
+                # Exact discretization of a first-order lag over dt.
+                step *= 1.0 - math.exp(-dt / dyn.time_constant_s)
+            if dyn.force_rate_n_per_s > 0.0:
+                limit = dyn.force_rate_n_per_s * dt
+                norm = float(np.linalg.norm(step))
+                if norm > limit:
+                    step *= limit / norm
+            new = current + step
+            piece = thruster.regions[self.pieces[i]]
+            if dyn.angle_rate_deg_per_s > 0.0 and self._turnable[i] and piece.kind == "polygon":
+                new = _limit_turn(current, new, math.radians(dyn.angle_rate_deg_per_s) * dt)
+            # Intermediate states stay physical: back into the region if the path left it.
+            self.actual[i] = nearest_piece(thruster.regions, new)[1]
+        return self.actual
+
+    def generalized_force(self) -> np.ndarray:
+        """tau = B U of the actual forces, paper eq. (30): [X, Y, N] (N, N, Nm)."""
+        return self.configuration_matrix @ self.actual.reshape(-1)
+
+
+def _limit_turn(current: np.ndarray, new: np.ndarray, max_turn_rad: float) -> np.ndarray:
+    """Limit the change of direction from ``current`` to ``new`` to ``max_turn_rad``."""
+    if np.linalg.norm(current) < 1e-9 or np.linalg.norm(new) < 1e-9:
+        return new
+    a0 = math.atan2(current[1], current[0])
+    a1 = math.atan2(new[1], new[0])
+    turn = math.remainder(a1 - a0, 2.0 * math.pi)
+    if abs(turn) <= max_turn_rad:
+        return new
+    angle = a0 + math.copysign(max_turn_rad, turn)
+    magnitude = float(np.linalg.norm(new))
+    return magnitude * np.array([math.cos(angle), math.sin(angle)])

@@ -1,0 +1,116 @@
+"""The plant: hull, disturbance and thrusters integrated together with RK4.
+
+Time is an integer step count k (t = k dt), so that stamps are exact and two
+runs of the same scenario give the same numbers. The heading is integrated
+continuously and only wrapped for output.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from marine_common.vessel import Vessel
+from marine_sim.actuators import ActuatorDynamics, ThrusterBank
+from marine_sim.disturbance import Disturbance, PaperDisturbance
+from marine_sim.dynamics import HullModel
+from marine_sim.integrator import rk4_step
+
+# A model ship beyond these is a numerical failure, not a manoeuvre.
+MAX_SPEED_M_S = 50.0
+MAX_YAW_RATE_RAD_S = 50.0
+
+
+class PlantDivergedError(RuntimeError):
+    """The integration produced a non-finite or absurd state."""
+
+
+class Plant:
+    """Cybership II (or any vessel description) in closed form for a fixed dt."""
+
+    def __init__(
+        self,
+        vessel: Vessel,
+        *,
+        dt: float = 0.01,
+        eta0: np.ndarray = (0.0, 0.0, math.pi / 3.0),
+        nu0: np.ndarray = (0.0, 0.0, 0.0),
+        disturbance: Disturbance | None = None,
+        actuator_dynamics: ActuatorDynamics | None = None,
+    ) -> None:
+        if not (math.isfinite(dt) and dt > 0.0):
+            raise ValueError(f"dt must be a positive finite number of seconds, got {dt}")
+        self.dt = float(dt)
+        self.dt_ns = round(self.dt * 1e9)
+        self.hull = HullModel(vessel.rigid_body)
+        self.thrusters = ThrusterBank(vessel, actuator_dynamics)
+        self.disturbance = disturbance if disturbance is not None else PaperDisturbance()
+        self.eta0 = np.array(eta0, dtype=float)
+        self.nu0 = np.array(nu0, dtype=float)
+        if self.eta0.shape != (3,) or self.nu0.shape != (3,):
+            raise ValueError("eta0 and nu0 must have 3 elements each")
+        if not (np.all(np.isfinite(self.eta0)) and np.all(np.isfinite(self.nu0))):
+            raise ValueError("eta0 and nu0 must be finite")
+        self.step_index = 0
+        self.state = np.concatenate([self.eta0, self.nu0])
+        self.applied_tau = np.zeros(3)
+
+    @property
+    def t(self) -> float:
+        """Sim time (s)."""
+        return self.step_index * self.dt
+
+    @property
+    def t_ns(self) -> int:
+        """Sim time (ns), exact."""
+        return self.step_index * self.dt_ns
+
+    @property
+    def eta(self) -> np.ndarray:
+        """[x, y, psi] (m, m, rad), heading continuous (not wrapped)."""
+        return self.state[:3]
+
+    @property
+    def nu(self) -> np.ndarray:
+        """[u, v, r] (m/s, m/s, rad/s)."""
+        return self.state[3:]
+
+    def reset(self) -> None:
+        """Back to the initial pose and velocity at rest thrusters; the clock keeps running."""
+        self.state = np.concatenate([self.eta0, self.nu0])
+        self.thrusters.reset()
+        self.applied_tau = np.zeros(3)
+
+    def command(self, forces_n: np.ndarray) -> int:
+        """Thruster force command (h, 2) N for the coming steps; returns the clipped count."""
+        return self.thrusters.command(forces_n)
+
+    def step(self, tau_n: np.ndarray | None = None) -> None:
+        """Advance one dt: thrusters, then RK4 of eqs. (3)-(4) under tau = B U (eq. (30)).
+
+        ``tau_n`` ([X, Y, N] in N, N, Nm) bypasses the thrusters and applies that
+        generalized force directly (ideal actuators, for controller studies).
+        """
+        if tau_n is None:
+            self.thrusters.advance(self.dt)
+            tau = self.thrusters.generalized_force()
+        else:
+            tau = np.asarray(tau_n, dtype=float)
+        self.applied_tau = tau
+        tau_t = (float(tau[0]), float(tau[1]), float(tau[2]))
+        hull, disturbance = self.hull, self.disturbance
+
+        def f(t: float, s: np.ndarray) -> np.ndarray:
+            return hull.derivative(s, tau_t, disturbance(t))
+
+        new = rk4_step(f, self.t, self.state, self.dt)
+        if not np.all(np.isfinite(new)) or (
+            max(abs(new[3]), abs(new[4])) > MAX_SPEED_M_S or abs(new[5]) > MAX_YAW_RATE_RAD_S
+        ):
+            raise PlantDivergedError(
+                f"integration diverged at t = {self.t:.3f} s: state {np.array2string(new, precision=4)} "
+                f"under tau {np.array2string(tau, precision=3)}"
+            )
+        self.state = new
+        self.step_index += 1

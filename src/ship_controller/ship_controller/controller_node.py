@@ -1,0 +1,258 @@
+"""ship_controller node: /odom in, /tau (geometry_msgs/Wrench, body frame) out.
+
+Also publishes /controller_state (marine_msgs/ControllerState) and listens to
+/allocation_status (marine_msgs/AllocationStatus) for the force the thrusters
+actually produce (anti-windup). Outputs are stamped with the sim time of the
+odometry they answer (the node runs on use_sim_time).
+
+Lockstep ordering: the answer to /odom at t_k needs the allocator's status
+for the command of t_{k-1}. When that status is not in yet, the odometry is
+held until it arrives or ``allocation_wait_timeout`` (wall s) passes; after a
+timeout the node stops waiting until statuses come back.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from geometry_msgs.msg import Wrench
+from nav_msgs.msg import Odometry
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from marine_common.frames import WORLD_FRAME
+from marine_common.ros.conversions import fill_wrench, ns_to_stamp, odometry_to_state, stamp_to_ns, wrench_to_array
+from marine_common.ros.health import NodeHealth
+from marine_common.ros.parameters import (
+    ConfigurationError,
+    ParameterSet,
+    ParamSpec,
+    boolean,
+    integer,
+    non_negative,
+    one_of,
+    positive,
+    vector,
+)
+from marine_common.ros.qos import control_qos
+from marine_common.ros.runtime import main_exit
+from marine_msgs.msg import AllocationStatus, ControllerState
+from ship_controller.controller import (
+    LAWS,
+    NETWORK_KEYS,
+    REFERENCE_KEYS,
+    REFERENCES,
+    ShipController,
+    build_law,
+    build_network,
+    build_reference,
+    update_law,
+)
+
+_pos = vector(3, positive())
+SPECS = [
+    ParamSpec("law", "rbfnn", "rbfnn (paper) or pid (baseline)", one_of(*LAWS)),
+    ParamSpec("reference", "ellipse", "ellipse, station_keeping or waypoints", one_of(*REFERENCES)),
+    ParamSpec(
+        "ellipse_semi_axes", [3.0, 2.0], "[a_x, a_y] (m): x_d = a_x sin(w t), y_d = a_y cos(w t)", vector(2, positive())
+    ),
+    ParamSpec("ellipse_rate", 0.1, "w (rad/s)", positive()),
+    ParamSpec("ellipse_center", [0.0, 0.0], "[x, y] (m), NED", vector(2)),
+    ParamSpec("station_target", [0.0, 0.0, 0.0], "[x, y, psi] (m, m, rad)", vector(3)),
+    ParamSpec("station_omega", 0.2, "Reference-model bandwidth (rad/s)", positive()),
+    ParamSpec(
+        "waypoints",
+        [2.0, 0.0, 0.0, 2.0, 2.0, 1.5708, 0.0, 2.0, 3.1416, 0.0, 0.0, -1.5708],
+        "Flat list of [x, y, psi] triples (m, m, rad)",
+        vector(None),
+    ),
+    ParamSpec("waypoint_transit", 30.0, "Time per transit (s)", positive()),
+    ParamSpec("waypoint_hold", 10.0, "Hold time at each waypoint (s)", non_negative()),
+    ParamSpec("hidden_nodes", 1000, "n, hidden nodes (Table 1)", integer(1, 200000)),
+    ParamSpec("sigma", 5.0, "Gaussian width (Table 1)", positive()),
+    ParamSpec("seed", 0, "Seed of the centers drawn in [-1, 1]^6", integer(0)),
+    ParamSpec(
+        "input_scale", [1.0] * 6, "Normalization of X = [eta_c_ddot, eta_c_dot]: X_i / scale_i", vector(6, positive())
+    ),
+    ParamSpec("k_eta", [0.25, 0.25, 0.25], "K_eta diagonal (1/s), eq. (10)", _pos),
+    ParamSpec("k_c", [15.0, 15.0, 15.0], "K_c diagonal, eq. (16)", _pos),
+    ParamSpec("gamma", 1.0, "Gamma = gamma I_n, eq. (20)", positive()),
+    ParamSpec("k_omega", 0.02, "K_omega = k_omega I_n, eq. (20)", non_negative()),
+    ParamSpec("anti_windup", True, "Use the attainable force (anti-windup state / conditional integration)", boolean()),
+    ParamSpec(
+        "anti_windup_inertia", [25.0, 25.0, 2.8], "Nominal inertia of the anti-windup state (kg, kg, kg m^2)", _pos
+    ),
+    ParamSpec("force_limits_enabled", True, "Clip tau to +/- force_limits before publishing", boolean()),
+    ParamSpec("force_limits", [16.0, 15.0, 8.0], "Attainable-force box [X, Y, N] (N, N, Nm)", _pos),
+    ParamSpec("pid_kp", [10.0, 10.0, 3.0], "PID proportional gains, body frame", vector(3, non_negative())),
+    ParamSpec("pid_ki", [1.0, 1.0, 0.3], "PID integral gains, body frame", vector(3, non_negative())),
+    ParamSpec("pid_kd", [30.0, 30.0, 5.0], "PID derivative gains, body frame", vector(3, non_negative())),
+    ParamSpec(
+        "allocation_wait_timeout", 0.5, "Wall s to hold odometry for the previous step's allocation status", positive()
+    ),
+]
+
+
+class ControllerNode(Node):
+    def __init__(self, **kwargs: Any) -> None:
+        overrides = list(kwargs.pop("parameter_overrides", []))
+        if not any(p.name == "use_sim_time" for p in overrides):
+            overrides.append(Parameter("use_sim_time", value=True))
+        super().__init__("ship_controller", parameter_overrides=overrides, **kwargs)
+        self.params = ParameterSet(self, SPECS)
+        try:
+            self._build(self.params.values)
+        except ValueError as exc:
+            raise ConfigurationError(str(exc)) from None
+        self.params.on_change = self._on_params
+        self.health = NodeHealth(self)
+        qos = control_qos()
+        self._tau_pub = self.health.publisher(Wrench, "/tau", qos)
+        self._state_pub = self.health.publisher(ControllerState, "/controller_state", qos)
+        # Status first: when both are ready at once, the status is taken first.
+        self.create_subscription(AllocationStatus, "/allocation_status", self._on_status, qos)
+        self.create_subscription(Odometry, "/odom", self._on_odom, qos)
+        self._wait_timer = self.create_timer(
+            self.params["allocation_wait_timeout"],
+            self._on_wait_timeout,
+            clock=Clock(clock_type=ClockType.STEADY_TIME),
+            autostart=False,
+        )
+        self._last_odom_ns: int | None = None
+        self._last_tau_ns: int | None = None  # stamp of the last published /tau
+        self._attainable: dict[int, np.ndarray] = {}  # status stamp -> tau_achieved
+        self._pending: tuple[int, np.ndarray, np.ndarray] | None = None
+        self._waiting_enabled = True
+        self._state = ControllerState()
+        self._state.header.frame_id = WORLD_FRAME
+        self._tau = Wrench()
+        self.get_logger().info(
+            f"law {self.params['law']}, reference {self.params['reference']}, n = {self.params['hidden_nodes']}, "
+            f"anti-windup {'on' if self.params['anti_windup'] else 'off'}"
+        )
+
+    # --- configuration --------------------------------------------------------
+    def _build(self, p: dict[str, Any]) -> None:
+        self.network = build_network(p) if p["law"] == "rbfnn" else None
+        self.controller = ShipController(build_law(p, self.network), build_reference(p))
+
+    def _on_params(self, p: dict[str, Any]) -> None:
+        old = self.params.values
+        changed = {k for k in p if p[k] != old[k]}
+        if changed & {"law", *NETWORK_KEYS} or changed & set(REFERENCE_KEYS):
+            network = self.network
+            if p["law"] == "rbfnn" and (network is None or changed & {"law", *NETWORK_KEYS}):
+                network = build_network(p)
+                self.get_logger().info(
+                    f"network rebuilt: n = {p['hidden_nodes']}, sigma = {p['sigma']}, seed = {p['seed']}; "
+                    "weights reset to zero"
+                )
+            law = build_law(p, network) if changed & {"law", *NETWORK_KEYS} else self.controller.law
+            reference = build_reference(p) if changed & set(REFERENCE_KEYS) else self.controller.reference
+            self.network = network if p["law"] == "rbfnn" else None
+            t_last = self.controller._t_last
+            self.controller = ShipController(law, reference)
+            self.controller._t_last = t_last
+        update_law(self.controller.law, p)
+        if "allocation_wait_timeout" in changed:
+            self._wait_timer.timer_period_ns = round(p["allocation_wait_timeout"] * 1e9)
+
+    # --- inputs ---------------------------------------------------------------
+    def _on_status(self, msg: AllocationStatus) -> None:
+        achieved = wrench_to_array(msg.tau_achieved)
+        if not np.all(np.isfinite(achieved)):
+            self.health.reject("allocation_status", "non-finite tau_achieved")
+            return
+        stamp = stamp_to_ns(msg.header.stamp)
+        self._attainable[stamp] = achieved
+        if len(self._attainable) > 8:
+            del self._attainable[min(self._attainable)]
+        if not self._waiting_enabled:
+            self._waiting_enabled = True
+            self.get_logger().info("allocation statuses are back")
+        if self._pending is not None and stamp == self._last_tau_ns:
+            self._wait_timer.cancel()
+            self._process(*self._pending)
+
+    def _on_odom(self, msg: Odometry) -> None:
+        stamp = stamp_to_ns(msg.header.stamp)
+        if self._last_odom_ns is not None and stamp <= self._last_odom_ns:
+            self.health.reject(
+                "odometry", f"time not increasing ({stamp / 1e9:.3f} s after {self._last_odom_ns / 1e9:.3f} s)"
+            )
+            return
+        try:
+            eta, nu = odometry_to_state(msg)
+        except ValueError as exc:
+            self.health.reject("odometry", str(exc))
+            return
+        if self._pending is not None:
+            # A newer measurement supersedes the held one.
+            self._wait_timer.cancel()
+            self.health.event("superseded_odometry")
+        self._last_odom_ns = stamp
+        needs_status = self._last_tau_ns is not None and self._last_tau_ns not in self._attainable
+        if needs_status and self._waiting_enabled and self.params["anti_windup"]:
+            self._pending = (stamp, eta, nu)
+            self._wait_timer.reset()
+            return
+        self._process(stamp, eta, nu)
+
+    def _on_wait_timeout(self) -> None:
+        self._wait_timer.cancel()
+        if self._pending is None:
+            return
+        self._waiting_enabled = False
+        self.health.event(
+            "missing_allocation_status",
+            f"no allocation status for t = {self._last_tau_ns / 1e9:.3f} s within "
+            f"{self.params['allocation_wait_timeout']} s: using the force box only until statuses return",
+        )
+        self._process(*self._pending)
+
+    # --- the step ---------------------------------------------------------------
+    def _process(self, stamp: int, eta: np.ndarray, nu: np.ndarray) -> None:
+        self._pending = None
+        attainable = self._attainable.get(self._last_tau_ns) if self._last_tau_ns is not None else None
+        step = self.controller.step(stamp / 1e9, eta, nu, attainable)
+        out = step.output
+        if not np.all(np.isfinite(out.tau)):
+            # Never publish a non-finite command: restart the law from zero weights.
+            self.health.event("non_finite_command", "law produced a non-finite command: law reset, zero force sent")
+            self.controller.law.reset()
+            out.tau = np.zeros(3)
+        fill_wrench(self._tau, out.tau)
+        self._tau_pub.publish(self._tau)
+        self._last_tau_ns = stamp
+        s = self._state
+        s.header.stamp = ns_to_stamp(stamp)
+        s.law = self.controller.law.law
+        s.eta = eta
+        s.eta_d = step.reference.eta
+        s.eta_d_dot = step.reference.eta_dot
+        s.eta_error = out.eta_error
+        s.e_c = out.e_c
+        s.eta_c_dot = out.eta_c_dot
+        s.eta_c_ddot = out.eta_c_ddot
+        s.f_hat = out.f_hat
+        fill_wrench(s.tau_commanded, out.tau)
+        s.tau_attainable_known = attainable is not None
+        fill_wrench(s.tau_attainable, attainable if attainable is not None else np.zeros(3))
+        s.anti_windup_state = out.anti_windup_state
+        s.weight_norm = out.weight_norm
+        s.rejected_inputs = self.health.rejected_total
+        self._state_pub.publish(s)
+
+    def on_shutdown(self) -> None:
+        self.health.publish()
+        self.get_logger().info(f"stopped; rejected {dict(self.health.rejected)}, events {dict(self.health.events)}")
+
+
+def main() -> None:
+    main_exit(ControllerNode, "ship_controller")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,67 @@
+"""Radial basis function network, paper eqs. (1)-(2) and the weight law (20).
+
+    F(X) = W^T R(X),   r_i(X) = exp(-||X - mu_i||^2 / (2 sigma^2))
+
+with n hidden nodes, centers mu_i drawn uniformly in [-1, 1]^m from a seeded
+generator (Table 1), and inputs normalized elementwise, X = X_raw / scale
+(section 4.1: "the inputs of the RBFNN are normalized"). W has shape (n, p).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class RbfNetwork:
+    """Gaussian RBF network with a weight matrix W (n, p) that starts at zero."""
+
+    def __init__(
+        self,
+        n_hidden: int = 1000,
+        input_scale: np.ndarray = (1.0,) * 6,
+        n_outputs: int = 3,
+        sigma: float = 5.0,
+        seed: int = 0,
+    ) -> None:
+        input_scale = np.asarray(input_scale, dtype=float)
+        if n_hidden < 1 or n_outputs < 1:
+            raise ValueError("the network needs at least one hidden node and one output")
+        if input_scale.ndim != 1 or not np.all(np.isfinite(input_scale)) or np.any(input_scale <= 0.0):
+            raise ValueError("input scales must be positive finite numbers")
+        if not (np.isfinite(sigma) and sigma > 0.0):
+            raise ValueError("sigma must be positive")
+        self.n_hidden, self.n_inputs, self.n_outputs = int(n_hidden), input_scale.size, int(n_outputs)
+        self.sigma, self.seed = float(sigma), int(seed)
+        self.inv_scale = 1.0 / input_scale
+        rng = np.random.default_rng(self.seed)
+        self.centers = rng.uniform(-1.0, 1.0, size=(self.n_hidden, self.n_inputs))
+        # ||z - mu||^2 = ||z||^2 - 2 mu.z + ||mu||^2: keep the mu terms pre-scaled by 1/(2 sigma^2).
+        k = 1.0 / (2.0 * self.sigma**2)
+        self._k = k
+        self._centers_2k = self.centers * (2.0 * k)
+        self._mu_sq_k = np.einsum("ij,ij->i", self.centers, self.centers) * k
+        self.weights = np.zeros((self.n_hidden, self.n_outputs))
+        self._r = np.empty(self.n_hidden)
+
+    def basis(self, x: np.ndarray) -> np.ndarray:
+        """R(X) of eq. (2) for the raw input x (m,), shape (n,). Returns an internal buffer."""
+        z = x * self.inv_scale
+        r = np.dot(self._centers_2k, z, out=self._r)
+        r -= self._mu_sq_k
+        r -= float(z @ z) * self._k
+        return np.exp(r, out=r)
+
+    def output(self, r: np.ndarray) -> np.ndarray:
+        """W^T r, eq. (1) without the approximation error; shape (p,)."""
+        return r @ self.weights
+
+    def update(self, r: np.ndarray, error: np.ndarray, dt: float, gamma: float, k_omega: float) -> None:
+        """One explicit Euler step of eq. (20), W_dot = Gamma (r e^T - K_omega W), Gamma = gamma I,
+        K_omega = k_omega I, over ``dt`` seconds."""
+        self.weights *= 1.0 - dt * gamma * k_omega
+        self.weights += np.outer(r, (dt * gamma) * error)
+
+    @property
+    def weight_norm(self) -> float:
+        """Frobenius norm of W."""
+        return float(np.linalg.norm(self.weights))

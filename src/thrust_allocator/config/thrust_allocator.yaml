@@ -1,0 +1,13 @@
+# thrust_allocator parameters: paper section 4.2 defaults.
+/**:
+  ros__parameters:
+    vessel_file: ""               # empty: marine_common's config/vessels/cybership2.yaml
+    solver: osqp                  # osqp | daqp | pinv (unconstrained baseline)
+    p_diag: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]     # P = I6
+    q_diag: [100.0, 100.0, 1000.0]             # Q = diag(100, 100, 1000)
+    beta: 1.0
+    switching_penalty: 0.0        # the paper has none
+    osqp_eps_abs: 1.0e-4
+    osqp_eps_rel: 1.0e-4
+    osqp_max_iter: 4000
+    osqp_polishing: true

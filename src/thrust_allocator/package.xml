@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>thrust_allocator</name>
+  <version>0.1.0</version>
+  <description>QP thrust allocator over linearized thrust regions and region combinations (paper section 3), publishing thruster setpoints.</description>
+  <maintainer email="maintainers@marine-control.org">Marine control maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>marine_common</exec_depend>
+  <exec_depend>marine_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-osqp-pip</exec_depend>
+  <exec_depend>python3-daqp-pip</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,205 @@
+"""Thrust allocation over all region combinations (paper sections 3.3 and 4.2).
+
+Each step solves one QP (eq. (38)) per combination of the thrusters' convex
+pieces (Table 3 for Cybership II) and keeps the cheapest optimal one. An
+optional switching penalty is added to the cost of every combination other
+than the previous step's (default 0, as in the paper). On solver failure:
+the previous valid setpoints if they still lie in their regions, else the
+least-squares solution projected into the regions; the status says which.
+The ``pinv`` solver is the unconstrained pseudo-inverse baseline (regions
+ignored). Whatever the path, the setpoints of the QP solvers and fallbacks
+lie inside their regions: each pair is projected onto its piece (a change
+of solver-tolerance size for an optimal solution).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from marine_common.thrust_regions import nearest_piece
+from marine_common.vessel import Vessel
+from thrust_allocator.qp_problem import AllocationWeights, QpForm, combinations, paper_weights
+from thrust_allocator.solvers import SOLVERS, OsqpSettings, make_qp_solver
+
+STATUS_OPTIMAL = 0
+STATUS_FALLBACK_PREVIOUS = 1
+STATUS_FALLBACK_PROJECTED = 2
+STATUS_REJECTED_INPUT = 3
+STATUS_UNCONSTRAINED = 4
+
+
+@dataclass
+class AllocationResult:
+    """One allocation. Forces in N (body frame FRD); generalized forces [X, Y, N] in N, N, Nm."""
+
+    u: np.ndarray  # (h, 2) thrust pairs
+    pieces: tuple[int, ...]  # region piece of each thruster
+    combination: int  # 1-based, Table 3 numbering
+    tau_desired: np.ndarray
+    tau_achieved: np.ndarray  # B U
+    slack: np.ndarray  # S = B U - tau
+    cost: float  # eq. (38) objective of the chosen combination (no switching penalty)
+    status: int
+    status_text: str
+    solve_time_us: float
+    iterations: int
+    max_violation_n: float  # largest distance of a pair from its piece
+
+
+class ThrustAllocator:
+    """Allocates a body-frame tau = [X, Y, N] to the vessel's thrusters."""
+
+    def __init__(
+        self,
+        vessel: Vessel,
+        weights: AllocationWeights | None = None,
+        solver: str = "osqp",
+        switching_penalty: float = 0.0,
+        osqp_settings: OsqpSettings | None = None,
+    ) -> None:
+        if solver not in SOLVERS:
+            raise ValueError(f"unknown solver {solver!r} ({', '.join(SOLVERS)})")
+        if not (np.isfinite(switching_penalty) and switching_penalty >= 0.0):
+            raise ValueError("switching penalty must be finite and >= 0")
+        self.vessel = vessel
+        self.b_matrix = vessel.configuration_matrix
+        self.b_pinv = np.linalg.pinv(self.b_matrix)
+        self.weights = weights or paper_weights(len(vessel.thrusters))
+        self.solver = solver
+        self.switching_penalty = float(switching_penalty)
+        self.combinations = combinations(vessel)
+        self.forms = [QpForm(self.b_matrix, c, self.weights) for c in self.combinations]
+        settings = osqp_settings or OsqpSettings()
+        self.solvers = [] if solver == "pinv" else [make_qp_solver(solver, f, settings) for f in self.forms]
+        self._by_pieces = {c.pieces: c.number for c in self.combinations}
+        h = len(vessel.thrusters)
+        self._previous: tuple[np.ndarray, tuple[int, ...]] | None = None
+        self._previous_combination = 1
+        self._zero = (np.zeros((h, 2)), tuple(0 for _ in range(h)))
+
+    def reset(self) -> None:
+        self._previous = None
+        self._previous_combination = 1
+
+    def _project(self, u: np.ndarray, pieces: tuple[int, ...] | None) -> tuple[np.ndarray, tuple[int, ...], float]:
+        """Each pair onto its piece (or its nearest piece when ``pieces`` is None)."""
+        out = np.empty_like(u)
+        chosen = []
+        worst = 0.0
+        for i, thruster in enumerate(self.vessel.thrusters):
+            if pieces is None:
+                piece, point, dist = nearest_piece(thruster.regions, u[i])
+            else:
+                piece = pieces[i]
+                point = thruster.regions[piece].project(u[i])
+                dist = float(np.linalg.norm(u[i] - point))
+            out[i] = point
+            chosen.append(piece)
+            worst = max(worst, dist)
+        return out, tuple(chosen), worst
+
+    def _result(self, u, pieces, tau, status, text, started, iterations, correction) -> AllocationResult:
+        achieved = self.b_matrix @ u.reshape(-1)
+        slack = achieved - tau
+        number = self._by_pieces.get(pieces, 0)
+        cost = self.forms[number - 1].cost(u.reshape(-1), slack) if number else float("nan")
+        return AllocationResult(
+            u=u,
+            pieces=pieces,
+            combination=number,
+            tau_desired=tau.copy(),
+            tau_achieved=achieved,
+            slack=slack,
+            cost=cost,
+            status=status,
+            status_text=text,
+            solve_time_us=(time.perf_counter() - started) * 1e6,
+            iterations=iterations,
+            max_violation_n=self.max_violation(u, pieces) if status != STATUS_UNCONSTRAINED else correction,
+        )
+
+    def max_violation(self, u: np.ndarray, pieces: tuple[int, ...]) -> float:
+        """Largest constraint residual (N) of a pair in its region piece."""
+        return max(
+            t.regions[p].constraint_violation(u[i])
+            for i, (t, p) in enumerate(zip(self.vessel.thrusters, pieces, strict=True))
+        )
+
+    def allocate(self, tau: np.ndarray) -> AllocationResult:
+        """Allocate tau = [X, Y, N] (N, N, Nm); tau must be finite (the node checks)."""
+        started = time.perf_counter()
+        tau = np.asarray(tau, dtype=float)
+        h = len(self.vessel.thrusters)
+        if self.solver == "pinv":
+            u = (self.b_pinv @ tau).reshape(h, 2)
+            _, pieces, violation = self._project(u, None)
+            return self._result(
+                u, pieces, tau, STATUS_UNCONSTRAINED, "pseudo-inverse, regions ignored", started, 0, violation
+            )
+
+        best = None
+        iterations = 0
+        failures = []
+        for combo, qp in zip(self.combinations, self.solvers, strict=True):
+            sol = qp.solve(tau)
+            iterations += sol.iterations
+            if not sol.ok:
+                failures.append(f"{combo.number}: {sol.status}")
+                continue
+            # The solver's objective is the eq. (38) cost of its solution.
+            ranked = sol.objective + (self.switching_penalty if combo.number != self._previous_combination else 0.0)
+            if best is None or ranked < best[0]:
+                best = (ranked, sol.z[: 2 * h].reshape(h, 2), combo.pieces)
+
+        if best is not None:
+            _, u, pieces = best
+            u, pieces, _ = self._project(u, pieces)
+            text = "optimal" if not failures else "optimal; failed combinations " + ", ".join(failures)
+            result = self._result(u, pieces, tau, STATUS_OPTIMAL, text, started, iterations, 0.0)
+        else:
+            reason = "all combinations failed (" + ", ".join(failures) + ")"
+            previous = self._previous
+            if previous is not None and self.max_violation(*previous) <= 1e-9:
+                result = self._result(
+                    previous[0].copy(),
+                    previous[1],
+                    tau,
+                    STATUS_FALLBACK_PREVIOUS,
+                    reason + "; previous setpoints reused",
+                    started,
+                    iterations,
+                    0.0,
+                )
+            else:
+                u, pieces, _ = self._project((self.b_pinv @ tau).reshape(h, 2), None)
+                result = self._result(
+                    u,
+                    pieces,
+                    tau,
+                    STATUS_FALLBACK_PROJECTED,
+                    reason + "; least-squares solution projected into the regions",
+                    started,
+                    iterations,
+                    0.0,
+                )
+        self._previous = (result.u.copy(), result.pieces)
+        self._previous_combination = result.combination
+        return result
+
+    def hold(self, tau_desired: np.ndarray) -> AllocationResult:
+        """The previous setpoints again (zero thrust if none), for a rejected input."""
+        started = time.perf_counter()
+        u, pieces = self._previous if self._previous is not None else self._zero
+        return self._result(
+            u.copy(),
+            pieces,
+            np.asarray(tau_desired, dtype=float),
+            STATUS_REJECTED_INPUT,
+            "input rejected; previous setpoints repeated",
+            started,
+            0,
+            0.0,
+        )

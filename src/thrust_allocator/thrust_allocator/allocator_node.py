@@ -1,0 +1,143 @@
+"""thrust_allocator node: /tau (geometry_msgs/Wrench, body frame) in, setpoints out.
+
+Publishes /allocation_status (marine_msgs/AllocationStatus) and then
+/thruster_setpoints (marine_msgs/ThrusterSetpoints), both stamped with the
+sim time at which the /tau arrived (the node runs on use_sim_time; in
+lockstep that is the time of the step the command answers).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from geometry_msgs.msg import Wrench
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from marine_common.frames import BODY_FRAME
+from marine_common.ros.conversions import fill_wrench, wrench_to_array
+from marine_common.ros.health import NodeHealth
+from marine_common.ros.parameters import (
+    ConfigurationError,
+    ParameterSet,
+    ParamSpec,
+    boolean,
+    integer,
+    non_negative,
+    one_of,
+    positive,
+    text,
+    vector,
+)
+from marine_common.ros.qos import control_qos
+from marine_common.ros.runtime import main_exit
+from marine_common.vessel import VesselError, default_vessel_path, load_vessel
+from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
+from thrust_allocator.allocator import ThrustAllocator
+from thrust_allocator.polar import polar_setpoint
+from thrust_allocator.qp_problem import AllocationWeights
+from thrust_allocator.solvers import SOLVERS, OsqpSettings
+
+SPECS = [
+    ParamSpec("vessel_file", "", "Vessel description YAML; empty: marine_common's Cybership II", text(), True),
+    ParamSpec("solver", "osqp", "osqp, daqp or pinv (unconstrained baseline)", one_of(*SOLVERS)),
+    ParamSpec(
+        "p_diag", [1.0] * 6, "P diagonal, eq. (38): one value per force component (2h)", vector(None, positive())
+    ),
+    ParamSpec("q_diag", [100.0, 100.0, 1000.0], "Q diagonal, eq. (38): slack weights [X, Y, N]", vector(3, positive())),
+    ParamSpec("beta", 1.0, "beta, eq. (38): weight of the largest force", non_negative()),
+    ParamSpec("switching_penalty", 0.0, "Cost added to a combination other than the previous one", non_negative()),
+    ParamSpec("osqp_eps_abs", 1e-4, "OSQP absolute tolerance", positive()),
+    ParamSpec("osqp_eps_rel", 1e-4, "OSQP relative tolerance", positive()),
+    ParamSpec("osqp_max_iter", 4000, "OSQP iteration cap", integer(1)),
+    ParamSpec("osqp_polishing", True, "OSQP solution polishing", boolean()),
+]
+
+
+def _allocator(vessel, p: dict[str, Any]) -> ThrustAllocator:
+    weights = AllocationWeights(np.array(p["p_diag"]), np.array(p["q_diag"]), p["beta"])
+    settings = OsqpSettings(p["osqp_eps_abs"], p["osqp_eps_rel"], p["osqp_max_iter"], p["osqp_polishing"])
+    return ThrustAllocator(vessel, weights, p["solver"], p["switching_penalty"], settings)
+
+
+class AllocatorNode(Node):
+    def __init__(self, **kwargs: Any) -> None:
+        overrides = list(kwargs.pop("parameter_overrides", []))
+        if not any(p.name == "use_sim_time" for p in overrides):
+            overrides.append(Parameter("use_sim_time", value=True))
+        super().__init__("thrust_allocator", parameter_overrides=overrides, **kwargs)
+        self.params = ParameterSet(self, SPECS)
+        try:
+            self.vessel = load_vessel(self.params["vessel_file"] or default_vessel_path())
+            self.allocator = _allocator(self.vessel, self.params.values)
+        except (VesselError, ValueError) as exc:
+            raise ConfigurationError(str(exc)) from None
+        self.params.on_change = self._on_params
+        self.health = NodeHealth(self)
+        qos = control_qos()
+        self._status_pub = self.health.publisher(AllocationStatus, "/allocation_status", qos)
+        self._setpoints_pub = self.health.publisher(ThrusterSetpoints, "/thruster_setpoints", qos)
+        self.create_subscription(Wrench, "/tau", self._on_tau, qos)
+        self._setpoints = ThrusterSetpoints()
+        self._setpoints.header.frame_id = BODY_FRAME
+        self._setpoints.thrusters = [ThrusterSetpoint() for _ in self.vessel.thrusters]
+        self._status = AllocationStatus()
+        self._status.header.frame_id = BODY_FRAME
+        self.get_logger().info(
+            f"{len(self.allocator.combinations)} region combinations, solver {self.params['solver']}, "
+            f"Q = {self.params['q_diag']}, beta = {self.params['beta']}"
+        )
+
+    def _on_params(self, p: dict[str, Any]) -> None:
+        self.allocator = _allocator(self.vessel, p)  # raises ValueError with a reason
+        self.get_logger().info(f"allocator rebuilt: solver {p['solver']}, Q = {p['q_diag']}, beta = {p['beta']}")
+
+    def _on_tau(self, msg: Wrench) -> None:
+        tau = wrench_to_array(msg)
+        if np.all(np.isfinite(tau)):
+            result = self.allocator.allocate(tau)
+            if result.status not in (0, 4):
+                self.health.event("solver_fallbacks", f"allocation fallback: {result.status_text}")
+        else:
+            self.health.reject("tau", f"non-finite wrench {tau.tolist()}: previous setpoints repeated")
+            result = self.allocator.hold(np.zeros(3))
+        stamp = self.get_clock().now().to_msg()
+        s = self._status
+        s.header.stamp = stamp
+        fill_wrench(s.tau_desired, result.tau_desired)
+        fill_wrench(s.tau_achieved, result.tau_achieved)
+        fill_wrench(s.slack, result.slack)
+        s.slack_norm = float(np.linalg.norm(result.slack))
+        s.combination = result.combination
+        s.cost = result.cost
+        s.solver = self.allocator.solver
+        s.status = result.status
+        s.status_text = result.status_text
+        s.solve_time_us = result.solve_time_us
+        s.iterations = result.iterations
+        s.max_region_violation_n = result.max_violation_n
+        s.rejected_inputs = self.health.rejected_total
+        self._status_pub.publish(s)
+        sp = self._setpoints
+        sp.header.stamp = stamp
+        for msg_sp, thruster, piece, u in zip(
+            sp.thrusters, self.vessel.thrusters, result.pieces, result.u, strict=True
+        ):
+            polar = polar_setpoint(thruster, piece, u)
+            msg_sp.name, msg_sp.type, msg_sp.mode, msg_sp.region = polar.name, polar.type, polar.mode, polar.region
+            msg_sp.angle_deg, msg_sp.force_n = polar.angle_deg, polar.force_n
+            msg_sp.force_surge_n, msg_sp.force_sway_n = polar.force_surge_n, polar.force_sway_n
+        self._setpoints_pub.publish(sp)
+
+    def on_shutdown(self) -> None:
+        self.health.publish()
+        self.get_logger().info(f"stopped; rejected {dict(self.health.rejected)}, events {dict(self.health.events)}")
+
+
+def main() -> None:
+    main_exit(AllocatorNode, "thrust_allocator")
+
+
+if __name__ == "__main__":
+    main()

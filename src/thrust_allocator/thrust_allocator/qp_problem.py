@@ -1,0 +1,138 @@
+"""The allocation QP of paper eq. (38) for one combination of region pieces.
+
+    J = min_{U, S, ubar}  U^T P U + S^T Q S + beta ubar
+        s.t.  B U - S = tau,   A U <= b,   -ubar <= U <= ubar
+
+in the standard form of section 3.3 with z = [U (2h), S (3), ubar]:
+two-sided rows l <= C z <= h, the OSQP/DAQP convention, and the objective
+0.5 z^T H z + g^T z with H = 2 diag(P, Q, 0), g = [0, 0, beta].
+Row order: 3 rows B U - S = tau, then each thruster's region rows, then the
+2 * 2h rows of -ubar <= U <= ubar. A line-segment piece (eq. (32)) gives one
+equality row (its zero-width pair) and one interval row (its thrust limits);
+a polygon piece (eq. (37)) gives one row per edge.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from marine_common.thrust_regions import Region
+from marine_common.vessel import Vessel
+
+
+@dataclass(frozen=True)
+class AllocationWeights:
+    """P (2h,) diagonal, Q (3,) diagonal, beta; paper section 4.2: P = I6, Q = diag(100, 100, 1000), beta = 1."""
+
+    p_diag: np.ndarray
+    q_diag: np.ndarray
+    beta: float
+
+    def __post_init__(self) -> None:
+        p, q = np.asarray(self.p_diag, dtype=float), np.asarray(self.q_diag, dtype=float)
+        if q.shape != (3,) or p.ndim != 1:
+            raise ValueError("weights: P is a diagonal of 2h values, Q a diagonal of 3 values")
+        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(q)) and np.isfinite(self.beta)):
+            raise ValueError("weights: non-finite value")
+        if np.any(p <= 0.0) or np.any(q <= 0.0) or self.beta < 0.0:
+            raise ValueError("weights: P and Q must be positive definite, beta >= 0")
+        object.__setattr__(self, "p_diag", p)
+        object.__setattr__(self, "q_diag", q)
+        object.__setattr__(self, "beta", float(self.beta))
+
+
+def paper_weights(thrusters: int) -> AllocationWeights:
+    return AllocationWeights(np.ones(2 * thrusters), np.array([100.0, 100.0, 1000.0]), 1.0)
+
+
+@dataclass(frozen=True)
+class Combination:
+    """One region combination: 1-based number (paper Table 3 order) and each thruster's piece."""
+
+    number: int
+    pieces: tuple[int, ...]
+    regions: tuple[Region, ...]
+
+    @property
+    def modes(self) -> tuple[str, ...]:
+        return tuple(r.mode for r in self.regions)
+
+
+def combinations(vessel: Vessel) -> list[Combination]:
+    """All combinations of each thruster's convex pieces, in Table 3 order.
+
+    The product runs over thrusters in order with the last thruster varying
+    fastest; with pieces (forward, reverse) for No. 2 and 3 this is Table 3:
+    1 = (segment, sector, sector), 2 = (segment, sector, segment),
+    3 = (segment, segment, sector), 4 = (segment, segment, segment).
+    """
+    pieces = [range(len(t.regions)) for t in vessel.thrusters]
+    out = []
+    for number, choice in enumerate(itertools.product(*pieces), start=1):
+        regions = tuple(t.regions[i] for t, i in zip(vessel.thrusters, choice, strict=True))
+        out.append(Combination(number, tuple(choice), regions))
+    return out
+
+
+class QpForm:
+    """Standard-form matrices of eq. (38) for one combination."""
+
+    def __init__(self, b_matrix: np.ndarray, combination: Combination, weights: AllocationWeights) -> None:
+        self.combination = combination
+        self.weights = weights
+        nu_ = b_matrix.shape[1]
+        if weights.p_diag.shape != (nu_,):
+            raise ValueError(f"weights: P needs {nu_} diagonal values for {nu_ // 2} thrusters")
+        self.n_u, self.n = nu_, nu_ + 4
+        self.i_s, self.i_ubar = nu_, nu_ + 3
+        self.hessian = 2.0 * np.diag(np.concatenate([weights.p_diag, weights.q_diag, [0.0]]))
+        self.gradient = np.zeros(self.n)
+        self.gradient[self.i_ubar] = weights.beta
+
+        rows, lower, upper = [], [], []
+        tau_rows = np.zeros((3, self.n))
+        tau_rows[:, :nu_] = b_matrix
+        tau_rows[:, self.i_s : self.i_s + 3] = -np.eye(3)
+        rows.append(tau_rows)
+        lower.append(np.zeros(3))
+        upper.append(np.zeros(3))
+        self.equality = [True, True, True]
+        for i, region in enumerate(combination.regions):
+            if region.kind == "segment":
+                c, lo, hi = region.interval_rows()
+            else:
+                c, hi = region.inequalities()
+                lo = np.full(hi.shape, -np.inf)
+            block = np.zeros((c.shape[0], self.n))
+            block[:, 2 * i : 2 * i + 2] = c
+            rows.append(block)
+            lower.append(lo)
+            upper.append(hi)
+            self.equality += [bool(a == b) for a, b in zip(lo, hi, strict=True)]
+        box = np.zeros((2 * nu_, self.n))
+        box[:nu_, :nu_] = np.eye(nu_)
+        box[nu_:, :nu_] = -np.eye(nu_)
+        box[:, self.i_ubar] = -1.0
+        rows.append(box)
+        lower.append(np.full(2 * nu_, -np.inf))
+        upper.append(np.zeros(2 * nu_))
+        self.equality += [False] * (2 * nu_)
+        self.constraints = np.vstack(rows)
+        self.lower = np.concatenate(lower)
+        self.upper = np.concatenate(upper)
+        self.equality = np.array(self.equality)
+
+    def bounds(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(l, h) with the tau rows set; copies, the form itself is not changed."""
+        lower, upper = self.lower.copy(), self.upper.copy()
+        lower[:3] = tau
+        upper[:3] = tau
+        return lower, upper
+
+    def cost(self, u: np.ndarray, slack: np.ndarray) -> float:
+        """U^T P U + S^T Q S + beta max|U| (the paper's objective, not the 0.5 form)."""
+        w = self.weights
+        return float(u @ (w.p_diag * u) + slack @ (w.q_diag * slack) + w.beta * np.max(np.abs(u)))

@@ -1,0 +1,114 @@
+"""QP solvers behind one interface: one solver object per region combination.
+
+``OsqpQp``: OSQP (ADMM), set up once; each step updates only the tau rows
+(OSQP takes whole bound vectors, the other entries stay as set up), with
+polishing and warm start so that the active set is solved exactly.
+``DaqpQp``: DAQP (dual active set, exact), one workspace per combination.
+Both report success only when the solver says optimal.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from thrust_allocator.qp_problem import QpForm
+
+# DAQP reads |bound| >= 1e30 as "no bound".
+_DAQP_INF = 1e30
+
+
+@dataclass
+class QpSolution:
+    z: np.ndarray | None  # (n,) [U, S, ubar] or None on failure
+    ok: bool
+    status: str
+    iterations: int
+    objective: float  # 0.5 z^T H z + g^T z = U^T P U + S^T Q S + beta ubar
+
+
+@dataclass(frozen=True)
+class OsqpSettings:
+    eps_abs: float = 1e-4
+    eps_rel: float = 1e-4
+    max_iter: int = 4000
+    polishing: bool = True
+    warm_starting: bool = True
+
+
+class OsqpQp:
+    name = "osqp"
+
+    def __init__(self, form: QpForm, settings: OsqpSettings = OsqpSettings()) -> None:
+        import osqp
+        import scipy.sparse as sparse
+
+        self.form = form
+        self._solved = osqp.SolverStatus.OSQP_SOLVED
+        self._solver = osqp.OSQP()
+        lower, upper = form.bounds(np.zeros(3))
+        self._lower, self._upper = lower, upper
+        self._solver.setup(
+            sparse.triu(sparse.csc_matrix(form.hessian), format="csc"),
+            form.gradient,
+            sparse.csc_matrix(form.constraints),
+            lower,
+            upper,
+            verbose=False,
+            eps_abs=settings.eps_abs,
+            eps_rel=settings.eps_rel,
+            max_iter=settings.max_iter,
+            polishing=settings.polishing,
+            warm_starting=settings.warm_starting,
+        )
+
+    def solve(self, tau: np.ndarray) -> QpSolution:
+        self._lower[:3] = tau
+        self._upper[:3] = tau
+        self._solver.update(l=self._lower, u=self._upper)
+        result = self._solver.solve(raise_error=False)
+        info = result.info
+        ok = info.status_val == self._solved and result.x is not None and np.all(np.isfinite(result.x))
+        return QpSolution(result.x if ok else None, bool(ok), info.status, info.iter, info.obj_val)
+
+
+class DaqpQp:
+    name = "daqp"
+
+    def __init__(self, form: QpForm) -> None:
+        import daqp
+
+        self.form = form
+        self._model = daqp.Model()
+        lower, upper = form.bounds(np.zeros(3))
+        self._lower = np.where(np.isfinite(lower), lower, -_DAQP_INF)
+        self._upper = np.where(np.isfinite(upper), upper, _DAQP_INF)
+        sense = np.where(form.equality, 5, 0).astype(np.int32)
+        self._model.setup(
+            np.ascontiguousarray(form.hessian),
+            np.ascontiguousarray(form.gradient),
+            np.ascontiguousarray(form.constraints),
+            self._upper,
+            self._lower,
+            sense,
+        )
+
+    def solve(self, tau: np.ndarray) -> QpSolution:
+        self._lower[:3] = tau
+        self._upper[:3] = tau
+        self._model.update(bupper=self._upper, blower=self._lower)
+        x, fval, exitflag, info = self._model.solve()
+        ok = exitflag == 1 and np.isfinite(fval)
+        return QpSolution(np.asarray(x) if ok else None, ok, f"exitflag {exitflag}", info["iterations"], fval)
+
+
+SOLVERS = ("osqp", "daqp", "pinv")
+
+
+def make_qp_solver(name: str, form: QpForm, osqp_settings: OsqpSettings = OsqpSettings()):
+    if name == "osqp":
+        return OsqpQp(form, osqp_settings)
+    if name == "daqp":
+        return DaqpQp(form)
+    raise ValueError(f"unknown QP solver {name!r} ({', '.join(SOLVERS[:2])})")
