@@ -49,6 +49,8 @@ class OsqpQp:
         self._solver = osqp.OSQP()
         lower, upper = form.bounds(np.zeros(3))
         self._lower, self._upper = lower, upper
+        self._zero_x, self._zero_y = np.zeros(form.n), np.zeros(lower.size)
+        self._rho0 = 0.1  # OSQP's default initial rho
         self._solver.setup(
             sparse.triu(sparse.csc_matrix(form.hessian), format="csc"),
             form.gradient,
@@ -68,9 +70,17 @@ class OsqpQp:
         self._upper[:3] = tau
         self._solver.update(l=self._lower, u=self._upper)
         result = self._solver.solve(raise_error=False)
+        iterations = result.info.iter
+        if result.info.status_val != self._solved:
+            # A warm start (iterate and adapted rho) from a distant previous problem can stall
+            # ADMM; retry once from zero with the initial step size.
+            self._solver.warm_start(x=self._zero_x, y=self._zero_y)
+            self._solver.update_settings(rho=self._rho0)
+            result = self._solver.solve(raise_error=False)
+            iterations += result.info.iter
         info = result.info
         ok = info.status_val == self._solved and result.x is not None and np.all(np.isfinite(result.x))
-        return QpSolution(result.x if ok else None, bool(ok), info.status, info.iter, info.obj_val)
+        return QpSolution(result.x if ok else None, bool(ok), info.status, iterations, info.obj_val)
 
 
 class DaqpQp:

@@ -1,0 +1,52 @@
+"""An independent reference for the allocation QP: eq. (38) written out here from
+the paper's inequality forms (eqs. (32), (37)) and solved by Clarabel (interior point)."""
+
+from __future__ import annotations
+
+import itertools
+
+import clarabel
+import numpy as np
+import scipy.sparse as sparse
+
+
+def solve_reference(vessel, tau, p_diag, q_diag, beta):
+    """min over combinations of min U'PU + S'QS + beta ubar  s.t. BU - S = tau, A U <= b, |U_i| <= ubar."""
+    b_matrix = vessel.configuration_matrix
+    h2 = b_matrix.shape[1]
+    n = h2 + 4
+    best = None
+    for pieces in itertools.product(*[range(len(t.regions)) for t in vessel.thrusters]):
+        rows_eq = np.hstack([b_matrix, -np.eye(3), np.zeros((3, 1))])
+        rows_in, rhs_in = [], []
+        for i, (thruster, piece) in enumerate(zip(vessel.thrusters, pieces, strict=True)):
+            a, b = thruster.regions[piece].inequalities()  # the paper's A_f / A_r rows
+            block = np.zeros((a.shape[0], n))
+            block[:, 2 * i : 2 * i + 2] = a
+            rows_in.append(block)
+            rhs_in.append(b)
+        for j in range(h2):  # U_j - ubar <= 0, -U_j - ubar <= 0
+            for sign in (1.0, -1.0):
+                row = np.zeros(n)
+                row[j], row[-1] = sign, -1.0
+                rows_in.append(row[None, :])
+                rhs_in.append(np.zeros(1))
+        a_all = np.vstack([rows_eq, *rows_in])
+        b_all = np.concatenate([tau, *rhs_in])
+        p = sparse.csc_matrix(np.diag(np.concatenate([2 * p_diag, 2 * q_diag, [0.0]])))
+        q = np.zeros(n)
+        q[-1] = beta
+        settings = clarabel.DefaultSettings()
+        settings.verbose = False
+        settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-10
+        cones = [clarabel.ZeroConeT(3), clarabel.NonnegativeConeT(a_all.shape[0] - 3)]
+        sol = clarabel.DefaultSolver(
+            sparse.triu(p).tocsc(), q, sparse.csc_matrix(a_all), b_all, cones, settings
+        ).solve()
+        assert str(sol.status) == "Solved", sol.status
+        z = np.array(sol.x)
+        u, s = z[:h2], z[h2 : h2 + 3]
+        cost = float(u @ (p_diag * u) + s @ (q_diag * s) + beta * np.max(np.abs(u)))
+        if best is None or cost < best[0]:
+            best = (cost, pieces, u)
+    return best
