@@ -6,9 +6,9 @@ every entity of every node and wraps each callback in a Task on each wake-up
 (hundreds of microseconds in Python per wake-up on this class of machine; see
 ``scripts/bench_loop.py``). This executor keeps the entity lists and the
 ``WaitSet`` until the nodes' entities change, then takes and calls ready
-entities in place: subscriptions, timers, services, guard conditions and
-simple waitables (QoS event handlers). It does not run coroutine callbacks,
-clients' futures or callback-group exclusion across threads; nodes in this
+entities in place: subscriptions, timers, services, clients' responses,
+guard conditions and simple waitables (QoS event handlers). It does not run
+coroutine callbacks or callback-group exclusion across threads; nodes in this
 project use plain synchronous callbacks, and ``SingleThreadedExecutor`` stays
 available through the nodes' ``executor`` parameter.
 
@@ -39,15 +39,10 @@ class LeanExecutor(Executor):
         subs = [s for n in nodes for s in n.subscriptions]
         timers = [t for n in nodes for t in n.timers]
         services = [s for n in nodes for s in n.services]
+        clients = [c for n in nodes for c in n.clients]
         guards = [g for n in nodes for g in n.guards] + [self._guard, self._sigint_gc]
         waitables = [w for n in nodes for w in n.waitables]
-        key = (
-            *(id(e) for e in subs + timers + services + guards + waitables),
-            len(subs),
-            len(timers),
-            len(services),
-            len(guards),
-        )
+        key = tuple(tuple(map(id, group)) for group in (subs, timers, services, clients, guards, waitables))
         if key == self._key:
             return
         events = None
@@ -58,7 +53,7 @@ class LeanExecutor(Executor):
             len(subs) + (events.num_subscriptions if events else 0),
             len(guards) + (events.num_guard_conditions if events else 0),
             len(timers) + (events.num_timers if events else 0),
-            events.num_clients if events else 0,
+            len(clients) + (events.num_clients if events else 0),
             len(services) + (events.num_services if events else 0),
             events.num_events if events else 0,
             self._context.handle,
@@ -66,11 +61,13 @@ class LeanExecutor(Executor):
         self._subs = subs
         self._timers = timers
         self._services = services
+        self._clients = clients
         self._guards = guards
         self._waitables = waitables
         self._sub_of = {s.handle.pointer: s for s in subs}
         self._timer_of = {t.handle.pointer: t for t in timers}
         self._service_of = {s.handle.pointer: s for s in services}
+        self._client_of = {c.handle.pointer: c for c in clients}
         self._guard_of = {g.handle.pointer: g for g in guards}
         self._key = key
 
@@ -92,6 +89,8 @@ class LeanExecutor(Executor):
             ws.add_timer(t.handle)
         for s in self._services:
             ws.add_service(s.handle)
+        for c in self._clients:
+            ws.add_client(c.handle)
         for g in self._guards:
             ws.add_guard_condition(g.handle)
         for w in self._waitables:
@@ -119,6 +118,17 @@ class LeanExecutor(Executor):
             request, header = srv.handle.service_take_request(srv.srv_type.Request)
             if header is not None:
                 srv.send_response(srv.callback(request, srv.srv_type.Response()), header)
+        for ptr in ws.get_ready_entities("client"):
+            client = self._client_of[ptr]
+            header, response = client.handle.take_response(client.srv_type.Response)
+            if header is not None:
+                try:
+                    future = client.get_pending_request(header.request_id.sequence_number)
+                except KeyError:
+                    continue  # the request was cancelled
+                # No executor on the future: its done-callbacks run right here (this
+                # executor runs no Tasks), which is what Client.call() waits for.
+                future.set_result(response)
         for ptr in ws.get_ready_entities("guard_condition"):
             guard = self._guard_of.get(ptr)
             if guard is not None and guard.callback is not None:

@@ -1,0 +1,151 @@
+"""ship_controller node over real DDS, in-process."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import Wrench
+from nav_msgs.msg import Odometry
+from rclpy.parameter import Parameter
+from rclpy.qos import ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from marine_common.ros.conversions import fill_odometry, ns_to_stamp, stamp_to_ns
+from marine_msgs.msg import AllocationStatus, ControllerState
+from ship_controller.controller_node import ControllerNode
+
+
+def odom(t_ns, eta=(0.0, 0.0, math.pi / 3), nu=(0.0, 0.0, 0.0)):
+    return fill_odometry(Odometry(), t_ns, np.array(eta), np.array(nu))
+
+
+def params(**values):
+    return [Parameter(k, value=v) for k, v in values.items()]
+
+
+@pytest.fixture
+def graph(ros):
+    taus = ros.collect(Wrench, "/tau")
+    states = ros.collect(ControllerState, "/controller_state")
+    node = ros.add(ControllerNode, parameter_overrides=params(anti_windup=False))
+    pub = ros.publisher(Odometry, "/odom")
+    clock = ros.publisher(Clock, "/clock")
+    ros.wait_matched(pub)
+    ros.wait_for(lambda: ros.helper.get_subscriptions_info_by_topic("/tau") or True)
+    return ros, node, pub, clock, taus, states
+
+
+def test_topics_types_and_qos(graph):
+    ros, node, *_ = graph
+    ros.wait_for(lambda: ros.helper.get_publishers_info_by_topic("/tau"), what="/tau")
+    (tau,) = ros.helper.get_publishers_info_by_topic("/tau")
+    assert tau.topic_type == "geometry_msgs/msg/Wrench"
+    assert tau.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+    (state,) = ros.helper.get_publishers_info_by_topic("/controller_state")
+    assert state.topic_type == "marine_msgs/msg/ControllerState"
+    subs = {
+        i.topic_type
+        for t in ("/odom", "/allocation_status")
+        for i in ros.helper.get_subscriptions_info_by_topic(t)
+        if i.node_name == "ship_controller"
+    }
+    assert subs == {"nav_msgs/msg/Odometry", "marine_msgs/msg/AllocationStatus"}
+    assert node.get_parameter("use_sim_time").value is True
+    assert node.get_parameter("hidden_nodes").value == 1000
+    assert node.get_parameter("k_c").value == [15.0, 15.0, 15.0]
+
+
+def test_odometry_in_finite_tau_and_state_out_with_its_stamp(graph):
+    ros, node, pub, clock, taus, states = graph
+    for k in range(5):
+        t_ns = k * 10_000_000
+        clock.publish(Clock(clock=ns_to_stamp(t_ns)))
+        pub.publish(odom(t_ns))
+        ros.wait_for(lambda k=k: len(states) > k, what=f"state {k}")
+    assert len(taus) == 5
+    assert [stamp_to_ns(s.header.stamp) for s in states] == [k * 10_000_000 for k in range(5)]
+    for tau, state in zip(taus, states, strict=True):
+        values = [tau.force.x, tau.force.y, tau.torque.z]
+        assert np.all(np.isfinite(values)) and any(values)
+        assert state.tau_commanded.force.x == tau.force.x
+        assert state.law == "rbfnn" and state.header.frame_id == "world_ned"
+    # Paper scenario at t = 0: eta_d = [0, 2, 0], eta = [0, 0, pi/3].
+    np.testing.assert_allclose(states[0].eta_d, [0.0, 2.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(states[0].eta_error, [0.0, -2.0, math.pi / 3], atol=1e-12)
+    assert states[-1].weight_norm > 0.0
+
+
+def test_bad_odometry_is_rejected_and_tau_stays_finite(graph):
+    ros, node, pub, clock, taus, states = graph
+    pub.publish(odom(10_000_000))
+    ros.wait_for(lambda: len(taus) == 1, what="first tau")
+    bad = []
+    m = odom(20_000_000)
+    m.pose.pose.position.x = float("nan")
+    bad.append(m)
+    m = odom(30_000_000)
+    m.twist.twist.linear.y = float("inf")
+    bad.append(m)
+    m = odom(40_000_000)
+    m.pose.pose.orientation.z = m.pose.pose.orientation.w = 0.0
+    bad.append(m)
+    bad.append(odom(10_000_000))  # time not increasing
+    bad.append(odom(5_000_000))  # time going backwards
+    for msg in bad:
+        pub.publish(msg)
+    ros.wait_for(lambda: node.health.rejected["odometry"] == len(bad), what="rejections")
+    pub.publish(odom(50_000_000))
+    ros.wait_for(lambda: len(taus) == 2, what="second tau")
+    assert all(np.all(np.isfinite([t.force.x, t.force.y, t.torque.z])) for t in taus)
+    assert states[-1].rejected_inputs == len(bad)
+
+
+def test_parameter_updates(graph):
+    ros, node, pub, clock, taus, states = graph
+    ok = node.set_parameters(params(k_c=[20, 20, 20]))[0]  # integers are fine for a float list
+    assert ok.successful and node.controller.law.k_c.tolist() == [20.0, 20.0, 20.0]
+    for name, value in [
+        ("k_c", [1.0, 2.0]),
+        ("k_c", [1.0, -2.0, 3.0]),
+        ("k_eta", [float("nan")] * 3),
+        ("sigma", -5.0),
+        ("hidden_nodes", 0),
+        ("law", "mpc"),
+        ("gamma", "fast"),
+    ]:
+        result = node.set_parameters(params(**{name: value}))[0]
+        assert not result.successful and result.reason, (name, value)
+    assert node.get_parameter("k_c").value == [20, 20, 20]
+    old = node.network
+    assert node.set_parameters(params(hidden_nodes=100))[0].successful
+    assert node.network is not old and node.network.n_hidden == 100
+    assert node.set_parameters(params(seed=7))[0].successful
+    assert node.network.seed == 7
+    pub.publish(odom(10_000_000))
+    ros.wait_for(lambda: len(taus) == 1, what="tau after the rebuild")
+
+
+def test_waits_for_the_allocation_status_of_the_previous_step(ros):
+    taus = ros.collect(Wrench, "/tau")
+    states = ros.collect(ControllerState, "/controller_state")
+    node = ros.add(ControllerNode, parameter_overrides=params(allocation_wait_timeout=5.0))
+    pub = ros.publisher(Odometry, "/odom")
+    status = ros.publisher(AllocationStatus, "/allocation_status")
+    ros.wait_matched(pub)
+    ros.wait_matched(status)
+    pub.publish(odom(0))
+    ros.wait_for(lambda: len(taus) == 1, what="first tau")
+    pub.publish(odom(10_000_000))  # held: no status for t = 0 yet
+    import time
+
+    time.sleep(0.2)
+    assert len(taus) == 1
+    s = AllocationStatus()
+    s.header.stamp = ns_to_stamp(0)
+    s.tau_achieved.force.x = 1.5
+    status.publish(s)
+    ros.wait_for(lambda: len(taus) == 2, what="tau once the status is in")
+    assert states[-1].tau_attainable_known and states[-1].tau_attainable.force.x == 1.5
+    assert node.health.rejected_total == 0

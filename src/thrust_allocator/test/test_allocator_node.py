@@ -1,0 +1,120 @@
+"""thrust_allocator node over real DDS, in-process."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import Wrench
+from rclpy.parameter import Parameter
+from rclpy.qos import ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from marine_common.ros.conversions import ns_to_stamp, stamp_to_ns
+from marine_common.vessel import default_vessel_path, load_vessel
+from marine_msgs.msg import AllocationStatus, ThrusterSetpoints
+from thrust_allocator.allocator_node import AllocatorNode
+
+VESSEL = load_vessel(default_vessel_path())
+
+
+def wrench(x, y, n):
+    msg = Wrench()
+    msg.force.x, msg.force.y, msg.torque.z = float(x), float(y), float(n)
+    return msg
+
+
+@pytest.fixture
+def graph(ros):
+    setpoints = ros.collect(ThrusterSetpoints, "/thruster_setpoints")
+    statuses = ros.collect(AllocationStatus, "/allocation_status")
+    node = ros.add(AllocatorNode)
+    tau = ros.publisher(Wrench, "/tau")
+    clock = ros.publisher(Clock, "/clock")
+    ros.wait_matched(tau)
+    ros.wait_matched(clock)
+    return ros, node, tau, clock, setpoints, statuses
+
+
+def _in_regions(msg):
+    by_name = {t.name: t for t in VESSEL.thrusters}
+    return max(
+        by_name[sp.name].regions[sp.region].violation(np.array([sp.force_surge_n, sp.force_sway_n]))
+        for sp in msg.thrusters
+    )
+
+
+def test_topics_types_and_qos(graph):
+    ros, node, *_ = graph
+    for topic, kind in [
+        ("/thruster_setpoints", "marine_msgs/msg/ThrusterSetpoints"),
+        ("/allocation_status", "marine_msgs/msg/AllocationStatus"),
+    ]:
+        ros.wait_for(lambda t=topic: ros.helper.get_publishers_info_by_topic(t), what=topic)
+        (info,) = ros.helper.get_publishers_info_by_topic(topic)
+        assert info.topic_type == kind and info.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+    assert node.get_parameter("solver").value == "osqp"
+    assert node.get_parameter("q_diag").value == [100.0, 100.0, 1000.0]
+    assert node.get_parameter("use_sim_time").value is True
+
+
+def test_wrench_in_setpoints_and_status_out_with_matching_stamps(graph):
+    ros, node, tau, clock, setpoints, statuses = graph
+    clock.publish(Clock(clock=ns_to_stamp(1_230_000_000)))
+    ros.wait_for(lambda: node.get_clock().now().nanoseconds == 1_230_000_000, what="sim time")
+    tau.publish(wrench(3.0, 1.0, -0.5))
+    ros.wait_for(lambda: setpoints and statuses, what="outputs")
+    sp, st = setpoints[0], statuses[0]
+    assert stamp_to_ns(sp.header.stamp) == stamp_to_ns(st.header.stamp) == 1_230_000_000
+    assert [t.name for t in sp.thrusters] == ["tunnel", "main_starboard", "main_port"]
+    assert st.status == AllocationStatus.STATUS_OPTIMAL and st.solver == "osqp"
+    assert 1 <= st.combination <= 4
+    assert (st.tau_desired.force.x, st.tau_desired.force.y, st.tau_desired.torque.z) == (3.0, 1.0, -0.5)
+    u = np.array([[t.force_surge_n, t.force_sway_n] for t in sp.thrusters]).reshape(-1)
+    achieved = VESSEL.configuration_matrix @ u
+    np.testing.assert_allclose(achieved, [st.tau_achieved.force.x, st.tau_achieved.force.y, st.tau_achieved.torque.z])
+    np.testing.assert_allclose(
+        achieved - [3.0, 1.0, -0.5], [st.slack.force.x, st.slack.force.y, st.slack.torque.z], atol=1e-12
+    )
+    assert _in_regions(sp) <= 1e-6
+    assert sp.thrusters[0].angle_deg == 90.0 and sp.thrusters[0].type == "fixed"
+
+
+def test_bad_wrench_repeats_the_last_setpoints(graph):
+    ros, node, tau, clock, setpoints, statuses = graph
+    tau.publish(wrench(2.0, -1.0, 0.2))
+    ros.wait_for(lambda: len(setpoints) == 1, what="first setpoints")
+    for bad in (wrench(float("nan"), 0, 0), wrench(0, float("inf"), 0), wrench(0, 0, float("-inf"))):
+        tau.publish(bad)
+    ros.wait_for(lambda: len(setpoints) == 4, what="answers to the bad wrenches")
+    assert node.health.rejected["tau"] == 3
+    first = [(t.force_surge_n, t.force_sway_n) for t in setpoints[0].thrusters]
+    for msg, status in zip(setpoints[1:], statuses[1:], strict=True):
+        assert [(t.force_surge_n, t.force_sway_n) for t in msg.thrusters] == first
+        assert status.status == AllocationStatus.STATUS_REJECTED_INPUT
+        assert np.isfinite(status.cost) and status.rejected_inputs >= 1
+
+
+def test_unattainable_tau_goes_into_the_slack(graph):
+    ros, node, tau, clock, setpoints, statuses = graph
+    tau.publish(wrench(40.0, 0.0, 0.0))
+    ros.wait_for(lambda: statuses, what="status")
+    assert statuses[0].slack_norm > 20.0 and statuses[0].status == AllocationStatus.STATUS_OPTIMAL
+    assert _in_regions(setpoints[0]) <= 1e-6
+
+
+def test_parameters(graph):
+    ros, node, tau, clock, setpoints, statuses = graph
+    assert node.set_parameters([Parameter("solver", value="daqp")])[0].successful
+    assert node.allocator.solver == "daqp"
+    for name, value in [
+        ("solver", "gurobi"),
+        ("q_diag", [1.0, 0.0, 1.0]),
+        ("p_diag", [1.0] * 4),
+        ("beta", -1.0),
+        ("osqp_max_iter", 0),
+    ]:
+        result = node.set_parameters([Parameter(name, value=value)])[0]
+        assert not result.successful and result.reason, name
+    assert node.allocator.solver == "daqp"
+    tau.publish(wrench(1.0, 1.0, 0.0))
+    ros.wait_for(lambda: statuses and statuses[-1].solver == "daqp", what="daqp status")
