@@ -86,7 +86,8 @@ class RecorderNode(Node):
             self.counts[topic] = 0
             self._subs.append(self.create_subscription(msg_class, topic, self._writer_for(topic, conn), qos, raw=True))
         self._last_clock: bytes | None = None
-        self._clock_span: list[float] = []  # [first sim t, first wall, last sim t, last wall]
+        self._first_clock: tuple[bytes, float] | None = None  # (raw message, wall time received)
+        self._last_clock_wall = 0.0
         self._last_state: bytes | None = None
         self._last_message = time.monotonic()
         self._ready = False
@@ -107,17 +108,16 @@ class RecorderNode(Node):
                 self._last_state = data
             elif topic == "/clock":
                 self._last_clock = data
-                self._note_clock(data)
+                self._last_clock_wall = self._last_message
+                if self._first_clock is None:
+                    self._first_clock = (data, self._last_message)
 
         return on_message
 
-    def _note_clock(self, data: bytes) -> None:
+    @staticmethod
+    def _clock_s(data: bytes) -> float:
         c = deserialize_message(data, ClockMsg).clock
-        now, t = time.monotonic(), c.sec + c.nanosec * 1e-9
-        if not self._clock_span:
-            self._clock_span = [t, now, t, now]
-        else:
-            self._clock_span[2:] = [t, now]
+        return c.sec + c.nanosec * 1e-9
 
     def _check_ready(self) -> None:
         if not self._ready and all(s.get_publisher_count() > 0 for s in self._subs if s.topic_name != "/diagnostics"):
@@ -125,10 +125,7 @@ class RecorderNode(Node):
             emit("ready", topics=len(self._subs))
 
     def _progress(self) -> None:
-        t = None
-        if self._last_clock is not None:
-            c = deserialize_message(self._last_clock, ClockMsg).clock
-            t = c.sec + c.nanosec * 1e-9
+        t = self._clock_s(self._last_clock) if self._last_clock is not None else None
         error = None
         if self._last_state is not None:
             e = deserialize_message(self._last_state, ControllerState).eta_error
@@ -144,13 +141,11 @@ class RecorderNode(Node):
 
     def on_shutdown(self) -> None:
         self.writer.close()
-        span = self._clock_span
-        emit(
-            "closed",
-            counts=self.counts,
-            clock_span_s=(span[2] - span[0]) if span else None,
-            clock_wall_span_s=(span[3] - span[1]) if span else None,
-        )
+        span = wall = None
+        if self._first_clock is not None:
+            span = self._clock_s(self._last_clock) - self._clock_s(self._first_clock[0])
+            wall = self._last_clock_wall - self._first_clock[1]
+        emit("closed", counts=self.counts, clock_span_s=span, clock_wall_span_s=wall)
         self.get_logger().info(f"bag closed: {sum(self.counts.values())} messages {self.counts}")
 
 

@@ -74,11 +74,18 @@ class ThrusterBank:
         forces_n = np.asarray(forces_n, dtype=float).reshape(self.count, 2)
         clipped = 0
         for i, thruster in enumerate(self.vessel.thrusters):
-            piece, point, distance = nearest_piece(thruster.regions, forces_n[i])
+            u = forces_n[i]
+            # Fast path: a valid command lies in one of its pieces (usually the one it used last).
+            order = (self.pieces[i], *range(len(thruster.regions)))
+            inside = next((p for p in order if thruster.regions[p].constraint_violation(u) <= CLIP_TOLERANCE_N), None)
+            if inside is not None:
+                self.commanded[i] = u
+                self.pieces[i] = inside
+                continue
+            piece, point, _ = nearest_piece(thruster.regions, u)
             self.commanded[i] = point
             self.pieces[i] = piece
-            if distance > CLIP_TOLERANCE_N:
-                clipped += 1
+            clipped += 1
         self.clipped_commands += clipped
         if not self.dynamics.enabled:
             self.actual[:] = self.commanded

@@ -19,9 +19,9 @@ to its error. The linear part is integrated exactly over each dt.
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
-from marine_common.frames import body_to_earth
+import numpy as np
 
 
 class AntiWindupState:
@@ -34,26 +34,31 @@ class AntiWindupState:
             raise ValueError("anti-windup: K_c and inertia need 3 values each")
         if np.any(self.k_c <= 0.0) or np.any(self.inertia <= 0.0):
             raise ValueError("anti-windup: K_c and inertia must be positive")
-        self.zeta = np.zeros(3)
+        self._rate = tuple(float(k / m) for k, m in zip(self.k_c, self.inertia, strict=True))
+        self._inv_k = tuple(1.0 / float(k) for k in self.k_c)
+        self.zeta = (0.0, 0.0, 0.0)
 
     def reset(self) -> None:
-        self.zeta = np.zeros(3)
+        self.zeta = (0.0, 0.0, 0.0)
 
-    def update(self, dt: float, psi: float, delta_tau_body: np.ndarray) -> np.ndarray:
+    def update(self, dt: float, psi: float, delta_tau_body: tuple[float, float, float]) -> tuple[float, float, float]:
         """Advance over dt (s) with the force shortfall Delta_tau (body, N, N, Nm) applied at heading psi."""
         if dt <= 0.0:
             return self.zeta
-        drive = body_to_earth(psi, delta_tau_body)
-        decay = np.exp(-(self.k_c / self.inertia) * dt)
+        c, s = math.cos(psi), math.sin(psi)
+        dx, dy, dn = (float(d) for d in delta_tau_body)
+        drive = (c * dx - s * dy, s * dx + c * dy, dn)  # J(psi) Delta_tau
         # Exact solution of m zeta_dot = -K_c zeta - drive over dt with drive held constant.
-        self.zeta = decay * self.zeta - (1.0 - decay) * drive / self.k_c
-        if not np.all(np.isfinite(self.zeta)):
-            self.zeta = np.zeros(3)
+        zeta = []
+        for z, rate, inv_k, d in zip(self.zeta, self._rate, self._inv_k, drive, strict=True):
+            decay = math.exp(-rate * dt)
+            zeta.append(decay * z - (1.0 - decay) * d * inv_k)
+        self.zeta = tuple(zeta) if all(math.isfinite(z) for z in zeta) else (0.0, 0.0, 0.0)
         return self.zeta
 
 
-def box_limit(tau: np.ndarray, limits: np.ndarray | None) -> np.ndarray:
-    """Clip [X, Y, N] elementwise to +/- limits (N, N, Nm); None: no limit."""
+def box_limit(tau, limits: np.ndarray | None):
+    """Clip [X, Y, N] elementwise to +/- limits (N, N, Nm); None: no limit. Returns a tuple."""
     if limits is None:
-        return tau
-    return np.clip(tau, -limits, limits)
+        return (float(tau[0]), float(tau[1]), float(tau[2]))
+    return tuple(min(max(float(t), -float(lim)), float(lim)) for t, lim in zip(tau, limits, strict=True))

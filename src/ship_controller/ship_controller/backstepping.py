@@ -18,11 +18,12 @@ The weight law is integrated with the actual time step between measurements.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from marine_common.frames import body_to_earth, earth_to_body, wrap_angle
+from marine_common.frames import wrap_angle
 from ship_controller.anti_windup import AntiWindupState, box_limit
 from ship_controller.rbf_network import RbfNetwork
 from ship_controller.references import ReferenceSample
@@ -75,6 +76,8 @@ class RbfnnBackstepping:
     def set_gains(self, gains: BacksteppingGains) -> None:
         self.k_eta = np.asarray(gains.k_eta, dtype=float)
         self.k_c = np.asarray(gains.k_c, dtype=float)
+        self._k_eta = tuple(float(k) for k in self.k_eta)
+        self._k_c = tuple(float(k) for k in self.k_c)
         self.gamma, self.k_omega = float(gains.gamma), float(gains.k_omega)
 
     def reset(self) -> None:
@@ -96,27 +99,49 @@ class RbfnnBackstepping:
         ``tau_attainable``: the generalized force the thrusters produced for the
         previous command (body frame); None: only the force box is known.
         """
-        psi = float(eta[2])
+        # Scalar arithmetic for the 3-vectors (several times faster than small numpy
+        # operations); numpy for the network.
+        x, y, psi = float(eta[0]), float(eta[1]), float(eta[2])
+        u, v, r_ = float(nu[0]), float(nu[1]), float(nu[2])
         if self.anti_windup is not None and self._last_raw is not None:
-            applied = box_limit(self._last_raw, self.force_limits) if tau_attainable is None else tau_attainable
-            self.anti_windup.update(dt, self._last_psi, applied - self._last_raw)
-        zeta = self.anti_windup.zeta if self.anti_windup is not None else np.zeros(3)
+            raw = self._last_raw
+            applied = box_limit(raw, self.force_limits) if tau_attainable is None else tau_attainable
+            self.anti_windup.update(dt, self._last_psi, (applied[0] - raw[0], applied[1] - raw[1], applied[2] - raw[2]))
+        z0, z1, z2 = self.anti_windup.zeta if self.anti_windup is not None else (0.0, 0.0, 0.0)
 
-        eta_dot = body_to_earth(psi, nu)  # eq. (4)
-        eta_error = eta - ref.eta
-        eta_error[2] = wrap_angle(eta_error[2])
-        eta_c_dot = ref.eta_dot - self.k_eta * eta_error  # eq. (10)
-        e_c = eta_c_dot - eta_dot  # eq. (12)
-        eta_c_ddot = ref.eta_ddot - self.k_eta * (eta_dot - ref.eta_dot)
-        error = e_c - zeta
+        c, s = math.cos(psi), math.sin(psi)
+        xd, yd, psid = (float(a) for a in ref.eta_dot)
+        xdd, ydd, psidd = (float(a) for a in ref.eta_ddot)
+        ex, ey, epsi = x - float(ref.eta[0]), y - float(ref.eta[1]), wrap_angle(psi - float(ref.eta[2]))
+        ke0, ke1, ke2 = self._k_eta
+        # eta_dot = J(psi) nu, eq. (4)
+        ed0, ed1, ed2 = c * u - s * v, s * u + c * v, r_
+        # eta_c_dot = eta_d_dot - K_eta eta_tilde, eq. (10)
+        cd0, cd1, cd2 = xd - ke0 * ex, yd - ke1 * ey, psid - ke2 * epsi
+        # e_c = eta_c_dot - eta_dot, eq. (12)
+        ec0, ec1, ec2 = cd0 - ed0, cd1 - ed1, cd2 - ed2
+        # eta_c_ddot = eta_d_ddot - K_eta (eta_dot - eta_d_dot), the derivative of eq. (10)
+        cdd0, cdd1, cdd2 = xdd - ke0 * (ed0 - xd), ydd - ke1 * (ed1 - yd), psidd - ke2 * (ed2 - psid)
+        error = np.array((ec0 - z0, ec1 - z1, ec2 - z2))
 
         net = self.network
-        r = net.basis(np.concatenate([eta_c_ddot, eta_c_dot]))  # eqs. (2), (15)
+        basis = net.basis(np.array((cdd0, cdd1, cdd2, cd0, cd1, cd2)))  # eqs. (2), (15): X = [eta_c_ddot, eta_c_dot]
         if dt > 0.0:
-            net.update(r, error, dt, self.gamma, self.k_omega)  # eq. (20)
-        f_hat = net.output(r)  # eq. (15)
-        tau_eta = f_hat + self.k_c * error  # eq. (16)
-        tau_raw = earth_to_body(psi, tau_eta)  # tau = J^-1 tau_eta
-        tau = box_limit(tau_raw, self.force_limits)
+            net.update(basis, error, dt, self.gamma, self.k_omega)  # eq. (20)
+        f_hat = net.output(basis)  # eq. (15)
+        kc0, kc1, kc2 = self._k_c
+        # tau_eta = W^T r + K_c e, eq. (16); tau = J^-1 tau_eta = J^T tau_eta
+        t0, t1, t2 = f_hat[0] + kc0 * error[0], f_hat[1] + kc1 * error[1], f_hat[2] + kc2 * error[2]
+        tau_raw = (c * t0 + s * t1, -s * t0 + c * t1, float(t2))
         self._last_raw, self._last_psi = tau_raw, psi
-        return LawOutput(tau, tau_raw, eta_error, e_c, eta_c_dot, eta_c_ddot, f_hat, zeta.copy(), net.weight_norm)
+        return LawOutput(
+            np.array(box_limit(tau_raw, self.force_limits)),
+            np.array(tau_raw),
+            np.array((ex, ey, epsi)),
+            np.array((ec0, ec1, ec2)),
+            np.array((cd0, cd1, cd2)),
+            np.array((cdd0, cdd1, cdd2)),
+            f_hat,
+            np.array((z0, z1, z2)),
+            net.weight_norm,
+        )

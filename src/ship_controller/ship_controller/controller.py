@@ -90,7 +90,7 @@ def update_law(law: RbfnnBackstepping | NonlinearPid, p: dict[str, Any]) -> None
     if isinstance(law, RbfnnBackstepping):
         law.set_gains(BacksteppingGains(np.array(p["k_eta"]), np.array(p["k_c"]), p["gamma"], p["k_omega"]))
         if p["anti_windup"]:
-            zeta = law.anti_windup.zeta if law.anti_windup is not None else np.zeros(3)
+            zeta = law.anti_windup.zeta if law.anti_windup is not None else (0.0, 0.0, 0.0)
             law.anti_windup = AntiWindupState(law.k_c, np.array(p["anti_windup_inertia"]))
             law.anti_windup.zeta = zeta
         else:

@@ -246,7 +246,7 @@ class ControllerNode(Node):
         self._state_pub.publish(s)
 
     def on_shutdown(self) -> None:
-        self.health.publish()
+        self.health.publish_final()
         self.get_logger().info(f"stopped; rejected {dict(self.health.rejected)}, events {dict(self.health.events)}")
 
 

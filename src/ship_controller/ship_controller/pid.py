@@ -57,14 +57,16 @@ class NonlinearPid:
         if dt > 0.0:
             grow = dt * e_body
             if self.anti_windup and self._last_raw is not None:
-                applied = box_limit(self._last_raw, self.force_limits) if tau_attainable is None else tau_attainable
+                applied = np.array(
+                    box_limit(self._last_raw, self.force_limits) if tau_attainable is None else tau_attainable
+                )
                 limited = np.abs(applied - self._last_raw) > _LIMITED
                 # Integrating e pushes the command toward -sign(e) * ki; freeze when that is into the limit.
                 pushing = np.sign(-self.ki * e_body) == np.sign(self._last_raw)
                 grow = np.where(limited & pushing, 0.0, grow)
             self.integral += grow
         tau_raw = -self.kp * e_body - self.kd * nu_tilde - self.ki * self.integral
-        tau = box_limit(tau_raw, self.force_limits)
+        tau = np.array(box_limit(tau_raw, self.force_limits))
         self._last_raw = tau_raw
         rate_error = body_to_earth(psi, nu) - ref.eta_dot
         return LawOutput(

@@ -40,7 +40,9 @@ class RbfNetwork:
         self._k = k
         self._centers_2k = self.centers * (2.0 * k)
         self._mu_sq_k = np.einsum("ij,ij->i", self.centers, self.centers) * k
-        self.weights = np.zeros((self.n_hidden, self.n_outputs))
+        # W is stored transposed, (p, n) row-major, so that the weight law updates
+        # each output's weights as one contiguous vector; ``weights`` is the (n, p) view.
+        self._wt = np.zeros((self.n_outputs, self.n_hidden))
         self._r = np.empty(self.n_hidden)
 
     def basis(self, x: np.ndarray) -> np.ndarray:
@@ -51,17 +53,26 @@ class RbfNetwork:
         r -= float(z @ z) * self._k
         return np.exp(r, out=r)
 
+    @property
+    def weights(self) -> np.ndarray:
+        """W, shape (n, p) (a view: writing to it changes the network)."""
+        return self._wt.T
+
     def output(self, r: np.ndarray) -> np.ndarray:
         """W^T r, eq. (1) without the approximation error; shape (p,)."""
-        return r @ self.weights
+        return self._wt @ r
 
     def update(self, r: np.ndarray, error: np.ndarray, dt: float, gamma: float, k_omega: float) -> None:
         """One explicit Euler step of eq. (20), W_dot = Gamma (r e^T - K_omega W), Gamma = gamma I,
         K_omega = k_omega I, over ``dt`` seconds."""
-        self.weights *= 1.0 - dt * gamma * k_omega
-        self.weights += np.outer(r, (dt * gamma) * error)
+        wt = self._wt
+        wt *= 1.0 - dt * gamma * k_omega
+        gain = dt * gamma
+        for j in range(self.n_outputs):
+            wt[j] += (gain * float(error[j])) * r
 
     @property
     def weight_norm(self) -> float:
         """Frobenius norm of W."""
-        return float(np.linalg.norm(self.weights))
+        flat = self._wt.ravel()
+        return float(np.sqrt(flat @ flat))

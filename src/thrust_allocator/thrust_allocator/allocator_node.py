@@ -131,7 +131,7 @@ class AllocatorNode(Node):
         self._setpoints_pub.publish(sp)
 
     def on_shutdown(self) -> None:
-        self.health.publish()
+        self.health.publish_final()
         self.get_logger().info(f"stopped; rejected {dict(self.health.rejected)}, events {dict(self.health.events)}")
 
 

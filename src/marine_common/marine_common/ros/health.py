@@ -60,6 +60,13 @@ class NodeHealth:
         """A publisher whose messages are counted in ``published`` under ``topic``."""
         return CountingPublisher(self._node.create_publisher(msg_type, topic, qos), topic, self.published)
 
+    def publish_final(self, timeout_s: float = 1.0) -> None:
+        """Publish the counters once more and wait (bounded) until every reader has them."""
+        from rclpy.duration import Duration
+
+        self.publish()
+        self._pub.wait_for_all_acked(Duration(seconds=timeout_s))
+
     def publish(self) -> None:
         status = DiagnosticStatus(
             level=DiagnosticStatus.WARN if self.rejected_total else DiagnosticStatus.OK,
