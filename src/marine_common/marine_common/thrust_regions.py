@@ -153,7 +153,7 @@ class PolygonRegion:
         return self._a.copy(), self._b.copy()
 
     def contains(self, u: np.ndarray, tol_n: float = 1e-9) -> bool:
-        return bool(np.all(self._a @ u <= self._b + tol_n))
+        return float((self._a @ u - self._b).max()) <= tol_n
 
     def project(self, u: np.ndarray) -> np.ndarray:
         """Nearest point of the polygon to u (N), shape (2,)."""
@@ -168,14 +168,15 @@ class PolygonRegion:
 
     def violation(self, u: np.ndarray) -> float:
         """Euclidean distance (N) from u to the polygon; 0 inside."""
-        return float(np.linalg.norm(np.asarray(u, dtype=float) - self.project(u)))
+        point = self.project(u)
+        return math.hypot(float(u[0]) - float(point[0]), float(u[1]) - float(point[1]))
 
     def constraint_violation(self, u: np.ndarray) -> float:
         """Largest residual of the edge constraints A_r u <= b_r (N, unit normals); 0 inside.
 
         A lower bound of the distance outside, equal to it where an edge is nearest.
         """
-        return max(0.0, float(np.max(self._a @ u - self._b)))
+        return max(0.0, float((self._a @ u - self._b).max()))
 
 
 Region = SegmentRegion | PolygonRegion
@@ -230,7 +231,7 @@ def nearest_piece(regions: tuple[Region, ...], u: np.ndarray) -> tuple[int, np.n
     best = (0, regions[0].project(u), math.inf)
     for index, region in enumerate(regions):
         point = region.project(u)
-        dist = float(np.linalg.norm(np.asarray(u, dtype=float) - point))
+        dist = math.hypot(float(u[0]) - float(point[0]), float(u[1]) - float(point[1]))
         if dist < best[2]:
             best = (index, point, dist)
     return best

@@ -176,9 +176,12 @@ def test_reset_service_and_parameter_validation(ros):
     assert node.plant.eta[0] != 0.0
     client = ros.helper.create_client(Trigger, "/marine_sim/reset")
     assert client.wait_for_service(timeout_sec=5.0)
+    before = len(odoms)
     result = client.call(Trigger.Request(), timeout_sec=5.0)
     assert result is not None and result.success
-    ros.wait_for(lambda: abs(state(odoms[-1])[0]) < 0.05, what="back near the initial pose")
+    ros.wait_for(lambda: len(odoms) > before + 50, what="steps after the reset")
+    # Some step right after the reset starts again at the initial pose, at rest.
+    assert any(abs(state(m)[0]) < 1e-3 and abs(state(m)[3]) < 0.01 for m in odoms[before:])
 
     ok = node.set_parameters(params(command_timeout=0.25))[0]
     assert ok.successful and node.get_parameter("command_timeout").value == 0.25

@@ -14,6 +14,7 @@ of solver-tolerance size for an optimal solution).
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -84,24 +85,31 @@ class ThrustAllocator:
         self._previous = None
         self._previous_combination = 1
 
-    def _project(self, u: np.ndarray, pieces: tuple[int, ...] | None) -> tuple[np.ndarray, tuple[int, ...], float]:
-        """Each pair onto its piece (or its nearest piece when ``pieces`` is None)."""
+    def _project(
+        self, u: np.ndarray, pieces: tuple[int, ...] | None
+    ) -> tuple[np.ndarray, tuple[int, ...], float, float]:
+        """Each pair onto its piece (or its nearest piece when ``pieces`` is None).
+
+        Returns (projected pairs, pieces, largest correction N, largest constraint
+        residual of the projected pairs N).
+        """
         out = np.empty_like(u)
         chosen = []
-        worst = 0.0
+        correction = residual = 0.0
         for i, thruster in enumerate(self.vessel.thrusters):
             if pieces is None:
                 piece, point, dist = nearest_piece(thruster.regions, u[i])
             else:
                 piece = pieces[i]
                 point = thruster.regions[piece].project(u[i])
-                dist = float(np.linalg.norm(u[i] - point))
+                dist = math.hypot(float(u[i, 0] - point[0]), float(u[i, 1] - point[1]))
             out[i] = point
             chosen.append(piece)
-            worst = max(worst, dist)
-        return out, tuple(chosen), worst
+            correction = max(correction, dist)
+            residual = max(residual, thruster.regions[piece].constraint_violation(point))
+        return out, tuple(chosen), correction, residual
 
-    def _result(self, u, pieces, tau, status, text, started, iterations, correction) -> AllocationResult:
+    def _result(self, u, pieces, tau, status, text, started, iterations, violation) -> AllocationResult:
         achieved = self.b_matrix @ u.reshape(-1)
         slack = achieved - tau
         number = self._by_pieces.get(pieces, 0)
@@ -118,7 +126,7 @@ class ThrustAllocator:
             status_text=text,
             solve_time_us=(time.perf_counter() - started) * 1e6,
             iterations=iterations,
-            max_violation_n=self.max_violation(u, pieces) if status != STATUS_UNCONSTRAINED else correction,
+            max_violation_n=violation,
         )
 
     def max_violation(self, u: np.ndarray, pieces: tuple[int, ...]) -> float:
@@ -135,9 +143,10 @@ class ThrustAllocator:
         h = len(self.vessel.thrusters)
         if self.solver == "pinv":
             u = (self.b_pinv @ tau).reshape(h, 2)
-            _, pieces, violation = self._project(u, None)
+            _, pieces, outside, _ = self._project(u, None)
+            # The baseline's pairs are published as computed: report how far outside they are.
             return self._result(
-                u, pieces, tau, STATUS_UNCONSTRAINED, "pseudo-inverse, regions ignored", started, 0, violation
+                u, pieces, tau, STATUS_UNCONSTRAINED, "pseudo-inverse, regions ignored", started, 0, outside
             )
 
         best = None
@@ -156,9 +165,9 @@ class ThrustAllocator:
 
         if best is not None:
             _, u, pieces = best
-            u, pieces, _ = self._project(u, pieces)
+            u, pieces, _, residual = self._project(u, pieces)
             text = "optimal" if not failures else "optimal; failed combinations " + ", ".join(failures)
-            result = self._result(u, pieces, tau, STATUS_OPTIMAL, text, started, iterations, 0.0)
+            result = self._result(u, pieces, tau, STATUS_OPTIMAL, text, started, iterations, residual)
         else:
             reason = "all combinations failed (" + ", ".join(failures) + ")"
             previous = self._previous
@@ -171,10 +180,10 @@ class ThrustAllocator:
                     reason + "; previous setpoints reused",
                     started,
                     iterations,
-                    0.0,
+                    self.max_violation(*previous),
                 )
             else:
-                u, pieces, _ = self._project((self.b_pinv @ tau).reshape(h, 2), None)
+                u, pieces, _, residual = self._project((self.b_pinv @ tau).reshape(h, 2), None)
                 result = self._result(
                     u,
                     pieces,
@@ -183,7 +192,7 @@ class ThrustAllocator:
                     reason + "; least-squares solution projected into the regions",
                     started,
                     iterations,
-                    0.0,
+                    residual,
                 )
         self._previous = (result.u.copy(), result.pieces)
         self._previous_combination = result.combination
@@ -201,5 +210,5 @@ class ThrustAllocator:
             "input rejected; previous setpoints repeated",
             started,
             0,
-            0.0,
+            self.max_violation(u, pieces),
         )

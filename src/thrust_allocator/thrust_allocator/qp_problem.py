@@ -135,4 +135,4 @@ class QpForm:
     def cost(self, u: np.ndarray, slack: np.ndarray) -> float:
         """U^T P U + S^T Q S + beta max|U| (the paper's objective, not the 0.5 form)."""
         w = self.weights
-        return float(u @ (w.p_diag * u) + slack @ (w.q_diag * slack) + w.beta * np.max(np.abs(u)))
+        return float(u @ (w.p_diag * u) + slack @ (w.q_diag * slack) + w.beta * float(np.abs(u).max()))
