@@ -8,7 +8,7 @@ Needs the workspace environment (source scripts/env.sh). The run folder
 (default runs/<scenario>-<timestamp>/) holds bag/ (rosbag2, MCAP),
 metrics.json, plots/*.png, the scenario and parameter files used and each
 node's log. Exit status: 0 completed, 3 a node died, 4 the run stalled,
-5 start-up failed, 130 interrupted.
+5 start-up failed, 130 or 143 interrupted (SIGINT, SIGTERM).
 """
 
 from __future__ import annotations

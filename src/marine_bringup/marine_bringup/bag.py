@@ -48,10 +48,6 @@ def typestore():
     return store
 
 
-def stamp_s(header: Any) -> float:
-    return header.stamp.sec + header.stamp.nanosec * 1e-9
-
-
 def read_bag(bag_dir: str | Path, topics: tuple[str, ...] | None = None) -> dict[str, list[tuple[int, Any]]]:
     """{topic: [(bag timestamp ns, decoded message), ...]} in bag order."""
     out: dict[str, list[tuple[int, Any]]] = defaultdict(list)
@@ -75,10 +71,44 @@ def _vec(values: Any) -> np.ndarray:
     return np.asarray(values, dtype=float)
 
 
-def run_arrays(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, Any]:
-    """The recorded signals as arrays keyed by name, each series sorted by its header stamp (s)."""
+def _series(messages: list[tuple[int, Any]], valid, end_ns: int | None) -> list[tuple[float, Any]]:
+    """(stamp s, message) sorted by stamp, keeping only messages ``valid`` accepts, stamped no
+    later than the last /clock (``end_ns``) and, for a repeated stamp, the first one recorded:
+    a bag may hold messages of other publishers (e.g. a fault-injection test) that the graph
+    rejected."""
+    seen: set[int] = set()
+    out = []
+    for _, msg in messages:
+        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        if stamp in seen or (end_ns is not None and stamp > end_ns) or not valid(msg):
+            continue
+        seen.add(stamp)
+        out.append((stamp / 1e9, msg))
+    return sorted(out, key=lambda x: x[0])
+
+
+def _finite(*values: float) -> bool:
+    return bool(np.all(np.isfinite(np.asarray(values, dtype=float))))
+
+
+def _valid_odometry(m: Any) -> bool:
+    p, q, t = m.pose.pose.position, m.pose.pose.orientation, m.twist.twist
+    return _finite(p.x, p.y, q.x, q.y, q.z, q.w, t.linear.x, t.linear.y, t.angular.z) and (
+        q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w > 1e-12
+    )
+
+
+def run_arrays(
+    messages: dict[str, list[tuple[int, Any]]], thruster_names: tuple[str, ...] | None = None
+) -> dict[str, Any]:
+    """The recorded signals as arrays keyed by name, each series sorted by its header stamp (s).
+
+    ``thruster_names``: the vessel's thrusters; setpoint messages naming others are left out.
+    """
     arrays: dict[str, Any] = {}
-    odom = sorted(((stamp_s(m.header), m) for _, m in messages.get("/odom", [])), key=lambda x: x[0])
+    clocks = [m.clock.sec * 1_000_000_000 + m.clock.nanosec for _, m in messages.get("/clock", [])]
+    end = max(clocks) if clocks else None
+    odom = _series(messages.get("/odom", []), _valid_odometry, end)
     if odom:
         from marine_common.frames import quaternion_to_yaw
 
@@ -101,7 +131,7 @@ def run_arrays(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, Any]:
         arrays["nu"] = _vec(
             [[m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.angular.z] for _, m in odom]
         )
-    state = sorted(((stamp_s(m.header), m) for _, m in messages.get("/controller_state", [])), key=lambda x: x[0])
+    state = _series(messages.get("/controller_state", []), lambda m: True, end)
     if state:
         arrays["state_t"] = _vec([t for t, _ in state])
         for key in (
@@ -120,7 +150,7 @@ def run_arrays(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, Any]:
             [[m.tau_commanded.force.x, m.tau_commanded.force.y, m.tau_commanded.torque.z] for _, m in state]
         )
         arrays["weight_norm"] = _vec([m.weight_norm for _, m in state])
-    status = sorted(((stamp_s(m.header), m) for _, m in messages.get("/allocation_status", [])), key=lambda x: x[0])
+    status = _series(messages.get("/allocation_status", []), lambda m: True, end)
     if status:
         arrays["alloc_t"] = _vec([t for t, _ in status])
         for key in ("tau_desired", "tau_achieved", "slack"):
@@ -129,7 +159,14 @@ def run_arrays(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, Any]:
             )
         for key in ("combination", "slack_norm", "solve_time_us", "status", "max_region_violation_n", "cost"):
             arrays[key] = _vec([getattr(m, key) for _, m in status])
-    setpoints = sorted(((stamp_s(m.header), m) for _, m in messages.get("/thruster_setpoints", [])), key=lambda x: x[0])
+
+    def valid_setpoints(m: Any) -> bool:
+        names = tuple(sp.name for sp in m.thrusters)
+        return (thruster_names is None or names == thruster_names) and _finite(
+            *(v for sp in m.thrusters for v in (sp.force_surge_n, sp.force_sway_n, sp.angle_deg, sp.force_n))
+        )
+
+    setpoints = _series(messages.get("/thruster_setpoints", []), valid_setpoints, end)
     if setpoints:
         arrays["setpoint_t"] = _vec([t for t, _ in setpoints])
         names = [sp.name for sp in setpoints[0][1].thrusters]
@@ -144,7 +181,7 @@ def run_arrays(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, Any]:
                 "region": _vec([r.region for r in rows]),
                 "type": rows[0].type,
             }
-    applied = sorted(((stamp_s(m.header), m) for _, m in messages.get("/applied_wrench", [])), key=lambda x: x[0])
+    applied = _series(messages.get("/applied_wrench", []), lambda m: True, end)
     if applied:
         arrays["applied_t"] = _vec([t for t, _ in applied])
         arrays["applied_tau"] = _vec([[m.wrench.force.x, m.wrench.force.y, m.wrench.torque.z] for _, m in applied])

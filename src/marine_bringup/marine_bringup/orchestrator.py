@@ -41,7 +41,8 @@ from typing import Any
 
 from marine_bringup.scenario import EXECUTABLES, NODES, Scenario, load_scenario, params_yaml
 
-EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP, EXIT_INTERRUPTED = 0, 3, 4, 5, 130
+# Exit codes; a signal SIG ends the run with 128 + SIG (130 for SIGINT, 143 for SIGTERM).
+EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP = 0, 3, 4, 5
 
 # Topic -> (publishing nodes, subscribing nodes) that must be on the graph before time starts.
 GRAPH = {
@@ -187,6 +188,7 @@ class Orchestrator:
         self.recorder_closed: dict | None = None
         self._stop_signal: int | None = None
         self._lock: DomainLock | None = None
+        self.domain_id: int | None = None
         self._reader: threading.Thread | None = None
 
     # --- output ---------------------------------------------------------------
@@ -362,7 +364,7 @@ class Orchestrator:
         last_shown = 0.0
         while True:
             if self._stop_signal is not None:
-                return EXIT_INTERRUPTED, f"{signal.Signals(self._stop_signal).name} received", None
+                return 128 + self._stop_signal, f"{signal.Signals(self._stop_signal).name} received", None
             dead = self._dead_child()
             if dead is not None:
                 code = self.children[dead].proc.returncode
@@ -419,6 +421,7 @@ class Orchestrator:
         try:
             files = self._prepare()
             self._lock = DomainLock(self.options.domain_id)
+            self.domain_id = self._lock.domain_id
             self.say(
                 f"{self.scenario.name}: {self.scenario.duration:.1f} s, {self.scenario.mode}, output {self.out_dir}"
             )
@@ -426,7 +429,9 @@ class Orchestrator:
             problem = self._wait_graph(time.monotonic() + self.options.startup_timeout)
             if problem is not None:
                 code, reason = (
-                    (EXIT_INTERRUPTED, "interrupted during start-up") if self._stop_signal else (EXIT_STARTUP, problem)
+                    (128 + self._stop_signal, "interrupted during start-up")
+                    if self._stop_signal
+                    else (EXIT_STARTUP, problem)
                 )
                 dead = self._dead_child()
                 failed_node = dead

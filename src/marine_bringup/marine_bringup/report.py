@@ -58,9 +58,10 @@ def compute_metrics(run_dir: Path, recorder_closed: dict | None = None) -> tuple
     """(metrics, arrays) of the run folder ``run_dir``."""
     bag_dir = run_dir / "bag"
     messages = read_bag(bag_dir)
-    arrays = run_arrays(messages)
-    diagnostics = last_diagnostics(messages)
     sim_params = effective_params(run_dir, "marine_sim")
+    vessel = load_vessel(sim_params.get("vessel_file") or default_vessel_path())
+    arrays = run_arrays(messages, vessel.thruster_names)
+    diagnostics = last_diagnostics(messages)
     out: dict[str, Any] = {}
     if "odom_t" in arrays and "state_t" in arrays:
         t, position, heading = m.tracking_errors(arrays)
@@ -86,7 +87,6 @@ def compute_metrics(run_dir: Path, recorder_closed: dict | None = None) -> tuple
     out["messages_lost"] = {t: published[t] - recorded.get(t, 0) for t in published if t in LOOP_TOPICS}
     out.update(m.allocation_metrics(arrays))
     out["thrusters"] = m.thruster_metrics(arrays)
-    vessel = load_vessel(sim_params.get("vessel_file") or default_vessel_path())
     out["setpoint_region_violation_max_n"] = m.setpoint_region_violation(arrays, vessel)
     out["rejected_inputs"] = rejected
     out["node_events"] = events
@@ -141,6 +141,7 @@ def write_report(run_dir: Path, orchestrator: Any, code: int, reason: str, plots
         "scenario": orchestrator.scenario.name,
         "mode": orchestrator.scenario.mode,
         "duration_s": orchestrator.scenario.duration,
+        "domain_id": orchestrator.domain_id,
         "exit_code": code,
         "result": reason,
     }

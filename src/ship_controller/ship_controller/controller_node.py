@@ -122,7 +122,9 @@ class ControllerNode(Node):
         )
         self._last_odom_ns: int | None = None
         self._last_tau_ns: int | None = None  # stamp of the last published /tau
-        self._attainable: dict[int, np.ndarray] = {}  # status stamp -> tau_achieved
+        # The allocator's latest answer: (stamp ns, tau_achieved). It answers the last /tau when its
+        # stamp is not older than that /tau (equal in lockstep; in real time it may be later).
+        self._status: tuple[int, np.ndarray] | None = None
         self._pending: tuple[int, np.ndarray, np.ndarray] | None = None
         self._waiting_enabled = True
         self._state = ControllerState()
@@ -166,13 +168,11 @@ class ControllerNode(Node):
             self.health.reject("allocation_status", "non-finite tau_achieved")
             return
         stamp = stamp_to_ns(msg.header.stamp)
-        self._attainable[stamp] = achieved
-        if len(self._attainable) > 8:
-            del self._attainable[min(self._attainable)]
+        self._status = (stamp, achieved)
         if not self._waiting_enabled:
             self._waiting_enabled = True
             self.get_logger().info("allocation statuses are back")
-        if self._pending is not None and stamp == self._last_tau_ns:
+        if self._pending is not None and self._answered():
             self._wait_timer.cancel()
             self._process(*self._pending)
 
@@ -193,12 +193,15 @@ class ControllerNode(Node):
             self._wait_timer.cancel()
             self.health.event("superseded_odometry")
         self._last_odom_ns = stamp
-        needs_status = self._last_tau_ns is not None and self._last_tau_ns not in self._attainable
+        needs_status = self._last_tau_ns is not None and not self._answered()
         if needs_status and self._waiting_enabled and self.params["anti_windup"]:
             self._pending = (stamp, eta, nu)
             self._wait_timer.reset()
             return
         self._process(stamp, eta, nu)
+
+    def _answered(self) -> bool:
+        return self._status is not None and self._last_tau_ns is not None and self._status[0] >= self._last_tau_ns
 
     def _on_wait_timeout(self) -> None:
         self._wait_timer.cancel()
@@ -215,7 +218,7 @@ class ControllerNode(Node):
     # --- the step ---------------------------------------------------------------
     def _process(self, stamp: int, eta: np.ndarray, nu: np.ndarray) -> None:
         self._pending = None
-        attainable = self._attainable.get(self._last_tau_ns) if self._last_tau_ns is not None else None
+        attainable = self._status[1] if self._answered() else None
         step = self.controller.step(stamp / 1e9, eta, nu, attainable)
         out = step.output
         if not np.all(np.isfinite(out.tau)):

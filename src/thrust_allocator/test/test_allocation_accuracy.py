@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
-from reference_qp import solve_reference
 
 from marine_common.vessel import default_vessel_path, load_vessel
+from reference_qp import solve_reference
 from thrust_allocator.allocator import STATUS_OPTIMAL, ThrustAllocator
 from thrust_allocator.qp_problem import AllocationWeights
 

@@ -1,0 +1,65 @@
+"""Helpers of the graph-level tests: short scenarios, independent bag readers."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+PAPER = ROOT / "config" / "scenarios" / "paper_ellipse.yaml"
+
+
+def scenario(tmp_path: Path, name: str = "short", **changes) -> Path:
+    """The paper scenario with ``changes`` (e.g. duration=10.0), written next to the run."""
+    data = yaml.safe_load(PAPER.read_text())
+    data["name"] = name
+    nodes = changes.pop("nodes", {})
+    data.update(changes)
+    for node, overrides in nodes.items():
+        data["nodes"].setdefault(node, {}).setdefault("overrides", {}).update(overrides)
+    # Keep the parameter files of the paper scenario, whose paths are relative to it.
+    for entry in data["nodes"].values():
+        if "params_file" in entry:
+            entry["params_file"] = str((PAPER.parent / entry["params_file"]).resolve())
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def read_with_rosbags(bag: Path) -> dict[str, list]:
+    from marine_bringup.bag import read_bag
+
+    return read_bag(bag)
+
+
+def mcap_summary(bag: Path) -> dict[str, int]:
+    """Per-topic message counts from the MCAP summary, and every message decoded by the mcap
+    library's own ROS 2 decoder (independent of rosbags)."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    (mcap_file,) = sorted(bag.glob("*.mcap"))
+    with open(mcap_file, "rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        summary = reader.get_summary()
+        assert summary is not None, "no MCAP summary: the bag was not closed"
+        counts = {summary.channels[cid].topic: n for cid, n in summary.statistics.channel_message_counts.items()}
+        decoded = 0
+        for _schema, _channel, _message, ros_msg in reader.iter_decoded_messages():
+            assert ros_msg is not None
+            decoded += 1
+        assert decoded == sum(counts.values())
+    return counts
+
+
+def assert_counts_consistent(metrics: dict) -> None:
+    lost = metrics["messages_lost"]
+    assert lost, "no published counts"
+    assert all(v == 0 for v in lost.values()), lost
+
+
+def finite_wrenches(messages: dict[str, list], topic: str) -> bool:
+    values = [(m.force.x, m.force.y, m.torque.z) for _, m in messages.get(topic, [])]
+    return bool(values) and bool(np.all(np.isfinite(values)))

@@ -1,0 +1,286 @@
+"""Faults in the running graph: killed nodes, signals to the orchestrator, fuzzed inputs, parallel runs."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import random
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from graph_helpers import ROOT, assert_counts_consistent, mcap_summary, read_with_rosbags, scenario
+from marine_bringup.bag import LOOP_TOPICS
+from marine_bringup.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
+
+pytestmark = pytest.mark.graph
+FAST_FALLBACK = {"marine_sim": {"lockstep_timeout": 0.3}}
+
+
+def _stamp(m) -> float:
+    return m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+
+
+@pytest.mark.parametrize("victim", ["ship_controller", "thrust_allocator"])
+def test_kill_9_of_a_node_mid_run(tmp_path, victim):
+    killed = []
+
+    def kill_at_3s(orch, progress):
+        if not killed and (progress.get("t") or 0.0) >= 3.0:
+            os.kill(orch.children[victim].proc.pid, signal.SIGKILL)
+            killed.append(progress["t"])
+
+    result = run_scenario(
+        RunOptions(
+            scenario(tmp_path, duration=30.0, nodes=FAST_FALLBACK),
+            out_dir=tmp_path / "run",
+            quiet=True,
+            plots=False,
+            on_progress=kill_at_3s,
+            fault_grace=2.0,
+        )
+    )
+    assert killed
+    assert result.exit_code == EXIT_NODE_FAILED
+    assert result.failed_node == victim and victim in result.reason
+    bag = result.out_dir / "bag"
+    counts = mcap_summary(bag)  # closed, with its summary
+    messages = read_with_rosbags(bag)
+    assert counts["/odom"] == len(messages["/odom"]) > 300  # everything up to the fault and beyond
+    last_command = max(_stamp(m) for _, m in messages["/thruster_setpoints"])
+    after = [m for _, m in messages["/applied_wrench"] if _stamp(m) > last_command + 0.5 + 1e-6]
+    assert after, "the plant did not run past command_timeout after the fault"
+    assert all(m.wrench.force.x == m.wrench.force.y == m.wrench.torque.z == 0.0 for m in after)
+    log = (result.out_dir / "logs" / "marine_sim.log").read_text()
+    assert "zero thrust" in log
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig):
+    out = tmp_path / "run"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            str(ROOT / "scripts" / "run_scenario.py"),
+            str(scenario(tmp_path, duration=100.0)),
+            "--out",
+            str(out),
+            "--no-plots",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    for line in proc.stdout:
+        if "time started" in line:
+            break
+    time.sleep(random.uniform(0.2, 3.0))
+    proc.send_signal(sig)
+    sent = time.monotonic()
+    deadline = sent + 5.0
+    while (
+        time.monotonic() < deadline and subprocess.run(["pgrep", "-f", str(out)], capture_output=True).returncode == 0
+    ):
+        time.sleep(0.1)
+    children_gone = time.monotonic() - sent
+    leftover = subprocess.run(["pgrep", "-af", str(out)], capture_output=True, text=True).stdout
+    assert not leftover, f"children still running {children_gone:.1f} s after {sig.name}:\n{leftover}"
+    proc.stdout.read()
+    assert proc.wait(timeout=60) == 128 + sig
+    bag = out / "bag"
+    counts = mcap_summary(bag)
+    messages = read_with_rosbags(bag)
+    assert counts["/odom"] == len(messages["/odom"]) > 10
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert_counts_consistent(metrics)
+    assert metrics["run"]["exit_code"] == 128 + sig
+
+
+class Fuzzer:
+    """Publishes malformed and extreme messages into a running graph from a context of its own."""
+
+    def __init__(self, domain_id: int) -> None:
+        import rclpy
+        from geometry_msgs.msg import Wrench
+        from nav_msgs.msg import Odometry
+        from rclpy.context import Context
+
+        from marine_common.ros.qos import control_qos
+        from marine_msgs.msg import ThrusterSetpoints
+
+        self.context = Context()
+        rclpy.init(
+            context=self.context, domain_id=domain_id, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO
+        )
+        self.node = rclpy.create_node("fuzzer", context=self.context)
+        self.pubs = {
+            "/odom": self.node.create_publisher(Odometry, "/odom", control_qos()),
+            "/tau": self.node.create_publisher(Wrench, "/tau", control_qos()),
+            "/thruster_setpoints": self.node.create_publisher(ThrusterSetpoints, "/thruster_setpoints", control_qos()),
+        }
+        self.sent = {"/odom": 0, "/tau": 0, "/tau_extreme": 0, "/thruster_setpoints": 0}
+
+    def odometry(self, rng):
+        from nav_msgs.msg import Odometry
+
+        m = Odometry()
+        m.pose.pose.orientation.w = 1.0
+        kind = rng.integers(5)
+        if kind == 0:
+            m.pose.pose.position.x = float("nan")
+        elif kind == 1:
+            m.twist.twist.linear.y = float("inf")
+        elif kind == 2:
+            m.pose.pose.orientation.w = 0.0  # zero quaternion
+        elif kind == 3:
+            m.pose.pose.orientation.z = float("nan")
+        # kind 4 (and all kinds): stamp 0, i.e. time going backwards for a running controller
+        if kind == 4:
+            m.pose.pose.position.x = 1e6
+        return m
+
+    def wrench(self, rng):
+        from geometry_msgs.msg import Wrench
+
+        m = Wrench()
+        extreme = rng.integers(4) == 0
+        values = (
+            rng.choice([float("nan"), float("inf"), -float("inf")], size=3)
+            if not extreme
+            else (rng.choice([-1.0, 1.0], size=3) * 10.0 ** rng.uniform(3, 8, size=3))
+        )
+        if not extreme:
+            values[rng.integers(3)] = float(rng.choice([float("nan"), float("inf")]))
+        m.force.x, m.force.y, m.torque.z = (float(v) for v in values)
+        return m, bool(extreme)
+
+    def setpoints(self, rng, now_ns):
+        from marine_common.ros.conversions import ns_to_stamp
+        from marine_msgs.msg import ThrusterSetpoint, ThrusterSetpoints
+
+        names = ["tunnel", "main_starboard", "main_port"]
+        m = ThrusterSetpoints()
+        kind = rng.integers(4)
+        if kind == 0:
+            names = names[:2]
+        elif kind == 1:
+            names = [*names[:2], "ghost"]
+        m.thrusters = [ThrusterSetpoint(name=n, force_surge_n=1.0) for n in names]
+        if kind == 2:
+            m.thrusters[1].force_sway_n = float("nan")
+        m.header.stamp = ns_to_stamp(now_ns + (10**12 if kind == 3 else 0))
+        return m
+
+    def run(self, count: int, now_ns) -> None:
+        # Each topic has its graph subscriber and the recorder: wait for both matches, or the
+        # first messages would go to nobody (volatile durability).
+        deadline = time.monotonic() + 20.0
+        while time.monotonic() < deadline and any(p.get_subscription_count() < 2 for p in self.pubs.values()):
+            time.sleep(0.01)
+        rng = np.random.default_rng(42)
+        for _ in range(count):
+            topic = ("/odom", "/tau", "/thruster_setpoints")[int(rng.integers(3))]
+            if topic == "/odom":
+                self.pubs[topic].publish(self.odometry(rng))
+                self.sent["/odom"] += 1
+            elif topic == "/tau":
+                msg, extreme = self.wrench(rng)
+                self.pubs[topic].publish(msg)
+                self.sent["/tau_extreme" if extreme else "/tau"] += 1
+            else:
+                self.pubs[topic].publish(self.setpoints(rng, now_ns()))
+                self.sent["/thruster_setpoints"] += 1
+            time.sleep(0.002)
+
+    def close(self) -> None:
+        import rclpy
+
+        for pub in self.pubs.values():
+            pub.wait_for_all_acked()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def test_fuzzed_inputs_are_rejected_counted_and_contained(tmp_path):
+    count = 1500
+    state: dict = {}
+
+    def fuzz(orch, progress):
+        t = progress.get("t") or 0.0
+        if "thread" not in state and t >= 2.0:
+            fuzzer = Fuzzer(orch.domain_id)
+            state["fuzzer"] = fuzzer
+            state["thread"] = threading.Thread(
+                target=fuzzer.run, args=(count, lambda: int((orch.progress.get("t") or 0.0) * 1e9)), daemon=True
+            )
+            state["thread"].start()
+
+    result = run_scenario(
+        RunOptions(
+            scenario(tmp_path, duration=30.0),
+            out_dir=tmp_path / "run",
+            quiet=True,
+            plots=False,
+            on_progress=fuzz,
+            stall_timeout=60.0,
+        )
+    )
+    state["thread"].join(timeout=60)
+    state["fuzzer"].close()
+    sent = state["fuzzer"].sent
+    assert sum(sent.values()) == count
+    assert result.exit_code == 0, result.reason  # nobody died
+    metrics = result.metrics
+    diagnostics = metrics["rejected_inputs"]
+    assert diagnostics["ship_controller"] == sent["/odom"]
+    assert diagnostics["thrust_allocator"] == sent["/tau"]
+    assert diagnostics["marine_sim"] == sent["/thruster_setpoints"]
+    messages = read_with_rosbags(result.out_dir / "bag")
+    # Outputs of the graph stay finite and inside the thrust regions.
+    # The bag's /tau also holds the fuzzer's wrenches: check the controller's commands via its state.
+    states = messages["/controller_state"]
+    assert all(
+        np.all(np.isfinite([m.tau_commanded.force.x, m.tau_commanded.force.y, m.tau_commanded.torque.z]))
+        for _, m in states
+    )
+    statuses = [m for _, m in messages["/allocation_status"]]
+    assert all(math.isfinite(s.cost) and s.max_region_violation_n <= 1e-6 for s in statuses)
+    assert metrics["setpoint_region_violation_max_n"] <= 1e-6
+    applied = [(m.wrench.force.x, m.wrench.force.y, m.wrench.torque.z) for _, m in messages["/applied_wrench"]]
+    assert np.all(np.isfinite(applied)) and np.max(np.abs(applied)) < 40.0
+    # The bag holds the graph's own messages plus the fuzzer's.
+    recorded, published = metrics["messages_recorded"], metrics["messages_published"]
+    assert recorded["/odom"] == published["/odom"] + sent["/odom"]
+    assert recorded["/tau"] == published["/tau"] + sent["/tau"] + sent["/tau_extreme"]
+    assert recorded["/thruster_setpoints"] == published["/thruster_setpoints"] + sent["/thruster_setpoints"]
+
+
+def test_two_runs_at_once_do_not_see_each_other(tmp_path):
+    results = {}
+
+    def run(name):
+        folder = tmp_path / name
+        folder.mkdir()
+        results[name] = run_scenario(
+            RunOptions(scenario(folder, name=name, duration=8.0), out_dir=folder / "run", quiet=True, plots=False)
+        )
+
+    threads = [threading.Thread(target=run, args=(n,)) for n in ("first", "second")]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join(timeout=300)
+    assert set(results) == {"first", "second"}
+    for name, result in results.items():
+        assert result.exit_code == 0, (name, result.reason)
+        assert_counts_consistent(result.metrics)
+        recorded = result.metrics["messages_recorded"]
+        assert recorded["/odom"] == round(8.0 / 0.01) + 1  # its own steps only
+        assert all(recorded[t] > 0 for t in LOOP_TOPICS)
+    assert results["first"].metrics["run"]["domain_id"] != results["second"].metrics["run"]["domain_id"]

@@ -1,0 +1,112 @@
+"""The three-node graph through the orchestrator's Python API: lockstep, real time, bags, metrics."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from graph_helpers import assert_counts_consistent, mcap_summary, read_with_rosbags, scenario
+from marine_bringup.bag import LOOP_TOPICS, TOPICS
+from marine_bringup.orchestrator import RunOptions, run_scenario
+
+pytestmark = pytest.mark.graph
+
+
+@pytest.fixture(scope="module")
+def lockstep_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("lockstep")
+    result = run_scenario(RunOptions(scenario(tmp, duration=40.0), out_dir=tmp / "run", quiet=True))
+    return result
+
+
+def test_lockstep_run_completes_with_bag_metrics_and_figures(lockstep_run):
+    result = lockstep_run
+    assert result.exit_code == 0, result.reason
+    out = result.out_dir
+    metrics = json.loads((out / "metrics.json").read_text())
+    for key in (
+        "windows",
+        "real_time_factor",
+        "messages_recorded",
+        "messages_published",
+        "combination_usage",
+        "thrusters",
+        "max_slack",
+        "allocation_solve_time_us",
+        "rejected_inputs",
+    ):
+        assert key in metrics, key
+    assert (out / "bag" / "metadata.yaml").is_file()
+    assert {p.name for p in (out / "plots").glob("*.png")} >= {
+        "fig04_trajectory.png",
+        "fig05_function_approximation.png",
+        "fig06_velocities.png",
+        "fig07_control_forces.png",
+        "fig10_combination.png",
+        "fig11_thruster1_tunnel.png",
+        "fig12_thruster2_main_starboard.png",
+        "fig13_thruster3_main_port.png",
+    }
+    assert (out / "scenario.yaml").is_file() and (out / "params" / "marine_sim.run.yaml").is_file()
+    for log in ("marine_sim", "ship_controller", "thrust_allocator", "recorder"):
+        assert (out / "logs" / f"{log}.log").stat().st_size > 0
+
+
+def test_bag_is_read_back_by_rosbags_with_the_convergence_trend(lockstep_run):
+    messages = read_with_rosbags(lockstep_run.out_dir / "bag")
+    assert set(LOOP_TOPICS) <= set(messages)
+    states = messages["/controller_state"]
+    t = np.array([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for _, m in states])
+    err = np.array([np.hypot(m.eta_error[0], m.eta_error[1]) for _, m in states])
+    assert err[0] == pytest.approx(2.0, abs=1e-6)  # eta0 = [0, 0, pi/3] against eta_d(0) = [0, 2, 0]
+    late = err[t >= 30.0]
+    assert np.sqrt(np.mean(late**2)) < 0.02  # converged to the ellipse within 30 s
+    # One message per step on every loop topic; lockstep steps are 10 ms apart.
+    steps = round(40.0 / 0.01)
+    assert len(messages["/odom"]) == steps + 1
+    assert len(messages["/tau"]) == len(messages["/thruster_setpoints"]) == len(messages["/controller_state"])
+    assert np.all(np.diff(t) == pytest.approx(0.01))
+
+
+def test_nothing_lost_and_an_independent_reader_agrees(lockstep_run):
+    metrics = json.loads((lockstep_run.out_dir / "metrics.json").read_text())
+    assert_counts_consistent(metrics)
+    counts = mcap_summary(lockstep_run.out_dir / "bag")
+    for topic in LOOP_TOPICS:
+        assert counts[topic] == metrics["messages_recorded"][topic] == metrics["messages_published"][topic]
+    assert metrics["setpoint_region_violation_max_n"] <= 1e-6
+    assert metrics["rejected_inputs"] == {"marine_sim": 0, "ship_controller": 0, "thrust_allocator": 0}
+    for conn_topic, msgtype in TOPICS.items():
+        assert conn_topic in counts, (conn_topic, msgtype)
+
+
+def test_lockstep_is_deterministic(tmp_path, lockstep_run):
+    again = run_scenario(
+        RunOptions(scenario(tmp_path, duration=40.0), out_dir=tmp_path / "run", quiet=True, plots=False)
+    )
+    assert again.exit_code == 0, again.reason
+    first = json.loads((lockstep_run.out_dir / "metrics.json").read_text())["windows"]
+    second = json.loads((again.out_dir / "metrics.json").read_text())["windows"]
+    assert first == second
+
+
+def test_realtime_mode_keeps_pace_and_converges(tmp_path):
+    result = run_scenario(
+        RunOptions(
+            scenario(tmp_path, name="realtime", duration=20.0, mode="realtime"),
+            out_dir=tmp_path / "run",
+            quiet=True,
+            plots=False,
+        )
+    )
+    assert result.exit_code == 0, result.reason
+    metrics = result.metrics
+    assert metrics["real_time_factor"] == pytest.approx(1.0, abs=0.05)
+    windows = metrics["windows"]
+    assert windows[0]["t1"] == pytest.approx(20.0, abs=0.02)
+    messages = read_with_rosbags(result.out_dir / "bag")
+    states = messages["/controller_state"]
+    err = np.array([np.hypot(m.eta_error[0], m.eta_error[1]) for _, m in states])
+    assert err[-1] < 0.1 * err[0]  # converging
