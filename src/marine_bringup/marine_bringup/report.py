@@ -54,9 +54,11 @@ def true_f(arrays: dict[str, Any], sim_params: dict[str, Any]) -> tuple[np.ndarr
     return common / 1e9, f
 
 
-def compute_metrics(run_dir: Path, recorder_closed: dict | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
-    """(metrics, arrays) of the run folder ``run_dir``."""
-    bag_dir = run_dir / "bag"
+def compute_metrics(
+    bag_dir: Path, run_dir: Path | None = None, recorder_closed: dict | None = None
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(metrics, arrays) of a bag; ``run_dir`` holds the run's params/ (defaults otherwise)."""
+    run_dir = run_dir if run_dir is not None else bag_dir.parent
     messages = read_bag(bag_dir)
     sim_params = effective_params(run_dir, "marine_sim")
     vessel = load_vessel(sim_params.get("vessel_file") or default_vessel_path())
@@ -136,7 +138,7 @@ def summary_table(metrics: dict[str, Any]) -> str:
 
 
 def write_report(run_dir: Path, orchestrator: Any, code: int, reason: str, plots: bool = True) -> dict[str, Any]:
-    metrics, arrays = compute_metrics(run_dir, orchestrator.recorder_closed)
+    metrics, arrays = compute_metrics(run_dir / "bag", run_dir, orchestrator.recorder_closed)
     metrics["run"] = {
         "scenario": orchestrator.scenario.name,
         "mode": orchestrator.scenario.mode,

@@ -46,19 +46,20 @@ class AntiWindupState:
         if dt <= 0.0:
             return self.zeta
         c, s = math.cos(psi), math.sin(psi)
-        dx, dy, dn = (float(d) for d in delta_tau_body)
-        drive = (c * dx - s * dy, s * dx + c * dy, dn)  # J(psi) Delta_tau
-        # Exact solution of m zeta_dot = -K_c zeta - drive over dt with drive held constant.
-        zeta = []
-        for z, rate, inv_k, d in zip(self.zeta, self._rate, self._inv_k, drive, strict=True):
-            decay = math.exp(-rate * dt)
-            zeta.append(decay * z - (1.0 - decay) * d * inv_k)
-        self.zeta = tuple(zeta) if all(math.isfinite(z) for z in zeta) else (0.0, 0.0, 0.0)
+        dx, dy, dn = float(delta_tau_body[0]), float(delta_tau_body[1]), float(delta_tau_body[2])
+        d0, d1, d2 = c * dx - s * dy, s * dx + c * dy, dn  # J(psi) Delta_tau
+        # Exact solution of m zeta_dot = -K_c zeta - drive over dt with the drive held constant.
+        (r0, r1, r2), (k0, k1, k2), (z0, z1, z2) = self._rate, self._inv_k, self.zeta
+        e0, e1, e2 = math.exp(-r0 * dt), math.exp(-r1 * dt), math.exp(-r2 * dt)
+        zeta = (e0 * z0 - (1.0 - e0) * d0 * k0, e1 * z1 - (1.0 - e1) * d1 * k1, e2 * z2 - (1.0 - e2) * d2 * k2)
+        self.zeta = zeta if math.isfinite(zeta[0] + zeta[1] + zeta[2]) else (0.0, 0.0, 0.0)
         return self.zeta
 
 
 def box_limit(tau, limits: np.ndarray | None):
     """Clip [X, Y, N] elementwise to +/- limits (N, N, Nm); None: no limit. Returns a tuple."""
+    t0, t1, t2 = float(tau[0]), float(tau[1]), float(tau[2])
     if limits is None:
-        return (float(tau[0]), float(tau[1]), float(tau[2]))
-    return tuple(min(max(float(t), -float(lim)), float(lim)) for t, lim in zip(tau, limits, strict=True))
+        return t0, t1, t2
+    l0, l1, l2 = float(limits[0]), float(limits[1]), float(limits[2])
+    return min(max(t0, -l0), l0), min(max(t1, -l1), l1), min(max(t2, -l2), l2)

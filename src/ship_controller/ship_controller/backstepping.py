@@ -101,8 +101,8 @@ class RbfnnBackstepping:
         """
         # Scalar arithmetic for the 3-vectors (several times faster than small numpy
         # operations); numpy for the network.
-        x, y, psi = float(eta[0]), float(eta[1]), float(eta[2])
-        u, v, r_ = float(nu[0]), float(nu[1]), float(nu[2])
+        x, y, psi = (float(a) for a in eta)
+        u, v, r_ = (float(a) for a in nu)
         if self.anti_windup is not None and self._last_raw is not None:
             raw = self._last_raw
             applied = box_limit(raw, self.force_limits) if tau_attainable is None else tau_attainable
@@ -110,8 +110,8 @@ class RbfnnBackstepping:
         z0, z1, z2 = self.anti_windup.zeta if self.anti_windup is not None else (0.0, 0.0, 0.0)
 
         c, s = math.cos(psi), math.sin(psi)
-        xd, yd, psid = (float(a) for a in ref.eta_dot)
-        xdd, ydd, psidd = (float(a) for a in ref.eta_ddot)
+        xd, yd, psid = ref.eta_dot.tolist()
+        xdd, ydd, psidd = ref.eta_ddot.tolist()
         ex, ey, epsi = x - float(ref.eta[0]), y - float(ref.eta[1]), wrap_angle(psi - float(ref.eta[2]))
         ke0, ke1, ke2 = self._k_eta
         # eta_dot = J(psi) nu, eq. (4)

@@ -42,6 +42,38 @@ REFERENCE_KEYS = (
 )
 
 
+# Every parameter of the controller with its default (paper Table 1 and section 4.1 where the
+# paper gives one); the node declares these, scripts and tests build controllers from them.
+DEFAULT_PARAMETERS: dict[str, Any] = {
+    "law": "rbfnn",
+    "reference": "ellipse",
+    "ellipse_semi_axes": [3.0, 2.0],
+    "ellipse_rate": 0.1,
+    "ellipse_center": [0.0, 0.0],
+    "station_target": [0.0, 0.0, 0.0],
+    "station_omega": 0.2,
+    "waypoints": [2.0, 0.0, 0.0, 2.0, 2.0, 1.5708, 0.0, 2.0, 3.1416, 0.0, 0.0, -1.5708],
+    "waypoint_transit": 30.0,
+    "waypoint_hold": 10.0,
+    "hidden_nodes": 1000,
+    "sigma": 5.0,
+    "seed": 0,
+    "input_scale": [1.0] * 6,
+    "k_eta": [0.25, 0.25, 0.25],
+    "k_c": [15.0, 15.0, 15.0],
+    "gamma": 1.0,
+    "k_omega": 0.02,
+    "anti_windup": True,
+    "anti_windup_inertia": [25.0, 25.0, 2.8],
+    "force_limits_enabled": True,
+    "force_limits": [16.0, 15.0, 8.0],
+    "pid_kp": [10.0, 10.0, 3.0],
+    "pid_ki": [1.0, 1.0, 0.3],
+    "pid_kd": [30.0, 30.0, 5.0],
+    "allocation_wait_timeout": 0.5,
+}
+
+
 @dataclass
 class ControllerStep:
     t: float

@@ -39,6 +39,7 @@ from marine_common.ros.parameters import (
 from marine_common.ros.qos import control_qos
 from marine_common.ros.runtime import main_exit
 from marine_msgs.msg import AllocationStatus, ControllerState
+from ship_controller.controller import DEFAULT_PARAMETERS as DEFAULTS
 from ship_controller.controller import (
     LAWS,
     NETWORK_KEYS,
@@ -53,44 +54,66 @@ from ship_controller.controller import (
 
 _pos = vector(3, positive())
 SPECS = [
-    ParamSpec("law", "rbfnn", "rbfnn (paper) or pid (baseline)", one_of(*LAWS)),
-    ParamSpec("reference", "ellipse", "ellipse, station_keeping or waypoints", one_of(*REFERENCES)),
+    ParamSpec("law", DEFAULTS["law"], "rbfnn (paper) or pid (baseline)", one_of(*LAWS)),
+    ParamSpec("reference", DEFAULTS["reference"], "ellipse, station_keeping or waypoints", one_of(*REFERENCES)),
     ParamSpec(
-        "ellipse_semi_axes", [3.0, 2.0], "[a_x, a_y] (m): x_d = a_x sin(w t), y_d = a_y cos(w t)", vector(2, positive())
+        "ellipse_semi_axes",
+        DEFAULTS["ellipse_semi_axes"],
+        "[a_x, a_y] (m): x_d = a_x sin(w t), y_d = a_y cos(w t)",
+        vector(2, positive()),
     ),
-    ParamSpec("ellipse_rate", 0.1, "w (rad/s)", positive()),
-    ParamSpec("ellipse_center", [0.0, 0.0], "[x, y] (m), NED", vector(2)),
-    ParamSpec("station_target", [0.0, 0.0, 0.0], "[x, y, psi] (m, m, rad)", vector(3)),
-    ParamSpec("station_omega", 0.2, "Reference-model bandwidth (rad/s)", positive()),
+    ParamSpec("ellipse_rate", DEFAULTS["ellipse_rate"], "w (rad/s)", positive()),
+    ParamSpec("ellipse_center", DEFAULTS["ellipse_center"], "[x, y] (m), NED", vector(2)),
+    ParamSpec("station_target", DEFAULTS["station_target"], "[x, y, psi] (m, m, rad)", vector(3)),
+    ParamSpec("station_omega", DEFAULTS["station_omega"], "Reference-model bandwidth (rad/s)", positive()),
     ParamSpec(
         "waypoints",
-        [2.0, 0.0, 0.0, 2.0, 2.0, 1.5708, 0.0, 2.0, 3.1416, 0.0, 0.0, -1.5708],
+        DEFAULTS["waypoints"],
         "Flat list of [x, y, psi] triples (m, m, rad)",
         vector(None),
     ),
-    ParamSpec("waypoint_transit", 30.0, "Time per transit (s)", positive()),
-    ParamSpec("waypoint_hold", 10.0, "Hold time at each waypoint (s)", non_negative()),
-    ParamSpec("hidden_nodes", 1000, "n, hidden nodes (Table 1)", integer(1, 200000)),
-    ParamSpec("sigma", 5.0, "Gaussian width (Table 1)", positive()),
-    ParamSpec("seed", 0, "Seed of the centers drawn in [-1, 1]^6", integer(0)),
+    ParamSpec("waypoint_transit", DEFAULTS["waypoint_transit"], "Time per transit (s)", positive()),
+    ParamSpec("waypoint_hold", DEFAULTS["waypoint_hold"], "Hold time at each waypoint (s)", non_negative()),
+    ParamSpec("hidden_nodes", DEFAULTS["hidden_nodes"], "n, hidden nodes (Table 1)", integer(1, 200000)),
+    ParamSpec("sigma", DEFAULTS["sigma"], "Gaussian width (Table 1)", positive()),
+    ParamSpec("seed", DEFAULTS["seed"], "Seed of the centers drawn in [-1, 1]^6", integer(0)),
     ParamSpec(
-        "input_scale", [1.0] * 6, "Normalization of X = [eta_c_ddot, eta_c_dot]: X_i / scale_i", vector(6, positive())
+        "input_scale",
+        DEFAULTS["input_scale"],
+        "Normalization of X = [eta_c_ddot, eta_c_dot]: X_i / scale_i",
+        vector(6, positive()),
     ),
-    ParamSpec("k_eta", [0.25, 0.25, 0.25], "K_eta diagonal (1/s), eq. (10)", _pos),
-    ParamSpec("k_c", [15.0, 15.0, 15.0], "K_c diagonal, eq. (16)", _pos),
-    ParamSpec("gamma", 1.0, "Gamma = gamma I_n, eq. (20)", positive()),
-    ParamSpec("k_omega", 0.02, "K_omega = k_omega I_n, eq. (20)", non_negative()),
-    ParamSpec("anti_windup", True, "Use the attainable force (anti-windup state / conditional integration)", boolean()),
+    ParamSpec("k_eta", DEFAULTS["k_eta"], "K_eta diagonal (1/s), eq. (10)", _pos),
+    ParamSpec("k_c", DEFAULTS["k_c"], "K_c diagonal, eq. (16)", _pos),
+    ParamSpec("gamma", DEFAULTS["gamma"], "Gamma = gamma I_n, eq. (20)", positive()),
+    ParamSpec("k_omega", DEFAULTS["k_omega"], "K_omega = k_omega I_n, eq. (20)", non_negative()),
     ParamSpec(
-        "anti_windup_inertia", [25.0, 25.0, 2.8], "Nominal inertia of the anti-windup state (kg, kg, kg m^2)", _pos
+        "anti_windup",
+        DEFAULTS["anti_windup"],
+        "Use the attainable force (anti-windup state / conditional integration)",
+        boolean(),
     ),
-    ParamSpec("force_limits_enabled", True, "Clip tau to +/- force_limits before publishing", boolean()),
-    ParamSpec("force_limits", [16.0, 15.0, 8.0], "Attainable-force box [X, Y, N] (N, N, Nm)", _pos),
-    ParamSpec("pid_kp", [10.0, 10.0, 3.0], "PID proportional gains, body frame", vector(3, non_negative())),
-    ParamSpec("pid_ki", [1.0, 1.0, 0.3], "PID integral gains, body frame", vector(3, non_negative())),
-    ParamSpec("pid_kd", [30.0, 30.0, 5.0], "PID derivative gains, body frame", vector(3, non_negative())),
     ParamSpec(
-        "allocation_wait_timeout", 0.5, "Wall s to hold odometry for the previous step's allocation status", positive()
+        "anti_windup_inertia",
+        DEFAULTS["anti_windup_inertia"],
+        "Nominal inertia of the anti-windup state (kg, kg, kg m^2)",
+        _pos,
+    ),
+    ParamSpec(
+        "force_limits_enabled",
+        DEFAULTS["force_limits_enabled"],
+        "Clip tau to +/- force_limits before publishing",
+        boolean(),
+    ),
+    ParamSpec("force_limits", DEFAULTS["force_limits"], "Attainable-force box [X, Y, N] (N, N, Nm)", _pos),
+    ParamSpec("pid_kp", DEFAULTS["pid_kp"], "PID proportional gains, body frame", vector(3, non_negative())),
+    ParamSpec("pid_ki", DEFAULTS["pid_ki"], "PID integral gains, body frame", vector(3, non_negative())),
+    ParamSpec("pid_kd", DEFAULTS["pid_kd"], "PID derivative gains, body frame", vector(3, non_negative())),
+    ParamSpec(
+        "allocation_wait_timeout",
+        DEFAULTS["allocation_wait_timeout"],
+        "Wall s to hold odometry for the previous step's allocation status",
+        positive(),
     ),
 ]
 

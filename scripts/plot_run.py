@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""Figures (the paper's Figs. 4-7, 10-13) and metrics.json from a run's bag.
+
+    scripts/plot_run.py BAG_DIR [--out DIR]
+
+BAG_DIR is a rosbag2 directory of the graph's topics. When it lies in a run
+folder of scripts/run_scenario.py, the folder's params/ supplies the
+parameters used (disturbance and vessel, for the true f of eq. (15));
+otherwise the defaults are assumed. Figures go to DIR/plots and metrics.json
+to DIR (default: the bag's parent folder).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("bag", type=Path)
+    parser.add_argument("--out", type=Path, default=None, help="folder for plots/ and metrics.json")
+    args = parser.parse_args()
+    try:
+        from marine_bringup.plots import write_figures
+        from marine_bringup.report import compute_metrics, summary_table
+    except ImportError as exc:
+        print(f"plot_run: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
+        return 2
+    bag = args.bag.resolve()
+    if not (bag / "metadata.yaml").is_file():
+        print(f"plot_run: {bag} is not a rosbag2 directory (no metadata.yaml)", file=sys.stderr)
+        return 2
+    run_dir = bag.parent
+    out = args.out.resolve() if args.out else run_dir
+    out.mkdir(parents=True, exist_ok=True)
+    metrics, arrays = compute_metrics(bag, run_dir)
+    # A bag holds sim time only: the real-time factor comes from the run's own metrics.json.
+    previous = run_dir / "metrics.json"
+    if previous.is_file():
+        old = json.loads(previous.read_text())
+        metrics["real_time_factor"] = old.get("real_time_factor")
+        if "run" in old:
+            metrics["run"] = old["run"]
+    (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
+    written = write_figures(arrays, out / "plots", title=run_dir.name)
+    print(summary_table(metrics))
+    print(f"{len(written)} figures in {out / 'plots'}; metrics in {out / 'metrics.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
