@@ -39,10 +39,10 @@ def core(steps: int) -> float:
 
 
 def node(steps: int) -> float:
-    from marine_msgs.msg import ThrusterSetpoint, ThrusterSetpoints
     from nav_msgs.msg import Odometry
 
     from conftest import RosGraph
+    from marine_msgs.msg import ThrusterSetpoint, ThrusterSetpoints
     from marine_sim.sim_node import SimNode
 
     ros = RosGraph()
