@@ -1,0 +1,70 @@
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from marine_bringup.metrics import approximation_error, tracking_errors, window_metrics
+from marine_bringup.scenario import ScenarioError, load_scenario, params_yaml, parse_scenario
+from marine_common.frames import wrap_angle
+
+PAPER = "config/scenarios/paper_ellipse.yaml"
+
+
+def test_paper_scenario_maps_onto_the_nodes():
+    s = load_scenario(PAPER)
+    assert (s.name, s.duration, s.dt, s.mode) == ("paper_ellipse", 200.0, 0.01, "lockstep")
+    sim = s.node_overrides("marine_sim")
+    assert sim["initial_pose"] == pytest.approx([0.0, 0.0, math.pi / 3])
+    assert sim["disturbance"] == "paper" and sim["dt"] == 0.01
+    assert s.node_overrides("ship_controller")["reference"] == "ellipse"
+    assert all(s.params_files[n].is_file() for n in ("marine_sim", "ship_controller", "thrust_allocator"))
+    text = params_yaml("marine_sim", sim)
+    assert yaml.safe_load(text)["/**"]["ros__parameters"]["dt"] == 0.01
+
+
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ({"dt": 0.01}, "duration"),
+        ({"duration": -1.0}, "positive"),
+        ({"duration": 5.0, "mode": "warp"}, "lockstep or realtime"),
+        ({"duration": 5.0, "disturbance": "storm"}, "disturbance"),
+        ({"duration": 5.0, "initial_pose": [0, 0]}, "3 numbers"),
+        ({"duration": 5.0, "reference": {"type": "spiral"}}, "reference"),
+        ({"duration": 5.0, "nodes": {"autopilot": {}}}, "may only name"),
+        ({"duration": 5.0, "nodes": {"marine_sim": {"params_file": "missing.yaml"}}}, "no file"),
+    ],
+)
+def test_invalid_scenarios_are_refused(data, message):
+    with pytest.raises(ScenarioError, match=message):
+        parse_scenario(data)
+
+
+def test_constant_disturbance_and_actuators():
+    s = parse_scenario({"duration": 5.0, "disturbance": [0.1, 0.0, -0.2], "actuators": {"time_constant": 0.2}})
+    sim = s.node_overrides("marine_sim")
+    assert sim["disturbance"] == "constant" and sim["disturbance_constant"] == [0.1, 0.0, -0.2]
+    assert sim["actuator_time_constant"] == 0.2
+
+
+def test_tracking_windows():
+    t = np.round(np.arange(0, 120.01, 0.01), 2)
+    eta_d = np.column_stack([np.sin(t), np.cos(t), 3.1 * np.ones_like(t)])
+    eta = eta_d.copy()
+    eta[:, 0] += np.where(t < 30, 1.0, 0.001)
+    eta[:, 2] = np.array([wrap_angle(v) for v in eta_d[:, 2] + 0.2])  # wraps across pi
+    arrays = {"odom_t": t, "eta": eta, "state_t": t, "state_eta_d": eta_d}
+    tt, pos, head = tracking_errors(arrays)
+    windows = window_metrics(tt, pos, head)
+    assert [(w["t0"], w["t1"]) for w in windows] == [(0, 30), (30, 60), (60, 120), (100, 120)]
+    assert windows[0]["rms_position_error_m"] == pytest.approx(1.0, rel=1e-3)
+    assert windows[3]["rms_position_error_m"] == pytest.approx(0.001)
+    assert windows[3]["rms_heading_error_deg"] == pytest.approx(math.degrees(0.2))
+
+
+def test_approximation_error():
+    t = np.linspace(0, 100, 1001)
+    f = np.column_stack([np.sin(t), np.cos(t), np.ones_like(t)])
+    out = approximation_error(t, f * 1.01, f)
+    assert out["relative_rms_error"] == pytest.approx(0.01)
