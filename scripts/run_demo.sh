@@ -8,6 +8,9 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 scripts/bootstrap.sh
+# The colcon setup scripts read unset variables: source them without `set -u`.
+set +u
 # shellcheck source=/dev/null
 source scripts/env.sh
+set -u
 exec python scripts/run_scenario.py config/scenarios/paper_ellipse.yaml "$@"

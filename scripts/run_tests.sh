@@ -7,8 +7,11 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 scripts/bootstrap.sh
+# The colcon setup scripts read unset variables: source them without `set -u`.
+set +u
 # shellcheck source=/dev/null
 source scripts/env.sh
+set -u
 set +e
 python -m pytest "$@"
 status=$?
