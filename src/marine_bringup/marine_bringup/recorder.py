@@ -23,7 +23,6 @@ from typing import Any
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosgraph_msgs.msg import Clock as ClockMsg
@@ -31,7 +30,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from marine_bringup.bag import TOPICS, typestore
 from marine_common.ros.parameters import ConfigurationError, ParameterSet, ParamSpec, positive, text, vector
 from marine_common.ros.qos import control_qos
-from marine_common.ros.runtime import main_exit
+from marine_common.ros.runtime import main_exit, on_sim_time
 from marine_msgs.msg import ControllerState
 
 SPECS = [
@@ -58,10 +57,7 @@ def emit(event: str, **fields: Any) -> None:
 
 class RecorderNode(Node):
     def __init__(self, **kwargs: Any) -> None:
-        overrides = list(kwargs.pop("parameter_overrides", []))
-        if not any(p.name == "use_sim_time" for p in overrides):
-            overrides.append(Parameter("use_sim_time", value=True))
-        super().__init__("recorder", parameter_overrides=overrides, **kwargs)
+        super().__init__("recorder", **on_sim_time(kwargs))
         self.params = ParameterSet(self, SPECS)
         if not self.params["output"]:
             raise ConfigurationError("output: a bag directory is required")

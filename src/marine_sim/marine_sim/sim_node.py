@@ -275,11 +275,7 @@ class SimNode(Node):
         self._advance()
 
     def on_shutdown(self) -> None:
-        self.health.publish_final()
-        self.get_logger().info(
-            f"stopped at t = {self.plant.t:.3f} s after {self.plant.step_index} steps; "
-            f"rejected {dict(self.health.rejected)}, events {dict(self.health.events)}"
-        )
+        self.health.finish(f"stopped at t = {self.plant.t:.3f} s after {self.plant.step_index} steps")
 
 
 def main() -> None:

@@ -20,7 +20,6 @@ from geometry_msgs.msg import Wrench
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 
 from marine_common.frames import WORLD_FRAME
 from marine_common.ros.conversions import fill_wrench, ns_to_stamp, odometry_to_state, stamp_to_ns, wrench_to_array
@@ -37,7 +36,7 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.qos import control_qos
-from marine_common.ros.runtime import main_exit
+from marine_common.ros.runtime import main_exit, on_sim_time
 from marine_msgs.msg import AllocationStatus, ControllerState
 from ship_controller.controller import DEFAULT_PARAMETERS as DEFAULTS
 from ship_controller.controller import (
@@ -120,10 +119,7 @@ SPECS = [
 
 class ControllerNode(Node):
     def __init__(self, **kwargs: Any) -> None:
-        overrides = list(kwargs.pop("parameter_overrides", []))
-        if not any(p.name == "use_sim_time" for p in overrides):
-            overrides.append(Parameter("use_sim_time", value=True))
-        super().__init__("ship_controller", parameter_overrides=overrides, **kwargs)
+        super().__init__("ship_controller", **on_sim_time(kwargs))
         self.params = ParameterSet(self, SPECS)
         try:
             self._build(self.params.values)
@@ -272,8 +268,7 @@ class ControllerNode(Node):
         self._state_pub.publish(s)
 
     def on_shutdown(self) -> None:
-        self.health.publish_final()
-        self.get_logger().info(f"stopped; rejected {dict(self.health.rejected)}, events {dict(self.health.events)}")
+        self.health.finish()
 
 
 def main() -> None:

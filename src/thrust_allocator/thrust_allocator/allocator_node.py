@@ -13,7 +13,6 @@ from typing import Any
 import numpy as np
 from geometry_msgs.msg import Wrench
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.conversions import fill_wrench, wrench_to_array
@@ -31,7 +30,7 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.qos import control_qos
-from marine_common.ros.runtime import main_exit
+from marine_common.ros.runtime import main_exit, on_sim_time
 from marine_common.vessel import VesselError, default_vessel_path, load_vessel
 from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
 from thrust_allocator.allocator import ThrustAllocator
@@ -63,10 +62,7 @@ def _allocator(vessel, p: dict[str, Any]) -> ThrustAllocator:
 
 class AllocatorNode(Node):
     def __init__(self, **kwargs: Any) -> None:
-        overrides = list(kwargs.pop("parameter_overrides", []))
-        if not any(p.name == "use_sim_time" for p in overrides):
-            overrides.append(Parameter("use_sim_time", value=True))
-        super().__init__("thrust_allocator", parameter_overrides=overrides, **kwargs)
+        super().__init__("thrust_allocator", **on_sim_time(kwargs))
         self.params = ParameterSet(self, SPECS)
         try:
             self.vessel = load_vessel(self.params["vessel_file"] or default_vessel_path())
@@ -131,8 +127,7 @@ class AllocatorNode(Node):
         self._setpoints_pub.publish(sp)
 
     def on_shutdown(self) -> None:
-        self.health.publish_final()
-        self.get_logger().info(f"stopped; rejected {dict(self.health.rejected)}, events {dict(self.health.events)}")
+        self.health.finish()
 
 
 def main() -> None:

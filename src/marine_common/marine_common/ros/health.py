@@ -67,6 +67,11 @@ class NodeHealth:
         self.publish()
         self._pub.wait_for_all_acked(Duration(seconds=timeout_s))
 
+    def finish(self, summary: str = "stopped") -> None:
+        """At shutdown: the final /diagnostics (acknowledged) and one log line with the counts."""
+        self.publish_final()
+        self._node.get_logger().info(f"{summary}; rejected {dict(self.rejected)}, events {dict(self.events)}")
+
     def publish(self) -> None:
         status = DiagnosticStatus(
             level=DiagnosticStatus.WARN if self.rejected_total else DiagnosticStatus.OK,

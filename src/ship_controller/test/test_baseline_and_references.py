@@ -1,0 +1,34 @@
+"""The PID baseline and the other references, closed loop with the core plant (ideal actuators)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from marine_common.vessel import default_vessel_path, load_vessel
+from marine_sim.plant import Plant
+from ship_controller.controller import DEFAULT_PARAMETERS, ShipController, build_law, build_reference
+
+VESSEL = load_vessel(default_vessel_path())
+
+
+def run(law: str, reference: str, duration: float = 120.0) -> np.ndarray:
+    p = {**DEFAULT_PARAMETERS, "law": law, "reference": reference, "station_target": [1.0, -0.5, 0.5]}
+    controller = ShipController(build_law(p), build_reference(p))
+    plant = Plant(VESSEL)
+    errors = []
+    for _ in range(round(duration / 0.01) + 1):
+        step = controller.step(plant.t, plant.eta.copy(), plant.nu.copy(), None)
+        errors.append(math.hypot(step.output.eta_error[0], step.output.eta_error[1]))
+        plant.step(step.output.tau)
+    return np.array(errors)
+
+
+@pytest.mark.parametrize("reference", ["station_keeping", "waypoints", "ellipse"])
+def test_pid_baseline_converges_and_the_paper_law_is_better(reference):
+    pid, rbfnn = run("pid", reference), run("rbfnn", reference)
+    late = slice(8000, None)  # 80-120 s
+    rms_pid, rms_nn = (float(np.sqrt(np.mean(e[late] ** 2))) for e in (pid, rbfnn))
+    print(f"\n{reference}: RMS position error 80-120 s, PID {rms_pid * 1e3:.1f} mm, RBF-NN {rms_nn * 1e3:.2f} mm")
+    assert rms_pid < 0.1
+    assert rms_nn < 0.1 * rms_pid
