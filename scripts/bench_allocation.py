@@ -18,6 +18,7 @@ import argparse
 import json
 import sys
 import time
+import timeit
 from pathlib import Path
 
 import numpy as np
@@ -102,7 +103,10 @@ def main() -> int:
     args = parser.parse_args()
     vessel = load_vessel(default_vessel_path())
     weights = paper_weights(3)
-    report: dict = {"steps": args.steps, "slsqp_steps": args.slsqp_steps, "sequences": {}}
+    a = np.ones(6)
+    calibration = min(timeit.repeat(lambda: a @ a, number=20000, repeat=5)) / 20000 * 1e9
+    print(f"machine: a numpy dot of two 6-vectors takes {calibration:.0f} ns here (for comparing runs)")
+    report: dict = {"steps": args.steps, "slsqp_steps": args.slsqp_steps, "numpy_dot6_ns": calibration, "sequences": {}}
     for name, taus in sequences(args.steps).items():
         refs = [solve_reference(vessel, tau, weights.p_diag, weights.q_diag, weights.beta)[0] for tau in taus]
         rows = {}
