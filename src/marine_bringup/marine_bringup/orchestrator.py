@@ -281,7 +281,7 @@ class Orchestrator:
         import rclpy
         from rclpy.context import Context
 
-        os.environ["ROS_DOMAIN_ID"] = str(self._lock.domain_id)
+        # The domain goes to rclpy.init; the discovery range is only read from the environment.
         if self.options.localhost_only:
             os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
         context = Context()
