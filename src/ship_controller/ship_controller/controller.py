@@ -140,6 +140,10 @@ class ShipController:
         self.reference = reference
         self._t_last: float | None = None
 
+    def replace_parts(self, law: RbfnnBackstepping | NonlinearPid, reference: Reference) -> None:
+        """Swap the law and the reference (a run-time reconfiguration); the step timing carries on."""
+        self.law, self.reference = law, reference
+
     def step(self, t: float, eta: np.ndarray, nu: np.ndarray, tau_attainable: np.ndarray | None) -> ControllerStep:
         """One step at sim time t (s) with eta (NED), nu (body); t must not go backwards."""
         if self.reference.needs_start:

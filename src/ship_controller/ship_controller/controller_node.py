@@ -173,9 +173,7 @@ class ControllerNode(Node):
             law = build_law(p, network) if changed & {"law", *NETWORK_KEYS} else self.controller.law
             reference = build_reference(p) if changed & set(REFERENCE_KEYS) else self.controller.reference
             self.network = network if p["law"] == "rbfnn" else None
-            t_last = self.controller._t_last
-            self.controller = ShipController(law, reference)
-            self.controller._t_last = t_last
+            self.controller.replace_parts(law, reference)
         update_law(self.controller.law, p)
         if "allocation_wait_timeout" in changed:
             self._wait_timer.timer_period_ns = round(p["allocation_wait_timeout"] * 1e9)
