@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-_DOF = (("X (surge) [N]", "x [N]"), ("Y (sway) [N]", "y [N]"), ("N (yaw) [Nm]", "psi [Nm]"))
+_DOF_LABELS = ("X (surge) [N]", "Y (sway) [N]", "N (yaw) [Nm]")
 
 
 def _save(fig, path: Path) -> Path:
@@ -83,7 +83,7 @@ def fig_forces(a: dict[str, Any], path: Path, title: str) -> Path:
         ax.plot(a["state_t"], a["tau_commanded"][:, i], "C0", lw=1.0, label="commanded $\\tau$")
         if "applied_tau" in a:
             ax.plot(a["applied_t"], a["applied_tau"][:, i], "C2--", lw=0.9, label="applied $BU$")
-        ax.set_ylabel(_DOF[i][0])
+        ax.set_ylabel(_DOF_LABELS[i])
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper right")
     axes[-1].set_xlabel("t [s]")

@@ -76,7 +76,8 @@ class ThrusterBank:
         for i, thruster in enumerate(self.vessel.thrusters):
             u = forces_n[i]
             # Fast path: a valid command lies in one of its pieces (usually the one it used last).
-            order = (self.pieces[i], *range(len(thruster.regions)))
+            last = self.pieces[i]
+            order = (last, *(p for p in range(len(thruster.regions)) if p != last))
             inside = next((p for p in order if thruster.regions[p].constraint_violation(u) <= CLIP_TOLERANCE_N), None)
             if inside is not None:
                 self.commanded[i] = u
