@@ -30,7 +30,7 @@ class RosGraph:
         from rclpy.context import Context
 
         from marine_bringup.orchestrator import DomainLock
-        from marine_common.ros.executor import LeanExecutor
+        from marine_common.ros.executor import make_executor
 
         self._lock = DomainLock(None, TEST_DOMAINS)
         self.domain_id = self._lock.domain_id
@@ -38,7 +38,7 @@ class RosGraph:
         rclpy.init(
             context=self.context, domain_id=self.domain_id, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO
         )
-        self.executor = LeanExecutor(context=self.context)
+        self.executor = make_executor(os.environ.get("MARINE_TEST_EXECUTOR", "events"), context=self.context)
         self.nodes: list[Any] = []
         self._errors: list[BaseException] = []
         self._stop = threading.Event()

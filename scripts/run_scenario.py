@@ -2,13 +2,17 @@
 """Run a scenario through the three-node ROS 2 graph and leave a run folder.
 
     scripts/run_scenario.py SCENARIO.yaml [--out DIR] [--mode lockstep|realtime]
+                            [--runtime composed|processes] [--executor events|single_threaded]
                             [--duration S] [--domain-id N] [--no-plots]
 
 Needs the workspace environment (source scripts/env.sh). The run folder
 (default runs/<scenario>-<timestamp>/) holds bag/ (rosbag2, MCAP),
 metrics.json, plots/*.png, the scenario and parameter files used and each
 node's log. Exit status: 0 completed, 3 a node died, 4 the run stalled,
-5 start-up failed, 130 or 143 interrupted (SIGINT, SIGTERM).
+5 start-up failed, 130 or 143 stopped by SIGINT or SIGTERM (the bag and
+metrics.json hold the part that ran; make the figures with scripts/plot_run.py).
+``--runtime composed`` (default) runs the three nodes and the recorder in one
+process on one executor; ``processes`` gives each its own process.
 """
 
 from __future__ import annotations
@@ -24,6 +28,8 @@ def main() -> int:
     parser.add_argument("--out", type=Path, default=None, help="run folder (default runs/<scenario>-<time>/)")
     parser.add_argument("--mode", choices=("lockstep", "realtime"), default=None)
     parser.add_argument("--duration", type=float, default=None, help="sim seconds (overrides the scenario)")
+    parser.add_argument("--runtime", choices=("composed", "processes"), default="composed")
+    parser.add_argument("--executor", choices=("events", "single_threaded"), default="events")
     parser.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID (default: a free one)")
     parser.add_argument("--no-localhost-only", action="store_true", help="discover beyond this machine")
     parser.add_argument("--no-plots", action="store_true")
@@ -43,6 +49,8 @@ def main() -> int:
                 mode=args.mode,
                 duration=args.duration,
                 domain_id=args.domain_id,
+                runtime=args.runtime,
+                executor=args.executor,
                 localhost_only=not args.no_localhost_only,
                 plots=not args.no_plots,
             )

@@ -16,5 +16,10 @@ setup(
     maintainer_email="maintainers@marine-control.org",
     description="Orchestrator, MCAP recorder, bag reading, metrics and figures of the marine control graph.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["recorder = marine_bringup.recorder:main"]},
+    entry_points={
+        "console_scripts": [
+            "recorder = marine_bringup.recorder:main",
+            "graph_container = marine_bringup.container:main",
+        ]
+    },
 )

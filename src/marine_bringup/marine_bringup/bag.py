@@ -16,19 +16,12 @@ import numpy as np
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-# Every topic of the graph, with its type.
-TOPICS: dict[str, str] = {
-    "/clock": "rosgraph_msgs/msg/Clock",
-    "/odom": "nav_msgs/msg/Odometry",
-    "/applied_wrench": "geometry_msgs/msg/WrenchStamped",
-    "/tau": "geometry_msgs/msg/Wrench",
-    "/controller_state": "marine_msgs/msg/ControllerState",
-    "/allocation_status": "marine_msgs/msg/AllocationStatus",
-    "/thruster_setpoints": "marine_msgs/msg/ThrusterSetpoints",
-    "/diagnostics": "diagnostic_msgs/msg/DiagnosticArray",
-}
-# The control-loop topics, one message per step in lockstep (the "nothing lost" set).
-LOOP_TOPICS = tuple(t for t in TOPICS if t != "/diagnostics")
+from marine_common.ros import topics as graph_topics
+
+# Every topic of the graph with its type, and the control-loop topics (one message per
+# lockstep step: the "nothing lost" set), from the one registry.
+TOPICS: dict[str, str] = {t.name: t.type_name for t in graph_topics.TOPICS}
+LOOP_TOPICS = graph_topics.LOOP_TOPICS
 
 
 def marine_msgs_dir() -> Path:

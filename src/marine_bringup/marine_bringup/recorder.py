@@ -27,19 +27,32 @@ from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosgraph_msgs.msg import Clock as ClockMsg
 
-from marine_bringup.bag import TOPICS, typestore
-from marine_common.ros.parameters import ConfigurationError, ParameterSet, ParamSpec, positive, text, vector
-from marine_common.ros.qos import control_qos
+from marine_bringup.bag import typestore
+from marine_common.ros.parameters import (
+    ConfigurationError,
+    ParameterSet,
+    ParamSpec,
+    integer,
+    positive,
+    text,
+    vector,
+)
 from marine_common.ros.runtime import main_exit, on_sim_time
+from marine_common.ros.topics import BY_NAME, CLOCK, CONTROLLER_STATE, TOPICS
 from marine_msgs.msg import ControllerState
 
 SPECS = [
     ParamSpec("output", "", "Bag directory to create (must not exist)", text(), True),
     ParamSpec(
-        "topics", [f"{t}:{ty}" for t, ty in TOPICS.items()], "topic:type entries to record", vector(None, text()), True
+        "topics",
+        [f"{t.name}:{t.type_name}" for t in TOPICS],
+        "topic:type entries to record",
+        vector(None, text()),
+        True,
     ),
     ParamSpec("progress_period", 1.0, "Wall seconds between progress lines", positive()),
-    ParamSpec("drain_time", 0.5, "Wall seconds without messages that end the drain at shutdown", positive()),
+    ParamSpec("drain_time", 0.2, "Wall seconds without messages that end the drain at shutdown", positive()),
+    ParamSpec("queue_depth", 10000, "Subscription history depth (messages per topic)", integer(1)),
 ]
 
 
@@ -72,7 +85,7 @@ class RecorderNode(Node):
         self.writer.open()
         self.counts: dict[str, int] = {}
         self._subs = []
-        qos = control_qos(depth=10000)
+        depth = self.params["queue_depth"]
         for topic, msgtype in topics:
             try:
                 msg_class = message_class(msgtype)
@@ -80,6 +93,8 @@ class RecorderNode(Node):
                 raise ConfigurationError(f"topics: unknown type {msgtype!r} ({exc})") from None
             conn = self.writer.add_connection(topic, msgtype, typestore=store)
             self.counts[topic] = 0
+            known = BY_NAME.get(topic)
+            qos = (known or CLOCK).qos(depth)
             self._subs.append(self.create_subscription(msg_class, topic, self._writer_for(topic, conn), qos, raw=True))
         self._last_clock: bytes | None = None
         self._first_clock: tuple[bytes, float] | None = None  # (raw message, wall time received)
@@ -100,9 +115,9 @@ class RecorderNode(Node):
             writer.write(conn, clock.now().nanoseconds, data)
             counts[topic] += 1
             self._last_message = time.monotonic()
-            if topic == "/controller_state":
+            if topic == CONTROLLER_STATE.name:
                 self._last_state = data
-            elif topic == "/clock":
+            elif topic == CLOCK.name:
                 self._last_clock = data
                 self._last_clock_wall = self._last_message
                 if self._first_clock is None:
@@ -116,7 +131,9 @@ class RecorderNode(Node):
         return c.sec + c.nanosec * 1e-9
 
     def _check_ready(self) -> None:
-        if not self._ready and all(s.get_publisher_count() > 0 for s in self._subs if s.topic_name != "/diagnostics"):
+        if not self._ready and all(
+            s.get_publisher_count() > 0 for s in self._subs if BY_NAME.get(s.topic_name, CLOCK).per_step
+        ):
             self._ready = True
             emit("ready", topics=len(self._subs))
 

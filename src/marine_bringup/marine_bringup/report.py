@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -137,19 +138,28 @@ def summary_table(metrics: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def write_report(run_dir: Path, orchestrator: Any, code: int, reason: str, plots: bool = True) -> dict[str, Any]:
-    metrics, arrays = compute_metrics(run_dir / "bag", run_dir, orchestrator.recorder_closed)
-    metrics["run"] = {
-        "scenario": orchestrator.scenario.name,
-        "mode": orchestrator.scenario.mode,
-        "duration_s": orchestrator.scenario.duration,
-        "domain_id": orchestrator.domain_id,
-        "exit_code": code,
-        "result": reason,
-    }
+@dataclass(frozen=True)
+class RunRecord:
+    """What the orchestrator knows of a run that the bag does not hold."""
+
+    scenario: str
+    mode: str
+    duration_s: float
+    runtime: str
+    executor: str
+    domain_id: int | None
+    exit_code: int
+    result: str
+    recorder_closed: dict | None = None
+
+
+def write_report(run_dir: Path, record: RunRecord, plots: bool = True) -> dict[str, Any]:
+    """metrics.json (and the figures unless ``plots`` is false) of a run folder."""
+    metrics, arrays = compute_metrics(run_dir / "bag", run_dir, record.recorder_closed)
+    metrics["run"] = {k: v for k, v in asdict(record).items() if k != "recorder_closed"}
     (run_dir / "metrics.json").write_text(json.dumps(metrics, indent=2), encoding="utf-8")
     if plots:
         from marine_bringup.plots import write_figures
 
-        write_figures(arrays, run_dir / "plots", title=orchestrator.scenario.name)
+        write_figures(arrays, run_dir / "plots", title=record.scenario)
     return metrics

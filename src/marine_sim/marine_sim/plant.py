@@ -17,6 +17,8 @@ from marine_sim.disturbance import Disturbance, PaperDisturbance
 from marine_sim.dynamics import HullModel
 from marine_sim.integrator import rk4_step
 
+PAPER_INITIAL_POSE = (0.0, 0.0, math.pi / 3.0)  # eta0 (m, m, rad), paper section 4.1
+
 # A model ship beyond these is a numerical failure, not a manoeuvre.
 MAX_SPEED_M_S = 50.0
 MAX_YAW_RATE_RAD_S = 50.0
@@ -34,7 +36,7 @@ class Plant:
         vessel: Vessel,
         *,
         dt: float = 0.01,
-        eta0: np.ndarray = (0.0, 0.0, math.pi / 3.0),
+        eta0: np.ndarray = PAPER_INITIAL_POSE,
         nu0: np.ndarray = (0.0, 0.0, 0.0),
         disturbance: Disturbance | None = None,
         actuator_dynamics: ActuatorDynamics | None = None,

@@ -5,10 +5,9 @@ Also publishes /controller_state (marine_msgs/ControllerState) and listens to
 actually produce (anti-windup). Outputs are stamped with the sim time of the
 odometry they answer (the node runs on use_sim_time).
 
-Lockstep ordering: the answer to /odom at t_k needs the allocator's status
-for the command of t_{k-1}. When that status is not in yet, the odometry is
-held until it arrives or ``allocation_wait_timeout`` (wall s) passes; after a
-timeout the node stops waiting until statuses come back.
+Lockstep ordering (``allocation_sync.py``): the answer to /odom at t_k needs
+the allocator's status for the command of t_{k-1}; the odometry is held until
+it arrives or ``allocation_wait_timeout`` (wall s) passes.
 """
 
 from __future__ import annotations
@@ -35,9 +34,10 @@ from marine_common.ros.parameters import (
     positive,
     vector,
 )
-from marine_common.ros.qos import control_qos
 from marine_common.ros.runtime import main_exit, on_sim_time
+from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU
 from marine_msgs.msg import AllocationStatus, ControllerState
+from ship_controller.allocation_sync import AllocationSync, Measurement
 from ship_controller.controller import DEFAULT_PARAMETERS as DEFAULTS
 from ship_controller.controller import (
     LAWS,
@@ -127,25 +127,19 @@ class ControllerNode(Node):
             raise ConfigurationError(str(exc)) from None
         self.params.on_change = self._on_params
         self.health = NodeHealth(self)
-        qos = control_qos()
-        self._tau_pub = self.health.publisher(Wrench, "/tau", qos)
-        self._state_pub = self.health.publisher(ControllerState, "/controller_state", qos)
+        self._tau_pub = self.health.publisher(TAU)
+        self._state_pub = self.health.publisher(CONTROLLER_STATE)
         # Status first: when both are ready at once, the status is taken first.
-        self.create_subscription(AllocationStatus, "/allocation_status", self._on_status, qos)
-        self.create_subscription(Odometry, "/odom", self._on_odom, qos)
+        self.create_subscription(AllocationStatus, ALLOCATION_STATUS.name, self._on_status, ALLOCATION_STATUS.qos())
+        self.create_subscription(Odometry, ODOM.name, self._on_odom, ODOM.qos())
         self._wait_timer = self.create_timer(
             self.params["allocation_wait_timeout"],
             self._on_wait_timeout,
             clock=Clock(clock_type=ClockType.STEADY_TIME),
             autostart=False,
         )
+        self.sync = AllocationSync(self.params["anti_windup"])
         self._last_odom_ns: int | None = None
-        self._last_tau_ns: int | None = None  # stamp of the last published /tau
-        # The allocator's latest answer: (stamp ns, tau_achieved). It answers the last /tau when its
-        # stamp is not older than that /tau (equal in lockstep; in real time it may be later).
-        self._status: tuple[int, np.ndarray] | None = None
-        self._pending: tuple[int, np.ndarray, np.ndarray] | None = None
-        self._waiting_enabled = True
         self._state = ControllerState()
         self._state.header.frame_id = WORLD_FRAME
         self._tau = Wrench()
@@ -175,6 +169,7 @@ class ControllerNode(Node):
             self.network = network if p["law"] == "rbfnn" else None
             self.controller.replace_parts(law, reference)
         update_law(self.controller.law, p)
+        self.sync.needed = p["anti_windup"]
         if "allocation_wait_timeout" in changed:
             self._wait_timer.timer_period_ns = round(p["allocation_wait_timeout"] * 1e9)
 
@@ -184,14 +179,12 @@ class ControllerNode(Node):
         if not np.all(np.isfinite(achieved)):
             self.health.reject("allocation_status", "non-finite tau_achieved")
             return
-        stamp = stamp_to_ns(msg.header.stamp)
-        self._status = (stamp, achieved)
-        if not self._waiting_enabled:
-            self._waiting_enabled = True
+        ready, back = self.sync.on_status(stamp_to_ns(msg.header.stamp), achieved)
+        if back:
             self.get_logger().info("allocation statuses are back")
-        if self._pending is not None and self._answered():
+        if ready is not None:
             self._wait_timer.cancel()
-            self._process(*self._pending)
+            self._process(ready)
 
     def _on_odom(self, msg: Odometry) -> None:
         stamp = stamp_to_ns(msg.header.stamp)
@@ -205,38 +198,33 @@ class ControllerNode(Node):
         except ValueError as exc:
             self.health.reject("odometry", str(exc))
             return
-        if self._pending is not None:
-            # A newer measurement supersedes the held one.
+        self._last_odom_ns = stamp
+        ready, superseded = self.sync.on_measurement(Measurement(stamp, eta, nu))
+        if superseded:
             self._wait_timer.cancel()
             self.health.event("superseded_odometry")
-        self._last_odom_ns = stamp
-        needs_status = self._last_tau_ns is not None and not self._answered()
-        if needs_status and self._waiting_enabled and self.params["anti_windup"]:
-            self._pending = (stamp, eta, nu)
+        if ready is None:
             self._wait_timer.reset()
-            return
-        self._process(stamp, eta, nu)
-
-    def _answered(self) -> bool:
-        return self._status is not None and self._last_tau_ns is not None and self._status[0] >= self._last_tau_ns
+        else:
+            self._process(ready)
 
     def _on_wait_timeout(self) -> None:
         self._wait_timer.cancel()
-        if self._pending is None:
+        held = self.sync.on_timeout()
+        if held is None:
             return
-        self._waiting_enabled = False
         self.health.event(
             "missing_allocation_status",
-            f"no allocation status for t = {self._last_tau_ns / 1e9:.3f} s within "
+            f"no allocation status for t = {self.sync.last_command_ns / 1e9:.3f} s within "
             f"{self.params['allocation_wait_timeout']} s: using the force box only until statuses return",
         )
-        self._process(*self._pending)
+        self._process(held)
 
     # --- the step ---------------------------------------------------------------
-    def _process(self, stamp: int, eta: np.ndarray, nu: np.ndarray) -> None:
-        self._pending = None
-        attainable = self._status[1] if self._answered() else None
-        step = self.controller.step(stamp / 1e9, eta, nu, attainable)
+    def _process(self, m: Measurement) -> None:
+        stamp, eta = m.stamp_ns, m.eta
+        attainable = self.sync.attainable()
+        step = self.controller.step(stamp / 1e9, eta, m.nu, attainable)
         out = step.output
         if not np.all(np.isfinite(out.tau)):
             # Never publish a non-finite command: restart the law from zero weights.
@@ -245,7 +233,7 @@ class ControllerNode(Node):
             out.tau = np.zeros(3)
         fill_wrench(self._tau, out.tau)
         self._tau_pub.publish(self._tau)
-        self._last_tau_ns = stamp
+        self.sync.commanded(stamp)
         s = self._state
         s.header.stamp = ns_to_stamp(stamp)
         s.law = self.controller.law.law

@@ -29,8 +29,8 @@ from marine_common.ros.parameters import (
     text,
     vector,
 )
-from marine_common.ros.qos import control_qos
 from marine_common.ros.runtime import main_exit, on_sim_time
+from marine_common.ros.topics import ALLOCATION_STATUS, TAU, THRUSTER_SETPOINTS
 from marine_common.vessel import VesselError, default_vessel_path, load_vessel
 from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
 from thrust_allocator.allocator import ThrustAllocator
@@ -71,10 +71,9 @@ class AllocatorNode(Node):
             raise ConfigurationError(str(exc)) from None
         self.params.on_change = self._on_params
         self.health = NodeHealth(self)
-        qos = control_qos()
-        self._status_pub = self.health.publisher(AllocationStatus, "/allocation_status", qos)
-        self._setpoints_pub = self.health.publisher(ThrusterSetpoints, "/thruster_setpoints", qos)
-        self.create_subscription(Wrench, "/tau", self._on_tau, qos)
+        self._status_pub = self.health.publisher(ALLOCATION_STATUS)
+        self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
+        self.create_subscription(Wrench, TAU.name, self._on_tau, TAU.qos())
         self._setpoints = ThrusterSetpoints()
         self._setpoints.header.frame_id = BODY_FRAME
         self._setpoints.thrusters = [ThrusterSetpoint() for _ in self.vessel.thrusters]

@@ -15,9 +15,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
-from marine_common.ros.qos import diagnostics_qos
-
-DIAGNOSTICS_TOPIC = "/diagnostics"
+from marine_common.ros.topics import DIAGNOSTICS, Topic
 
 
 class NodeHealth:
@@ -30,7 +28,7 @@ class NodeHealth:
         self.rejected: Counter[str] = Counter()
         self.events: Counter[str] = Counter()
         self.published: Counter[str] = Counter()  # topic -> messages published
-        self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, diagnostics_qos())
+        self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS.qos())
         self._timer = node.create_timer(period_s, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     @property
@@ -56,9 +54,10 @@ class NodeHealth:
         if message is not None and not self._throttled("event:" + kind):
             self._node.get_logger().warning(f"{message} ({self.events[kind]} so far)")
 
-    def publisher(self, msg_type, topic: str, qos) -> CountingPublisher:
-        """A publisher whose messages are counted in ``published`` under ``topic``."""
-        return CountingPublisher(self._node.create_publisher(msg_type, topic, qos), topic, self.published)
+    def publisher(self, topic: Topic) -> CountingPublisher:
+        """A publisher of ``topic`` (registry type and QoS) whose messages are counted in ``published``."""
+        publisher = self._node.create_publisher(topic.msg_class(), topic.name, topic.qos())
+        return CountingPublisher(publisher, topic.name, self.published)
 
     def publish_final(self, timeout_s: float = 1.0) -> None:
         """Publish the counters once more and wait (bounded) until every reader has them."""

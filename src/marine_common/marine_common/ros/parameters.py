@@ -136,9 +136,10 @@ def text() -> Check:
 
 EXECUTOR_SPEC = ParamSpec(
     "executor",
-    "lean",
-    "Executor of the node's process: lean (cached wait set) or single_threaded (rclpy's)",
-    one_of("lean", "single_threaded"),
+    "events",
+    "Executor of the node's own process: events (rclpy EventsExecutor) or single_threaded; "
+    "a composed graph has one executor for all its nodes, chosen by the container",
+    one_of("events", "single_threaded"),
     read_only=True,
 )
 

@@ -1,6 +1,9 @@
-"""Process entry point shared by the nodes: init, spin, clean exit.
+"""Process entry points shared by the nodes: init, spin, clean exit.
 
-* SIGINT and SIGTERM stop the spin loop; the node's ``drain(executor)`` (if
+One process runs one node (``run_node``, the console scripts) or several on
+one executor (``run_nodes``, the composed graph). In both:
+
+* SIGINT and SIGTERM stop the spin loop; each node's ``drain(executor)`` (if
   any, e.g. the recorder taking what is queued) and ``on_shutdown`` (final
   /diagnostics) then run, and the process exits 0.
 * An invalid configuration exits 2 with the reasons in the log.
@@ -12,10 +15,11 @@ from __future__ import annotations
 
 import signal
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.logging import get_logger
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -24,6 +28,10 @@ from marine_common.ros.executor import make_executor
 from marine_common.ros.parameters import ConfigurationError
 
 EXIT_OK, EXIT_FATAL, EXIT_CONFIG = 0, 1, 2
+# Wall seconds one spin_once may block: bounds how long a signal waits to be noticed.
+SPIN_SLICE_S = 0.1
+
+NodeFactory = Callable[..., Node]  # called with context=..., returns the node
 
 
 def on_sim_time(kwargs: dict) -> dict:
@@ -40,8 +48,26 @@ class NodeFatalError(RuntimeError):
     """The node cannot go on; the process exits non-zero with this reason."""
 
 
-def run_node(factory: Callable[[], Node], name: str, args: list[str] | None = None) -> int:
-    """Create the node with ``factory`` and spin it until a signal or a fatal error."""
+def spin_until_stopped(executor: Executor, stop: Callable[[], bool], context: Any = None) -> None:
+    """Spin in slices until ``stop()`` or the context shuts down (see ``executor.py`` for why slices)."""
+    ok = (lambda: context.ok()) if context is not None else rclpy.ok
+    try:
+        while not stop() and ok():
+            executor.spin_once(timeout_sec=SPIN_SLICE_S)
+    except ExternalShutdownException:
+        pass
+
+
+def run_nodes(
+    factories: Sequence[tuple[str, NodeFactory]],
+    name: str,
+    args: list[str] | None = None,
+    executor_kind: str | None = None,
+) -> int:
+    """Create each node with its factory and spin them all on one executor until a signal or a fatal error.
+
+    ``executor_kind`` None: the first node's ``executor`` parameter.
+    """
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     stop: list[int] = []
 
@@ -51,35 +77,37 @@ def run_node(factory: Callable[[], Node], name: str, args: list[str] | None = No
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     logger = get_logger(name)
     code = EXIT_OK
-    node = None
+    nodes: list[Node] = []
     try:
+        for node_name, factory in factories:
+            try:
+                nodes.append(factory())
+            except ConfigurationError as exc:
+                logger.error(f"{node_name} not started: {exc}")
+                print(f"{node_name}: not started: {exc}", file=sys.stderr, flush=True)
+                return EXIT_CONFIG
+        kind = executor_kind or nodes[0].get_parameter("executor").value
+        executor = make_executor(kind)
+        for node in nodes:
+            executor.add_node(node)
         try:
-            node = factory()
-        except ConfigurationError as exc:
-            logger.error(f"not started: {exc}")
-            return EXIT_CONFIG
-        executor = make_executor(node.get_parameter("executor").value)
-        executor.add_node(node)
-        try:
-            # The timeout bounds how long a signal waits to be noticed.
-            while not stop and rclpy.ok():
-                executor.spin_once(timeout_sec=0.1)
+            spin_until_stopped(executor, lambda: bool(stop))
         except NodeFatalError as exc:
             logger.fatal(f"stopping: {exc}")
             code = EXIT_FATAL
-        except ExternalShutdownException:
-            pass
         if stop:
             logger.info(f"{signal.Signals(stop[0]).name} received, shutting down")
-        drain = getattr(node, "drain", None)
-        if drain is not None:
-            drain(executor)
-        on_shutdown = getattr(node, "on_shutdown", None)
-        if on_shutdown is not None:
-            on_shutdown()
+        # Nodes that make data stop first, then those that keep it (the recorder drains last).
+        for node in sorted(nodes, key=lambda n: getattr(n, "drain", None) is not None):
+            drain = getattr(node, "drain", None)
+            if drain is not None:
+                drain(executor)
+            on_shutdown = getattr(node, "on_shutdown", None)
+            if on_shutdown is not None:
+                on_shutdown()
         executor.shutdown(timeout_sec=1.0)
     finally:
-        if node is not None:
+        for node in nodes:
             node.destroy_node()
         rclpy.try_shutdown()
         for sig, handler in previous.items():
@@ -87,6 +115,11 @@ def run_node(factory: Callable[[], Node], name: str, args: list[str] | None = No
     return code
 
 
-def main_exit(factory: Callable[[], Node], name: str) -> None:
+def run_node(factory: NodeFactory, name: str, args: list[str] | None = None) -> int:
+    """One node in this process (see :func:`run_nodes`)."""
+    return run_nodes([(name, factory)], name, args)
+
+
+def main_exit(factory: NodeFactory, name: str) -> None:
     """``sys.exit(run_node(...))`` for console-script entry points."""
     sys.exit(run_node(factory, name, sys.argv))

@@ -1,0 +1,123 @@
+"""Following a run: the recorder's events, progress on the console, dead children, stalls."""
+
+from __future__ import annotations
+
+import json
+import sys
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import IO, Any
+
+
+@dataclass
+class RecorderEvents:
+    """The recorder's JSON lines (``ready``, ``progress``, ``closed``), read on a thread of their own."""
+
+    events: list[dict] = field(default_factory=list)
+    progress: dict[str, Any] = field(default_factory=dict)
+    closed: dict | None = None
+    _thread: threading.Thread | None = None
+
+    def follow(self, stream: IO[str]) -> None:
+        self._thread = threading.Thread(target=self._read, args=(stream,), daemon=True)
+        self._thread.start()
+
+    def _read(self, stream: IO[str]) -> None:
+        try:
+            for line in stream:
+                try:
+                    event = json.loads(line)
+                except json.JSONDecodeError:
+                    continue
+                if not isinstance(event, dict):
+                    continue
+                self.events.append(event)
+                if event.get("event") == "progress":
+                    self.progress = event
+                elif event.get("event") == "closed":
+                    self.closed = event
+        except (OSError, ValueError):
+            pass  # the stream was closed under us
+
+    @property
+    def ready(self) -> bool:
+        return any(e.get("event") == "ready" for e in self.events)
+
+    @property
+    def sim_time(self) -> float:
+        return self.progress.get("t") or 0.0
+
+    def join(self, timeout: float) -> None:
+        if self._thread is not None:
+            self._thread.join(timeout=timeout)
+
+
+class ProgressLine:
+    """One line of progress: rewritten in place on a terminal, every 10 s into a log otherwise."""
+
+    def __init__(self, duration_s: float, quiet: bool) -> None:
+        self.duration_s = duration_s
+        self.quiet = quiet
+        self._tty = sys.stdout.isatty()
+        self._last = 0.0
+
+    def show(self, progress: dict[str, Any], wall_s: float, final: bool = False) -> None:
+        if self.quiet or not progress:
+            return
+        now = time.monotonic()
+        if not final and now - self._last < (0.5 if self._tty else 10.0):
+            return
+        self._last = now
+        t = progress.get("t") or 0.0
+        err = progress.get("position_error")
+        line = (
+            f"t = {t:7.2f} / {self.duration_s:.1f} s   RTF {t / wall_s if wall_s > 0 else 0:5.2f}   "
+            f"position error {err * 1000 if err is not None else float('nan'):9.2f} mm"
+        )
+        if self._tty:
+            print("\r" + line, end="\n" if final else "", flush=True)
+        else:
+            print(f"[run_scenario] {line}", flush=True)
+
+
+@dataclass
+class Outcome:
+    kind: str  # "completed", "signal", "node_failed", "stalled"
+    reason: str
+    failed: str | None = None
+
+
+def watch(
+    events: RecorderEvents,
+    duration_s: float,
+    stall_timeout_s: float,
+    stop_signal: Callable[[], int | None],
+    dead_child: Callable[[], tuple[str, int] | None],
+    line: ProgressLine,
+    on_progress: Callable[[dict], None] | None = None,
+) -> Outcome:
+    """Until the run completes, a child dies, sim time stalls or a signal arrives."""
+    import signal
+
+    started = time.monotonic()
+    last_t, last_change = -1.0, started
+    while True:
+        if (sig := stop_signal()) is not None:
+            return Outcome("signal", f"{signal.Signals(sig).name} received")
+        if (dead := dead_child()) is not None:
+            return Outcome("node_failed", f"{dead[0]} exited with code {dead[1]} during the run", dead[0])
+        t = events.sim_time
+        now = time.monotonic()
+        if t > last_t:
+            last_t, last_change = t, now
+        elif now - last_change > stall_timeout_s:
+            return Outcome("stalled", f"sim time stalled at {t:.3f} s for {stall_timeout_s:.0f} s")
+        if t >= duration_s - 1e-6:
+            line.show(events.progress, now - started, final=True)
+            return Outcome("completed", "completed")
+        if on_progress is not None:
+            on_progress(events.progress)
+        line.show(events.progress, now - started)
+        time.sleep(0.02)

@@ -1,0 +1,144 @@
+"""Starting and stopping the graph's processes: one per node, or one composed container.
+
+``processes`` runtime: each node and the recorder from its installed
+executable, in a process (and process group) of its own; a node that dies
+takes nothing else down. ``composed`` runtime: one ``graph_container``
+process holding the three nodes and the recorder on one executor (see
+``container.py``). In both, the recorder's JSON events arrive on the stdout
+of the process that holds it.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import signal
+import subprocess
+from pathlib import Path
+
+from marine_bringup.run_folder import RECORDER, RunFolder
+from marine_bringup.scenario import EXECUTABLES, NODES
+
+RUNTIMES = ("composed", "processes")
+COMPOSED = "graph"  # name of the composed container's process
+BRINGUP = "marine_bringup"
+
+
+def _die_with_parent() -> None:
+    """In the child: get SIGTERM if the orchestrator dies (Linux), and a process group of its own."""
+    os.setsid()
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+def executable(package: str, name: str) -> Path:
+    from ament_index_python.packages import PackageNotFoundError, get_package_prefix
+
+    try:
+        path = Path(get_package_prefix(package)) / "lib" / package / name
+    except PackageNotFoundError:
+        raise RuntimeError(
+            f"package {package} is not installed in this environment: run scripts/bootstrap.sh and "
+            "source scripts/env.sh"
+        ) from None
+    if not os.access(path, os.X_OK):
+        raise RuntimeError(f"{path} is missing or not executable: rebuild with colcon build")
+    return path
+
+
+class Child:
+    """One process of the graph, with its log file."""
+
+    def __init__(self, name: str, argv: list[str], env: dict[str, str], log_path: Path, pipe_stdout: bool) -> None:
+        self.name = name
+        self.log_path = log_path
+        self._log = open(log_path, "w", encoding="utf-8")
+        self.proc = subprocess.Popen(
+            argv,
+            env=env,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.PIPE if pipe_stdout else self._log,
+            stderr=self._log,
+            preexec_fn=_die_with_parent,
+            text=True,
+            bufsize=1,
+        )
+
+    def alive(self) -> bool:
+        return self.proc.poll() is None
+
+    def signal(self, sig: int = signal.SIGINT) -> None:
+        if self.alive():
+            try:
+                os.killpg(self.proc.pid, sig)
+            except ProcessLookupError:
+                pass
+
+    def wait(self, timeout: float) -> bool:
+        try:
+            self.proc.wait(timeout=max(timeout, 0.0))
+            return True
+        except subprocess.TimeoutExpired:
+            return False
+
+    def close(self) -> None:
+        if self.proc.stdout is not None:
+            self.proc.stdout.close()
+        self._log.close()
+
+
+def _params_args(files: list[Path]) -> list[str]:
+    return [a for f in files for a in ("--params-file", str(f))]
+
+
+def start_graph(
+    runtime: str, folder: RunFolder, files: dict[str, list[Path]], env: dict[str, str], executor: str
+) -> dict[str, Child]:
+    """Start the graph; returns {process name: child}, the one holding the recorder first."""
+    if runtime == "composed":
+        argv = [
+            str(executable(BRINGUP, "graph_container")),
+            "--executor",
+            executor,
+            RECORDER + ":" + ",".join(str(f) for f in files[RECORDER]),
+        ]
+        argv += [node + ":" + ",".join(str(f) for f in files[node]) for node in NODES]
+        return {COMPOSED: Child(COMPOSED, argv, env, folder.log(COMPOSED), True)}
+    if runtime != "processes":
+        raise ValueError(f"unknown runtime {runtime!r} ({', '.join(RUNTIMES)})")
+    children = {}
+    recorder = [str(executable(BRINGUP, RECORDER)), "--ros-args", *_params_args(files[RECORDER])]
+    children[RECORDER] = Child(RECORDER, recorder, env, folder.log(RECORDER), True)
+    for node in NODES:
+        argv = [str(executable(node, EXECUTABLES[node])), "--ros-args", *_params_args(files[node])]
+        argv += ["-p", f"executor:={executor}"]
+        children[node] = Child(node, argv, env, folder.log(node), False)
+    return children
+
+
+def stop_graph(children: dict[str, Child], budget_s: float = 1.5) -> list[str]:
+    """SIGINT the nodes first (time stops), then the recorder (drain, close); SIGKILL what is left
+    when ``budget_s`` runs out. Returns the names of the processes that had to be killed."""
+    import time
+
+    deadline = time.monotonic() + budget_s
+    killed = []
+    recorder = children.get(RECORDER)
+    nodes = [c for n, c in children.items() if n != RECORDER]
+    for child in nodes:
+        child.signal(signal.SIGINT)
+    node_deadline = deadline - (0.6 * budget_s if recorder is not None else 0.0)
+    for child in nodes:
+        if not child.wait(node_deadline - time.monotonic()):
+            child.signal(signal.SIGKILL)
+            child.wait(0.3)
+            killed.append(child.name)
+    if recorder is not None:
+        recorder.signal(signal.SIGINT)
+        if not recorder.wait(deadline - time.monotonic()):
+            recorder.signal(signal.SIGKILL)
+            recorder.wait(0.3)
+            killed.append(recorder.name)
+    return killed

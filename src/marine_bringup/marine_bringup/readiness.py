@@ -1,0 +1,85 @@
+"""Waiting until the graph is complete on its domain, then starting time (/marine_sim/start)."""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable
+
+from marine_bringup.run_folder import RECORDER
+from marine_common.ros.topics import GRAPH_NODES, TOPICS
+
+ORCHESTRATOR_NODE = "run_scenario"
+
+
+def missing_on_graph(node) -> str | None:
+    """What is not yet on the graph (a node, a publisher, a subscriber), or None."""
+    names = set(node.get_node_names())
+    for wanted in (*GRAPH_NODES, RECORDER):
+        if wanted not in names:
+            return f"node {wanted}"
+    for topic in TOPICS:
+        have_pubs = {i.node_name for i in node.get_publishers_info_by_topic(topic.name)}
+        have_subs = {i.node_name for i in node.get_subscriptions_info_by_topic(topic.name)}
+        if missing := set(topic.publishers) - have_pubs:
+            return f"publishers of {topic.name}: {sorted(missing)}"
+        if missing := {*topic.subscribers, RECORDER} - have_subs:
+            return f"subscribers of {topic.name}: {sorted(missing)}"
+    return None
+
+
+def start_when_ready(
+    domain_id: int,
+    localhost_only: bool,
+    deadline: float,
+    problem: Callable[[], str | None],
+    recorder_ready: Callable[[], bool],
+) -> tuple[str | None, str]:
+    """Wait for the whole graph and the recorder's matches, then call /marine_sim/start.
+
+    ``problem()`` names a reason to give up early (a dead child, a signal). Returns
+    (None, the start service's message) or (what went wrong, "").
+    """
+    import rclpy
+    from rclpy.context import Context
+
+    # The domain goes to rclpy.init; the discovery range is only read from the environment.
+    if localhost_only:
+        os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    context = Context()
+    rclpy.init(context=context, domain_id=domain_id, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    missing = "the graph"
+    try:
+        node = rclpy.create_node(ORCHESTRATOR_NODE, context=context, start_parameter_services=False)
+        try:
+            while time.monotonic() < deadline:
+                if (reason := problem()) is not None:
+                    return reason, ""
+                missing = missing_on_graph(node)
+                if missing is None and recorder_ready():
+                    time.sleep(0.2)  # let the last matches settle on every side
+                    return _call_start(node, context, deadline)
+                if missing is None:
+                    missing = "the recorder's matches"
+                time.sleep(0.05)
+            return f"start-up timed out waiting for {missing}", ""
+        finally:
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+
+
+def _call_start(node, context, deadline: float) -> tuple[str | None, str]:
+    import rclpy
+    from std_srvs.srv import Trigger
+
+    client = node.create_client(Trigger, "/marine_sim/start")
+    if not client.wait_for_service(timeout_sec=max(1.0, deadline - time.monotonic())):
+        return "the /marine_sim/start service did not appear", ""
+    future = client.call_async(Trigger.Request())
+    executor = rclpy.executors.SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    executor.spin_until_future_complete(future, timeout_sec=10.0)
+    if not future.done() or not future.result().success:
+        return f"/marine_sim/start failed: {future.result().message if future.done() else 'no answer'}", ""
+    return None, future.result().message

@@ -1,0 +1,59 @@
+"""The graph's topics: one registry of name, type, QoS and who publishes and subscribes.
+
+The nodes create their publishers and subscriptions from it, the recorder
+records every entry, the orchestrator waits for its publishers and
+subscribers before time starts, and the bag reader decodes by it.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+
+from rclpy.qos import QoSProfile
+
+from marine_common.ros.qos import control_qos, diagnostics_qos
+
+SIM, CONTROLLER, ALLOCATOR = "marine_sim", "ship_controller", "thrust_allocator"
+GRAPH_NODES = (SIM, CONTROLLER, ALLOCATOR)
+
+
+@dataclass(frozen=True)
+class Topic:
+    name: str
+    type_name: str  # "pkg/msg/Type"
+    publishers: tuple[str, ...]  # graph nodes that publish it
+    subscribers: tuple[str, ...]  # graph nodes that subscribe to it (the recorder takes every topic)
+    per_step: bool = True  # one message per lockstep step: the "nothing lost" set
+
+    def msg_class(self) -> type:
+        package, _, name = self.type_name.split("/")
+        return getattr(importlib.import_module(f"{package}.msg"), name)
+
+    def qos(self, depth: int | None = None) -> QoSProfile:
+        if not self.per_step:
+            return diagnostics_qos() if depth is None else control_qos(depth)
+        return control_qos() if depth is None else control_qos(depth)
+
+
+CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", (SIM,), (CONTROLLER, ALLOCATOR))
+ODOM = Topic("/odom", "nav_msgs/msg/Odometry", (SIM,), (CONTROLLER,))
+APPLIED_WRENCH = Topic("/applied_wrench", "geometry_msgs/msg/WrenchStamped", (SIM,), ())
+TAU = Topic("/tau", "geometry_msgs/msg/Wrench", (CONTROLLER,), (ALLOCATOR,))
+CONTROLLER_STATE = Topic("/controller_state", "marine_msgs/msg/ControllerState", (CONTROLLER,), ())
+ALLOCATION_STATUS = Topic("/allocation_status", "marine_msgs/msg/AllocationStatus", (ALLOCATOR,), (CONTROLLER,))
+THRUSTER_SETPOINTS = Topic("/thruster_setpoints", "marine_msgs/msg/ThrusterSetpoints", (ALLOCATOR,), (SIM,))
+DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", GRAPH_NODES, (), per_step=False)
+
+TOPICS: tuple[Topic, ...] = (
+    CLOCK,
+    ODOM,
+    APPLIED_WRENCH,
+    TAU,
+    CONTROLLER_STATE,
+    ALLOCATION_STATUS,
+    THRUSTER_SETPOINTS,
+    DIAGNOSTICS,
+)
+BY_NAME = {t.name: t for t in TOPICS}
+LOOP_TOPICS = tuple(t.name for t in TOPICS if t.per_step)

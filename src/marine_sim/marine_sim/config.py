@@ -1,0 +1,63 @@
+"""marine_sim's configuration: every parameter with its default, written once.
+
+The node declares its ROS parameters from :class:`SimConfig`'s defaults,
+``config/marine_sim.yaml`` repeats them for users (a test checks that they
+agree), and :func:`build_plant` makes the plant from a config, in the node
+and in the compute-only loop alike.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+
+from marine_common.vessel import Vessel, default_vessel_path, load_vessel
+from marine_sim.actuators import ActuatorDynamics
+from marine_sim.disturbance import make_disturbance
+from marine_sim.plant import PAPER_INITIAL_POSE, Plant
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    vessel_file: str = ""  # vessel description YAML; empty: marine_common's Cybership II
+    dt: float = 0.01  # s, fixed-step RK4
+    mode: str = "lockstep"  # lockstep | realtime
+    real_time_factor: float = 1.0  # realtime mode: sim s per wall s
+    autostart: bool = True  # false: wait for ~/start
+    duration: float = 0.0  # s of sim time; 0: run until stopped
+    lockstep_timeout: float = 2.0  # wall s to wait for the answer to a step
+    lockstep_degraded_timeout: float = 0.01  # wall s per step after a missed answer
+    command_timeout: float = 0.5  # sim s after which a command is stale: zero thrust
+    initial_pose: tuple[float, float, float] = PAPER_INITIAL_POSE  # eta0 [x, y, psi] (m, m, rad), NED
+    initial_velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)  # nu0 [u, v, r] (m/s, m/s, rad/s)
+    disturbance: str = "paper"  # paper (section 4.1) | none | constant
+    disturbance_constant: tuple[float, float, float] = (0.0, 0.0, 0.0)  # Delta [X, Y, N] (N, N, Nm)
+    actuator_time_constant: float = 0.0  # s; 0: no thruster lag (the paper has none)
+    actuator_force_rate: float = 0.0  # N/s; 0: no limit
+    actuator_angle_rate: float = 0.0  # deg/s; 0: no limit
+
+    @classmethod
+    def from_mapping(cls, values: dict[str, Any]) -> SimConfig:
+        """The config of a parameter mapping (unknown keys ignored, missing ones defaulted)."""
+        names = {f.name for f in fields(cls)}
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items() if k in names})
+
+
+def load_config_vessel(config: SimConfig) -> Vessel:
+    return load_vessel(config.vessel_file or default_vessel_path())
+
+
+def build_plant(config: SimConfig, vessel: Vessel) -> Plant:
+    """The plant of ``config`` (raises ValueError with a reason)."""
+    return Plant(
+        vessel,
+        dt=config.dt,
+        eta0=np.array(config.initial_pose),
+        nu0=np.array(config.initial_velocity),
+        disturbance=make_disturbance(config.disturbance, np.array(config.disturbance_constant)),
+        actuator_dynamics=ActuatorDynamics(
+            config.actuator_time_constant, config.actuator_force_rate, config.actuator_angle_rate
+        ),
+    )

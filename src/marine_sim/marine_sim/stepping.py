@@ -1,0 +1,112 @@
+"""When the plant steps: the lockstep handshake and the staleness watchdog (no ROS here).
+
+Lockstep (DESIGN.md, "Time"): the plant publishes the state of step k and
+waits, bounded in wall time, for the thruster command stamped with exactly
+t_k; that command, and only that one, advances the plant. When the wait
+runs out, the plant steps on with the command in force and waits only
+briefly per step (degraded) until answers come back. The node owns the
+timers and the messages; this module decides.
+
+Staleness: a command older than ``command_timeout`` sim seconds gives zero
+thrust until a fresh one arrives, in both modes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+
+class Wait(Enum):
+    NORMAL = "normal"  # lockstep_timeout
+    DEGRADED = "degraded"  # lockstep_degraded_timeout
+
+
+@dataclass(frozen=True)
+class CommandDecision:
+    """What to do with a thruster command stamped ``stamp_ns`` at sim time ``now_ns``."""
+
+    accept: bool  # apply it to the plant
+    advance: bool  # it answers the step being waited for: integrate now
+    reject: str | None = None  # why it was rejected (an input error)
+    ignored: bool = False  # older than the command in force (reordered delivery), not an error
+    answers_back: bool = False  # the first answer after a degraded stretch
+
+
+class LockstepGate:
+    """The lockstep handshake of one run. ``lockstep`` False: real time, commands never advance."""
+
+    def __init__(self, lockstep: bool, duration_s: float) -> None:
+        self.lockstep = lockstep
+        self.duration_s = duration_s
+        self.running = False
+        self.finished = False
+        self.degraded = False
+
+    def start(self) -> bool:
+        """Time starts; False if it was already running."""
+        if self.running:
+            return False
+        self.running = True
+        return True
+
+    @property
+    def wait(self) -> Wait:
+        return Wait.DEGRADED if self.degraded else Wait.NORMAL
+
+    def on_command(self, stamp_ns: int, now_ns: int, in_force_ns: int | None) -> CommandDecision:
+        if stamp_ns > now_ns:
+            return CommandDecision(
+                False, False, f"stamp {stamp_ns / 1e9:.3f} s is ahead of sim time {now_ns / 1e9:.3f} s"
+            )
+        if in_force_ns is not None and stamp_ns < in_force_ns:
+            return CommandDecision(False, False, ignored=True)
+        answers = self.lockstep and self.running and not self.finished and stamp_ns == now_ns
+        back = answers and self.degraded
+        if back:
+            self.degraded = False
+        return CommandDecision(True, answers, answers_back=back)
+
+    def on_timeout(self) -> bool:
+        """The wait for an answer ran out: step on. True when this starts a degraded stretch."""
+        newly = not self.degraded
+        self.degraded = True
+        return newly
+
+    def after_step(self, t_s: float) -> bool:
+        """After integrating to ``t_s``: True once ``duration_s`` (if > 0) is reached."""
+        if self.duration_s > 0.0 and t_s >= self.duration_s - 1e-9:
+            self.finished = True
+        return self.finished
+
+
+class CommandFreshness:
+    """The command in force and the staleness watchdog (``timeout_s`` sim seconds)."""
+
+    def __init__(self, timeout_s: float) -> None:
+        self.timeout_s = timeout_s
+        self.command_ns: int | None = None
+        self.stale = False
+
+    def reset(self) -> None:
+        self.command_ns = None
+        self.stale = False
+
+    def accept(self, stamp_ns: int) -> bool:
+        """A fresh command is in force; True when it ends a stale stretch."""
+        self.command_ns = stamp_ns
+        restored, self.stale = self.stale, False
+        return restored
+
+    def age_s(self, now_ns: int) -> float:
+        return float("inf") if self.command_ns is None else (now_ns - self.command_ns) / 1e9
+
+    def check(self, now_ns: int) -> tuple[bool, bool]:
+        """(zero thrust this step, a stale stretch starts now). No command yet: zero, not stale."""
+        if self.age_s(now_ns) <= self.timeout_s:
+            return False, False
+        if self.command_ns is None:
+            return True, False
+        newly = not self.stale
+        self.stale = True
+        return True, newly
