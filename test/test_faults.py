@@ -44,6 +44,7 @@ def test_kill_9_of_a_node_mid_run(tmp_path, victim):
             plots=False,
             on_progress=kill_at_3s,
             fault_grace=2.0,
+            runtime="processes",  # fault isolation: one process per node
         )
     )
     assert killed
@@ -61,8 +62,9 @@ def test_kill_9_of_a_node_mid_run(tmp_path, victim):
     assert "zero thrust" in log
 
 
+@pytest.mark.parametrize("runtime", ["composed", "processes"])
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig):
+def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig, runtime):
     out = tmp_path / "run"
     proc = subprocess.Popen(
         [
@@ -71,7 +73,8 @@ def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig):
             str(scenario(tmp_path, duration=100.0)),
             "--out",
             str(out),
-            "--no-plots",
+            "--runtime",
+            runtime,
         ],
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
@@ -91,8 +94,12 @@ def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig):
     children_gone = time.monotonic() - sent
     leftover = subprocess.run(["pgrep", "-af", str(out)], capture_output=True, text=True).stdout
     assert not leftover, f"children still running {children_gone:.1f} s after {sig.name}:\n{leftover}"
-    proc.stdout.read()
+    output = proc.stdout.read()
     assert proc.wait(timeout=60) == 128 + sig
+    exited = time.monotonic() - sent
+    # A user's stop: within 2 s, said as such, with the bag closed and the metrics of the part that ran.
+    assert exited <= 2.0, f"orchestrator exited {exited:.2f} s after {sig.name}"
+    assert "stopped" in output and "FAILED" not in output, output
     bag = out / "bag"
     counts = mcap_summary(bag)
     messages = read_with_rosbags(bag)

@@ -50,8 +50,10 @@ def test_lockstep_run_completes_with_bag_metrics_and_figures(lockstep_run):
         "fig13_thruster3_main_port.png",
     }
     assert (out / "scenario.yaml").is_file() and (out / "params" / "marine_sim.run.yaml").is_file()
-    for log in ("marine_sim", "ship_controller", "thrust_allocator", "recorder"):
-        assert (out / "logs" / f"{log}.log").stat().st_size > 0
+    assert metrics["run"]["runtime"] == "composed"  # the default
+    log = (out / "logs" / "graph.log").read_text()  # one process: every node's log lines in one file
+    for node in ("marine_sim", "ship_controller", "thrust_allocator", "recorder"):
+        assert f"[{node}]" in log, node
 
 
 def test_bag_is_read_back_by_rosbags_with_the_convergence_trend(lockstep_run):
@@ -82,14 +84,32 @@ def test_nothing_lost_and_an_independent_reader_agrees(lockstep_run):
         assert conn_topic in counts, (conn_topic, msgtype)
 
 
-def test_lockstep_is_deterministic(tmp_path, lockstep_run):
+def test_composed_and_processes_runs_are_bit_identical(tmp_path, lockstep_run):
+    # Lockstep is deterministic whatever the process layout: the same run in one process per node
+    # gives the same figures, the same message counts and the same trajectory, bit for bit.
     again = run_scenario(
-        RunOptions(scenario(tmp_path, duration=40.0), out_dir=tmp_path / "run", quiet=True, plots=False)
+        RunOptions(
+            scenario(tmp_path, duration=40.0), out_dir=tmp_path / "run", quiet=True, plots=False, runtime="processes"
+        )
     )
     assert again.exit_code == 0, again.reason
-    first = json.loads((lockstep_run.out_dir / "metrics.json").read_text())["windows"]
-    second = json.loads((again.out_dir / "metrics.json").read_text())["windows"]
-    assert first == second
+    first = json.loads((lockstep_run.out_dir / "metrics.json").read_text())
+    second = json.loads((again.out_dir / "metrics.json").read_text())
+    assert second["run"]["runtime"] == "processes"
+    assert first["windows"] == second["windows"]
+    assert first["messages_recorded"] == second["messages_recorded"]
+    assert first["messages_published"] == second["messages_published"]
+    for log in ("marine_sim", "ship_controller", "thrust_allocator", "recorder"):
+        assert (again.out_dir / "logs" / f"{log}.log").stat().st_size > 0
+
+    def poses(run):
+        odom = read_with_rosbags(run.out_dir / "bag")["/odom"]
+        return [
+            (m.header.stamp.sec, m.header.stamp.nanosec, m.pose.pose.position.x, m.pose.pose.position.y)
+            for _, m in odom
+        ]
+
+    assert poses(lockstep_run) == poses(again)
 
 
 def test_realtime_mode_keeps_pace_and_converges(tmp_path):

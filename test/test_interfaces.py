@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from marine_bringup.bag import marine_msgs_dir, typestore
+from marine_common.ros.cdr import marine_msgs_dir, typestore
 from marine_msgs.msg import AllocationStatus, ControllerState, ThrusterSetpoint, ThrusterSetpoints
 
 

@@ -14,31 +14,14 @@ from typing import Any
 
 import numpy as np
 from rosbags.highlevel import AnyReader
-from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 from marine_common.ros import topics as graph_topics
+from marine_common.ros.cdr import typestore
 
 # Every topic of the graph with its type, and the control-loop topics (one message per
 # lockstep step: the "nothing lost" set), from the one registry.
 TOPICS: dict[str, str] = {t.name: t.type_name for t in graph_topics.TOPICS}
 LOOP_TOPICS = graph_topics.LOOP_TOPICS
-
-
-def marine_msgs_dir() -> Path:
-    """Directory of the installed marine_msgs .msg files."""
-    from ament_index_python.packages import get_package_share_directory
-
-    return Path(get_package_share_directory("marine_msgs")) / "msg"
-
-
-def typestore():
-    """rosbags typestore of ROS 2 Jazzy plus marine_msgs."""
-    store = get_typestore(Stores.ROS2_JAZZY)
-    types: dict[str, Any] = {}
-    for path in sorted(marine_msgs_dir().glob("*.msg")):
-        types.update(get_types_from_msg(path.read_text(encoding="utf-8"), f"marine_msgs/msg/{path.stem}"))
-    store.register(types)
-    return store
 
 
 def read_bag(bag_dir: str | Path, topics: tuple[str, ...] | None = None) -> dict[str, list[tuple[int, Any]]]:

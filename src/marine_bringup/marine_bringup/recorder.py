@@ -27,7 +27,7 @@ from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosgraph_msgs.msg import Clock as ClockMsg
 
-from marine_bringup.bag import typestore
+from marine_common.ros.cdr import decoder, typestore
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
@@ -96,6 +96,7 @@ class RecorderNode(Node):
             known = BY_NAME.get(topic)
             qos = (known or CLOCK).qos(depth)
             self._subs.append(self.create_subscription(msg_class, topic, self._writer_for(topic, conn), qos, raw=True))
+        self._now_ns = self.get_clock().now().nanoseconds
         self._last_clock: bytes | None = None
         self._first_clock: tuple[bytes, float] | None = None  # (raw message, wall time received)
         self._last_clock_wall = 0.0
@@ -109,19 +110,34 @@ class RecorderNode(Node):
         self.get_logger().info(f"recording {len(topics)} topics to {self.params['output']}")
 
     def _writer_for(self, topic: str, conn: Any):
-        writer, counts, clock = self.writer, self.counts, self.get_clock()
+        """The callback of one topic: write the CDR as received, stamped with the sim time.
 
-        def on_message(data: bytes) -> None:
-            writer.write(conn, clock.now().nanoseconds, data)
-            counts[topic] += 1
-            self._last_message = time.monotonic()
-            if topic == CONTROLLER_STATE.name:
-                self._last_state = data
-            elif topic == CLOCK.name:
+        The bag time is the last /clock received (what ``use_sim_time`` makes the node's
+        clock read, without a Time object per message)."""
+        write, counts = self.writer.write, self.counts
+        if topic == CLOCK.name:
+            decode = decoder(CLOCK)
+
+            def on_clock(data: bytes) -> None:
+                c = decode(data).clock
+                self._now_ns = c.sec * 1_000_000_000 + c.nanosec
+                write(conn, self._now_ns, data)
+                counts[topic] += 1
+                self._last_message = self._last_clock_wall = time.monotonic()
                 self._last_clock = data
-                self._last_clock_wall = self._last_message
                 if self._first_clock is None:
                     self._first_clock = (data, self._last_message)
+
+            return on_clock
+
+        keep_last = topic == CONTROLLER_STATE.name
+
+        def on_message(data: bytes) -> None:
+            write(conn, self._now_ns, data)
+            counts[topic] += 1
+            self._last_message = time.monotonic()
+            if keep_last:
+                self._last_state = data
 
         return on_message
 

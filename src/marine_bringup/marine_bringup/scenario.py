@@ -15,6 +15,8 @@ from typing import Any
 
 import yaml
 
+from marine_sim.config import SimConfig
+
 NODES = ("marine_sim", "ship_controller", "thrust_allocator")
 EXECUTABLES = {"marine_sim": "sim_node", "ship_controller": "controller_node", "thrust_allocator": "allocator_node"}
 
@@ -78,10 +80,11 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
         description=str(data.get("description", "")),
         raw=data,
     )
+    plant = SimConfig()
     sim: dict[str, Any] = {
         "dt": scenario.dt,
-        "initial_pose": _triple(data, "initial_pose", [0.0, 0.0, math.pi / 3.0]),
-        "initial_velocity": _triple(data, "initial_velocity", [0.0, 0.0, 0.0]),
+        "initial_pose": _triple(data, "initial_pose", list(plant.initial_pose)),
+        "initial_velocity": _triple(data, "initial_velocity", list(plant.initial_velocity)),
     }
     disturbance = data.get("disturbance", "paper")
     if isinstance(disturbance, list):

@@ -23,6 +23,7 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from std_srvs.srv import Trigger
 
 from marine_common.frames import BODY_FRAME
+from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_odometry, fill_wrench, ns_to_stamp, stamp_to_ns
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.parameters import (
@@ -115,8 +116,9 @@ class SimNode(Node):
         self._clock_pub = self.health.publisher(CLOCK)
         self._odom_pub = self.health.publisher(ODOM)
         self._wrench_pub = self.health.publisher(APPLIED_WRENCH)
-        sp = THRUSTER_SETPOINTS
-        self.create_subscription(ThrusterSetpoints, sp.name, self._on_setpoints, sp.qos())
+        subscribe_decoded(
+            self, THRUSTER_SETPOINTS, self._on_setpoints, lambda why: self.health.reject("setpoints", why)
+        )
         self.create_service(Trigger, "~/start", self._on_start)
         self.create_service(Trigger, "~/reset", self._on_reset)
         self._odom = Odometry()

@@ -7,7 +7,7 @@ controller in tests, scripts and the node.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
@@ -42,36 +42,44 @@ REFERENCE_KEYS = (
 )
 
 
-# Every parameter of the controller with its default (paper Table 1 and section 4.1 where the
-# paper gives one); the node declares these, scripts and tests build controllers from them.
-DEFAULT_PARAMETERS: dict[str, Any] = {
-    "law": "rbfnn",
-    "reference": "ellipse",
-    "ellipse_semi_axes": [3.0, 2.0],
-    "ellipse_rate": 0.1,
-    "ellipse_center": [0.0, 0.0],
-    "station_target": [0.0, 0.0, 0.0],
-    "station_omega": 0.2,
-    "waypoints": [2.0, 0.0, 0.0, 2.0, 2.0, 1.5708, 0.0, 2.0, 3.1416, 0.0, 0.0, -1.5708],
-    "waypoint_transit": 30.0,
-    "waypoint_hold": 10.0,
-    "hidden_nodes": 1000,
-    "sigma": 5.0,
-    "seed": 0,
-    "input_scale": [1.0] * 6,
-    "k_eta": [0.25, 0.25, 0.25],
-    "k_c": [15.0, 15.0, 15.0],
-    "gamma": 1.0,
-    "k_omega": 0.02,
-    "anti_windup": True,
-    "anti_windup_inertia": [25.0, 25.0, 2.8],
-    "force_limits_enabled": True,
-    "force_limits": [16.0, 15.0, 8.0],
-    "pid_kp": [10.0, 10.0, 3.0],
-    "pid_ki": [1.0, 1.0, 0.3],
-    "pid_kd": [30.0, 30.0, 5.0],
-    "allocation_wait_timeout": 0.5,
-}
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Every parameter of the controller with its default, written once (paper Table 1 and section 4.1
+    where the paper gives one). The node declares these; scripts and tests build controllers from them."""
+
+    law: str = "rbfnn"  # rbfnn (paper) | pid (baseline)
+    reference: str = "ellipse"  # ellipse | station_keeping | waypoints
+    ellipse_semi_axes: tuple[float, float] = (3.0, 2.0)  # m: x_d = 3 sin(0.1 t), y_d = 2 cos(0.1 t)
+    ellipse_rate: float = 0.1  # rad/s
+    ellipse_center: tuple[float, float] = (0.0, 0.0)  # m, NED
+    station_target: tuple[float, float, float] = (0.0, 0.0, 0.0)  # m, m, rad
+    station_omega: float = 0.2  # rad/s
+    waypoints: tuple[float, ...] = (2.0, 0.0, 0.0, 2.0, 2.0, 1.5708, 0.0, 2.0, 3.1416, 0.0, 0.0, -1.5708)
+    waypoint_transit: float = 30.0  # s
+    waypoint_hold: float = 10.0  # s
+    hidden_nodes: int = 1000  # n (Table 1)
+    sigma: float = 5.0  # Gaussian width (Table 1)
+    seed: int = 0  # centers uniform in [-1, 1]^6
+    input_scale: tuple[float, ...] = (1.0,) * 6  # X = [eta_c_ddot, eta_c_dot] / scale
+    k_eta: tuple[float, float, float] = (0.25, 0.25, 0.25)  # K_eta = 0.25 I (section 4.1)
+    k_c: tuple[float, float, float] = (15.0, 15.0, 15.0)  # K_c = 15 I
+    gamma: float = 1.0  # Gamma = I (Table 1)
+    k_omega: float = 0.02  # K_omega = 0.02 I
+    anti_windup: bool = True
+    anti_windup_inertia: tuple[float, float, float] = (25.0, 25.0, 2.8)  # nominal kg, kg, kg m^2
+    force_limits_enabled: bool = True
+    force_limits: tuple[float, float, float] = (16.0, 15.0, 8.0)  # N, N, Nm: first guard before the allocator
+    pid_kp: tuple[float, float, float] = (10.0, 10.0, 3.0)
+    pid_ki: tuple[float, float, float] = (1.0, 1.0, 0.3)
+    pid_kd: tuple[float, float, float] = (30.0, 30.0, 5.0)
+    allocation_wait_timeout: float = 0.5  # wall s
+
+    def as_parameters(self) -> dict[str, Any]:
+        """Plain values (lists for vectors), as ROS parameters and the builders below take them."""
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+
+
+DEFAULT_PARAMETERS: dict[str, Any] = ControllerConfig().as_parameters()
 
 
 @dataclass

@@ -21,6 +21,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from marine_common.frames import WORLD_FRAME
+from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, ns_to_stamp, odometry_to_state, stamp_to_ns, wrench_to_array
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.parameters import (
@@ -130,8 +131,10 @@ class ControllerNode(Node):
         self._tau_pub = self.health.publisher(TAU)
         self._state_pub = self.health.publisher(CONTROLLER_STATE)
         # Status first: when both are ready at once, the status is taken first.
-        self.create_subscription(AllocationStatus, ALLOCATION_STATUS.name, self._on_status, ALLOCATION_STATUS.qos())
-        self.create_subscription(Odometry, ODOM.name, self._on_odom, ODOM.qos())
+        subscribe_decoded(
+            self, ALLOCATION_STATUS, self._on_status, lambda why: self.health.reject("allocation_status", why)
+        )
+        subscribe_decoded(self, ODOM, self._on_odom, lambda why: self.health.reject("odometry", why))
         self._wait_timer = self.create_timer(
             self.params["allocation_wait_timeout"],
             self._on_wait_timeout,

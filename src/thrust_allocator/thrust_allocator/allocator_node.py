@@ -15,6 +15,7 @@ from geometry_msgs.msg import Wrench
 from rclpy.node import Node
 
 from marine_common.frames import BODY_FRAME
+from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, wrench_to_array
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.parameters import (
@@ -34,30 +35,39 @@ from marine_common.ros.topics import ALLOCATION_STATUS, TAU, THRUSTER_SETPOINTS
 from marine_common.vessel import VesselError, default_vessel_path, load_vessel
 from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
 from thrust_allocator.allocator import ThrustAllocator
+from thrust_allocator.config import AllocatorConfig, build_allocator
 from thrust_allocator.polar import polar_setpoint
-from thrust_allocator.qp_problem import AllocationWeights
-from thrust_allocator.solvers import SOLVERS, OsqpSettings
+from thrust_allocator.solvers import SOLVERS
 
+_D = AllocatorConfig()
 SPECS = [
-    ParamSpec("vessel_file", "", "Vessel description YAML; empty: marine_common's Cybership II", text(), True),
-    ParamSpec("solver", "osqp", "osqp, daqp or pinv (unconstrained baseline)", one_of(*SOLVERS)),
     ParamSpec(
-        "p_diag", [1.0] * 6, "P diagonal, eq. (38): one value per force component (2h)", vector(None, positive())
+        "vessel_file", _D.vessel_file, "Vessel description YAML; empty: marine_common's Cybership II", text(), True
     ),
-    ParamSpec("q_diag", [100.0, 100.0, 1000.0], "Q diagonal, eq. (38): slack weights [X, Y, N]", vector(3, positive())),
-    ParamSpec("beta", 1.0, "beta, eq. (38): weight of the largest force", non_negative()),
-    ParamSpec("switching_penalty", 0.0, "Cost added to a combination other than the previous one", non_negative()),
-    ParamSpec("osqp_eps_abs", 1e-4, "OSQP absolute tolerance", positive()),
-    ParamSpec("osqp_eps_rel", 1e-4, "OSQP relative tolerance", positive()),
-    ParamSpec("osqp_max_iter", 4000, "OSQP iteration cap", integer(1)),
-    ParamSpec("osqp_polishing", True, "OSQP solution polishing", boolean()),
+    ParamSpec("solver", _D.solver, "osqp, daqp or pinv (unconstrained baseline)", one_of(*SOLVERS)),
+    ParamSpec(
+        "p_diag",
+        list(_D.p_diag),
+        "P diagonal, eq. (38): one value per force component (2h)",
+        vector(None, positive()),
+    ),
+    ParamSpec("q_diag", list(_D.q_diag), "Q diagonal, eq. (38): slack weights [X, Y, N]", vector(3, positive())),
+    ParamSpec("beta", _D.beta, "beta, eq. (38): weight of the largest force", non_negative()),
+    ParamSpec(
+        "switching_penalty",
+        _D.switching_penalty,
+        "Cost added to a combination other than the previous one",
+        non_negative(),
+    ),
+    ParamSpec("osqp_eps_abs", _D.osqp_eps_abs, "OSQP absolute tolerance", positive()),
+    ParamSpec("osqp_eps_rel", _D.osqp_eps_rel, "OSQP relative tolerance", positive()),
+    ParamSpec("osqp_max_iter", _D.osqp_max_iter, "OSQP iteration cap", integer(1)),
+    ParamSpec("osqp_polishing", _D.osqp_polishing, "OSQP solution polishing", boolean()),
 ]
 
 
 def _allocator(vessel, p: dict[str, Any]) -> ThrustAllocator:
-    weights = AllocationWeights(np.array(p["p_diag"]), np.array(p["q_diag"]), p["beta"])
-    settings = OsqpSettings(p["osqp_eps_abs"], p["osqp_eps_rel"], p["osqp_max_iter"], p["osqp_polishing"])
-    return ThrustAllocator(vessel, weights, p["solver"], p["switching_penalty"], settings)
+    return build_allocator(AllocatorConfig.from_mapping(p), vessel)
 
 
 class AllocatorNode(Node):
@@ -73,7 +83,7 @@ class AllocatorNode(Node):
         self.health = NodeHealth(self)
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
-        self.create_subscription(Wrench, TAU.name, self._on_tau, TAU.qos())
+        subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
         self._setpoints = ThrusterSetpoints()
         self._setpoints.header.frame_id = BODY_FRAME
         self._setpoints.thrusters = [ThrusterSetpoint() for _ in self.vessel.thrusters]

@@ -1,0 +1,82 @@
+"""The scenario's closed loop with the pure cores and no ROS at all: the compute-only ceiling.
+
+Same cores, same parameters (the nodes' parameter files and the scenario's
+overrides) and the same data flow as the graph in lockstep: the plant's
+state goes to the controller with the allocator's answer to the previous
+command, the command to the allocator, its setpoints (in polar form, as
+published) to the plant. What this loop costs per step is the mathematics;
+what the graph costs beyond it is messaging.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from marine_bringup.scenario import Scenario
+
+
+@dataclass
+class LoopResult:
+    steps: int
+    wall_s: float
+    sim_s: float
+    position_error_m: np.ndarray  # (steps,) |[x - x_d, y - y_d]| per controller step
+
+    @property
+    def real_time_factor(self) -> float:
+        return self.sim_s / self.wall_s
+
+
+def node_parameters(scenario: Scenario, node: str) -> dict[str, Any]:
+    """The node's parameters for the scenario: its parameter file, then the scenario's overrides."""
+    from ament_index_python.packages import get_package_share_directory
+
+    path = scenario.params_files.get(node) or Path(get_package_share_directory(node)) / "config" / f"{node}.yaml"
+    values: dict[str, Any] = {}
+    for block in (yaml.safe_load(Path(path).read_text(encoding="utf-8")) or {}).values():
+        values.update((block or {}).get("ros__parameters", {}))
+    values.update(scenario.node_overrides(node))
+    return values
+
+
+def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver: str | None = None) -> LoopResult:
+    from marine_sim.config import SimConfig, build_plant
+    from marine_sim.config import load_config_vessel as sim_vessel
+    from ship_controller.controller import ControllerConfig, ShipController, build_law, build_network, build_reference
+    from thrust_allocator.config import AllocatorConfig, build_allocator
+    from thrust_allocator.config import load_config_vessel as allocator_vessel
+    from thrust_allocator.polar import polar_setpoint
+
+    sim = SimConfig.from_mapping(node_parameters(scenario, "marine_sim"))
+    plant = build_plant(sim, sim_vessel(sim))
+    p = {**ControllerConfig().as_parameters(), **node_parameters(scenario, "ship_controller")}
+    controller = ShipController(build_law(p, build_network(p) if p["law"] == "rbfnn" else None), build_reference(p))
+    allocation = node_parameters(scenario, "thrust_allocator")
+    if solver is not None:
+        allocation["solver"] = solver
+    config = AllocatorConfig.from_mapping(allocation)
+    vessel = allocator_vessel(config)
+    allocator = build_allocator(config, vessel)
+    steps = round((duration_s or scenario.duration) / plant.dt)
+    errors = np.empty(steps)
+    attainable = None
+    forces = np.empty((len(vessel.thrusters), 2))
+    started = time.perf_counter()
+    for k in range(steps):
+        step = controller.step(plant.t_ns / 1e9, plant.eta, plant.nu, attainable)
+        errors[k] = float(np.hypot(step.output.eta_error[0], step.output.eta_error[1]))
+        result = allocator.allocate(step.output.tau)
+        attainable = result.tau_achieved
+        for i, (thruster, piece, u) in enumerate(zip(vessel.thrusters, result.pieces, result.u, strict=True)):
+            polar = polar_setpoint(thruster, piece, u)
+            forces[i] = polar.force_surge_n, polar.force_sway_n
+        plant.command(forces)
+        plant.step()
+    wall = time.perf_counter() - started
+    return LoopResult(steps, wall, steps * plant.dt, errors)

@@ -1,0 +1,50 @@
+"""thrust_allocator's configuration: every parameter with its default, written once.
+
+The node declares its ROS parameters from :class:`AllocatorConfig`'s
+defaults (``config/thrust_allocator.yaml`` repeats them; a test checks that
+they agree), and :func:`build_allocator` makes the allocator from a config
+in the node and in the compute-only loop alike.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+
+from marine_common.vessel import Vessel, default_vessel_path, load_vessel
+from thrust_allocator.allocator import ThrustAllocator
+from thrust_allocator.qp_problem import AllocationWeights
+from thrust_allocator.solvers import OsqpSettings
+
+
+@dataclass(frozen=True)
+class AllocatorConfig:
+    vessel_file: str = ""  # vessel description YAML; empty: marine_common's Cybership II
+    solver: str = "osqp"  # osqp | daqp | pinv (unconstrained baseline)
+    p_diag: tuple[float, ...] = (1.0,) * 6  # P diagonal, eq. (38): one per force component (2h); P = I6
+    q_diag: tuple[float, float, float] = (100.0, 100.0, 1000.0)  # Q diagonal, eq. (38): slack weights [X, Y, N]
+    beta: float = 1.0  # beta, eq. (38): weight of the largest force
+    switching_penalty: float = 0.0  # cost added to a combination other than the previous one (the paper: 0)
+    osqp_eps_abs: float = 1e-4
+    osqp_eps_rel: float = 1e-4
+    osqp_max_iter: int = 4000
+    osqp_polishing: bool = True
+
+    @classmethod
+    def from_mapping(cls, values: dict[str, Any]) -> AllocatorConfig:
+        """The config of a parameter mapping (unknown keys ignored, missing ones defaulted)."""
+        names = {f.name for f in fields(cls)}
+        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items() if k in names})
+
+
+def load_config_vessel(config: AllocatorConfig) -> Vessel:
+    return load_vessel(config.vessel_file or default_vessel_path())
+
+
+def build_allocator(config: AllocatorConfig, vessel: Vessel) -> ThrustAllocator:
+    """The allocator of ``config`` (raises ValueError with a reason)."""
+    weights = AllocationWeights(np.array(config.p_diag), np.array(config.q_diag), config.beta)
+    settings = OsqpSettings(config.osqp_eps_abs, config.osqp_eps_rel, config.osqp_max_iter, config.osqp_polishing)
+    return ThrustAllocator(vessel, weights, config.solver, config.switching_penalty, settings)
