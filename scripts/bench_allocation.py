@@ -26,12 +26,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 for pkg in ("marine_common", "thrust_allocator"):
     sys.path.insert(0, str(ROOT / "src" / pkg))
-sys.path.insert(0, str(ROOT / "src" / "thrust_allocator" / "test"))
 
 from marine_common.vessel import default_vessel_path, load_vessel  # noqa: E402
-from reference_qp import solve_reference  # noqa: E402
 from thrust_allocator.allocator import ThrustAllocator  # noqa: E402
 from thrust_allocator.qp_problem import QpForm, combinations, paper_weights  # noqa: E402
+from thrust_allocator.reference_qp import solve_reference  # noqa: E402
 
 
 class SlsqpAllocator:

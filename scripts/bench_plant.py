@@ -20,7 +20,6 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
 for pkg in ("marine_common", "marine_sim", "marine_bringup"):
     sys.path.insert(0, str(ROOT / "src" / pkg))
 
@@ -41,7 +40,7 @@ def core(steps: int) -> float:
 def node(steps: int) -> float:
     from nav_msgs.msg import Odometry
 
-    from conftest import RosGraph
+    from marine_bringup.inprocess import RosGraph
     from marine_msgs.msg import ThrusterSetpoint, ThrusterSetpoints
     from marine_sim.sim_node import SimNode
 

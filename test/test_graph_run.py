@@ -97,7 +97,10 @@ def test_composed_and_processes_runs_are_bit_identical(tmp_path, lockstep_run):
     second = json.loads((again.out_dir / "metrics.json").read_text())
     assert second["run"]["runtime"] == "processes"
     assert first["windows"] == second["windows"]
-    assert first["messages_recorded"] == second["messages_recorded"]
+    loop = set(LOOP_TOPICS)  # /diagnostics comes once a wall second: its count is not the run's
+    assert {t: n for t, n in first["messages_recorded"].items() if t in loop} == {
+        t: n for t, n in second["messages_recorded"].items() if t in loop
+    }
     assert first["messages_published"] == second["messages_published"]
     for log in ("marine_sim", "ship_controller", "thrust_allocator", "recorder"):
         assert (again.out_dir / "logs" / f"{log}.log").stat().st_size > 0

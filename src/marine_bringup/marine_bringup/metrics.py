@@ -16,7 +16,12 @@ WINDOWS = ((0.0, 30.0), (30.0, 60.0), (60.0, None), (100.0, None))
 
 def tracking_errors(arrays: dict[str, Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(t, position error m, heading error rad) of the plant's pose (/odom) against the reference
-    (/controller_state eta_d) at the stamps both have."""
+    (/controller_state eta_d) at the stamps both have. Without /odom, the pose the controller
+    measured (its state's eta, the same odometry) stands in."""
+    if "odom_t" not in arrays:
+        eta, eta_d = arrays["state_eta"], arrays["state_eta_d"]
+        position = np.hypot(eta[:, 0] - eta_d[:, 0], eta[:, 1] - eta_d[:, 1])
+        return arrays["state_t"], position, wrap_angles(eta[:, 2] - eta_d[:, 2])
     t_odom, t_state = arrays["odom_t"], arrays["state_t"]
     common, i_odom, i_state = np.intersect1d(
         np.round(t_odom * 1e9).astype(np.int64), np.round(t_state * 1e9).astype(np.int64), return_indices=True

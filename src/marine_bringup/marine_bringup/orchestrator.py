@@ -228,8 +228,10 @@ class Orchestrator:
                 result=outcome.reason,
                 recorder_closed=self.recorder.closed,
             )
-            plots = self.options.plots and outcome.kind != "signal"
-            metrics = write_report(folder.root, record, plots=plots)
+            stopped = outcome.kind == "signal"
+            metrics = write_report(folder.root, record, plots=self.options.plots and not stopped, quick=stopped)
+            if stopped:
+                self.say(f"figures and full metrics: scripts/plot_run.py {folder.bag}")
         return RunResult(self.out_dir, code, outcome.reason, outcome.failed, metrics)
 
 

@@ -119,8 +119,10 @@ def start_graph(
 
 
 def stop_graph(children: dict[str, Child], budget_s: float = 1.5) -> list[str]:
-    """SIGINT the nodes first (time stops), then the recorder (drain, close); SIGKILL what is left
-    when ``budget_s`` runs out. Returns the names of the processes that had to be killed."""
+    """SIGTERM the nodes first (time stops), then the recorder (drain, close); SIGKILL what is left
+    when ``budget_s`` runs out. Returns the names of the processes that had to be killed.
+
+    SIGTERM rather than SIGINT: OSQP takes SIGINT for itself while it solves."""
     import time
 
     deadline = time.monotonic() + budget_s
@@ -128,7 +130,7 @@ def stop_graph(children: dict[str, Child], budget_s: float = 1.5) -> list[str]:
     recorder = children.get(RECORDER)
     nodes = [c for n, c in children.items() if n != RECORDER]
     for child in nodes:
-        child.signal(signal.SIGINT)
+        child.signal(signal.SIGTERM)
     node_deadline = deadline - (0.6 * budget_s if recorder is not None else 0.0)
     for child in nodes:
         if not child.wait(node_deadline - time.monotonic()):
@@ -136,7 +138,7 @@ def stop_graph(children: dict[str, Child], budget_s: float = 1.5) -> list[str]:
             child.wait(0.3)
             killed.append(child.name)
     if recorder is not None:
-        recorder.signal(signal.SIGINT)
+        recorder.signal(signal.SIGTERM)
         if not recorder.wait(deadline - time.monotonic()):
             recorder.signal(signal.SIGKILL)
             recorder.wait(0.3)

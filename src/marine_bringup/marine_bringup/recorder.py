@@ -51,7 +51,7 @@ SPECS = [
         True,
     ),
     ParamSpec("progress_period", 1.0, "Wall seconds between progress lines", positive()),
-    ParamSpec("drain_time", 0.2, "Wall seconds without messages that end the drain at shutdown", positive()),
+    ParamSpec("drain_time", 0.1, "Wall seconds without messages that end the drain at shutdown", positive()),
     ParamSpec("queue_depth", 10000, "Subscription history depth (messages per topic)", integer(1)),
 ]
 

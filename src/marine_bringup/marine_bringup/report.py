@@ -55,18 +55,25 @@ def true_f(arrays: dict[str, Any], sim_params: dict[str, Any]) -> tuple[np.ndarr
     return common / 1e9, f
 
 
+# What a quick report (a run stopped by the user) decodes: the tracking windows and the counts.
+QUICK_TOPICS = ("/controller_state", "/diagnostics")
+
+
 def compute_metrics(
-    bag_dir: Path, run_dir: Path | None = None, recorder_closed: dict | None = None
+    bag_dir: Path, run_dir: Path | None = None, recorder_closed: dict | None = None, quick: bool = False
 ) -> tuple[dict[str, Any], dict[str, Any]]:
-    """(metrics, arrays) of a bag; ``run_dir`` holds the run's params/ (defaults otherwise)."""
+    """(metrics, arrays) of a bag; ``run_dir`` holds the run's params/ (defaults otherwise).
+
+    ``quick``: decode only :data:`QUICK_TOPICS` (windows, counts, losses, rejections), so that a
+    stopped run reports at once; ``scripts/plot_run.py`` makes the full metrics and figures later."""
     run_dir = run_dir if run_dir is not None else bag_dir.parent
-    messages = read_bag(bag_dir)
+    messages = read_bag(bag_dir, QUICK_TOPICS if quick else None)
     sim_params = effective_params(run_dir, "marine_sim")
     vessel = load_vessel(sim_params.get("vessel_file") or default_vessel_path())
     arrays = run_arrays(messages, vessel.thruster_names)
     diagnostics = last_diagnostics(messages)
     out: dict[str, Any] = {}
-    if "odom_t" in arrays and "state_t" in arrays:
+    if "state_t" in arrays:
         t, position, heading = m.tracking_errors(arrays)
         out["windows"] = m.window_metrics(t, position, heading)
         out["final_position_error_m"] = float(position[-1]) if position.size else None
@@ -88,6 +95,11 @@ def compute_metrics(
         rejected[node] = int(values.get("rejected_total", 0))
     out["messages_published"] = dict(sorted(published.items()))
     out["messages_lost"] = {t: published[t] - recorded.get(t, 0) for t in published if t in LOOP_TOPICS}
+    if quick:
+        out["partial"] = "stopped run: tracking windows and counts only; scripts/plot_run.py makes the rest"
+        out["rejected_inputs"] = rejected
+        out["node_events"] = events
+        return out, arrays
     out.update(m.allocation_metrics(arrays))
     out["thrusters"] = m.thruster_metrics(arrays)
     out["setpoint_region_violation_max_n"] = m.setpoint_region_violation(arrays, vessel)
@@ -153,9 +165,10 @@ class RunRecord:
     recorder_closed: dict | None = None
 
 
-def write_report(run_dir: Path, record: RunRecord, plots: bool = True) -> dict[str, Any]:
-    """metrics.json (and the figures unless ``plots`` is false) of a run folder."""
-    metrics, arrays = compute_metrics(run_dir / "bag", run_dir, record.recorder_closed)
+def write_report(run_dir: Path, record: RunRecord, plots: bool = True, quick: bool = False) -> dict[str, Any]:
+    """metrics.json (and the figures unless ``plots`` is false) of a run folder (``quick``: see
+    :func:`compute_metrics`)."""
+    metrics, arrays = compute_metrics(run_dir / "bag", run_dir, record.recorder_closed, quick)
     metrics["run"] = {k: v for k, v in asdict(record).items() if k != "recorder_closed"}
     (run_dir / "metrics.json").write_text(json.dumps(metrics, indent=2), encoding="utf-8")
     if plots:

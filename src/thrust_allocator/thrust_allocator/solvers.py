@@ -9,6 +9,7 @@ Both report success only when the solver says optimal.
 
 from __future__ import annotations
 
+import signal
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,6 +47,7 @@ class OsqpQp:
 
         self.form = form
         self._solved = osqp.SolverStatus.OSQP_SOLVED
+        self._interrupted = osqp.SolverStatus.OSQP_SIGINT
         self._solver = osqp.OSQP()
         lower, upper = form.bounds(np.zeros(3))
         self._lower, self._upper = lower, upper
@@ -71,6 +73,10 @@ class OsqpQp:
         self._solver.update(l=self._lower, u=self._upper)
         result = self._solver.solve(raise_error=False)
         iterations = result.info.iter
+        if result.info.status_val == self._interrupted:
+            # OSQP takes SIGINT for itself while it solves ("Solver interrupted"): hand the
+            # interrupt on to the process's own handler, so that Ctrl-C stops the node.
+            signal.raise_signal(signal.SIGINT)
         if result.info.status_val != self._solved:
             # A warm start (iterate and adapted rho) from a distant previous problem can stall
             # ADMM; retry once from zero with the initial step size.

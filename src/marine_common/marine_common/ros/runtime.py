@@ -97,14 +97,20 @@ def run_nodes(
             code = EXIT_FATAL
         if stop:
             logger.info(f"{signal.Signals(stop[0]).name} received, shutting down")
-        # Nodes that make data stop first, then those that keep it (the recorder drains last).
-        for node in sorted(nodes, key=lambda n: getattr(n, "drain", None) is not None):
-            drain = getattr(node, "drain", None)
-            if drain is not None:
-                drain(executor)
-            on_shutdown = getattr(node, "on_shutdown", None)
-            if on_shutdown is not None:
-                on_shutdown()
+        # Nodes that make data stop first: off the executor (a composed loop stops stepping); those
+        # that keep data take what is queued (callbacks already queued may still publish), then the
+        # others say their final counts, then the keepers take those and close.
+        keepers = [n for n in nodes if getattr(n, "drain", None) is not None]
+        makers = [n for n in nodes if n not in keepers]
+        for node in makers:
+            executor.remove_node(node)
+        for node in keepers:
+            node.drain(executor)
+        for node in makers:
+            _call(node, "on_shutdown")
+        for node in keepers:
+            node.drain(executor)
+            _call(node, "on_shutdown")
         executor.shutdown(timeout_sec=1.0)
     finally:
         for node in nodes:
@@ -113,6 +119,12 @@ def run_nodes(
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     return code
+
+
+def _call(node: Node, method: str) -> None:
+    hook = getattr(node, method, None)
+    if hook is not None:
+        hook()
 
 
 def run_node(factory: NodeFactory, name: str, args: list[str] | None = None) -> int:
