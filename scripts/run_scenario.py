@@ -18,6 +18,7 @@ process on one executor; ``processes`` gives each its own process.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -65,4 +66,9 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    # Everything is written and every child is gone: skip the interpreter's teardown of rclpy,
+    # numpy and the bag libraries, so that a stopped run returns to the shell at once.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)

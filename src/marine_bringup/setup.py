@@ -19,7 +19,7 @@ setup(
     entry_points={
         "console_scripts": [
             "recorder = marine_bringup.recorder:main",
-            "graph_container = marine_bringup.container:main",
+            "graph_container = marine_bringup.container:console_main",
         ]
     },
 )

@@ -14,11 +14,10 @@ from __future__ import annotations
 
 import argparse
 import importlib
-import sys
 from collections.abc import Callable
 
 from marine_common.ros.executor import EXECUTORS
-from marine_common.ros.runtime import run_nodes
+from marine_common.ros.runtime import exit_now, run_nodes
 
 # Node name -> "module:Class" of the node class (imported only when composed).
 NODE_CLASSES = {
@@ -59,5 +58,9 @@ def main(argv: list[str] | None = None) -> int:
     return run_nodes([(n, factory(n, files)) for n, files in args.nodes], "graph_container", None, args.executor)
 
 
+def console_main() -> None:
+    exit_now(main())
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    console_main()

@@ -13,6 +13,7 @@ one executor (``run_nodes``, the composed graph). In both:
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 from collections.abc import Callable, Sequence
@@ -132,6 +133,14 @@ def run_node(factory: NodeFactory, name: str, args: list[str] | None = None) -> 
     return run_nodes([(name, factory)], name, args)
 
 
+def exit_now(code: int) -> None:
+    """End the process once the nodes are shut down: flush, then skip the interpreter's teardown
+    of numpy, the solvers and rclpy (a few tenths of a second that a stop budget cannot spare)."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 def main_exit(factory: NodeFactory, name: str) -> None:
-    """``sys.exit(run_node(...))`` for console-script entry points."""
-    sys.exit(run_node(factory, name, sys.argv))
+    """Console-script entry point: run the node, exit with its code."""
+    exit_now(run_node(factory, name, sys.argv))
