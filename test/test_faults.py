@@ -86,17 +86,12 @@ def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig, runtime):
     time.sleep(random.uniform(0.2, 3.0))
     proc.send_signal(sig)
     sent = time.monotonic()
-    deadline = sent + 5.0
-    while (
-        time.monotonic() < deadline and subprocess.run(["pgrep", "-f", str(out)], capture_output=True).returncode == 0
-    ):
-        time.sleep(0.1)
-    children_gone = time.monotonic() - sent
-    leftover = subprocess.run(["pgrep", "-af", str(out)], capture_output=True, text=True).stdout
-    assert not leftover, f"children still running {children_gone:.1f} s after {sig.name}:\n{leftover}"
-    output = proc.stdout.read()
-    assert proc.wait(timeout=60) == 128 + sig
+    output, _ = proc.communicate(timeout=60)
     exited = time.monotonic() - sent
+    assert proc.returncode == 128 + sig
+    # Every child is gone once the orchestrator is (it reaps them before it reports).
+    leftover = subprocess.run(["pgrep", "-af", str(out)], capture_output=True, text=True).stdout
+    assert not leftover, f"children still running {exited:.1f} s after {sig.name}:\n{leftover}"
     # A user's stop: within 2 s, said as such, with the bag closed and the metrics of the part that ran.
     assert exited <= 2.0, f"orchestrator exited {exited:.2f} s after {sig.name}"
     assert "stopped" in output and "FAILED" not in output, output
