@@ -12,7 +12,7 @@ import yaml
 
 from marine_bringup import metrics as m
 from marine_bringup.bag import LOOP_TOPICS, last_diagnostics, message_counts, read_bag, run_arrays
-from marine_common.vessel import default_vessel_path, load_vessel
+from marine_common.vessel import Vessel, load_vessel_file
 from marine_sim.disturbance import make_disturbance
 from marine_sim.dynamics import HullModel
 
@@ -29,11 +29,10 @@ def effective_params(run_dir: Path, node: str) -> dict[str, Any]:
     return values
 
 
-def true_f(arrays: dict[str, Any], sim_params: dict[str, Any]) -> tuple[np.ndarray, np.ndarray] | None:
+def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -> tuple[np.ndarray, np.ndarray] | None:
     """(t, f) of paper eq. (15) from the recorded state, with marine_sim's model and disturbance."""
     if "state_t" not in arrays or "odom_t" not in arrays:
         return None
-    vessel = load_vessel(sim_params.get("vessel_file") or default_vessel_path())
     hull = HullModel(vessel.rigid_body)
     disturbance = make_disturbance(
         sim_params.get("disturbance", "paper"), np.array(sim_params.get("disturbance_constant", [0.0, 0.0, 0.0]))
@@ -69,7 +68,7 @@ def compute_metrics(
     run_dir = run_dir if run_dir is not None else bag_dir.parent
     messages = read_bag(bag_dir, QUICK_TOPICS if quick else None)
     sim_params = effective_params(run_dir, "marine_sim")
-    vessel = load_vessel(sim_params.get("vessel_file") or default_vessel_path())
+    vessel = load_vessel_file(sim_params.get("vessel_file", ""))
     arrays = run_arrays(messages, vessel.thruster_names)
     diagnostics = last_diagnostics(messages)
     out: dict[str, Any] = {}
@@ -105,7 +104,7 @@ def compute_metrics(
     out["setpoint_region_violation_max_n"] = m.setpoint_region_violation(arrays, vessel)
     out["rejected_inputs"] = rejected
     out["node_events"] = events
-    f = true_f(arrays, sim_params)
+    f = true_f(arrays, sim_params, vessel)
     if f is not None:
         arrays["true_f_t"], arrays["true_f"] = f
         t_state = np.round(arrays["state_t"] * 1e9).astype(np.int64)

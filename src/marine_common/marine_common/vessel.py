@@ -214,6 +214,11 @@ def load_vessel(path: str | Path) -> Vessel:
         raise VesselError(f"{path}: {exc}") from None
 
 
+def load_vessel_file(vessel_file: str | Path) -> Vessel:
+    """The nodes' ``vessel_file`` parameter: a description file, or empty for the default Cybership II."""
+    return load_vessel(vessel_file or default_vessel_path())
+
+
 def default_vessel_path() -> Path:
     """The Cybership II description shipped with this package (installed share/ or source tree)."""
     source = Path(__file__).resolve().parent.parent / "config" / "vessels" / "cybership2.yaml"

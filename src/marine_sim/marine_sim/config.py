@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from marine_common.vessel import Vessel, default_vessel_path, load_vessel
+from marine_common.vessel import Vessel
 from marine_sim.actuators import ActuatorDynamics
 from marine_sim.disturbance import make_disturbance
 from marine_sim.plant import PAPER_INITIAL_POSE, Plant
@@ -43,10 +43,6 @@ class SimConfig:
         """The config of a parameter mapping (unknown keys ignored, missing ones defaulted)."""
         names = {f.name for f in fields(cls)}
         return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items() if k in names})
-
-
-def load_config_vessel(config: SimConfig) -> Vessel:
-    return load_vessel(config.vessel_file or default_vessel_path())
 
 
 def build_plant(config: SimConfig, vessel: Vessel) -> Plant:

@@ -40,9 +40,9 @@ from marine_common.ros.parameters import (
 )
 from marine_common.ros.runtime import NodeFatalError, main_exit
 from marine_common.ros.topics import APPLIED_WRENCH, CLOCK, ODOM, THRUSTER_SETPOINTS
-from marine_common.vessel import VesselError
+from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import ThrusterSetpoints
-from marine_sim.config import SimConfig, build_plant, load_config_vessel
+from marine_sim.config import SimConfig, build_plant
 from marine_sim.disturbance import make_disturbance
 from marine_sim.plant import PlantDivergedError
 from marine_sim.stepping import CommandFreshness, LockstepGate, Wait
@@ -102,7 +102,7 @@ class SimNode(Node):
         p = self.params
         config = SimConfig.from_mapping(p.values)
         try:
-            self.vessel = load_config_vessel(config)
+            self.vessel = load_vessel_file(config.vessel_file)
             self.plant = build_plant(config, self.vessel)
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None

@@ -32,7 +32,7 @@ from marine_common.ros.parameters import (
 )
 from marine_common.ros.runtime import main_exit, on_sim_time
 from marine_common.ros.topics import ALLOCATION_STATUS, TAU, THRUSTER_SETPOINTS
-from marine_common.vessel import VesselError, default_vessel_path, load_vessel
+from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
 from thrust_allocator.allocator import ThrustAllocator
 from thrust_allocator.config import AllocatorConfig, build_allocator
@@ -75,7 +75,7 @@ class AllocatorNode(Node):
         super().__init__("thrust_allocator", **on_sim_time(kwargs))
         self.params = ParameterSet(self, SPECS)
         try:
-            self.vessel = load_vessel(self.params["vessel_file"] or default_vessel_path())
+            self.vessel = load_vessel_file(self.params["vessel_file"])
             self.allocator = _allocator(self.vessel, self.params.values)
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from marine_common.vessel import Vessel, default_vessel_path, load_vessel
+from marine_common.vessel import Vessel
 from thrust_allocator.allocator import ThrustAllocator
 from thrust_allocator.qp_problem import AllocationWeights
 from thrust_allocator.solvers import OsqpSettings
@@ -37,10 +37,6 @@ class AllocatorConfig:
         """The config of a parameter mapping (unknown keys ignored, missing ones defaulted)."""
         names = {f.name for f in fields(cls)}
         return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items() if k in names})
-
-
-def load_config_vessel(config: AllocatorConfig) -> Vessel:
-    return load_vessel(config.vessel_file or default_vessel_path())
 
 
 def build_allocator(config: AllocatorConfig, vessel: Vessel) -> ThrustAllocator:
