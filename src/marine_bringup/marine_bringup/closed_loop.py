@@ -46,20 +46,21 @@ def node_parameters(scenario: Scenario, node: str) -> dict[str, Any]:
 
 
 def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver: str | None = None) -> LoopResult:
+    from marine_common.configs import from_mapping
     from marine_common.vessel import load_vessel_file
     from marine_sim.config import SimConfig, build_plant
-    from ship_controller.controller import ControllerConfig, ShipController, build_law, build_network, build_reference
+    from ship_controller.controller import DEFAULT_PARAMETERS, ShipController, build_law, build_network, build_reference
     from thrust_allocator.config import AllocatorConfig, build_allocator
     from thrust_allocator.polar import polar_setpoint
 
-    sim = SimConfig.from_mapping(node_parameters(scenario, "marine_sim"))
+    sim = from_mapping(SimConfig, node_parameters(scenario, "marine_sim"))
     plant = build_plant(sim, load_vessel_file(sim.vessel_file))
-    p = {**ControllerConfig().as_parameters(), **node_parameters(scenario, "ship_controller")}
+    p = {**DEFAULT_PARAMETERS, **node_parameters(scenario, "ship_controller")}
     controller = ShipController(build_law(p, build_network(p) if p["law"] == "rbfnn" else None), build_reference(p))
     allocation = node_parameters(scenario, "thrust_allocator")
     if solver is not None:
         allocation["solver"] = solver
-    config = AllocatorConfig.from_mapping(allocation)
+    config = from_mapping(AllocatorConfig, allocation)
     vessel = load_vessel_file(config.vessel_file)
     allocator = build_allocator(config, vessel)
     steps = round((duration_s or scenario.duration) / plant.dt)

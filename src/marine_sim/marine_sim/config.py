@@ -8,8 +8,7 @@ and in the compute-only loop alike.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -37,12 +36,6 @@ class SimConfig:
     actuator_time_constant: float = 0.0  # s; 0: no thruster lag (the paper has none)
     actuator_force_rate: float = 0.0  # N/s; 0: no limit
     actuator_angle_rate: float = 0.0  # deg/s; 0: no limit
-
-    @classmethod
-    def from_mapping(cls, values: dict[str, Any]) -> SimConfig:
-        """The config of a parameter mapping (unknown keys ignored, missing ones defaulted)."""
-        names = {f.name for f in fields(cls)}
-        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items() if k in names})
 
 
 def build_plant(config: SimConfig, vessel: Vessel) -> Plant:

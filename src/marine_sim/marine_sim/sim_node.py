@@ -22,6 +22,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_srvs.srv import Trigger
 
+from marine_common.configs import as_parameters, from_mapping
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_odometry, fill_wrench, ns_to_stamp, stamp_to_ns
@@ -47,47 +48,54 @@ from marine_sim.disturbance import make_disturbance
 from marine_sim.plant import PlantDivergedError
 from marine_sim.stepping import CommandFreshness, LockstepGate, Wait
 
-_D = SimConfig()
+_D = as_parameters(SimConfig())  # the defaults, once (lists for vectors)
 SPECS = [
     ParamSpec(
-        "vessel_file", _D.vessel_file, "Vessel description YAML; empty: marine_common's Cybership II", text(), True
+        "vessel_file", _D["vessel_file"], "Vessel description YAML; empty: marine_common's Cybership II", text(), True
     ),
-    ParamSpec("dt", _D.dt, "Integration step (s), fixed-step RK4", real(1e-5, 1.0, strict_min=True), True),
-    ParamSpec("mode", _D.mode, "lockstep or realtime", one_of("lockstep", "realtime"), True),
-    ParamSpec("real_time_factor", _D.real_time_factor, "realtime mode: sim seconds per wall second", positive()),
-    ParamSpec("autostart", _D.autostart, "Start stepping at once; false: wait for ~/start", boolean(), True),
-    ParamSpec("duration", _D.duration, "Stop stepping at this sim time (s); 0: run until stopped", non_negative()),
+    ParamSpec("dt", _D["dt"], "Integration step (s), fixed-step RK4", real(1e-5, 1.0, strict_min=True), True),
+    ParamSpec("mode", _D["mode"], "lockstep or realtime", one_of("lockstep", "realtime"), True),
+    ParamSpec("real_time_factor", _D["real_time_factor"], "realtime mode: sim seconds per wall second", positive()),
+    ParamSpec("autostart", _D["autostart"], "Start stepping at once; false: wait for ~/start", boolean(), True),
+    ParamSpec("duration", _D["duration"], "Stop stepping at this sim time (s); 0: run until stopped", non_negative()),
     ParamSpec(
-        "lockstep_timeout", _D.lockstep_timeout, "lockstep: wall seconds to wait for the answer to a step", positive()
+        "lockstep_timeout",
+        _D["lockstep_timeout"],
+        "lockstep: wall seconds to wait for the answer to a step",
+        positive(),
     ),
     ParamSpec(
         "lockstep_degraded_timeout",
-        _D.lockstep_degraded_timeout,
+        _D["lockstep_degraded_timeout"],
         "lockstep: wall seconds to wait per step after a missed answer, until answers return",
         positive(),
     ),
     ParamSpec(
-        "command_timeout", _D.command_timeout, "Sim seconds after which a command is stale: zero thrust", positive()
+        "command_timeout", _D["command_timeout"], "Sim seconds after which a command is stale: zero thrust", positive()
     ),
-    ParamSpec("initial_pose", list(_D.initial_pose), "eta0 = [x, y, psi] (m, m, rad), NED", vector(3)),
-    ParamSpec("initial_velocity", list(_D.initial_velocity), "nu0 = [u, v, r] (m/s, m/s, rad/s)", vector(3)),
+    ParamSpec("initial_pose", _D["initial_pose"], "eta0 = [x, y, psi] (m, m, rad), NED", vector(3)),
+    ParamSpec("initial_velocity", _D["initial_velocity"], "nu0 = [u, v, r] (m/s, m/s, rad/s)", vector(3)),
     ParamSpec(
-        "disturbance", _D.disturbance, "paper (section 4.1), none or constant", one_of("paper", "none", "constant")
+        "disturbance", _D["disturbance"], "paper (section 4.1), none or constant", one_of("paper", "none", "constant")
     ),
-    ParamSpec("disturbance_constant", list(_D.disturbance_constant), "Constant Delta [X, Y, N] (N, N, Nm)", vector(3)),
+    ParamSpec("disturbance_constant", _D["disturbance_constant"], "Constant Delta [X, Y, N] (N, N, Nm)", vector(3)),
     ParamSpec(
         "actuator_time_constant",
-        _D.actuator_time_constant,
+        _D["actuator_time_constant"],
         "Thruster first-order lag (s); 0: none",
         non_negative(),
         True,
     ),
     ParamSpec(
-        "actuator_force_rate", _D.actuator_force_rate, "Thruster force rate limit (N/s); 0: none", non_negative(), True
+        "actuator_force_rate",
+        _D["actuator_force_rate"],
+        "Thruster force rate limit (N/s); 0: none",
+        non_negative(),
+        True,
     ),
     ParamSpec(
         "actuator_angle_rate",
-        _D.actuator_angle_rate,
+        _D["actuator_angle_rate"],
         "Rudder/azimuth angle rate limit (deg/s); 0: none",
         non_negative(),
         True,
@@ -100,7 +108,7 @@ class SimNode(Node):
         super().__init__("marine_sim", **kwargs)
         self.params = ParameterSet(self, SPECS)
         p = self.params
-        config = SimConfig.from_mapping(p.values)
+        config = from_mapping(SimConfig, p.values)
         try:
             self.vessel = load_vessel_file(config.vessel_file)
             self.plant = build_plant(config, self.vessel)

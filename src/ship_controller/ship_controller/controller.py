@@ -7,11 +7,12 @@ controller in tests, scripts and the node.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from marine_common.configs import as_parameters
 from ship_controller.anti_windup import AntiWindupState
 from ship_controller.backstepping import BacksteppingGains, LawOutput, RbfnnBackstepping
 from ship_controller.pid import NonlinearPid
@@ -74,12 +75,8 @@ class ControllerConfig:
     pid_kd: tuple[float, float, float] = (30.0, 30.0, 5.0)
     allocation_wait_timeout: float = 0.5  # wall s
 
-    def as_parameters(self) -> dict[str, Any]:
-        """Plain values (lists for vectors), as ROS parameters and the builders below take them."""
-        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
 
-
-DEFAULT_PARAMETERS: dict[str, Any] = ControllerConfig().as_parameters()
+DEFAULT_PARAMETERS: dict[str, Any] = as_parameters(ControllerConfig())
 
 
 @dataclass

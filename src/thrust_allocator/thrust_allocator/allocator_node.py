@@ -14,6 +14,7 @@ import numpy as np
 from geometry_msgs.msg import Wrench
 from rclpy.node import Node
 
+from marine_common.configs import as_parameters, from_mapping
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, wrench_to_array
@@ -39,35 +40,35 @@ from thrust_allocator.config import AllocatorConfig, build_allocator
 from thrust_allocator.polar import polar_setpoint
 from thrust_allocator.solvers import SOLVERS
 
-_D = AllocatorConfig()
+_D = as_parameters(AllocatorConfig())  # the defaults, once (lists for vectors)
 SPECS = [
     ParamSpec(
-        "vessel_file", _D.vessel_file, "Vessel description YAML; empty: marine_common's Cybership II", text(), True
+        "vessel_file", _D["vessel_file"], "Vessel description YAML; empty: marine_common's Cybership II", text(), True
     ),
-    ParamSpec("solver", _D.solver, "osqp, daqp or pinv (unconstrained baseline)", one_of(*SOLVERS)),
+    ParamSpec("solver", _D["solver"], "osqp, daqp or pinv (unconstrained baseline)", one_of(*SOLVERS)),
     ParamSpec(
         "p_diag",
-        list(_D.p_diag),
+        _D["p_diag"],
         "P diagonal, eq. (38): one value per force component (2h)",
         vector(None, positive()),
     ),
-    ParamSpec("q_diag", list(_D.q_diag), "Q diagonal, eq. (38): slack weights [X, Y, N]", vector(3, positive())),
-    ParamSpec("beta", _D.beta, "beta, eq. (38): weight of the largest force", non_negative()),
+    ParamSpec("q_diag", _D["q_diag"], "Q diagonal, eq. (38): slack weights [X, Y, N]", vector(3, positive())),
+    ParamSpec("beta", _D["beta"], "beta, eq. (38): weight of the largest force", non_negative()),
     ParamSpec(
         "switching_penalty",
-        _D.switching_penalty,
+        _D["switching_penalty"],
         "Cost added to a combination other than the previous one",
         non_negative(),
     ),
-    ParamSpec("osqp_eps_abs", _D.osqp_eps_abs, "OSQP absolute tolerance", positive()),
-    ParamSpec("osqp_eps_rel", _D.osqp_eps_rel, "OSQP relative tolerance", positive()),
-    ParamSpec("osqp_max_iter", _D.osqp_max_iter, "OSQP iteration cap", integer(1)),
-    ParamSpec("osqp_polishing", _D.osqp_polishing, "OSQP solution polishing", boolean()),
+    ParamSpec("osqp_eps_abs", _D["osqp_eps_abs"], "OSQP absolute tolerance", positive()),
+    ParamSpec("osqp_eps_rel", _D["osqp_eps_rel"], "OSQP relative tolerance", positive()),
+    ParamSpec("osqp_max_iter", _D["osqp_max_iter"], "OSQP iteration cap", integer(1)),
+    ParamSpec("osqp_polishing", _D["osqp_polishing"], "OSQP solution polishing", boolean()),
 ]
 
 
 def _allocator(vessel, p: dict[str, Any]) -> ThrustAllocator:
-    return build_allocator(AllocatorConfig.from_mapping(p), vessel)
+    return build_allocator(from_mapping(AllocatorConfig, p), vessel)
 
 
 class AllocatorNode(Node):

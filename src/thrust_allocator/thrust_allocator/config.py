@@ -8,8 +8,7 @@ in the node and in the compute-only loop alike.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -31,12 +30,6 @@ class AllocatorConfig:
     osqp_eps_rel: float = 1e-4
     osqp_max_iter: int = 4000
     osqp_polishing: bool = True
-
-    @classmethod
-    def from_mapping(cls, values: dict[str, Any]) -> AllocatorConfig:
-        """The config of a parameter mapping (unknown keys ignored, missing ones defaulted)."""
-        names = {f.name for f in fields(cls)}
-        return cls(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items() if k in names})
 
 
 def build_allocator(config: AllocatorConfig, vessel: Vessel) -> ThrustAllocator:
