@@ -25,7 +25,6 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
-from rosgraph_msgs.msg import Clock as ClockMsg
 
 from marine_common.ros.cdr import decoder, typestore
 from marine_common.ros.parameters import (
@@ -96,9 +95,8 @@ class RecorderNode(Node):
             known = BY_NAME.get(topic)
             qos = (known or CLOCK).qos(depth)
             self._subs.append(self.create_subscription(msg_class, topic, self._writer_for(topic, conn), qos, raw=True))
-        self._now_ns = self.get_clock().now().nanoseconds
-        self._last_clock: bytes | None = None
-        self._first_clock: tuple[bytes, float] | None = None  # (raw message, wall time received)
+        self._now_ns = self.get_clock().now().nanoseconds  # sim time of the last /clock (ns)
+        self._first_clock: tuple[int, float] | None = None  # (sim ns, wall time) of the first /clock
         self._last_clock_wall = 0.0
         self._last_state: bytes | None = None
         self._last_message = time.monotonic()
@@ -124,9 +122,8 @@ class RecorderNode(Node):
                 write(conn, self._now_ns, data)
                 counts[topic] += 1
                 self._last_message = self._last_clock_wall = time.monotonic()
-                self._last_clock = data
                 if self._first_clock is None:
-                    self._first_clock = (data, self._last_message)
+                    self._first_clock = (self._now_ns, self._last_message)
 
             return on_clock
 
@@ -141,11 +138,6 @@ class RecorderNode(Node):
 
         return on_message
 
-    @staticmethod
-    def _clock_s(data: bytes) -> float:
-        c = deserialize_message(data, ClockMsg).clock
-        return c.sec + c.nanosec * 1e-9
-
     def _check_ready(self) -> None:
         if not self._ready and all(
             s.get_publisher_count() > 0 for s in self._subs if BY_NAME.get(s.topic_name, CLOCK).per_step
@@ -154,7 +146,7 @@ class RecorderNode(Node):
             emit("ready", topics=len(self._subs))
 
     def _progress(self) -> None:
-        t = self._clock_s(self._last_clock) if self._last_clock is not None else None
+        t = self._now_ns / 1e9 if self._first_clock is not None else None
         error = None
         if self._last_state is not None:
             e = deserialize_message(self._last_state, ControllerState).eta_error
@@ -172,7 +164,7 @@ class RecorderNode(Node):
         self.writer.close()
         span = wall = None
         if self._first_clock is not None:
-            span = self._clock_s(self._last_clock) - self._clock_s(self._first_clock[0])
+            span = (self._now_ns - self._first_clock[0]) / 1e9
             wall = self._last_clock_wall - self._first_clock[1]
         emit("closed", counts=self.counts, clock_span_s=span, clock_wall_span_s=wall)
         self.get_logger().info(f"bag closed: {sum(self.counts.values())} messages {self.counts}")
