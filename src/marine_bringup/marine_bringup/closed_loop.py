@@ -12,13 +12,11 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
-from marine_bringup.scenario import Scenario
+from marine_bringup.scenario import Scenario, read_params_file
 
 
 @dataclass
@@ -35,14 +33,7 @@ class LoopResult:
 
 def node_parameters(scenario: Scenario, node: str) -> dict[str, Any]:
     """The node's parameters for the scenario: its parameter file, then the scenario's overrides."""
-    from ament_index_python.packages import get_package_share_directory
-
-    path = scenario.params_files.get(node) or Path(get_package_share_directory(node)) / "config" / f"{node}.yaml"
-    values: dict[str, Any] = {}
-    for block in (yaml.safe_load(Path(path).read_text(encoding="utf-8")) or {}).values():
-        values.update((block or {}).get("ros__parameters", {}))
-    values.update(scenario.node_overrides(node))
-    return values
+    return {**read_params_file(scenario.params_file(node)), **scenario.node_overrides(node)}
 
 
 def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver: str | None = None) -> LoopResult:

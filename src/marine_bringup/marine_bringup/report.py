@@ -8,10 +8,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from marine_bringup import metrics as m
 from marine_bringup.bag import LOOP_TOPICS, last_diagnostics, message_counts, read_bag, run_arrays
+from marine_bringup.scenario import read_params_file
 from marine_common.vessel import Vessel, load_vessel_file
 from marine_sim.disturbance import make_disturbance
 from marine_sim.dynamics import HullModel
@@ -23,9 +23,7 @@ def effective_params(run_dir: Path, node: str) -> dict[str, Any]:
     for name in (f"{node}.yaml", f"{node}.run.yaml"):
         path = run_dir / "params" / name
         if path.is_file():
-            data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-            for block in data.values():
-                values.update((block or {}).get("ros__parameters", {}))
+            values.update(read_params_file(path))
     return values
 
 

@@ -49,8 +49,6 @@ def prepare(
 
     Returns the folder and {node: [parameter files in the order they apply]}, the recorder included.
     """
-    from ament_index_python.packages import get_package_share_directory
-
     check_free(out_dir)
     folder = RunFolder(out_dir)
     for sub in (folder.logs, folder.params, folder.plots):
@@ -59,9 +57,8 @@ def prepare(
         shutil.copy(scenario.path, out_dir / "scenario.yaml")
     files: dict[str, list[Path]] = {}
     for node in NODES:
-        base = scenario.params_files.get(node) or (Path(get_package_share_directory(node)) / "config" / f"{node}.yaml")
         copied = folder.params / f"{node}.yaml"
-        shutil.copy(base, copied)
+        shutil.copy(scenario.params_file(node), copied)
         values = scenario.node_overrides(node)
         values.update(overrides.get(node, {}))
         if node == "marine_sim":

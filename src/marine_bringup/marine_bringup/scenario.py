@@ -37,6 +37,12 @@ class Scenario:
     overrides: dict[str, dict[str, Any]] = field(default_factory=dict)
     raw: dict[str, Any] = field(default_factory=dict)
 
+    def params_file(self, node: str) -> Path:
+        """The node's base parameter file: the scenario's, else the package's ``config/<node>.yaml``."""
+        from ament_index_python.packages import get_package_share_directory
+
+        return self.params_files.get(node) or Path(get_package_share_directory(node)) / "config" / f"{node}.yaml"
+
     def node_overrides(self, node: str) -> dict[str, Any]:
         """Parameters the scenario sets on ``node`` (after its parameter file)."""
         return dict(self.overrides.get(node, {}))
@@ -155,6 +161,14 @@ def load_scenario(path: str | Path) -> Scenario:
         return parse_scenario(data, path)
     except ScenarioError as exc:
         raise ScenarioError(f"{path}: {exc}") from None
+
+
+def read_params_file(path: Path) -> dict[str, Any]:
+    """The ``ros__parameters`` of every block of a ROS parameter file, merged in file order."""
+    values: dict[str, Any] = {}
+    for block in (yaml.safe_load(Path(path).read_text(encoding="utf-8")) or {}).values():
+        values.update((block or {}).get("ros__parameters", {}))
+    return values
 
 
 def params_yaml(node: str, values: dict[str, Any]) -> str:
