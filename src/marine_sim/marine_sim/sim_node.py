@@ -192,7 +192,8 @@ class SimNode(Node):
         forces = self._parse(msg)
         if forces is None:
             return
-        decision = self.gate.on_command(stamp_to_ns(msg.header.stamp), self.plant.t_ns, self.freshness.command_ns)
+        stamp_ns = stamp_to_ns(msg.header.stamp)
+        decision = self.gate.on_command(stamp_ns, self.plant.t_ns, self.freshness.command_ns)
         if decision.reject is not None:
             self.health.reject("setpoints", decision.reject)
             return
@@ -202,7 +203,7 @@ class SimNode(Node):
         clipped = self.plant.command(forces)
         if clipped:
             self.health.event("clipped_commands", f"{clipped} thruster command(s) outside their region clipped")
-        if self.freshness.accept(stamp_to_ns(msg.header.stamp)):
+        if self.freshness.accept(stamp_ns):
             self.get_logger().info("fresh thruster command: thrust restored")
         if decision.answers_back:
             self.get_logger().info("lockstep answers are back")

@@ -17,7 +17,6 @@ import os
 import signal
 import sys
 from collections.abc import Callable, Sequence
-from typing import Any
 
 import rclpy
 from rclpy.executors import Executor, ExternalShutdownException
@@ -49,11 +48,10 @@ class NodeFatalError(RuntimeError):
     """The node cannot go on; the process exits non-zero with this reason."""
 
 
-def spin_until_stopped(executor: Executor, stop: Callable[[], bool], context: Any = None) -> None:
-    """Spin in slices until ``stop()`` or the context shuts down (see ``executor.py`` for why slices)."""
-    ok = (lambda: context.ok()) if context is not None else rclpy.ok
+def spin_until_stopped(executor: Executor, stop: Callable[[], bool]) -> None:
+    """Spin in slices until ``stop()`` or rclpy shuts down (see ``executor.py`` for why slices)."""
     try:
-        while not stop() and ok():
+        while not stop() and rclpy.ok():
             executor.spin_once(timeout_sec=SPIN_SLICE_S)
     except ExternalShutdownException:
         pass

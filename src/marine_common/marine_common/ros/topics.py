@@ -31,9 +31,10 @@ class Topic:
         return getattr(importlib.import_module(f"{package}.msg"), name)
 
     def qos(self, depth: int | None = None) -> QoSProfile:
-        if not self.per_step:
-            return diagnostics_qos() if depth is None else control_qos(depth)
-        return control_qos() if depth is None else control_qos(depth)
+        """The topic's QoS; ``depth`` given (a recorder's deep queue): reliable with that depth."""
+        if depth is not None:
+            return control_qos(depth)
+        return control_qos() if self.per_step else diagnostics_qos()
 
 
 CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", (SIM,), (CONTROLLER, ALLOCATOR))
