@@ -14,6 +14,7 @@ import ctypes
 import os
 import signal
 import subprocess
+import time
 from pathlib import Path
 
 from marine_bringup.run_folder import RECORDER, RunFolder
@@ -123,8 +124,6 @@ def stop_graph(children: dict[str, Child], budget_s: float = 1.5) -> list[str]:
     when ``budget_s`` runs out. Returns the names of the processes that had to be killed.
 
     SIGTERM rather than SIGINT: OSQP takes SIGINT for itself while it solves."""
-    import time
-
     deadline = time.monotonic() + budget_s
     killed = []
     recorder = children.get(RECORDER)

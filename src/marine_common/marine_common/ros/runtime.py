@@ -31,7 +31,7 @@ EXIT_OK, EXIT_FATAL, EXIT_CONFIG = 0, 1, 2
 # Wall seconds one spin_once may block: bounds how long a signal waits to be noticed.
 SPIN_SLICE_S = 0.1
 
-NodeFactory = Callable[..., Node]  # called with context=..., returns the node
+NodeFactory = Callable[[], Node]  # makes the node (after rclpy.init)
 
 
 def on_sim_time(kwargs: dict) -> dict:
