@@ -34,9 +34,9 @@ def bench(n: int, steps: int) -> np.ndarray:
     for k in range(steps):
         eta = np.array([0.1, 1.9, 0.2]) + 0.01 * rng.standard_normal(3)
         nu = np.array([0.2, 0.0, -0.05]) + 0.01 * rng.standard_normal(3)
-        attainable = np.array([1.0, 0.5, 0.1])
+        shortfall = np.array([-0.1, 0.05, 0.0])
         t0 = time.perf_counter()
-        controller.step(0.01 * k, eta, nu, attainable)
+        controller.step(0.01 * k, eta, nu, shortfall)
         times[k] = time.perf_counter() - t0
     return times[steps // 10 :] * 1e6  # drop the warm-up
 

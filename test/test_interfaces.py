@@ -56,7 +56,7 @@ def _state():
         ("eta", "eta_d", "eta_d_dot", "eta_error", "e_c", "eta_c_dot", "eta_c_ddot", "f_hat", "anti_windup_state")
     ):
         setattr(m, field, np.array([i, i + 0.5, -i]))
-    m.tau_commanded.torque.z, m.tau_attainable.force.y, m.tau_attainable_known = 1.5, -2.0, True
+    m.tau_commanded.torque.z, m.limit_shortfall.force.y, m.limit_shortfall_known = 1.5, -2.0, True
     m.weight_norm, m.rejected_inputs = 3.25, 2
     return m
 

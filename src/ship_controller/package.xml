@@ -3,7 +3,7 @@
 <package format="3">
   <name>ship_controller</name>
   <version>0.1.0</version>
-  <description>Adaptive RBF neural-network backstepping controller with attainable-force anti-windup (paper section 2), publishing /tau.</description>
+  <description>Adaptive RBF neural-network backstepping controller with limit-aware anti-windup (paper section 2), publishing /tau.</description>
   <maintainer email="maintainers@marine-control.org">Marine control maintainers</maintainer>
   <license>Apache-2.0</license>
 

@@ -18,7 +18,7 @@ setup(
     maintainer="Marine control maintainers",
     maintainer_email="maintainers@marine-control.org",
     description=(
-        "Adaptive RBF neural-network backstepping controller with attainable-force anti-w"
+        "Adaptive RBF neural-network backstepping controller with limit-aware anti-w"
         "indup (paper section 2), publishing /tau."
     ),
     license="Apache-2.0",

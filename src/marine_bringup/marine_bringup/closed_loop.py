@@ -25,6 +25,9 @@ class LoopResult:
     wall_s: float
     sim_s: float
     position_error_m: np.ndarray  # (steps,) |[x - x_d, y - y_d]| per controller step
+    heading_error_rad: np.ndarray  # (steps,) psi - psi_d, wrapped
+    anti_windup_state: np.ndarray  # (steps, 3) the law's anti_windup_state after each step
+    limit_shortfall: np.ndarray  # (steps, 3) the allocator's limit-caused shortfall (N, N, Nm) per step
 
     @property
     def real_time_factor(self) -> float:
@@ -55,19 +58,22 @@ def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver:
     vessel = load_vessel_file(config.vessel_file)
     allocator = build_allocator(config, vessel)
     steps = round((duration_s or scenario.duration) / plant.dt)
-    errors = np.empty(steps)
-    attainable = None
+    errors, heading = np.empty(steps), np.empty(steps)
+    zeta, shortfalls = np.empty((steps, 3)), np.empty((steps, 3))
+    shortfall = None
     forces = np.empty((len(vessel.thrusters), 2))
     started = time.perf_counter()
     for k in range(steps):
-        step = controller.step(plant.t_ns / 1e9, plant.eta, plant.nu, attainable)
-        errors[k] = float(np.hypot(step.output.eta_error[0], step.output.eta_error[1]))
-        result = allocator.allocate(step.output.tau)
-        attainable = result.tau_achieved
+        step = controller.step(plant.t_ns / 1e9, plant.eta, plant.nu, shortfall)
+        out = step.output
+        errors[k] = float(np.hypot(out.eta_error[0], out.eta_error[1]))
+        heading[k], zeta[k] = out.eta_error[2], out.anti_windup_state
+        result = allocator.allocate(out.tau)
+        shortfall = shortfalls[k] = result.limit_shortfall
         for i, (thruster, piece, u) in enumerate(zip(vessel.thrusters, result.pieces, result.u, strict=True)):
             polar = polar_setpoint(thruster, piece, u)
             forces[i] = polar.force_surge_n, polar.force_sway_n
         plant.command(forces)
         plant.step()
     wall = time.perf_counter() - started
-    return LoopResult(steps, wall, steps * plant.dt, errors)
+    return LoopResult(steps, wall, steps * plant.dt, errors, heading, zeta, shortfalls)

@@ -15,6 +15,9 @@ geometry_msgs/Wrench tau_desired   # the commanded tau from /tau
 geometry_msgs/Wrench tau_achieved  # B U: what the setpoints produce (paper eq. 30)
 geometry_msgs/Wrench slack         # S = B U - tau_desired (paper eq. 38)
 float64 slack_norm                 # Euclidean norm of S (mixed units: N and Nm)
+geometry_msgs/Wrench limit_shortfall  # B U - B U_free: the part of S the thrust limits cause, zero when
+                                      # none binds (U_free: the same QP without the limits; feeds the
+                                      # controller's anti-windup). Fallbacks: all of S.
 
 uint8 combination                  # region combination in use, 1-based, paper Table 3 numbering
 float64 cost                       # U^T P U + S^T Q S + beta * ubar of the chosen combination

@@ -21,9 +21,10 @@ float64[3] eta_c_ddot               # its analytic derivative [m/s^2, m/s^2, rad
 float64[3] f_hat                    # NN output W^T r(X), eq. (15), earth frame [N, N, Nm] (pid: zeros)
 
 geometry_msgs/Wrench tau_commanded  # the published /tau: J^-1 tau_eta, eq. (16), after the force box
-geometry_msgs/Wrench tau_attainable # B U reported by the allocator for the previous step's command
-bool tau_attainable_known           # false: no status for that step (tau_attainable is zero then)
-float64[3] anti_windup_state        # rbfnn: zeta, the auxiliary state driven by attainable - commanded
+geometry_msgs/Wrench limit_shortfall  # the allocator's limit-caused shortfall for the previous step's command
+bool limit_shortfall_known            # false: no status for that step (limit_shortfall is zero then)
+float64[3] anti_windup_state        # rbfnn: zeta, the auxiliary state driven by the force the limits cut
+                                    # (force box + limit_shortfall)
                                     # [m/s, m/s, rad/s]; pid: integral of the body-frame pose error
                                     # [m s, m s, rad s]
 float64 weight_norm                 # Frobenius norm of the weight estimate W (n x 3)

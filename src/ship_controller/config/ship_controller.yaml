@@ -19,8 +19,10 @@
     k_c: [15.0, 15.0, 15.0]       # K_c = 15 I
     gamma: 1.0                    # Gamma = I (Table 1)
     k_omega: 0.02                 # K_omega = 0.02 I
+    # Anti-windup: zeta is driven by the force the limits cut (the box below plus the allocator's
+    # limit_shortfall). force_limits_enabled true needs anti_windup true (refused otherwise).
     anti_windup: true
-    anti_windup_inertia: [25.0, 25.0, 2.8]   # nominal kg, kg, kg m^2
+    anti_windup_inertia: [25.0, 25.0, 2.8]   # design parameter m_hat (kg, kg, kg m^2), not the ship's M
     force_limits_enabled: true
     force_limits: [16.0, 15.0, 8.0]          # N, N, Nm: first guard before the allocator
     pid_kp: [10.0, 10.0, 3.0]

@@ -1,7 +1,7 @@
 """Pairing each measurement with the allocator's answer to the previous command (no ROS here).
 
 In lockstep the controller's answer to /odom at t_k needs the allocator's
-status for the command of t_{k-1} (its achieved force feeds the anti-windup).
+status for the command of t_{k-1} (its limit-caused shortfall feeds the anti-windup).
 When that status is not in yet, the measurement is held until it arrives or
 the wait times out; after a timeout the controller stops waiting (it uses
 the force box only) until statuses come back. A newer measurement
@@ -29,20 +29,20 @@ class AllocationSync:
         self.needed = needed
         self.waiting_enabled = True
         self.last_command_ns: int | None = None  # stamp of the last published /tau
-        self._status: tuple[int, np.ndarray] | None = None  # (stamp ns, tau_achieved (3,))
+        self._status: tuple[int, np.ndarray] | None = None  # (stamp ns, limit shortfall (3,))
         self.pending: Measurement | None = None
 
     def answered(self) -> bool:
         """The latest status answers the last command (equal stamps in lockstep; later in real time)."""
         return self._status is not None and self.last_command_ns is not None and self._status[0] >= self.last_command_ns
 
-    def attainable(self) -> np.ndarray | None:
-        """The achieved force (3,) (N, N, Nm) answering the last command, or None."""
+    def shortfall(self) -> np.ndarray | None:
+        """The limit-caused shortfall (3,) (N, N, Nm) answering the last command, or None."""
         return self._status[1] if self.answered() else None
 
-    def on_status(self, stamp_ns: int, achieved: np.ndarray) -> tuple[Measurement | None, bool]:
+    def on_status(self, stamp_ns: int, shortfall: np.ndarray) -> tuple[Measurement | None, bool]:
         """(a held measurement now ready to process, statuses are back after a timeout)."""
-        self._status = (stamp_ns, achieved)
+        self._status = (stamp_ns, shortfall)
         back = not self.waiting_enabled
         self.waiting_enabled = True
         if self.pending is not None and self.answered():

@@ -1,9 +1,9 @@
-"""Auxiliary anti-windup state driven by the attainable force.
+"""Auxiliary anti-windup state driven by the force the thrust limits take away.
 
 The paper states that its controller takes the maximum attainable forces
-into account but not how. When the thrusters give tau_a instead of the
-commanded tau_c, the velocity error e_c of eq. (12) grows by what the missing
-force Delta_tau = tau_a - tau_c would have done, and the weight law (20)
+into account but not how. When the limits let the thrusters give tau_a
+instead of the law's tau_c, the velocity error e_c of eq. (12) grows by what
+the missing force Delta_tau = tau_a - tau_c would have done, and the weight law (20)
 integrates that growth into the network: the weights wind up. From the error
 dynamics M_eta e_c_dot = (f - f_hat) - (K_c + C_eta + D_eta) e_c - Delta_tau_eta,
 the auxiliary system
@@ -13,8 +13,19 @@ the auxiliary system
 tracks the part of e_c caused by the missing force, and the compensated error
 e_c - zeta drives the weight law and the feedback instead of e_c. With
 Delta_tau = 0 the state decays to zero and the paper's law is recovered.
-``m_hat`` is a rough nominal inertia (kg, kg, kg m^2); the law is tolerant
-to its error. The linear part is integrated exactly over each dt.
+``m_hat`` is a design parameter, a rough nominal inertia (kg, kg, kg m^2),
+not the ship's M: it sets how fast zeta follows a shortfall (rate
+K_c / m_hat). The law is tolerant to its error: +/-50 % changes the paper
+run's 30-60 s RMS by at most 7 % (marine_bringup's
+``test_anti_windup_closed_loop.py``). The linear part is integrated
+exactly over each dt.
+
+Delta_tau must hold only what the limits cause (``limit_delta_tau``): the
+force box of the controller plus the allocator's limit-caused shortfall.
+The allocator's slack from its finite weight Q (about 0.5 % of tau with the
+paper's weights) is not a saturation; fed into zeta it never lets zeta
+decay, and the weight law, trained on e_c - zeta, cannot learn the tracking
+error away (3 mm RMS on the paper run against 0.42 mm).
 """
 
 from __future__ import annotations
@@ -54,6 +65,18 @@ class AntiWindupState:
         zeta = (e0 * z0 - (1.0 - e0) * d0 * k0, e1 * z1 - (1.0 - e1) * d1 * k1, e2 * z2 - (1.0 - e2) * d2 * k2)
         self.zeta = zeta if math.isfinite(zeta[0] + zeta[1] + zeta[2]) else (0.0, 0.0, 0.0)
         return self.zeta
+
+
+def limit_delta_tau(
+    tau_raw: tuple[float, float, float], limits: np.ndarray | None, limit_shortfall: np.ndarray | None
+) -> tuple[float, float, float]:
+    """Delta_tau (body, N, N, Nm) for the law's request ``tau_raw``: the box's cut plus the allocator's
+    limit-caused shortfall (None: not known, the box's cut alone)."""
+    b0, b1, b2 = box_limit(tau_raw, limits)
+    d0, d1, d2 = b0 - tau_raw[0], b1 - tau_raw[1], b2 - tau_raw[2]
+    if limit_shortfall is None:
+        return d0, d1, d2
+    return d0 + float(limit_shortfall[0]), d1 + float(limit_shortfall[1]), d2 + float(limit_shortfall[2])
 
 
 def box_limit(tau, limits: np.ndarray | None):

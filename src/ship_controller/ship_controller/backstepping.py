@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from marine_common.frames import wrap_angle
-from ship_controller.anti_windup import AntiWindupState, box_limit
+from ship_controller.anti_windup import AntiWindupState, box_limit, limit_delta_tau
 from ship_controller.rbf_network import RbfNetwork
 from ship_controller.references import ReferenceSample
 
@@ -33,7 +33,7 @@ from ship_controller.references import ReferenceSample
 class LawOutput:
     """One step of a control law. Body-frame forces [X, Y, N] in N, N, Nm."""
 
-    tau: np.ndarray  # command after the attainable-force box
+    tau: np.ndarray  # command after the force box
     tau_raw: np.ndarray  # what the law asked for
     eta_error: np.ndarray  # eta - eta_d, heading wrapped [m, m, rad]
     e_c: np.ndarray  # eq. (12) [m/s, m/s, rad/s] (PID: the earth-frame rate error)
@@ -92,21 +92,21 @@ class RbfnnBackstepping:
         nu: np.ndarray,
         ref: ReferenceSample,
         dt: float,
-        tau_attainable: np.ndarray | None,
+        limit_shortfall: np.ndarray | None,
     ) -> LawOutput:
         """One control step at the measured (eta, nu); ``dt`` (s) since the last step.
 
-        ``tau_attainable``: the generalized force the thrusters produced for the
-        previous command (body frame); None: only the force box is known.
+        ``limit_shortfall``: the allocator's limit-caused shortfall for the previous
+        command (body frame, N, N, Nm; zero when no thrust limit bound); None: not
+        known, only the force box counts. See ``anti_windup.limit_delta_tau``.
         """
         # Scalar arithmetic for the 3-vectors (several times faster than small numpy
         # operations); numpy for the network.
         x, y, psi = (float(a) for a in eta)
         u, v, r_ = (float(a) for a in nu)
         if self.anti_windup is not None and self._last_raw is not None:
-            raw = self._last_raw
-            applied = box_limit(raw, self.force_limits) if tau_attainable is None else tau_attainable
-            self.anti_windup.update(dt, self._last_psi, (applied[0] - raw[0], applied[1] - raw[1], applied[2] - raw[2]))
+            delta = limit_delta_tau(self._last_raw, self.force_limits, limit_shortfall)
+            self.anti_windup.update(dt, self._last_psi, delta)
         z0, z1, z2 = self.anti_windup.zeta if self.anti_windup is not None else (0.0, 0.0, 0.0)
 
         c, s = math.cos(psi), math.sin(psi)

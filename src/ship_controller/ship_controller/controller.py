@@ -66,8 +66,8 @@ class ControllerConfig:
     k_c: tuple[float, float, float] = (15.0, 15.0, 15.0)  # K_c = 15 I
     gamma: float = 1.0  # Gamma = I (Table 1)
     k_omega: float = 0.02  # K_omega = 0.02 I
-    anti_windup: bool = True
-    anti_windup_inertia: tuple[float, float, float] = (25.0, 25.0, 2.8)  # nominal kg, kg, kg m^2
+    anti_windup: bool = True  # zeta driven by the force the limits cut; needed by force_limits_enabled
+    anti_windup_inertia: tuple[float, float, float] = (25.0, 25.0, 2.8)  # design m_hat (kg, kg, kg m^2), not M
     force_limits_enabled: bool = True
     force_limits: tuple[float, float, float] = (16.0, 15.0, 8.0)  # N, N, Nm: first guard before the allocator
     pid_kp: tuple[float, float, float] = (10.0, 10.0, 3.0)
@@ -109,7 +109,18 @@ def force_limits(p: dict[str, Any]) -> np.ndarray | None:
     return np.array(p["force_limits"]) if p["force_limits_enabled"] else None
 
 
+def check_parameters(p: dict[str, Any]) -> None:
+    """Refuse combinations that cannot work (ValueError with the reason)."""
+    if p["force_limits_enabled"] and not p["anti_windup"]:
+        raise ValueError(
+            "force_limits_enabled true needs anti_windup true: the force box would cut the command without "
+            "the law knowing (on the paper ellipse a bang-bang limit cycle of about 0.4 m); set anti_windup "
+            "true, or force_limits_enabled false as well"
+        )
+
+
 def build_law(p: dict[str, Any], network: RbfNetwork | None = None) -> RbfnnBackstepping | NonlinearPid:
+    check_parameters(p)
     if p["law"] == "rbfnn":
         gains = BacksteppingGains(np.array(p["k_eta"]), np.array(p["k_c"]), p["gamma"], p["k_omega"])
         aw = AntiWindupState(gains.k_c, np.array(p["anti_windup_inertia"])) if p["anti_windup"] else None
@@ -149,8 +160,11 @@ class ShipController:
         """Swap the law and the reference (a run-time reconfiguration); the step timing carries on."""
         self.law, self.reference = law, reference
 
-    def step(self, t: float, eta: np.ndarray, nu: np.ndarray, tau_attainable: np.ndarray | None) -> ControllerStep:
-        """One step at sim time t (s) with eta (NED), nu (body); t must not go backwards."""
+    def step(self, t: float, eta: np.ndarray, nu: np.ndarray, limit_shortfall: np.ndarray | None) -> ControllerStep:
+        """One step at sim time t (s) with eta (NED), nu (body); t must not go backwards.
+
+        ``limit_shortfall``: the allocator's limit-caused shortfall (3,) for the previous command, or None.
+        """
         if self.reference.needs_start:
             self.reference.start(t, eta)
         dt = 0.0 if self._t_last is None else t - self._t_last
@@ -158,4 +172,4 @@ class ShipController:
             raise ValueError(f"time went backwards ({self._t_last} -> {t})")
         self._t_last = t
         sample = self.reference.sample(t)
-        return ControllerStep(t, sample, self.law.step(eta, nu, sample, dt, tau_attainable))
+        return ControllerStep(t, sample, self.law.step(eta, nu, sample, dt, limit_shortfall))

@@ -49,6 +49,7 @@ from ship_controller.controller import (
     build_law,
     build_network,
     build_reference,
+    check_parameters,
     update_law,
 )
 
@@ -90,19 +91,21 @@ SPECS = [
     ParamSpec(
         "anti_windup",
         DEFAULTS["anti_windup"],
-        "Use the attainable force (anti-windup state / conditional integration)",
+        "Feed the force the thrust limits cut (the box and the allocator's limit_shortfall) into the "
+        "anti-windup state (rbfnn) or conditional integration (pid); required when force_limits_enabled",
         boolean(),
     ),
     ParamSpec(
         "anti_windup_inertia",
         DEFAULTS["anti_windup_inertia"],
-        "Nominal inertia of the anti-windup state (kg, kg, kg m^2)",
+        "Design parameter: nominal inertia m_hat of the anti-windup state (kg, kg, kg m^2); zeta follows a "
+        "shortfall at rate K_c / m_hat. Not the ship's true M: +/-50 % changes the paper run's RMS by a few %",
         _pos,
     ),
     ParamSpec(
         "force_limits_enabled",
         DEFAULTS["force_limits_enabled"],
-        "Clip tau to +/- force_limits before publishing",
+        "Clip tau to +/- force_limits before publishing; needs anti_windup true (refused otherwise)",
         boolean(),
     ),
     ParamSpec("force_limits", DEFAULTS["force_limits"], "Attainable-force box [X, Y, N] (N, N, Nm)", _pos),
@@ -157,6 +160,7 @@ class ControllerNode(Node):
         self.controller = ShipController(build_law(p, self.network), build_reference(p))
 
     def _on_params(self, p: dict[str, Any]) -> None:
+        check_parameters(p)  # raises ValueError with a reason: the update is refused
         old = self.params.values
         changed = {k for k in p if p[k] != old[k]}
         if changed & {"law", *NETWORK_KEYS} or changed & set(REFERENCE_KEYS):
@@ -178,11 +182,11 @@ class ControllerNode(Node):
 
     # --- inputs ---------------------------------------------------------------
     def _on_status(self, msg: AllocationStatus) -> None:
-        achieved = wrench_to_array(msg.tau_achieved)
-        if not np.all(np.isfinite(achieved)):
-            self.health.reject("allocation_status", "non-finite tau_achieved")
+        shortfall = wrench_to_array(msg.limit_shortfall)
+        if not np.all(np.isfinite(shortfall)):
+            self.health.reject("allocation_status", "non-finite limit_shortfall")
             return
-        ready, back = self.sync.on_status(stamp_to_ns(msg.header.stamp), achieved)
+        ready, back = self.sync.on_status(stamp_to_ns(msg.header.stamp), shortfall)
         if back:
             self.get_logger().info("allocation statuses are back")
         if ready is not None:
@@ -226,8 +230,8 @@ class ControllerNode(Node):
     # --- the step ---------------------------------------------------------------
     def _process(self, m: Measurement) -> None:
         stamp, eta = m.stamp_ns, m.eta
-        attainable = self.sync.attainable()
-        step = self.controller.step(stamp / 1e9, eta, m.nu, attainable)
+        shortfall = self.sync.shortfall()
+        step = self.controller.step(stamp / 1e9, eta, m.nu, shortfall)
         out = step.output
         if not np.all(np.isfinite(out.tau)):
             # Never publish a non-finite command: restart the law from zero weights.
@@ -249,8 +253,8 @@ class ControllerNode(Node):
         s.eta_c_ddot = out.eta_c_ddot
         s.f_hat = out.f_hat
         fill_wrench(s.tau_commanded, out.tau)
-        s.tau_attainable_known = attainable is not None
-        fill_wrench(s.tau_attainable, attainable if attainable is not None else np.zeros(3))
+        s.limit_shortfall_known = shortfall is not None
+        fill_wrench(s.limit_shortfall, shortfall if shortfall is not None else np.zeros(3))
         s.anti_windup_state = out.anti_windup_state
         s.weight_norm = out.weight_norm
         s.rejected_inputs = self.health.rejected_total

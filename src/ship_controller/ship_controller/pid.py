@@ -5,7 +5,8 @@
     tau = -K_p e - K_d nu_tilde - K_i z,   z_dot = e
 
 (Fossen's nonlinear PID for dynamic positioning). Anti-windup by conditional
-integration: a degree of freedom whose command was not attainable stops
+integration: a degree of freedom whose command the limits cut (the box or the
+allocator's limit-caused shortfall, ``anti_windup.limit_delta_tau``) stops
 integrating while its error would drive it further into the limit.
 """
 
@@ -14,11 +15,11 @@ from __future__ import annotations
 import numpy as np
 
 from marine_common.frames import body_to_earth, earth_to_body, wrap_angle
-from ship_controller.anti_windup import box_limit
+from ship_controller.anti_windup import box_limit, limit_delta_tau
 from ship_controller.backstepping import LawOutput
 from ship_controller.references import ReferenceSample
 
-# A DOF counts as limited when attainable and commanded differ by more than this (N, Nm).
+# A DOF counts as limited when the limits take more than this (N, Nm) of its command.
 _LIMITED = 1e-6
 
 
@@ -47,7 +48,7 @@ class NonlinearPid:
         self._last_raw = None
 
     def step(
-        self, eta: np.ndarray, nu: np.ndarray, ref: ReferenceSample, dt: float, tau_attainable: np.ndarray | None
+        self, eta: np.ndarray, nu: np.ndarray, ref: ReferenceSample, dt: float, limit_shortfall: np.ndarray | None
     ) -> LawOutput:
         psi = float(eta[2])
         eta_error = eta - ref.eta
@@ -57,10 +58,8 @@ class NonlinearPid:
         if dt > 0.0:
             grow = dt * e_body
             if self.anti_windup and self._last_raw is not None:
-                applied = np.array(
-                    box_limit(self._last_raw, self.force_limits) if tau_attainable is None else tau_attainable
-                )
-                limited = np.abs(applied - self._last_raw) > _LIMITED
+                delta = limit_delta_tau(self._last_raw, self.force_limits, limit_shortfall)
+                limited = np.abs(delta) > _LIMITED
                 # Integrating e pushes the command toward -sign(e) * ki; freeze when that is into the limit.
                 pushing = np.sign(-self.ki * e_body) == np.sign(self._last_raw)
                 grow = np.where(limited & pushing, 0.0, grow)

@@ -20,15 +20,15 @@ def _stamp(x: Measurement | None) -> int | None:
 def test_lockstep_order_waits_for_the_status_of_the_previous_command():
     sync = AllocationSync(True)
     first, _ = sync.on_measurement(m(0))
-    assert first is not None and sync.attainable() is None  # no command yet: nothing to wait for
+    assert first is not None and sync.shortfall() is None  # no command yet: nothing to wait for
     sync.commanded(0)
     held, _ = sync.on_measurement(m(1))
     assert held is None and sync.pending is not None
     ready, back = sync.on_status(0, np.array([1.0, 2.0, 3.0]))
     assert _stamp(ready) == 1 * DT and not back
-    assert np.array_equal(sync.attainable(), [1.0, 2.0, 3.0])
+    assert np.array_equal(sync.shortfall(), [1.0, 2.0, 3.0])
     sync.commanded(DT)
-    assert sync.attainable() is None  # that status answers the old command, not this one
+    assert sync.shortfall() is None  # that status answers the old command, not this one
 
 
 def test_status_first_then_measurement_goes_straight_through():

@@ -29,7 +29,7 @@ def params(**values):
 def graph(ros):
     taus = ros.collect(Wrench, "/tau")
     states = ros.collect(ControllerState, "/controller_state")
-    node = ros.add(ControllerNode, parameter_overrides=params(anti_windup=False))
+    node = ros.add(ControllerNode, parameter_overrides=params(anti_windup=False, force_limits_enabled=False))
     pub = ros.publisher(Odometry, "/odom")
     clock = ros.publisher(Clock, "/clock")
     ros.wait_matched(pub)
@@ -144,8 +144,24 @@ def test_waits_for_the_allocation_status_of_the_previous_step(ros):
     assert len(taus) == 1
     s = AllocationStatus()
     s.header.stamp = ns_to_stamp(0)
-    s.tau_achieved.force.x = 1.5
+    s.limit_shortfall.force.x = -1.5
     status.publish(s)
     ros.wait_for(lambda: len(taus) == 2, what="tau once the status is in")
-    assert states[-1].tau_attainable_known and states[-1].tau_attainable.force.x == 1.5
+    assert states[-1].limit_shortfall_known and states[-1].limit_shortfall.force.x == -1.5
     assert node.health.rejected_total == 0
+
+
+def test_force_box_without_anti_windup_is_refused(ros):
+    # The combination gave a bang-bang limit cycle of about 0.4 m: refused at start-up and at run time.
+    from marine_common.ros.parameters import ConfigurationError
+
+    with pytest.raises(ConfigurationError, match="force_limits_enabled true needs anti_windup true"):
+        ros.add(ControllerNode, parameter_overrides=params(anti_windup=False))
+    node = ros.add(ControllerNode)
+    refused = node.set_parameters(params(anti_windup=False))[0]
+    assert not refused.successful and "force_limits_enabled" in refused.reason
+    assert node.get_parameter("anti_windup").value is True and node.sync.needed
+    # Both off, box first: accepted.
+    assert node.set_parameters(params(force_limits_enabled=False))[0].successful
+    assert node.set_parameters(params(anti_windup=False))[0].successful
+    assert node.controller.law.anti_windup is None and node.controller.law.force_limits is None

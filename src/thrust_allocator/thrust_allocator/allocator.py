@@ -10,6 +10,11 @@ The ``pinv`` solver is the unconstrained pseudo-inverse baseline (regions
 ignored). Whatever the path, the setpoints of the QP solvers and fallbacks
 lie inside their regions: each pair is projected onto its piece (a change
 of solver-tolerance size for an optimal solution).
+
+Each result also carries the limit-caused shortfall B U - B U_free (see
+``qp_problem``): zero when no thrust limit binds, else from one more QP,
+the relaxed form of the chosen combination. When every solver failed, the
+whole slack counts as limit-caused (nothing better is known).
 """
 
 from __future__ import annotations
@@ -31,6 +36,11 @@ STATUS_FALLBACK_PROJECTED = 2
 STATUS_REJECTED_INPUT = 3
 STATUS_UNCONSTRAINED = 4
 
+# A limit row this close to its bound (N) counts as binding: the shortfall is then solved for, not
+# assumed zero. Wider than the solvers' tolerance so that no binding limit is missed; a row that
+# only touches its bound gives U_free = U and a shortfall at solver precision.
+LIMIT_BINDING_TOL_N = 1e-3
+
 
 @dataclass
 class AllocationResult:
@@ -42,6 +52,7 @@ class AllocationResult:
     tau_desired: np.ndarray
     tau_achieved: np.ndarray  # B U
     slack: np.ndarray  # S = B U - tau
+    limit_shortfall: np.ndarray  # B U - B U_free: the part of S the thrust limits cause (zero when none binds)
     cost: float  # eq. (38) objective of the chosen combination (no switching penalty)
     status: int
     status_text: str
@@ -75,6 +86,8 @@ class ThrustAllocator:
         self.forms = [QpForm(self.b_matrix, c, self.weights) for c in self.combinations]
         settings = osqp_settings or OsqpSettings()
         self.solvers = [] if solver == "pinv" else [make_qp_solver(solver, f, settings) for f in self.forms]
+        self._settings = settings
+        self._relaxed: dict[int, object] = {}  # combination number -> solver of its relaxed form, made when needed
         self._by_pieces = {c.pieces: c.number for c in self.combinations}
         h = len(vessel.thrusters)
         self._previous: tuple[np.ndarray, tuple[int, ...]] | None = None
@@ -109,7 +122,23 @@ class ThrustAllocator:
             residual = max(residual, thruster.regions[piece].constraint_violation(point))
         return out, tuple(chosen), correction, residual
 
+    def _limit_shortfall(self, u: np.ndarray, number: int, tau: np.ndarray, achieved: np.ndarray) -> np.ndarray:
+        """B U - B U_free (3,) for the optimal U (h, 2) of combination ``number`` (qp_problem docstring)."""
+        form = self.forms[number - 1]
+        if not form.limits_binding(u.reshape(-1), LIMIT_BINDING_TOL_N):
+            return np.zeros(3)
+        relaxed = self._relaxed.get(number)
+        if relaxed is None:
+            relaxed_form = QpForm(self.b_matrix, form.combination, self.weights, limits=False)
+            relaxed = make_qp_solver(self.solver, relaxed_form, self._settings)
+            self._relaxed[number] = relaxed
+        sol = relaxed.solve(tau)
+        if not sol.ok:
+            return achieved - tau
+        return achieved - self.b_matrix @ sol.z[: form.n_u]
+
     def _result(self, u, pieces, tau, status, text, started, iterations, violation) -> AllocationResult:
+        """The result with the whole slack counted as limit-caused (the optimal path refines it)."""
         achieved = self.b_matrix @ u.reshape(-1)
         slack = achieved - tau
         number = self._by_pieces.get(pieces, 0)
@@ -121,6 +150,7 @@ class ThrustAllocator:
             tau_desired=tau.copy(),
             tau_achieved=achieved,
             slack=slack,
+            limit_shortfall=slack.copy(),
             cost=cost,
             status=status,
             status_text=text,
@@ -143,11 +173,14 @@ class ThrustAllocator:
         h = len(self.vessel.thrusters)
         if self.solver == "pinv":
             u = (self.b_pinv @ tau).reshape(h, 2)
-            _, pieces, outside, _ = self._project(u, None)
-            # The baseline's pairs are published as computed: report how far outside they are.
-            return self._result(
+            clipped, pieces, outside, _ = self._project(u, None)
+            # The baseline's pairs are published as computed: report how far outside they are, and
+            # as limit-caused shortfall what the plant's clipping into the regions takes away.
+            result = self._result(
                 u, pieces, tau, STATUS_UNCONSTRAINED, "pseudo-inverse, regions ignored", started, 0, outside
             )
+            result.limit_shortfall = self.b_matrix @ (clipped - u).reshape(-1)
+            return result
 
         best = None
         iterations = 0
@@ -168,6 +201,8 @@ class ThrustAllocator:
             u, pieces, _, residual = self._project(u, pieces)
             text = "optimal" if not failures else "optimal; failed combinations " + ", ".join(failures)
             result = self._result(u, pieces, tau, STATUS_OPTIMAL, text, started, iterations, residual)
+            result.limit_shortfall = self._limit_shortfall(u, result.combination, tau, result.tau_achieved)
+            result.solve_time_us = (time.perf_counter() - started) * 1e6
         else:
             reason = "all combinations failed (" + ", ".join(failures) + ")"
             previous = self._previous
@@ -202,7 +237,7 @@ class ThrustAllocator:
         """The previous setpoints again (zero thrust if none), for a rejected input."""
         started = time.perf_counter()
         u, pieces = self._previous if self._previous is not None else self._zero
-        return self._result(
+        result = self._result(
             u.copy(),
             pieces,
             np.asarray(tau_desired, dtype=float),
@@ -212,3 +247,5 @@ class ThrustAllocator:
             0,
             self.max_violation(u, pieces),
         )
+        result.limit_shortfall = np.zeros(3)  # the rejected tau was never allocated
+        return result

@@ -115,6 +115,7 @@ class AllocatorNode(Node):
         fill_wrench(s.tau_achieved, result.tau_achieved)
         fill_wrench(s.slack, result.slack)
         s.slack_norm = float(np.linalg.norm(result.slack))
+        fill_wrench(s.limit_shortfall, result.limit_shortfall)
         s.combination = result.combination
         s.cost = result.cost
         s.solver = self.allocator.solver

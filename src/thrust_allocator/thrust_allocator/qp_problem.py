@@ -10,6 +10,29 @@ Row order: 3 rows B U - S = tau, then each thruster's region rows, then the
 2 * 2h rows of -ubar <= U <= ubar. A line-segment piece (eq. (32)) gives one
 equality row (its zero-width pair) and one interval row (its thrust limits);
 a polygon piece (eq. (37)) gives one row per edge.
+
+Thrust limits and the limit-caused shortfall. The region rows hold two
+kinds of bound: shape and limits. A bound through the origin (a segment's
+zero-width pair, a reverse segment's end at zero thrust, a sector's
+rudder-angle sides from its apex) only restricts the direction of a
+thruster's force: whatever it allows, it allows at any scale, so it never
+saturates. A bound away from the origin (a segment's thrust limits, a
+sector's arc edges) limits how much force a thruster gives: the thrust
+limits. The slack S of eq. (38) has three causes: the finite weight Q
+(S = B U - tau is nonzero even for an easily attainable tau), the shape,
+and the limits; the first two scale with tau, which the adaptive law
+learns. The relaxed form (``limits=False``) is the same problem with every
+thrust limit dropped (that bound at +/-inf) and the shape kept; its solution
+U_free gives the part of S that is not saturation. The limit-caused
+shortfall of the allocation is
+
+    Delta_tau_limits = B U - B U_free = S - S_free.
+
+It is zero when no thrust limit is active at the optimum: the optimum then
+meets the KKT conditions of the relaxed problem (the multipliers of the
+inactive bounds are zero), and the relaxed problem has one optimum in U
+(P > 0), so U_free = U. This is the force the anti-windup must see; the
+weight-caused slack is not a saturation.
 """
 
 from __future__ import annotations
@@ -80,8 +103,12 @@ def combinations(vessel: Vessel) -> list[Combination]:
 class QpForm:
     """Standard-form matrices of eq. (38) for one combination."""
 
-    def __init__(self, b_matrix: np.ndarray, combination: Combination, weights: AllocationWeights) -> None:
+    def __init__(
+        self, b_matrix: np.ndarray, combination: Combination, weights: AllocationWeights, limits: bool = True
+    ) -> None:
+        """``limits`` False: the relaxed form, every limit row unbounded (see the module docstring)."""
         self.combination = combination
+        self.limits = limits
         self.weights = weights
         nu_ = b_matrix.shape[1]
         if weights.p_diag.shape != (nu_,):
@@ -124,6 +151,23 @@ class QpForm:
         self.lower = np.concatenate(lower)
         self.upper = np.concatenate(upper)
         self.equality = np.array(self.equality)
+        region = np.zeros(self.lower.size, dtype=bool)
+        region[3 : self.lower.size - 2 * nu_] = True
+        inequality = region & ~self.equality
+        # A limit is a bound side with a nonzero finite bound: a half-plane through the origin only
+        # restricts a direction, never how much force a thruster gives (module docstring).
+        self.upper_limits = inequality & np.isfinite(self.upper) & (self.upper != 0.0)  # (rows,)
+        self.lower_limits = inequality & np.isfinite(self.lower) & (self.lower != 0.0)  # (rows,)
+        self._upper_rows = (self.constraints[self.upper_limits, :nu_], self.upper[self.upper_limits].copy())
+        self._lower_rows = (self.constraints[self.lower_limits, :nu_], self.lower[self.lower_limits].copy())
+        if not limits:
+            self.upper[self.upper_limits] = np.inf
+            self.lower[self.lower_limits] = -np.inf
+
+    def limits_binding(self, u: np.ndarray, tol_n: float) -> bool:
+        """Whether a thrust limit of this combination is within ``tol_n`` (N, unit normals) of its bound at U (2h,)."""
+        (cu, hu), (cl, hl) = self._upper_rows, self._lower_rows
+        return bool(np.any(hu - cu @ u <= tol_n) or np.any(cl @ u - hl <= tol_n))
 
     def bounds(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(l, h) with the tau rows set; copies, the form itself is not changed."""

@@ -10,17 +10,27 @@ import numpy as np
 import scipy.sparse as sparse
 
 
-def solve_reference(vessel, tau, p_diag, q_diag, beta):
-    """min over combinations of min U'PU + S'QS + beta ubar  s.t. BU - S = tau, A U <= b, |U_i| <= ubar."""
+def solve_reference(vessel, tau, p_diag, q_diag, beta, limits=True, pieces=None):
+    """min over combinations of min U'PU + S'QS + beta ubar  s.t. BU - S = tau, A U <= b, |U_i| <= ubar.
+
+    ``limits`` False: without the thrust limits, the rows of A U <= b with b != 0 (the relaxed
+    problem of the limit-caused shortfall); ``pieces``: that one combination only.
+    Returns (cost, pieces, U (2h,)).
+    """
     b_matrix = vessel.configuration_matrix
     h2 = b_matrix.shape[1]
     n = h2 + 4
     best = None
-    for pieces in itertools.product(*[range(len(t.regions)) for t in vessel.thrusters]):
+    choices = (
+        [tuple(pieces)] if pieces is not None else itertools.product(*[range(len(t.regions)) for t in vessel.thrusters])
+    )
+    for pieces in choices:
         rows_eq = np.hstack([b_matrix, -np.eye(3), np.zeros((3, 1))])
         rows_in, rhs_in = [], []
         for i, (thruster, piece) in enumerate(zip(vessel.thrusters, pieces, strict=True)):
             a, b = thruster.regions[piece].inequalities()  # the paper's A_f / A_r rows
+            if not limits:
+                a, b = a[b == 0.0], b[b == 0.0]
             block = np.zeros((a.shape[0], n))
             block[:, 2 * i : 2 * i + 2] = a
             rows_in.append(block)
