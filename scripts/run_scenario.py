@@ -4,6 +4,7 @@
     scripts/run_scenario.py SCENARIO.yaml [--out DIR] [--mode lockstep|realtime]
                             [--runtime composed|processes] [--executor events|single_threaded]
                             [--duration S] [--domain-id N] [--no-plots]
+                            [--set NODE.PARAM=VALUE ...]
 
 Needs the workspace environment (source scripts/env.sh). The run folder
 (default runs/<scenario>-<timestamp>/) holds bag/ (rosbag2, MCAP),
@@ -13,6 +14,8 @@ node's log. Exit status: 0 completed, 3 a node died, 4 the run stalled,
 metrics.json hold the part that ran; make the figures with scripts/plot_run.py).
 ``--runtime composed`` (default) runs the three nodes and the recorder in one
 process on one executor; ``processes`` gives each its own process.
+``--set ship_controller.anti_windup=false`` sets one node parameter over the
+scenario's (VALUE is read as YAML: 1.5, true, [1, 2, 3]); repeat for more.
 """
 
 from __future__ import annotations
@@ -34,14 +37,19 @@ def main() -> int:
     parser.add_argument("--domain-id", type=int, default=None, help="ROS_DOMAIN_ID (default: a free one)")
     parser.add_argument("--no-localhost-only", action="store_true", help="discover beyond this machine")
     parser.add_argument("--no-plots", action="store_true")
+    parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE", help="set a parameter")
     args = parser.parse_args()
     try:
         from marine_bringup.orchestrator import RunOptions, run_scenario
         from marine_bringup.report import summary_table
-        from marine_bringup.scenario import ScenarioError
+        from marine_bringup.scenario import ScenarioError, parse_parameter_sets
     except ImportError as exc:
         print(f"run_scenario: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
         return 2
+    try:
+        overrides = parse_parameter_sets(args.set)
+    except ScenarioError as exc:
+        parser.error(str(exc))
     try:
         result = run_scenario(
             RunOptions(
@@ -54,6 +62,7 @@ def main() -> int:
                 executor=args.executor,
                 localhost_only=not args.no_localhost_only,
                 plots=not args.no_plots,
+                overrides=overrides,
             )
         )
     except (ScenarioError, RuntimeError, ValueError) as exc:

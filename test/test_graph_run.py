@@ -133,3 +133,25 @@ def test_realtime_mode_keeps_pace_and_converges(tmp_path):
     states = messages["/controller_state"]
     err = np.array([np.hypot(m.eta_error[0], m.eta_error[1]) for _, m in states])
     assert err[-1] < 0.1 * err[0]  # converging
+
+
+def test_anti_windup_state_stays_zero_while_no_limit_binds(tmp_path):
+    # Started on the ellipse at its own speed, the ship never needs more than its thrust limits:
+    # the allocator reports a slack (the finite weight Q) but no limit-caused shortfall, so the
+    # anti-windup state is never driven and stays exactly zero through the graph.
+    path = scenario(tmp_path, duration=10.0, initial_pose=[0.0, 2.0, 0.0], initial_velocity=[0.3, 0.0, 0.0])
+    result = run_scenario(RunOptions(path, out_dir=tmp_path / "run", quiet=True, plots=False))
+    assert result.exit_code == 0, result.reason
+    messages = read_with_rosbags(result.out_dir / "bag")
+    status = messages["/allocation_status"]
+    assert max(abs(m.slack.force.x) + abs(m.slack.force.y) for _, m in status) > 1e-4
+    assert all(
+        (m.limit_shortfall.force.x, m.limit_shortfall.force.y, m.limit_shortfall.torque.z) == (0, 0, 0)
+        for _, m in status
+    )
+    states = messages["/controller_state"]
+    assert sum(m.limit_shortfall_known for _, m in states) >= len(states) - 1  # every step but the first
+    assert max(float(np.abs(m.anti_windup_state).max()) for _, m in states) == 0.0
+    metrics = json.loads((result.out_dir / "metrics.json").read_text())
+    assert metrics["limit_binding_fraction"] == 0.0 and metrics["limit_binding_last_s"] is None
+    assert metrics["windows"][0]["max_position_error_m"] < 0.01

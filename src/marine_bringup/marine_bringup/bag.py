@@ -129,7 +129,9 @@ def run_arrays(
     status = _series(messages.get("/allocation_status", []), lambda m: True, end)
     if status:
         arrays["alloc_t"] = _vec([t for t, _ in status])
-        for key in ("tau_desired", "tau_achieved", "slack"):
+        wrenches = ("tau_desired", "tau_achieved", "slack", "limit_shortfall")
+        # limit_shortfall is absent from bags recorded before the field existed.
+        for key in (k for k in wrenches if hasattr(status[0][1], k)):
             arrays[key] = _vec(
                 [[getattr(m, key).force.x, getattr(m, key).force.y, getattr(m, key).torque.z] for _, m in status]
             )

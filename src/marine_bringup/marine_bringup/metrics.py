@@ -12,6 +12,7 @@ from marine_common.frames import wrap_angles
 from marine_common.vessel import Vessel
 
 WINDOWS = ((0.0, 30.0), (30.0, 60.0), (60.0, None), (100.0, None))
+SETTLING_BANDS_M = (0.01, 0.001)  # position error bands of the settling times
 
 
 def tracking_errors(arrays: dict[str, Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -51,6 +52,20 @@ def window_metrics(t: np.ndarray, position: np.ndarray, heading: np.ndarray) -> 
                 "rms_heading_error_deg": float(math.degrees(math.sqrt(np.mean(heading[mask] ** 2)))),
             }
         )
+    return out
+
+
+def settling_times(t: np.ndarray, position: np.ndarray) -> dict[str, float | None]:
+    """Per band (m): the time (s) after which the position error stays inside it; None if it never does."""
+    out: dict[str, float | None] = {}
+    for band in SETTLING_BANDS_M:
+        outside = np.nonzero(position > band)[0]
+        if outside.size == 0:
+            out[f"{band * 1e3:g}mm"] = float(t[0]) if t.size else None
+        elif outside[-1] + 1 < t.size:
+            out[f"{band * 1e3:g}mm"] = float(t[outside[-1] + 1])
+        else:
+            out[f"{band * 1e3:g}mm"] = None
     return out
 
 
@@ -124,7 +139,7 @@ def allocation_metrics(arrays: dict[str, Any]) -> dict[str, Any]:
         return {}
     usage = Counter(int(c) for c in arrays["combination"])
     times = arrays["solve_time_us"]
-    return {
+    out: dict[str, Any] = {
         "combination_usage": {str(k): int(v) for k, v in sorted(usage.items())},
         "max_slack": float(arrays["slack_norm"].max()),
         "max_abs_slack": [float(x) for x in np.abs(arrays["slack"]).max(axis=0)],
@@ -132,3 +147,9 @@ def allocation_metrics(arrays: dict[str, Any]) -> dict[str, Any]:
         "allocator_max_region_violation_n": float(arrays["max_region_violation_n"].max()),
         "allocation_status_counts": {str(int(k)): int(v) for k, v in Counter(arrays["status"]).items()},
     }
+    if "limit_shortfall" in arrays:
+        # Steps on which a thrust limit bound (a nonzero limit-caused shortfall), and the last one (s).
+        binding = np.any(arrays["limit_shortfall"] != 0.0, axis=1)
+        out["limit_binding_fraction"] = float(np.mean(binding))
+        out["limit_binding_last_s"] = float(arrays["alloc_t"][binding][-1]) if binding.any() else None
+    return out

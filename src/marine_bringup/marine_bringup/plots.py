@@ -145,3 +145,16 @@ def write_figures(a: dict[str, Any], out: Path, title: str = "") -> list[Path]:
     for number, name in enumerate(a.get("thruster_names", []), start=1):
         written.append(fig_thruster(a, name, number, out / f"fig{10 + number}_thruster{number}_{name}.png", title))
     return written
+
+
+def fig_compare_position_error(series: list[tuple[str, np.ndarray, np.ndarray]], path: Path, title: str) -> Path:
+    """Position error (mm, log scale) of several runs over time: (label, t (s), error (m)) each."""
+    fig, ax = plt.subplots(figsize=(7.5, 4.0))
+    for label, t, position in series:
+        ax.semilogy(t, np.maximum(position, 1e-7) * 1e3, lw=1.0, label=label)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("position error [mm]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(loc="best")
+    ax.set_title(title)
+    return _save(fig, path)

@@ -73,6 +73,7 @@ def compute_metrics(
     if "state_t" in arrays:
         t, position, heading = m.tracking_errors(arrays)
         out["windows"] = m.window_metrics(t, position, heading)
+        out["settling_time_s"] = m.settling_times(t, position)
         out["final_position_error_m"] = float(position[-1]) if position.size else None
     if recorder_closed and recorder_closed.get("clock_wall_span_s"):
         out["real_time_factor"] = recorder_closed["clock_span_s"] / recorder_closed["clock_wall_span_s"]
@@ -126,6 +127,20 @@ def summary_table(metrics: dict[str, Any]) -> str:
             f"max slack |S|: {metrics['max_slack']:.4f}; allocation solve time median "
             f"{metrics['allocation_solve_time_us']['median']:.0f} us, p99 "
             f"{metrics['allocation_solve_time_us']['p99']:.0f} us"
+        )
+    if "limit_binding_fraction" in metrics:
+        last = metrics["limit_binding_last_s"]
+        lines.append(
+            f"thrust limits bound on {metrics['limit_binding_fraction']:.1%} of the steps"
+            + (f", last at t = {last:.2f} s" if last is not None else "")
+        )
+    settle = metrics.get("settling_time_s", {})
+    if settle:
+        lines.append(
+            "position error settled inside "
+            + ", ".join(
+                f"{band} from t = {t:.1f} s" if t is not None else f"{band}: never" for band, t in settle.items()
+            )
         )
     for th in metrics.get("thrusters", []):
         lines.append(

@@ -174,3 +174,18 @@ def read_params_file(path: Path) -> dict[str, Any]:
 def params_yaml(node: str, values: dict[str, Any]) -> str:
     """A ROS parameter file (``/**: ros__parameters:``) holding ``values`` for ``node``."""
     return yaml.safe_dump({"/**": {"ros__parameters": values}}, sort_keys=True)
+
+
+def parse_parameter_sets(items: list[str]) -> dict[str, dict[str, Any]]:
+    """``NODE.PARAM=VALUE`` strings (VALUE in YAML) -> {node: {param: value}}; ScenarioError names a bad one."""
+    out: dict[str, dict[str, Any]] = {}
+    for item in items:
+        target, sep, text = item.partition("=")
+        node, dot, param = target.partition(".")
+        if not sep or not dot or not param or node not in NODES:
+            raise ScenarioError(f"--set {item!r}: expected NODE.PARAM=VALUE with NODE one of {', '.join(NODES)}")
+        try:
+            out.setdefault(node, {})[param] = yaml.safe_load(text)
+        except yaml.YAMLError as exc:
+            raise ScenarioError(f"--set {item!r}: VALUE is not YAML ({exc})") from None
+    return out
