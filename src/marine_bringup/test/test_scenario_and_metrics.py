@@ -68,3 +68,35 @@ def test_approximation_error():
     f = np.column_stack([np.sin(t), np.cos(t), np.ones_like(t)])
     out = approximation_error(t, f * 1.01, f)
     assert out["relative_rms_error"] == pytest.approx(0.01)
+
+
+def test_parameter_sets_from_the_command_line():
+    from marine_bringup.scenario import parse_parameter_sets
+
+    sets = parse_parameter_sets(
+        ["ship_controller.anti_windup=false", "ship_controller.k_c=[20, 20, 20]", "thrust_allocator.solver=daqp"]
+    )
+    assert sets == {
+        "ship_controller": {"anti_windup": False, "k_c": [20, 20, 20]},
+        "thrust_allocator": {"solver": "daqp"},
+    }
+    for bad in (
+        "anti_windup=false",
+        "ship_controller.anti_windup",
+        "nowhere.x=1",
+        "ship_controller.=1",
+        "ship_controller.k=[1",
+    ):
+        with pytest.raises(ScenarioError, match="--set"):
+            parse_parameter_sets([bad])
+
+
+def test_settling_times():
+    from marine_bringup.metrics import settling_times
+
+    t = np.arange(0.0, 10.0, 1.0)
+    error = np.array([2.0, 0.5, 0.02, 0.005, 0.02, 0.004, 0.0005, 0.0004, 0.002, 0.0001])
+    # Inside 10 mm from t = 5 s on (the last excursion is at 4 s); inside 1 mm only from 9 s.
+    assert settling_times(t, error) == {"10mm": 5.0, "1mm": 9.0}
+    assert settling_times(t, np.full(10, 0.5)) == {"10mm": None, "1mm": None}
+    assert settling_times(t, np.zeros(10)) == {"10mm": 0.0, "1mm": 0.0}
