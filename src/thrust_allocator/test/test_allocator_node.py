@@ -10,6 +10,7 @@ from rclpy.qos import ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
 from marine_common.ros.conversions import ns_to_stamp, stamp_to_ns
+from marine_common.thruster_geometry import paper_angle_to_direction
 from marine_common.vessel import default_vessel_path, load_vessel
 from marine_msgs.msg import AllocationStatus, ThrusterSetpoints
 from thrust_allocator.allocator_node import AllocatorNode
@@ -36,11 +37,16 @@ def graph(ros):
 
 
 def _in_regions(msg):
+    """Largest distance (N) of a published setpoint from the piece it names, from its polar form
+    (angle and force, what a thruster driver takes) and the vessel file: independent of the
+    allocator's own report and of the message's Cartesian copy."""
     by_name = {t.name: t for t in VESSEL.thrusters}
-    return max(
-        by_name[sp.name].regions[sp.region].violation(np.array([sp.force_surge_n, sp.force_sway_n]))
-        for sp in msg.thrusters
-    )
+    worst = 0.0
+    for sp in msg.thrusters:
+        u = sp.force_n * paper_angle_to_direction(sp.angle_deg)
+        np.testing.assert_allclose(u, [sp.force_surge_n, sp.force_sway_n], atol=1e-9)
+        worst = max(worst, by_name[sp.name].regions[sp.region].violation(u))
+    return worst
 
 
 def test_topics_types_and_qos(graph):
@@ -100,6 +106,27 @@ def test_unattainable_tau_goes_into_the_slack(graph):
     ros.wait_for(lambda: statuses, what="status")
     assert statuses[0].slack_norm > 20.0 and statuses[0].status == AllocationStatus.STATUS_OPTIMAL
     assert _in_regions(setpoints[0]) <= 1e-6
+
+
+def test_solver_failure_publishes_setpoints_inside_the_regions(ros):
+    # Every OSQP solve fails after one iteration: the least-squares fallback is projected into the
+    # regions, and what is published lies in them, as the status says.
+    setpoints = ros.collect(ThrusterSetpoints, "/thruster_setpoints")
+    statuses = ros.collect(AllocationStatus, "/allocation_status")
+    ros.add(
+        AllocatorNode,
+        parameter_overrides=[Parameter("osqp_max_iter", value=1), Parameter("osqp_polishing", value=False)],
+    )
+    tau = ros.publisher(Wrench, "/tau")
+    ros.wait_matched(tau)
+    for value in ((2.0, 3.0, -1.0), (0.0, 12.0, 0.0), (-8.0, 2.0, 1.5)):
+        tau.publish(wrench(*value))
+    ros.wait_for(lambda: len(setpoints) == 3 and len(statuses) == 3, what="three answers")
+    assert statuses[0].status == AllocationStatus.STATUS_FALLBACK_PROJECTED
+    for sp, st in zip(setpoints, statuses, strict=True):
+        assert st.status in (AllocationStatus.STATUS_FALLBACK_PROJECTED, AllocationStatus.STATUS_FALLBACK_PREVIOUS)
+        assert _in_regions(sp) <= 1e-9
+        assert st.max_region_violation_n <= 1e-9
 
 
 def test_parameters(graph):

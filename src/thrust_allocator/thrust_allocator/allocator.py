@@ -58,7 +58,7 @@ class AllocationResult:
     status_text: str
     solve_time_us: float
     iterations: int
-    max_violation_n: float  # largest distance of a pair from its piece
+    max_violation_n: float  # largest constraint residual (N) of a returned pair in its piece (pinv: distance)
 
 
 class ThrustAllocator:
@@ -98,17 +98,14 @@ class ThrustAllocator:
         self._previous = None
         self._previous_combination = 1
 
-    def _project(
-        self, u: np.ndarray, pieces: tuple[int, ...] | None
-    ) -> tuple[np.ndarray, tuple[int, ...], float, float]:
+    def _project(self, u: np.ndarray, pieces: tuple[int, ...] | None) -> tuple[np.ndarray, tuple[int, ...], float]:
         """Each pair onto its piece (or its nearest piece when ``pieces`` is None).
 
-        Returns (projected pairs, pieces, largest correction N, largest constraint
-        residual of the projected pairs N).
+        Returns (projected pairs, pieces, largest correction N).
         """
         out = np.empty_like(u)
         chosen = []
-        correction = residual = 0.0
+        correction = 0.0
         for i, thruster in enumerate(self.vessel.thrusters):
             if pieces is None:
                 piece, point, dist = nearest_piece(thruster.regions, u[i])
@@ -119,8 +116,7 @@ class ThrustAllocator:
             out[i] = point
             chosen.append(piece)
             correction = max(correction, dist)
-            residual = max(residual, thruster.regions[piece].constraint_violation(point))
-        return out, tuple(chosen), correction, residual
+        return out, tuple(chosen), correction
 
     def _limit_shortfall(self, u: np.ndarray, number: int, tau: np.ndarray, achieved: np.ndarray) -> np.ndarray:
         """B U - B U_free (3,) for the optimal U (h, 2) of combination ``number`` (qp_problem docstring)."""
@@ -137,8 +133,13 @@ class ThrustAllocator:
             return achieved - tau
         return achieved - self.b_matrix @ sol.z[: form.n_u]
 
-    def _result(self, u, pieces, tau, status, text, started, iterations, violation) -> AllocationResult:
-        """The result with the whole slack counted as limit-caused (the optimal path refines it)."""
+    def _result(self, u, pieces, tau, status, text, started, iterations, violation=None) -> AllocationResult:
+        """The result with the whole slack counted as limit-caused (the optimal path refines it).
+
+        ``violation`` None: measured here on ``u``, the pairs that are returned and published.
+        """
+        if violation is None:
+            violation = self.max_violation(u, pieces)
         achieved = self.b_matrix @ u.reshape(-1)
         slack = achieved - tau
         number = self._by_pieces.get(pieces, 0)
@@ -173,7 +174,7 @@ class ThrustAllocator:
         h = len(self.vessel.thrusters)
         if self.solver == "pinv":
             u = (self.b_pinv @ tau).reshape(h, 2)
-            clipped, pieces, outside, _ = self._project(u, None)
+            clipped, pieces, outside = self._project(u, None)
             # The baseline's pairs are published as computed: report how far outside they are, and
             # as limit-caused shortfall what the plant's clipping into the regions takes away.
             result = self._result(
@@ -198,9 +199,9 @@ class ThrustAllocator:
 
         if best is not None:
             _, u, pieces = best
-            u, pieces, _, residual = self._project(u, pieces)
+            u, pieces, _ = self._project(u, pieces)
             text = "optimal" if not failures else "optimal; failed combinations " + ", ".join(failures)
-            result = self._result(u, pieces, tau, STATUS_OPTIMAL, text, started, iterations, residual)
+            result = self._result(u, pieces, tau, STATUS_OPTIMAL, text, started, iterations)
             result.limit_shortfall = self._limit_shortfall(u, result.combination, tau, result.tau_achieved)
             result.solve_time_us = (time.perf_counter() - started) * 1e6
         else:
@@ -215,10 +216,9 @@ class ThrustAllocator:
                     reason + "; previous setpoints reused",
                     started,
                     iterations,
-                    self.max_violation(*previous),
                 )
             else:
-                u, pieces, _, residual = self._project((self.b_pinv @ tau).reshape(h, 2), None)
+                u, pieces, _ = self._project((self.b_pinv @ tau).reshape(h, 2), None)
                 result = self._result(
                     u,
                     pieces,
@@ -227,7 +227,6 @@ class ThrustAllocator:
                     reason + "; least-squares solution projected into the regions",
                     started,
                     iterations,
-                    residual,
                 )
         self._previous = (result.u.copy(), result.pieces)
         self._previous_combination = result.combination
@@ -245,7 +244,6 @@ class ThrustAllocator:
             "input rejected; previous setpoints repeated",
             started,
             0,
-            self.max_violation(u, pieces),
         )
         result.limit_shortfall = np.zeros(3)  # the rejected tau was never allocated
         return result
