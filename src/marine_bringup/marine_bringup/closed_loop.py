@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
-from marine_bringup.scenario import Scenario, read_params_file
+from marine_bringup.scenario import Scenario
 
 
 @dataclass
@@ -34,29 +33,13 @@ class LoopResult:
         return self.sim_s / self.wall_s
 
 
-def node_parameters(scenario: Scenario, node: str) -> dict[str, Any]:
-    """The node's parameters for the scenario: its parameter file, then the scenario's overrides."""
-    return {**read_params_file(scenario.params_file(node)), **scenario.node_overrides(node)}
-
-
 def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver: str | None = None) -> LoopResult:
-    from marine_common.configs import from_mapping
-    from marine_common.vessel import load_vessel_file
-    from marine_sim.config import SimConfig, build_plant
-    from ship_controller.controller import DEFAULT_PARAMETERS, ShipController, build_law, build_network, build_reference
-    from thrust_allocator.config import AllocatorConfig, build_allocator
+    """The scenario's loop on the cores built as the nodes build them (``preflight.build_cores``)."""
+    from marine_bringup.preflight import build_cores
     from thrust_allocator.polar import polar_setpoint
 
-    sim = from_mapping(SimConfig, node_parameters(scenario, "marine_sim"))
-    plant = build_plant(sim, load_vessel_file(sim.vessel_file))
-    p = {**DEFAULT_PARAMETERS, **node_parameters(scenario, "ship_controller")}
-    controller = ShipController(build_law(p, build_network(p) if p["law"] == "rbfnn" else None), build_reference(p))
-    allocation = node_parameters(scenario, "thrust_allocator")
-    if solver is not None:
-        allocation["solver"] = solver
-    config = from_mapping(AllocatorConfig, allocation)
-    vessel = load_vessel_file(config.vessel_file)
-    allocator = build_allocator(config, vessel)
+    cores = build_cores(scenario, solver=solver)
+    plant, controller, allocator, vessel = cores.plant, cores.controller, cores.allocator, cores.vessel
     steps = round((duration_s or scenario.duration) / plant.dt)
     errors, heading = np.empty(steps), np.empty(steps)
     zeta, shortfalls = np.empty((steps, 3)), np.empty((steps, 3))

@@ -101,14 +101,21 @@ def thruster_metrics(arrays: dict[str, Any]) -> list[dict[str, Any]]:
 
 def setpoint_region_violation(arrays: dict[str, Any], vessel: Vessel) -> float:
     """Largest distance (N) of a recorded setpoint from the region piece it names, checked here
-    against the vessel description, independently of the allocator's own report."""
+    against the vessel description, independently of the allocator's own report: the pair is
+    rebuilt from the polar form a thruster takes (angle, force), and a Cartesian copy that
+    disagrees with it counts as a violation too."""
+    from marine_common.thruster_geometry import paper_angle_to_direction
+
     worst = 0.0
     for thruster in vessel.thrusters:
         th = arrays.get(f"thruster_{thruster.name}")
         if th is None:
             continue
-        for piece, u in zip(th["region"].astype(int), th["u"], strict=True):
-            worst = max(worst, thruster.regions[piece].violation(u))
+        for piece, angle, force, copy in zip(
+            th["region"].astype(int), th["angle_deg"], th["force_n"], th["u"], strict=True
+        ):
+            u = force * paper_angle_to_direction(float(angle))
+            worst = max(worst, thruster.regions[piece].violation(u), float(np.abs(u - copy).max()))
     return worst
 
 

@@ -35,10 +35,11 @@ from typing import Any
 from marine_bringup import processes
 from marine_bringup.domain import DomainLock
 from marine_bringup.monitor import Outcome, ProgressLine, RecorderEvents, watch
+from marine_bringup.preflight import StartupRefusedError, build_cores
 from marine_bringup.readiness import start_when_ready
 from marine_bringup.report import RunRecord, write_report
 from marine_bringup.run_folder import RunFolder, check_free, prepare
-from marine_bringup.scenario import Scenario, load_scenario
+from marine_bringup.scenario import NODES, Scenario, ScenarioError, check_node_parameters, load_scenario
 from marine_common.ros.executor import EXECUTORS
 
 # Exit codes; a signal SIG ends the run with 128 + SIG (130 for SIGINT, 143 for SIGTERM).
@@ -84,6 +85,10 @@ class Orchestrator:
         if options.executor not in EXECUTORS:
             raise ValueError(f"executor must be one of {', '.join(EXECUTORS)}, got {options.executor!r}")
         self.scenario: Scenario = load_scenario(options.scenario)
+        for node, values in options.overrides.items():
+            if node not in NODES:
+                raise ScenarioError(f"parameter override for unknown node {node!r} ({', '.join(NODES)})")
+            check_node_parameters(node, values, "parameter override (--set)")
         if options.mode is not None:
             self.scenario.mode = options.mode
         if options.duration is not None:
@@ -130,6 +135,12 @@ class Orchestrator:
         if threading.current_thread() is threading.main_thread():
             previous = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
         try:
+            try:
+                build_cores(self.scenario, self.options.overrides)
+            except StartupRefusedError as exc:
+                # Nothing exists yet: no run folder, no lock, no process.
+                self.say(f"FAILED (start-up refused: {exc}); nothing was started")
+                return RunResult(self.out_dir, EXIT_STARTUP, f"start-up refused: {exc}", exc.node, None)
             check_free(self.out_dir)
             with DomainLock(self.options.domain_id) as lock:
                 self.domain_id = lock.domain_id
@@ -229,7 +240,10 @@ class Orchestrator:
                 recorder_closed=self.recorder.closed,
             )
             stopped = outcome.kind == "signal"
-            metrics = write_report(folder.root, record, plots=self.options.plots and not stopped, quick=stopped)
+            try:
+                metrics = write_report(folder.root, record, plots=self.options.plots and not stopped, quick=stopped)
+            except Exception as exc:  # a report that cannot be made must not hide how the run ended
+                self.say(f"report failed ({type(exc).__name__}: {exc}); the run's exit code stands")
             if stopped:
                 self.say(f"figures and full metrics: scripts/plot_run.py {folder.bag}")
         return RunResult(self.out_dir, code, outcome.reason, outcome.failed, metrics)

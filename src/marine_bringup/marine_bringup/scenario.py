@@ -8,8 +8,9 @@ overrides. Paths are relative to the scenario file. See
 
 from __future__ import annotations
 
+import difflib
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +24,51 @@ EXECUTABLES = {"marine_sim": "sim_node", "ship_controller": "controller_node", "
 
 class ScenarioError(ValueError):
     """The scenario file is invalid; the message says where."""
+
+
+TOP_KEYS = (
+    "name",
+    "description",
+    "duration",
+    "dt",
+    "mode",
+    "initial_pose",
+    "initial_velocity",
+    "disturbance",
+    "reference",
+    "actuators",
+    "nodes",
+    "vessel_file",
+)
+ACTUATOR_KEYS = ("time_constant", "force_rate", "angle_rate")
+NODE_ENTRY_KEYS = ("params_file", "overrides")
+
+
+def check_names(names: Any, known: Any, what: str) -> None:
+    """ScenarioError for the first of ``names`` not in ``known``, with the closest valid name."""
+    known = sorted(known)
+    for name in names:
+        if name not in known:
+            close = difflib.get_close_matches(str(name), known, n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else f"; valid: {', '.join(known)}"
+            raise ScenarioError(f"unknown {what} {name!r}{hint}")
+
+
+def node_parameter_names(node: str) -> set[str]:
+    """Every parameter ``node`` declares: its core config's fields, and use_sim_time."""
+    from ship_controller.controller import ControllerConfig
+    from thrust_allocator.config import AllocatorConfig
+
+    config = {"marine_sim": SimConfig, "ship_controller": ControllerConfig, "thrust_allocator": AllocatorConfig}[node]
+    return {f.name for f in fields(config)} | {"use_sim_time"}
+
+
+def check_node_parameters(node: str, names: Any, where: str) -> None:
+    """ScenarioError naming ``where`` (a file or an option) for a parameter ``node`` does not have."""
+    try:
+        check_names(names, node_parameter_names(node), f"{node} parameter")
+    except ScenarioError as exc:
+        raise ScenarioError(f"{where}: {exc}") from None
 
 
 @dataclass
@@ -73,6 +119,7 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
     if not isinstance(data, dict):
         raise ScenarioError("a scenario is a mapping")
     base = path.parent if path is not None else Path.cwd()
+    check_names(data, TOP_KEYS, "scenario key")
     name = str(data.get("name") or (path.stem if path else "scenario"))
     mode = data.get("mode", "lockstep")
     if mode not in ("lockstep", "realtime"):
@@ -102,6 +149,7 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
     actuators = data.get("actuators", {}) or {}
     if not isinstance(actuators, dict):
         raise ScenarioError("'actuators' must be a mapping")
+    check_names(actuators, ACTUATOR_KEYS, "key in 'actuators'")
     for key, param in (
         ("time_constant", "actuator_time_constant"),
         ("force_rate", "actuator_force_rate"),
@@ -115,6 +163,9 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
         reference = {"type": reference}
     if not isinstance(reference, dict) or reference.get("type") not in ("ellipse", "station_keeping", "waypoints"):
         raise ScenarioError("'reference' must name a type: ellipse, station_keeping or waypoints")
+    from ship_controller.controller import REFERENCE_KEYS
+
+    check_names(reference, ["type", *(k for k in REFERENCE_KEYS if k != "reference")], "key in 'reference'")
     controller["reference"] = reference["type"]
     for key, value in reference.items():
         if key != "type":
@@ -126,17 +177,24 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
         entry = nodes.get(node, {}) or {}
         if not isinstance(entry, dict):
             raise ScenarioError(f"nodes.{node} must be a mapping")
+        check_names(entry, NODE_ENTRY_KEYS, f"key in 'nodes.{node}'")
         params_file = entry.get("params_file")
         if params_file is not None:
             resolved = (base / params_file).resolve()
             if not resolved.is_file():
                 raise ScenarioError(f"nodes.{node}.params_file: no file {resolved}")
+            try:
+                file_values = read_params_file(resolved)
+            except (OSError, yaml.YAMLError, AttributeError) as exc:
+                raise ScenarioError(f"nodes.{node}.params_file {resolved}: not a ROS parameter file ({exc})") from None
+            check_node_parameters(node, file_values, f"nodes.{node}.params_file {resolved}")
             scenario.params_files[node] = resolved
         else:
             scenario.params_files[node] = None
         own = entry.get("overrides", {}) or {}
         if not isinstance(own, dict):
             raise ScenarioError(f"nodes.{node}.overrides must be a mapping")
+        check_node_parameters(node, own, f"nodes.{node}.overrides")
         derived = {"marine_sim": sim, "ship_controller": controller, "thrust_allocator": {}}[node]
         scenario.overrides[node] = {**derived, **own}
     vessel = data.get("vessel_file")

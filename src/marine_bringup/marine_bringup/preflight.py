@@ -1,0 +1,96 @@
+"""Check a run's node configuration before anything starts, and build the pure cores from it.
+
+Each node's effective parameters (its parameter file, the scenario's
+overrides, the run's own) are checked with the node's own parameter specs,
+then the cores are built from them exactly as the nodes build them: a bad
+value, a vessel file that does not load or a combination the controller
+refuses is reported here, with the node's name, before a run folder, a
+domain lock or a process exists. The compute-only loop builds its cores here
+too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from marine_bringup.scenario import NODES, Scenario, read_params_file
+
+
+class StartupRefusedError(ValueError):
+    """A node could not start with this configuration; ``node`` names it."""
+
+    def __init__(self, node: str, reason: str) -> None:
+        super().__init__(f"{node}: {reason}")
+        self.node = node
+
+
+@dataclass
+class Cores:
+    plant: Any  # marine_sim.plant.Plant
+    controller: Any  # ship_controller.controller.ShipController
+    allocator: Any  # thrust_allocator.allocator.ThrustAllocator
+    vessel: Any  # marine_common.vessel.Vessel (the allocator's)
+
+
+def node_values(scenario: Scenario, node: str, overrides: dict[str, dict[str, Any]] | None = None) -> dict[str, Any]:
+    """The node's parameters for the run: its parameter file, the scenario's overrides, the run's."""
+    return {
+        **read_params_file(scenario.params_file(node)),
+        **scenario.node_overrides(node),
+        **((overrides or {}).get(node, {})),
+    }
+
+
+def _specs(node: str) -> dict[str, Any]:
+    from marine_common.ros.parameters import EXECUTOR_SPEC
+
+    if node == "marine_sim":
+        from marine_sim.sim_node import SPECS
+    elif node == "ship_controller":
+        from ship_controller.controller_node import SPECS
+    else:
+        from thrust_allocator.allocator_node import SPECS
+    return {s.name: s for s in (*SPECS, EXECUTOR_SPEC)}
+
+
+def checked_values(node: str, values: dict[str, Any]) -> dict[str, Any]:
+    """``values`` normalized by the node's specs (defaults filled in); StartupRefusedError lists every bad one."""
+    specs, out, errors = _specs(node), {}, []
+    for name, spec in specs.items():
+        try:
+            out[name] = spec.check(values.get(name, spec.default))
+        except ValueError as exc:
+            errors.append(f"{name}: {exc}")
+    if errors:
+        raise StartupRefusedError(node, "invalid parameters: " + "; ".join(errors))
+    return out
+
+
+def build_cores(
+    scenario: Scenario, overrides: dict[str, dict[str, Any]] | None = None, solver: str | None = None
+) -> Cores:
+    """The three cores of the run (StartupRefusedError naming the node that would not start)."""
+    from marine_common.configs import from_mapping
+    from marine_common.vessel import VesselError, load_vessel_file
+    from marine_sim.config import SimConfig, build_plant
+    from ship_controller.controller import ShipController, build_law, build_network, build_reference
+    from thrust_allocator.config import AllocatorConfig, build_allocator
+
+    values = {node: checked_values(node, node_values(scenario, node, overrides)) for node in NODES}
+    if solver is not None:
+        values["thrust_allocator"]["solver"] = solver
+    node = "marine_sim"
+    try:
+        sim = from_mapping(SimConfig, values[node])
+        plant = build_plant(sim, load_vessel_file(sim.vessel_file))
+        node = "ship_controller"
+        p = values[node]
+        controller = ShipController(build_law(p, build_network(p) if p["law"] == "rbfnn" else None), build_reference(p))
+        node = "thrust_allocator"
+        config = from_mapping(AllocatorConfig, values[node])
+        vessel = load_vessel_file(config.vessel_file)
+        allocator = build_allocator(config, vessel)
+    except (VesselError, ValueError, OSError) as exc:
+        raise StartupRefusedError(node, str(exc)) from None
+    return Cores(plant, controller, allocator, vessel)
