@@ -1,13 +1,19 @@
 #!/usr/bin/env python3
 """Figures (the paper's Figs. 4-7, 10-13) and metrics.json from a run's bag.
 
-    scripts/plot_run.py BAG_DIR [--out DIR]
+    scripts/plot_run.py BAG_DIR [--out DIR] [--reindex NEW_BAG_DIR]
 
 BAG_DIR is a rosbag2 directory of the graph's topics. When it lies in a run
 folder of scripts/run_scenario.py, the folder's params/ supplies the
 parameters used (disturbance and vessel, for the true f of eq. (15));
 otherwise the defaults are assumed. Figures go to DIR/plots and metrics.json
 to DIR (default: the bag's parent folder).
+
+A damaged bag (a recorder killed by -9 or a full disk: no metadata.yaml, an
+MCAP file without its summary) is read as far as its records are complete;
+the output says how much was recovered. ``--reindex NEW_BAG_DIR`` also
+writes what was recovered as a new, closed bag (summary, index,
+metadata.yaml), as ``ros2 bag reindex`` does.
 """
 
 from __future__ import annotations
@@ -22,21 +28,34 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("bag", type=Path)
     parser.add_argument("--out", type=Path, default=None, help="folder for plots/ and metrics.json")
+    parser.add_argument("--reindex", type=Path, default=None, help="write the recovered bag here, closed")
     args = parser.parse_args()
     try:
+        from marine_bringup.bag_recovery import BagError, reindex
         from marine_bringup.plots import write_figures
         from marine_bringup.report import compute_metrics, summary_table
     except ImportError as exc:
         print(f"plot_run: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
         return 2
     bag = args.bag.resolve()
-    if not (bag / "metadata.yaml").is_file():
-        print(f"plot_run: {bag} is not a rosbag2 directory (no metadata.yaml)", file=sys.stderr)
+    if not bag.is_dir() or not any(bag.glob("*.mcap")):
+        print(f"plot_run: {bag} is not a rosbag2 directory (no .mcap file)", file=sys.stderr)
         return 2
+    if args.reindex is not None:
+        try:
+            recovery = reindex(bag, args.reindex)
+        except BagError as exc:
+            print(f"plot_run: {exc}", file=sys.stderr)
+            return 2
+        print(f"{recovery.summary()}; rewritten, closed, to {args.reindex}")
     run_dir = bag.parent
     out = args.out.resolve() if args.out else run_dir
     out.mkdir(parents=True, exist_ok=True)
-    metrics, arrays = compute_metrics(bag, run_dir)
+    try:
+        metrics, arrays = compute_metrics(bag, run_dir)
+    except BagError as exc:
+        print(f"plot_run: {exc}", file=sys.stderr)
+        return 2
     # A bag holds sim time only: the real-time factor comes from the run's own metrics.json.
     previous = run_dir / "metrics.json"
     if previous.is_file():

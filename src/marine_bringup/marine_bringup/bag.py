@@ -34,6 +34,26 @@ def read_bag(bag_dir: str | Path, topics: tuple[str, ...] | None = None) -> dict
     return dict(out)
 
 
+def read_bag_or_recover(
+    bag_dir: str | Path, topics: tuple[str, ...] | None = None
+) -> tuple[dict[str, list[tuple[int, Any]]], dict[str, int], Any]:
+    """(messages as ``read_bag``, per-topic counts, None) of a closed bag; of a damaged one (no
+    metadata.yaml, an MCAP file without its summary) what a streaming read recovers, with the
+    ``bag_recovery.Recovery`` that says how much."""
+    from rosbags.highlevel import AnyReaderError
+
+    try:
+        return read_bag(bag_dir, topics), message_counts(bag_dir), None
+    except (AnyReaderError, FileNotFoundError):
+        from marine_bringup.bag_recovery import recover, recovered_messages
+
+        recovery = recover(bag_dir)
+        counts: dict[str, int] = defaultdict(int)
+        for channel, _, _ in recovery.messages:
+            counts[recovery.topics[channel][0]] += 1
+        return recovered_messages(recovery, topics), dict(counts), recovery
+
+
 def message_counts(bag_dir: str | Path) -> dict[str, int]:
     """Messages per topic from the bag's own index."""
     with AnyReader([Path(bag_dir)], default_typestore=typestore()) as reader:

@@ -227,7 +227,7 @@ class Orchestrator:
                 for text in tail:
                     print(f"[run_scenario]   {text}", flush=True)
         metrics = None
-        if (folder.bag / "metadata.yaml").is_file():
+        if any(folder.bag.glob("*.mcap")):  # closed or not: a damaged bag is read as far as it goes
             record = RunRecord(
                 scenario=self.scenario.name,
                 mode=self.scenario.mode,

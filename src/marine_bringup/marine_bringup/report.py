@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from marine_bringup import metrics as m
-from marine_bringup.bag import LOOP_TOPICS, last_diagnostics, message_counts, read_bag, run_arrays
+from marine_bringup.bag import LOOP_TOPICS, last_diagnostics, read_bag_or_recover, run_arrays
 from marine_bringup.scenario import read_params_file
 from marine_common.vessel import Vessel, load_vessel_file
 from marine_sim.disturbance import make_disturbance
@@ -64,12 +64,14 @@ def compute_metrics(
     ``quick``: decode only :data:`QUICK_TOPICS` (windows, counts, losses, rejections), so that a
     stopped run reports at once; ``scripts/plot_run.py`` makes the full metrics and figures later."""
     run_dir = run_dir if run_dir is not None else bag_dir.parent
-    messages = read_bag(bag_dir, QUICK_TOPICS if quick else None)
+    messages, recorded, recovery = read_bag_or_recover(bag_dir, QUICK_TOPICS if quick else None)
     sim_params = effective_params(run_dir, "marine_sim")
     vessel = load_vessel_file(sim_params.get("vessel_file", ""))
     arrays = run_arrays(messages, vessel.thruster_names)
     diagnostics = last_diagnostics(messages)
     out: dict[str, Any] = {}
+    if recovery is not None:
+        out["bag"] = {**recovery.as_dict(), "note": recovery.summary()}
     if "state_t" in arrays:
         t, position, heading = m.tracking_errors(arrays)
         out["windows"] = m.window_metrics(t, position, heading)
@@ -79,7 +81,6 @@ def compute_metrics(
         out["real_time_factor"] = recorder_closed["clock_span_s"] / recorder_closed["clock_wall_span_s"]
     else:
         out["real_time_factor"] = None
-    recorded = message_counts(bag_dir)
     out["messages_recorded"] = {t: recorded.get(t, 0) for t in sorted(set(recorded) | set(LOOP_TOPICS))}
     published: dict[str, int] = {}
     rejected: dict[str, int] = {}
@@ -93,6 +94,8 @@ def compute_metrics(
         rejected[node] = int(values.get("rejected_total", 0))
     out["messages_published"] = dict(sorted(published.items()))
     out["messages_lost"] = {t: published[t] - recorded.get(t, 0) for t in published if t in LOOP_TOPICS}
+    if recovery is not None:  # the last counts in the bag predate the cut: losses are not known
+        out["messages_lost"] = None
     if quick:
         out["partial"] = "stopped run: tracking windows and counts only; scripts/plot_run.py makes the rest"
         out["rejected_inputs"] = rejected
@@ -113,7 +116,8 @@ def compute_metrics(
 
 
 def summary_table(metrics: dict[str, Any]) -> str:
-    lines = ["window        RMS pos [mm]  max pos [mm]  RMS heading [deg]"]
+    lines = [f"damaged bag: {metrics['bag']['note']}"] if "bag" in metrics else []
+    lines.append("window        RMS pos [mm]  max pos [mm]  RMS heading [deg]")
     for w in metrics.get("windows", []):
         lines.append(
             f"{w['t0']:5.0f}-{w['t1']:<6.0f}  {w['rms_position_error_m'] * 1e3:12.3f}  "
@@ -152,7 +156,10 @@ def summary_table(metrics: dict[str, Any]) -> str:
         f"{metrics.get('setpoint_region_violation_max_n', float('nan')):.2e} N"
     )
     lost = metrics.get("messages_lost", {})
-    lines.append("messages lost: " + ("none" if lost and not any(lost.values()) else str(lost)))
+    if lost is None:
+        lines.append("messages lost: not known (the bag was cut before the nodes' last counts)")
+    else:
+        lines.append("messages lost: " + ("none" if lost and not any(lost.values()) else str(lost)))
     if metrics.get("nn_approximation"):
         lines.append(
             f"NN f_hat vs true f (t >= 30 s): relative RMS error "
