@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import subprocess
+import time
 
 import numpy as np
 import pytest
@@ -232,3 +233,28 @@ def test_invalid_parameter_file_refuses_to_start(tmp_path):
     )
     assert result.returncode == 2
     assert "dt" in result.stderr and "mode" in result.stderr
+
+
+def test_late_duplicate_answers_do_not_step_the_plant(ros):
+    # Over DDS, each step's answer is followed one step later by a duplicate of it (a late,
+    # repeated delivery). Only the answer stamped with the step advances it: 50 answers, 50 steps.
+    pub = ros.publisher(ThrusterSetpoints, "/thruster_setpoints")
+    odoms, answers = [], []
+
+    def on_odom(msg):
+        odoms.append(msg)
+        if answers:
+            pub.publish(answers[-1])  # the previous step's answer again, late
+        if len(answers) < 50:
+            answers.append(setpoints(msg.header.stamp, [(0.0, 0.5), (2.0, 0.0), (2.0, 0.0)]))
+            pub.publish(answers[-1])
+
+    ros.helper.create_subscription(Odometry, "/odom", on_odom, 100)
+    ros.executor.wake()
+    node = ros.add(SimNode, parameter_overrides=params(lockstep_timeout=5.0))
+    ros.wait_for(lambda: len(answers) == 50 and len(odoms) >= 51, timeout=20.0, what="50 answers")
+    time.sleep(0.3)  # any extra step would show now
+    assert node.plant.step_index == 50 and len(odoms) == 51
+    stamps = [stamp_to_ns(m.header.stamp) for m in odoms]
+    assert stamps == [k * 10_000_000 for k in range(51)]
+    assert node.health.events.get("lockstep_timeouts", 0) == 0
