@@ -12,8 +12,9 @@ from rclpy.parameter import Parameter
 from rclpy.qos import ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
-from marine_common.ros.conversions import fill_odometry, ns_to_stamp, stamp_to_ns
+from marine_common.ros.conversions import fill_odometry, ns_to_stamp, odometry_to_state, stamp_to_ns
 from marine_msgs.msg import AllocationStatus, ControllerState
+from ship_controller.controller import DEFAULT_PARAMETERS, ShipController, build_law, build_reference
 from ship_controller.controller_node import ControllerNode
 
 
@@ -33,7 +34,6 @@ def graph(ros):
     pub = ros.publisher(Odometry, "/odom")
     clock = ros.publisher(Clock, "/clock")
     ros.wait_matched(pub)
-    ros.wait_for(lambda: ros.helper.get_subscriptions_info_by_topic("/tau") or True)
     return ros, node, pub, clock, taus, states
 
 
@@ -57,24 +57,39 @@ def test_topics_types_and_qos(graph):
     assert node.get_parameter("k_c").value == [15.0, 15.0, 15.0]
 
 
-def test_odometry_in_finite_tau_and_state_out_with_its_stamp(graph):
+def test_odometry_in_tau_and_state_out_as_the_core_computes_them(graph):
+    # The node's /tau and /controller_state against the core law stepped in-process on the same
+    # measurements with the same parameters: the node adds nothing and loses nothing.
     ros, node, pub, clock, taus, states = graph
-    for k in range(5):
+    p = {**DEFAULT_PARAMETERS, "anti_windup": False, "force_limits_enabled": False}
+    core = ShipController(build_law(p), build_reference(p))
+    motion = [(0.01 * k, 0.02 * k, math.pi / 3 - 0.01 * k) for k in range(5)]
+    expected = []
+    for k, eta in enumerate(motion):
         t_ns = k * 10_000_000
+        msg = odom(t_ns, eta=eta, nu=(0.1, -0.05 * k, 0.02))
         clock.publish(Clock(clock=ns_to_stamp(t_ns)))
-        pub.publish(odom(t_ns))
+        pub.publish(msg)
+        expected.append(core.step(t_ns / 1e9, *odometry_to_state(msg), None))
         ros.wait_for(lambda k=k: len(states) > k, what=f"state {k}")
     assert len(taus) == 5
     assert [stamp_to_ns(s.header.stamp) for s in states] == [k * 10_000_000 for k in range(5)]
-    for tau, state in zip(taus, states, strict=True):
-        values = [tau.force.x, tau.force.y, tau.torque.z]
-        assert np.all(np.isfinite(values)) and any(values)
+    for tau, state, step in zip(taus, states, expected, strict=True):
+        out = step.output
+        np.testing.assert_allclose([tau.force.x, tau.force.y, tau.torque.z], out.tau, rtol=1e-12, atol=1e-12)
+        assert np.abs(out.tau).max() > 1.0  # a real command, not zeros on both sides
+        np.testing.assert_allclose(state.e_c, out.e_c, rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(state.f_hat, out.f_hat, rtol=1e-12, atol=1e-15)
+        assert state.weight_norm == pytest.approx(out.weight_norm, rel=1e-12)
         assert state.tau_commanded.force.x == tau.force.x
         assert state.law == "rbfnn" and state.header.frame_id == "world_ned"
     # Paper scenario at t = 0: eta_d = [0, 2, 0], eta = [0, 0, pi/3].
     np.testing.assert_allclose(states[0].eta_d, [0.0, 2.0, 0.0], atol=1e-12)
     np.testing.assert_allclose(states[0].eta_error, [0.0, -2.0, math.pi / 3], atol=1e-12)
-    assert states[-1].weight_norm > 0.0
+    assert states[-1].weight_norm > 0.0 and not states[-1].limit_shortfall_known  # no allocator here
+    # Eq. (20) from W = 0: W^T r grows along the errors it was trained on (r > 0), whatever the core says.
+    trained = np.sum([s.e_c for s in states[1:]], axis=0)
+    assert np.all(np.sign(states[-1].f_hat) == np.sign(trained)) and np.all(np.abs(trained) > 1e-3)
 
 
 def test_bad_odometry_is_rejected_and_tau_stays_finite(graph):

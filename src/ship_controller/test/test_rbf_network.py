@@ -28,7 +28,10 @@ def test_weight_law_is_eq20():
     e = np.array([0.1, -0.2, 0.05])
     net.update(r, e, dt=0.01, gamma=2.0, k_omega=0.02)
     np.testing.assert_allclose(net.weights, w0 + 0.01 * 2.0 * (np.outer(r, e) - 0.02 * w0), rtol=1e-12)
-    np.testing.assert_allclose(net.output(r), net.weights.T @ r)
+    w = net.weights.tolist()
+    by_hand = [sum(w[i][j] * float(r[i]) for i in range(10)) for j in range(3)]  # eq. (1): F_j = sum_i W_ij r_i
+    np.testing.assert_allclose(net.output(r), by_hand, rtol=1e-12)
+    assert abs(by_hand[0]) > 1e-3
 
 
 @pytest.mark.parametrize("kwargs", [{"n_hidden": 0}, {"sigma": -1.0}, {"input_scale": [1.0, 0.0, 1, 1, 1, 1]}])
