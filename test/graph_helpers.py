@@ -34,6 +34,20 @@ def read_with_rosbags(bag: Path) -> dict[str, list]:
     return read_bag(bag)
 
 
+def raw_messages(bag: Path, topics) -> dict[str, list[bytes]]:
+    """{topic: [CDR bytes, ...]} in bag order, as published."""
+    from rosbags.highlevel import AnyReader
+
+    from marine_common.ros.cdr import typestore
+
+    out: dict[str, list[bytes]] = {t: [] for t in topics}
+    with AnyReader([bag], default_typestore=typestore()) as reader:
+        conns = [c for c in reader.connections if c.topic in out]
+        for conn, _, raw in reader.messages(connections=conns):
+            out[conn.topic].append(bytes(raw))
+    return out
+
+
 def mcap_summary(bag: Path) -> dict[str, int]:
     """Per-topic message counts from the MCAP summary, and every message decoded by the mcap
     library's own ROS 2 decoder (independent of rosbags)."""
