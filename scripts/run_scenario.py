@@ -9,8 +9,11 @@
 Needs the workspace environment (source scripts/env.sh). The run folder
 (default runs/<scenario>-<timestamp>/) holds bag/ (rosbag2, MCAP),
 metrics.json, plots/*.png, the scenario and parameter files used and each
-node's log. Exit status: 0 completed, 3 a node died, 4 the run stalled,
-5 start-up failed, 130 or 143 stopped by SIGINT or SIGTERM (the bag and
+node's log. Exit status: 0 completed, 2 bad command line or scenario (an
+unknown key or parameter, a domain id outside 0-232 or in use), 3 a node
+died, 4 the run stalled, 5 start-up refused (a node's parameters or vessel
+file checked before anything starts) or failed, 130 or 143 stopped by SIGINT
+or SIGTERM (the bag and
 metrics.json hold the part that ran; make the figures with scripts/plot_run.py).
 ``--runtime composed`` (default) runs the three nodes and the recorder in one
 process on one executor; ``processes`` gives each its own process.

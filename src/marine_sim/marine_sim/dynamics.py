@@ -22,7 +22,6 @@ class HullModel:
     """M, C(nu), D(nu) of one vessel and the state derivative of eqs. (3)-(4)."""
 
     def __init__(self, rigid_body: RigidBody) -> None:
-        self.rigid_body = rigid_body
         m = rigid_body.mass_matrix
         self.mass_matrix = m.copy()
         self._m11, self._m22, self._m23 = float(m[0, 0]), float(m[1, 1]), float(m[1, 2])

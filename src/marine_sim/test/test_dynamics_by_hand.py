@@ -86,3 +86,16 @@ def test_one_rk4_step_by_hand():
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-13)
     # The step moved the state (so a test that always matched would fail here).
     assert np.abs(got - s0).max() > 0.01
+
+
+def test_a_coupled_mass_matrix_is_inverted_whole():
+    # Cybership II has no surge-sway or surge-yaw coupling (zeros in M^-1); a vessel file may.
+    from dataclasses import replace
+
+    rigid = load_vessel(default_vessel_path()).rigid_body
+    m = np.array([[25.8, 0.5, 0.3], [0.5, 24.661, 1.095], [0.3, 1.095, 2.76]])
+    hull = HullModel(replace(rigid, mass_matrix=m))
+    for nu in BY_HAND:
+        n = np.array(nu)
+        rhs = TAU - DELTA - hull.coriolis(n) @ n - hull.damping(n) @ n
+        np.testing.assert_allclose(hull.acceleration(n, TAU, DELTA), np.linalg.solve(m, rhs), rtol=1e-12, atol=1e-14)
