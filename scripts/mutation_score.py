@@ -35,6 +35,8 @@ CORE = {
     "thrust_allocator/allocator.py": "thrust_allocator",
     "marine_common/thrust_regions.py": "marine_common",
 }
+# The fast core tests: the paper-scenario runs and the 2000-tau accuracy sweep are left out (tens of
+# seconds per surviving mutant); the hand-computed, reference and property tests stay.
 TESTS = (
     "src/marine_common/test/test_thrust_regions.py",
     "src/marine_common/test/test_vessel.py",
@@ -43,10 +45,8 @@ TESTS = (
     "src/marine_sim/test/test_dynamics_by_hand.py",
     "src/ship_controller/test/test_rbf_network.py",
     "src/ship_controller/test/test_control_law_by_hand.py",
-    "src/ship_controller/test/test_paper_scenario.py",
     "src/ship_controller/test/test_baseline_and_references.py",
     "src/thrust_allocator/test/test_allocator_core.py",
-    "src/thrust_allocator/test/test_allocation_accuracy.py",
     "src/thrust_allocator/test/test_limit_shortfall.py",
     "test/test_properties.py",
 )

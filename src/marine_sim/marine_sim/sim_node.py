@@ -25,7 +25,7 @@ from std_srvs.srv import Trigger
 from marine_common.configs import as_parameters, from_mapping
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
-from marine_common.ros.conversions import fill_odometry, fill_wrench, ns_to_stamp, stamp_to_ns
+from marine_common.ros.conversions import fill_odometry, fill_wrench, set_stamp, stamp_to_ns
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.parameters import (
     ConfigurationError,
@@ -249,7 +249,7 @@ class SimNode(Node):
             self.plant.step()
         except PlantDivergedError as exc:
             raise NodeFatalError(str(exc)) from None
-        self._wrench.header.stamp = ns_to_stamp(self.plant.t_ns - self.plant.dt_ns)
+        set_stamp(self._wrench.header.stamp, self.plant.t_ns - self.plant.dt_ns)
         fill_wrench(self._wrench.wrench, self.plant.applied_tau)
         self._wrench_pub.publish(self._wrench)
         finished = self.gate.after_step(self.plant.t)
@@ -263,7 +263,7 @@ class SimNode(Node):
 
     def _publish_state(self) -> None:
         t_ns = self.plant.t_ns
-        self._clock_msg.clock = ns_to_stamp(t_ns)
+        set_stamp(self._clock_msg.clock, t_ns)
         self._clock_pub.publish(self._clock_msg)
         fill_odometry(self._odom, t_ns, self.plant.eta, self.plant.nu)
         self._odom_pub.publish(self._odom)

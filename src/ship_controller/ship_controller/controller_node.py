@@ -22,7 +22,7 @@ from rclpy.node import Node
 
 from marine_common.frames import WORLD_FRAME
 from marine_common.ros.cdr import subscribe_decoded
-from marine_common.ros.conversions import fill_wrench, ns_to_stamp, odometry_to_state, stamp_to_ns, wrench_to_array
+from marine_common.ros.conversions import fill_wrench, odometry_to_state, set_stamp, stamp_to_ns, wrench_to_array
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.parameters import (
     ConfigurationError,
@@ -242,7 +242,7 @@ class ControllerNode(Node):
         self._tau_pub.publish(self._tau)
         self.sync.commanded(stamp)
         s = self._state
-        s.header.stamp = ns_to_stamp(stamp)
+        set_stamp(s.header.stamp, stamp)
         s.law = self.controller.law.law
         s.eta = eta
         s.eta_d = step.reference.eta

@@ -17,7 +17,7 @@ from rclpy.node import Node
 from marine_common.configs import as_parameters, from_mapping
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
-from marine_common.ros.conversions import fill_wrench, wrench_to_array
+from marine_common.ros.conversions import fill_wrench, set_stamp, wrench_to_array
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.parameters import (
     ConfigurationError,
@@ -108,9 +108,9 @@ class AllocatorNode(Node):
         else:
             self.health.reject("tau", f"non-finite wrench {tau.tolist()}: previous setpoints repeated")
             result = self.allocator.hold(np.zeros(3))
-        stamp = self.get_clock().now().to_msg()
+        now_ns = self.get_clock().now().nanoseconds
         s = self._status
-        s.header.stamp = stamp
+        set_stamp(s.header.stamp, now_ns)
         fill_wrench(s.tau_desired, result.tau_desired)
         fill_wrench(s.tau_achieved, result.tau_achieved)
         fill_wrench(s.slack, result.slack)
@@ -127,7 +127,7 @@ class AllocatorNode(Node):
         s.rejected_inputs = self.health.rejected_total
         self._status_pub.publish(s)
         sp = self._setpoints
-        sp.header.stamp = stamp
+        set_stamp(sp.header.stamp, now_ns)
         for msg_sp, thruster, piece, u in zip(
             sp.thrusters, self.vessel.thrusters, result.pieces, result.u, strict=True
         ):

@@ -27,6 +27,11 @@ def ns_to_stamp(ns: int) -> Time:
     return Time(sec=ns // NS_PER_S, nanosec=ns % NS_PER_S)
 
 
+def set_stamp(stamp: Time, ns: int) -> None:
+    """Write ``ns`` into an existing stamp (a message built once and reused, no new Time per step)."""
+    stamp.sec, stamp.nanosec = divmod(ns, NS_PER_S)
+
+
 def wrench_to_array(msg: Wrench) -> np.ndarray:
     """[X, Y, N] (N, N, Nm), shape (3,)."""
     return np.array([msg.force.x, msg.force.y, msg.torque.z])
@@ -40,7 +45,7 @@ def fill_wrench(msg: Wrench, tau: np.ndarray) -> Wrench:
 
 def fill_odometry(msg: Odometry, stamp_ns: int, eta: np.ndarray, nu: np.ndarray) -> Odometry:
     """Pose eta = [x, y, psi] in world_ned, twist nu = [u, v, r] in base_link_frd."""
-    msg.header.stamp = ns_to_stamp(stamp_ns)
+    set_stamp(msg.header.stamp, stamp_ns)
     msg.header.frame_id = WORLD_FRAME
     msg.child_frame_id = BODY_FRAME
     pose, twist = msg.pose.pose, msg.twist.twist
