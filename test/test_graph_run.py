@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from graph_helpers import assert_counts_consistent, mcap_summary, raw_messages, read_with_rosbags, scenario
+from graph_helpers import ROOT, assert_counts_consistent, mcap_summary, raw_messages, read_with_rosbags, scenario
 from marine_bringup.bag import LOOP_TOPICS, TOPICS
 from marine_bringup.orchestrator import RunOptions, run_scenario
 
@@ -173,3 +173,14 @@ def test_anti_windup_state_stays_zero_while_no_limit_binds(tmp_path):
     metrics = json.loads((result.out_dir / "metrics.json").read_text())
     assert metrics["limit_binding_fraction"] == 0.0 and metrics["limit_binding_last_s"] is None
     assert metrics["windows"][0]["max_position_error_m"] < 0.01
+
+
+def test_the_six_thruster_vessel_runs_through_the_graph_with_the_controller_unchanged(tmp_path):
+    six = ROOT / "config" / "scenarios" / "six_thrusters_ellipse.yaml"
+    result = run_scenario(RunOptions(six, out_dir=tmp_path / "run", duration=5.0, quiet=True, plots=False))
+    assert result.exit_code == 0, result.reason
+    metrics = result.metrics
+    assert len(metrics["thrusters"]) == 6
+    assert metrics["setpoint_region_violation_max_n"] <= 1e-6
+    assert_counts_consistent(metrics)
+    assert set(metrics["combination_usage"]) <= {str(n) for n in range(1, 17)}

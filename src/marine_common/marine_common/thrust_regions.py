@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from marine_common.thruster_geometry import paper_angle_to_direction
+from marine_common.thruster_geometry import direction_to_paper_angle, paper_angle_to_direction
 
 
 class RegionError(ValueError):
@@ -235,3 +235,33 @@ def nearest_piece(regions: tuple[Region, ...], u: np.ndarray) -> tuple[int, np.n
         if dist < best[2]:
             best = (index, point, dist)
     return best
+
+
+def region_points(region: Region) -> np.ndarray:
+    """The corner points (k, 2) of a piece (N): a segment's two ends, a polygon's vertices."""
+    if region.kind == "segment":
+        return np.array([region.t_min * region.direction, region.t_max * region.direction])
+    return region.vertices
+
+
+def convex_hull(regions: tuple[Region, ...]) -> Region:
+    """The convex hull of a union region (N), the relaxation of branch-and-bound allocation.
+
+    One piece is its own hull. Pieces on one line through the origin give a segment, any other
+    union a polygon (counter-clockwise).
+    """
+    if len(regions) == 1:
+        return regions[0]
+    from scipy.spatial import ConvexHull, QhullError
+
+    points = np.vstack([region_points(r) for r in regions])
+    try:
+        hull = ConvexHull(points)
+    except QhullError:  # collinear: every piece on one axis through the origin
+        far = points[int(np.argmax(np.linalg.norm(points, axis=1)))]
+        axis = far / np.linalg.norm(far)
+        along = points @ axis
+        return SegmentRegion(
+            "hull", direction_to_paper_angle(float(axis[0]), float(axis[1])), float(along.min()), float(along.max())
+        )
+    return PolygonRegion("hull", points[hull.vertices])  # scipy gives 2-D hull vertices counter-clockwise

@@ -1,7 +1,9 @@
-"""Thrust allocation over all region combinations (paper sections 3.3 and 4.2).
+"""Thrust allocation over the region combinations (paper sections 3.3 and 4.2).
 
-Each step solves one QP (eq. (38)) per combination of the thrusters' convex
-pieces (Table 3 for Cybership II) and keeps the cheapest optimal one. An
+Each step finds the cheapest combination of the thrusters' convex pieces
+(Table 3 for Cybership II) for eq. (38): by solving one QP per combination
+(``search`` enumerate, the default) or by branch and bound over the union
+regions (``search.py``). An
 optional switching penalty is added to the cost of every combination other
 than the previous step's (default 0, as in the paper). On solver failure:
 the previous valid setpoints if they still lie in their regions, else the
@@ -25,9 +27,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from marine_common.thrust_regions import nearest_piece
+from marine_common.thrust_regions import convex_hull, nearest_piece
 from marine_common.vessel import Vessel
-from thrust_allocator.qp_problem import AllocationWeights, QpForm, combinations, paper_weights
+from thrust_allocator.qp_problem import AllocationWeights, Combination, QpForm, combinations, paper_weights
+from thrust_allocator.search import HULL, branch_and_bound, enumerate_all
 from thrust_allocator.solvers import SOLVERS, OsqpSettings, make_qp_solver
 
 STATUS_OPTIMAL = 0
@@ -40,6 +43,9 @@ STATUS_UNCONSTRAINED = 4
 # assumed zero. Wider than the solvers' tolerance so that no binding limit is missed; a row that
 # only touches its bound gives U_free = U and a shortfall at solver precision.
 LIMIT_BINDING_TOL_N = 1e-3
+# A relaxed setpoint this close to a piece (N) has landed in it (the projection then puts it inside).
+LANDED_TOL_N = 1e-7
+SEARCHES = ("enumerate", "branch_and_bound")
 
 
 @dataclass
@@ -59,6 +65,7 @@ class AllocationResult:
     solve_time_us: float
     iterations: int
     max_violation_n: float  # largest constraint residual (N) of a returned pair in its piece (pinv: distance)
+    qp_solves: int = 0  # QPs solved this step
 
 
 class ThrustAllocator:
@@ -71,9 +78,13 @@ class ThrustAllocator:
         solver: str = "osqp",
         switching_penalty: float = 0.0,
         osqp_settings: OsqpSettings | None = None,
+        search: str = "enumerate",
     ) -> None:
         if solver not in SOLVERS:
             raise ValueError(f"unknown solver {solver!r} ({', '.join(SOLVERS)})")
+        if search not in SEARCHES:
+            raise ValueError(f"unknown search {search!r} ({', '.join(SEARCHES)})")
+        self.search = search
         if not (np.isfinite(switching_penalty) and switching_penalty >= 0.0):
             raise ValueError("switching penalty must be finite and >= 0")
         self.vessel = vessel
@@ -88,11 +99,42 @@ class ThrustAllocator:
         self.solvers = [] if solver == "pinv" else [make_qp_solver(solver, f, settings) for f in self.forms]
         self._settings = settings
         self._relaxed: dict[int, object] = {}  # combination number -> solver of its relaxed form, made when needed
+        self._piece_counts = tuple(len(t.regions) for t in vessel.thrusters)
+        self._hulls = tuple(convex_hull(t.regions) for t in vessel.thrusters)
+        self._nodes: dict[tuple[int, ...], object] = (
+            {c.pieces: q for c, q in zip(self.combinations, self.solvers, strict=True)} if self.solvers else {}
+        )
+        self._pieces_of = {c.number: c.pieces for c in self.combinations}
+        # Every piece's half-planes of a thruster stacked (eqs. (32), (37)): one product per landing test.
+        self._piece_rows = []
+        for t in vessel.thrusters:
+            blocks = [r.inequalities() for r in t.regions]
+            starts = np.cumsum([0] + [a.shape[0] for a, _ in blocks[:-1]])
+            self._piece_rows.append((np.vstack([a for a, _ in blocks]), np.concatenate([b for _, b in blocks]), starts))
         self._by_pieces = {c.pieces: c.number for c in self.combinations}
         h = len(vessel.thrusters)
         self._previous: tuple[np.ndarray, tuple[int, ...]] | None = None
         self._previous_combination = 1
         self._zero = (np.zeros((h, 2)), tuple(0 for _ in range(h)))
+
+    def _node_solver(self, pieces: tuple[int, ...]):
+        """The QP solver of a search node (``HULL`` for a relaxed thruster), made once, warm from then on."""
+        solver = self._nodes.get(pieces)
+        if solver is None:
+            regions = tuple(
+                self._hulls[i] if p == HULL else t.regions[p]
+                for i, (t, p) in enumerate(zip(self.vessel.thrusters, pieces, strict=True))
+            )
+            form = QpForm(self.b_matrix, Combination(0, pieces, regions), self.weights)
+            solver = self._nodes[pieces] = make_qp_solver(self.solver, form, self._settings)
+        return solver
+
+    def _locate(self, i: int, u: np.ndarray) -> tuple[int | None, list[float]]:
+        """The piece of thruster i holding u (N) within LANDED_TOL_N, or None; the distance to each piece."""
+        a, b, starts = self._piece_rows[i]
+        distances = np.maximum.reduceat(a @ u - b, starts).tolist()  # largest residual per piece (N)
+        inside = [k for k, d in enumerate(distances) if d <= LANDED_TOL_N]
+        return (inside[0] if inside else None), distances
 
     def reset(self) -> None:
         self._previous = None
@@ -183,19 +225,17 @@ class ThrustAllocator:
             result.limit_shortfall = self.b_matrix @ (clipped - u).reshape(-1)
             return result
 
-        best = None
-        iterations = 0
-        failures = []
-        for combo, qp in zip(self.combinations, self.solvers, strict=True):
-            sol = qp.solve(tau)
-            iterations += sol.iterations
-            if not sol.ok:
-                failures.append(f"{combo.number}: {sol.status}")
-                continue
-            # The solver's objective is the eq. (38) cost of its solution.
-            ranked = sol.objective + (self.switching_penalty if combo.number != self._previous_combination else 0.0)
-            if best is None or ranked < best[0]:
-                best = (ranked, sol.z[: 2 * h].reshape(h, 2), combo.pieces)
+        # The solvers' objective is the eq. (38) cost of their solution.
+        previous = self._pieces_of[self._previous_combination]
+
+        def solve(pieces: tuple[int, ...]):
+            return self._node_solver(pieces).solve(tau)
+
+        if self.search == "enumerate":
+            found = enumerate_all([c.pieces for c in self.combinations], solve, previous, self.switching_penalty, h)
+        else:
+            found = branch_and_bound(self._piece_counts, solve, self._locate, previous, self.switching_penalty, h)
+        best, iterations, failures = found.best, found.iterations, found.failures
 
         if best is not None:
             _, u, pieces = best
@@ -203,6 +243,7 @@ class ThrustAllocator:
             text = "optimal" if not failures else "optimal; failed combinations " + ", ".join(failures)
             result = self._result(u, pieces, tau, STATUS_OPTIMAL, text, started, iterations)
             result.limit_shortfall = self._limit_shortfall(u, result.combination, tau, result.tau_achieved)
+            result.qp_solves = found.qp_solves
             result.solve_time_us = (time.perf_counter() - started) * 1e6
         else:
             reason = "all combinations failed (" + ", ".join(failures) + ")"

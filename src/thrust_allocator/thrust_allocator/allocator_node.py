@@ -35,7 +35,7 @@ from marine_common.ros.runtime import main_exit, on_sim_time
 from marine_common.ros.topics import ALLOCATION_STATUS, TAU, THRUSTER_SETPOINTS
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
-from thrust_allocator.allocator import ThrustAllocator
+from thrust_allocator.allocator import SEARCHES, ThrustAllocator
 from thrust_allocator.config import AllocatorConfig, build_allocator
 from thrust_allocator.polar import polar_setpoint
 from thrust_allocator.solvers import SOLVERS
@@ -59,6 +59,12 @@ SPECS = [
         _D["switching_penalty"],
         "Cost added to a combination other than the previous one",
         non_negative(),
+    ),
+    ParamSpec(
+        "search",
+        _D["search"],
+        "Combination search: enumerate (one QP per combination, the paper) or branch_and_bound (same optimum)",
+        one_of(*SEARCHES),
     ),
     ParamSpec("osqp_eps_abs", _D["osqp_eps_abs"], "OSQP absolute tolerance", positive()),
     ParamSpec("osqp_eps_rel", _D["osqp_eps_rel"], "OSQP relative tolerance", positive()),

@@ -26,6 +26,9 @@ class AllocatorConfig:
     q_diag: tuple[float, float, float] = (100.0, 100.0, 1000.0)  # Q diagonal, eq. (38): slack weights [X, Y, N]
     beta: float = 1.0  # beta, eq. (38): weight of the largest force
     switching_penalty: float = 0.0  # cost added to a combination other than the previous one (the paper: 0)
+    # enumerate: one QP per combination (the paper); branch_and_bound: the same optimum, fewer QPs on
+    # vessels with many combinations. Measured: enumerate is the faster on Cybership II (4 combinations).
+    search: str = "enumerate"
     osqp_eps_abs: float = 1e-4
     osqp_eps_rel: float = 1e-4
     osqp_max_iter: int = 4000
@@ -36,4 +39,4 @@ def build_allocator(config: AllocatorConfig, vessel: Vessel) -> ThrustAllocator:
     """The allocator of ``config`` (raises ValueError with a reason)."""
     weights = AllocationWeights(np.array(config.p_diag), np.array(config.q_diag), config.beta)
     settings = OsqpSettings(config.osqp_eps_abs, config.osqp_eps_rel, config.osqp_max_iter, config.osqp_polishing)
-    return ThrustAllocator(vessel, weights, config.solver, config.switching_penalty, settings)
+    return ThrustAllocator(vessel, weights, config.solver, config.switching_penalty, settings, config.search)

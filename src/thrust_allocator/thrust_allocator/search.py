@@ -1,0 +1,107 @@
+"""Which region combination: every one (paper section 3.3), or branch and bound over the union regions.
+
+Enumeration solves eq. (38) once per combination of the thrusters' convex
+pieces (2^k for k two-piece thrusters) and keeps the cheapest. Branch and
+bound gets the same optimum while usually solving one QP: a node fixes some
+thrusters to a piece and relaxes the others to the convex hull of their
+pieces (``HULL``). The relaxation's optimum is a lower bound of every
+combination below the node; when each relaxed thruster's setpoint lands in
+one of its pieces, that point is feasible for the combination it names and
+so is its optimum. Otherwise the search branches on the thruster farthest
+outside its pieces, nearest piece first, and prunes nodes whose bound is no
+better than the incumbent. With a switching penalty, a node that cannot
+contain the previous combination has the penalty in its bound, and a landing
+elsewhere is compared with the previous combination solved on its own.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+HULL = -1  # a thruster relaxed to the convex hull of its pieces
+
+Solve = Callable[[tuple[int, ...]], object]  # pieces -> solvers.QpSolution
+Locate = Callable[[int, np.ndarray], tuple[int | None, list[float]]]  # (thruster, u_i) -> (piece or None, distances)
+
+
+@dataclass
+class SearchResult:
+    best: tuple[float, np.ndarray, tuple[int, ...]] | None = None  # (ranked cost, U (h, 2) N, pieces)
+    iterations: int = 0
+    qp_solves: int = 0
+    failures: list[str] = field(default_factory=list)
+
+
+def _ranked(objective: float, pieces: tuple[int, ...], previous: tuple[int, ...], penalty: float) -> float:
+    return objective + (penalty if pieces != previous else 0.0)
+
+
+def enumerate_all(
+    combinations: list[tuple[int, ...]], solve: Solve, previous: tuple[int, ...], penalty: float, h: int
+) -> SearchResult:
+    """One QP per combination, in the given order (ties keep the first)."""
+    out = SearchResult()
+    for pieces in combinations:
+        sol = solve(pieces)
+        out.iterations += sol.iterations
+        out.qp_solves += 1
+        if not sol.ok:
+            out.failures.append(f"{pieces}: {sol.status}")
+            continue
+        ranked = _ranked(sol.objective, pieces, previous, penalty)
+        if out.best is None or ranked < out.best[0]:
+            out.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
+    return out
+
+
+def branch_and_bound(
+    piece_counts: tuple[int, ...], solve: Solve, locate: Locate, previous: tuple[int, ...], penalty: float, h: int
+) -> SearchResult:
+    """The cheapest combination (ranked cost with the switching penalty), exact up to the QP solver."""
+    out = SearchResult()
+    root = tuple(HULL if n > 1 else 0 for n in piece_counts)
+    stack, seen = [root], set()
+    while stack:
+        node = stack.pop()
+        if node in seen:
+            continue
+        seen.add(node)
+        sol = solve(node)
+        out.iterations += sol.iterations
+        out.qp_solves += 1
+        relaxed = [i for i, p in enumerate(node) if p == HULL]
+        if not sol.ok:
+            out.failures.append(f"{node}: {sol.status}")
+            if relaxed:  # search below it all the same
+                i = relaxed[0]
+                stack.extend((*node[:i], p, *node[i + 1 :]) for p in range(piece_counts[i]))
+            continue
+        holds_previous = all(p in (HULL, q) for p, q in zip(node, previous, strict=True))
+        bound = sol.objective + (0.0 if holds_previous else penalty)
+        if out.best is not None and bound >= out.best[0]:
+            continue  # nothing below beats the incumbent (a tie keeps it)
+        u = sol.z[: 2 * h].reshape(h, 2)
+        landed, worst = list(node), None
+        for i in relaxed:
+            piece, distances = locate(i, u[i])
+            if piece is not None:
+                landed[i] = piece
+            elif worst is None or min(distances) > worst[0]:
+                worst = (min(distances), i, distances)
+        if worst is None:
+            pieces = tuple(landed)
+            ranked = _ranked(sol.objective, pieces, previous, penalty)
+            if out.best is None or ranked < out.best[0]:
+                out.best = (ranked, u, pieces)
+            if penalty > 0.0 and holds_previous and pieces != previous:
+                stack.append(previous)  # it may win by the penalty it does not pay
+            continue
+        _, i, distances = worst
+        for p in sorted(range(piece_counts[i]), key=lambda k: -distances[k]):  # nearest popped first
+            stack.append((*node[:i], p, *node[i + 1 :]))
+        if out.best is None and holds_previous and previous not in seen:
+            stack.append(previous)  # the previous step's answer first: usually the incumbent that prunes
+    return out
