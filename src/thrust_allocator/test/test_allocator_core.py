@@ -83,7 +83,7 @@ def test_solver_failure_falls_back_inside_the_regions():
     assert first.max_violation_n <= 1e-9
     good = ThrustAllocator(VESSEL, solver="osqp")
     good.allocate(tau)
-    good.solvers = failing.solvers  # from now on every solve fails
+    good._nodes = failing._nodes  # from now on every solve fails
     second = good.allocate(np.array([1.0, 1.0, 0.0]))
     assert second.status == STATUS_FALLBACK_PREVIOUS
     np.testing.assert_allclose(second.u, good.allocate(tau).u)
