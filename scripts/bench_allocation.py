@@ -4,10 +4,13 @@
 The same tau sequences go through every method: ``smooth`` (a slowly varying
 command, as in closed loop, where warm starts help) and ``random`` (seeded,
 uniform in [-8, 8] N x [-8, 8] N x [-3, 3] Nm: every step a new problem).
-Per method and sequence: per-step time over all four region combinations
-(median, p99), the largest cost gap to an exact reference (Clarabel, interior
-point, tight tolerances) and the largest region violation of the setpoints;
-and the speed ratio to SLSQP measured in the same run.
+Per method and sequence: per-step time (median, p99), QPs solved per step,
+the largest cost gap to an exact reference (Clarabel, interior point, tight
+tolerances) and the largest region violation of the setpoints; and the speed
+ratio to SLSQP measured in the same run. Methods: ``osqp`` and ``daqp`` with
+the default search (enumeration of the combinations), ``*_branch_and_bound``
+with the branch-and-bound search, ``pinv`` and ``slsqp``. The ``vessels``
+section repeats the QP methods on the six-thruster vessel (16 combinations).
 
     scripts/bench_allocation.py [--steps N] [--slsqp-steps N] [--json FILE]
 """
@@ -27,7 +30,7 @@ ROOT = Path(__file__).resolve().parent.parent
 for pkg in ("marine_common", "thrust_allocator"):
     sys.path.insert(0, str(ROOT / "src" / pkg))
 
-from marine_common.vessel import default_vessel_path, load_vessel  # noqa: E402
+from marine_common.vessel import default_vessel_path, load_vessel, vessel_path  # noqa: E402
 from thrust_allocator.allocator import ThrustAllocator  # noqa: E402
 from thrust_allocator.qp_problem import QpForm, combinations, paper_weights  # noqa: E402
 from thrust_allocator.reference_qp import solve_reference  # noqa: E402
@@ -94,6 +97,60 @@ def violation(vessel, u, pieces) -> float:
     return max(t.regions[p].violation(u[i]) for i, (t, p) in enumerate(zip(vessel.thrusters, pieces, strict=True)))
 
 
+METHODS = {  # name: (solver, search)
+    "osqp": ("osqp", "enumerate"),
+    "daqp": ("daqp", "enumerate"),
+    "osqp_branch_and_bound": ("osqp", "branch_and_bound"),
+    "daqp_branch_and_bound": ("daqp", "branch_and_bound"),
+    "pinv": ("pinv", "enumerate"),
+}
+
+
+def measure(vessel, weights, method, taus, refs) -> dict:
+    alloc = (
+        SlsqpAllocator(vessel)
+        if method == "slsqp"
+        else ThrustAllocator(vessel, weights, *METHODS[method][:1], search=METHODS[method][1])
+    )
+    times, gaps, qps, worst = [], [], [], 0.0
+    for tau, ref in zip(taus, refs, strict=True):
+        t0 = time.perf_counter()
+        out = alloc.allocate(tau)
+        times.append(time.perf_counter() - t0)
+        if method == "slsqp":
+            (u, pieces, cost), solves = out, len(alloc.forms)
+        else:
+            u, pieces, cost, solves = out.u, out.pieces, out.cost, out.qp_solves
+        qps.append(solves)
+        worst = max(worst, violation(vessel, u, pieces))
+        if method != "pinv":
+            gaps.append(abs(cost - ref) / max(abs(ref), 1e-9))
+    times_us = np.array(times) * 1e6
+    return {
+        "steps": len(taus),
+        "median_us": float(np.median(times_us)),
+        "p99_us": float(np.percentile(times_us, 99)),
+        "qps_per_step": float(np.mean(qps)),
+        "max_rel_cost_gap": float(max(gaps)) if gaps else None,
+        "max_region_violation_n": worst,
+    }
+
+
+def print_rows(title: str, rows: dict) -> None:
+    print(f"\n{title}")
+    print(
+        f"{'method':22} {'median us':>10} {'p99 us':>10} {'QPs':>5} {'max cost gap':>13} "
+        f"{'max viol. N':>12} {'x SLSQP':>8}"
+    )
+    for method, row in rows.items():
+        gap = "n/a (no QP)" if row["max_rel_cost_gap"] is None else f"{row['max_rel_cost_gap']:.1e}"
+        speed = row.get("speedup_vs_slsqp")
+        print(
+            f"{method:22} {row['median_us']:10.1f} {row['p99_us']:10.1f} {row['qps_per_step']:5.2f} {gap:>13} "
+            f"{row['max_region_violation_n']:12.2e} " + (f"{speed:8.1f}" if speed is not None else f"{'':8}")
+        )
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=1000)
@@ -109,42 +166,22 @@ def main() -> int:
     for name, taus in sequences(args.steps).items():
         refs = [solve_reference(vessel, tau, weights.p_diag, weights.q_diag, weights.beta)[0] for tau in taus]
         rows = {}
-        for method in ("osqp", "daqp", "pinv", "slsqp"):
+        for method in (*METHODS, "slsqp"):
             n = args.slsqp_steps if method == "slsqp" else args.steps
-            alloc = SlsqpAllocator(vessel) if method == "slsqp" else ThrustAllocator(vessel, weights, method)
-            times, gaps, worst = [], [], 0.0
-            for tau, ref in zip(taus[:n], refs[:n], strict=True):
-                t0 = time.perf_counter()
-                out = alloc.allocate(tau)
-                times.append(time.perf_counter() - t0)
-                if method == "slsqp":
-                    u, pieces, cost = out
-                else:
-                    u, pieces, cost = out.u, out.pieces, out.cost
-                worst = max(worst, violation(vessel, u, pieces))
-                if method != "pinv":
-                    gaps.append(abs(cost - ref) / max(abs(ref), 1e-9))
-            times_us = np.array(times) * 1e6
-            rows[method] = {
-                "steps": n,
-                "median_us": float(np.median(times_us)),
-                "p99_us": float(np.percentile(times_us, 99)),
-                "max_rel_cost_gap": float(max(gaps)) if gaps else None,
-                "max_region_violation_n": worst,
-            }
+            rows[method] = measure(vessel, weights, method, taus[:n], refs[:n])
         for row in rows.values():
             row["speedup_vs_slsqp"] = rows["slsqp"]["median_us"] / row["median_us"]
         report["sequences"][name] = rows
-        print(f"\n{name} tau sequence ({args.steps} steps; SLSQP {args.slsqp_steps}); per step = 4 combinations")
-        print(
-            f"{'method':8} {'median us':>10} {'p99 us':>10} {'max cost gap':>13} {'max violation N':>16} {'x SLSQP':>8}"
-        )
-        for method, row in rows.items():
-            gap = "n/a (no QP)" if row["max_rel_cost_gap"] is None else f"{row['max_rel_cost_gap']:.1e}"
-            print(
-                f"{method:8} {row['median_us']:10.1f} {row['p99_us']:10.1f} {gap:>13} "
-                f"{row['max_region_violation_n']:16.2e} {row['speedup_vs_slsqp']:8.1f}"
-            )
+        print_rows(f"{name} tau sequence ({args.steps} steps; SLSQP {args.slsqp_steps}), Cybership II", rows)
+    six = load_vessel(vessel_path("six_thrusters"))
+    six_weights = paper_weights(len(six.thrusters))
+    report["vessels"] = {"six_thrusters": {"combinations": len(combinations(six)), "sequences": {}}}
+    for name, taus in sequences(args.steps).items():
+        taus = taus[: args.steps // 2]
+        refs = [solve_reference(six, tau, six_weights.p_diag, six_weights.q_diag, six_weights.beta)[0] for tau in taus]
+        rows = {m: measure(six, six_weights, m, taus, refs) for m in METHODS if m != "pinv"}
+        report["vessels"]["six_thrusters"]["sequences"][name] = rows
+        print_rows(f"{name} tau sequence ({len(taus)} steps), six-thruster vessel (16 combinations)", rows)
     if args.json:
         args.json.write_text(json.dumps(report, indent=2))
     return 0

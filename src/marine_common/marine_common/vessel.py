@@ -219,14 +219,20 @@ def load_vessel_file(vessel_file: str | Path) -> Vessel:
     return load_vessel(vessel_file or default_vessel_path())
 
 
-def default_vessel_path() -> Path:
-    """The Cybership II description shipped with this package (installed share/ or source tree)."""
-    source = Path(__file__).resolve().parent.parent / "config" / "vessels" / "cybership2.yaml"
+def vessel_path(name: str) -> Path:
+    """A vessel description shipped with this package, ``config/vessels/<name>.yaml`` (installed share/ or
+    source tree)."""
+    source = Path(__file__).resolve().parent.parent / "config" / "vessels" / f"{name}.yaml"
     if source.is_file():
         return source
     try:
         from ament_index_python.packages import get_package_share_directory
 
-        return Path(get_package_share_directory("marine_common")) / "config" / "vessels" / "cybership2.yaml"
+        return Path(get_package_share_directory("marine_common")) / "config" / "vessels" / f"{name}.yaml"
     except (ImportError, LookupError):
         return source
+
+
+def default_vessel_path() -> Path:
+    """The Cybership II description shipped with this package."""
+    return vessel_path("cybership2")
