@@ -45,9 +45,11 @@ TESTS = (
     "src/marine_sim/test/test_dynamics_by_hand.py",
     "src/ship_controller/test/test_rbf_network.py",
     "src/ship_controller/test/test_control_law_by_hand.py",
+    "src/ship_controller/test/test_anti_windup_by_hand.py",
     "src/ship_controller/test/test_baseline_and_references.py",
     "src/thrust_allocator/test/test_allocator_core.py",
     "src/thrust_allocator/test/test_limit_shortfall.py",
+    "src/thrust_allocator/test/test_search.py",
     "test/test_properties.py",
 )
 

@@ -1,0 +1,64 @@
+"""The anti-windup state and the force box against numbers worked out by hand (anti_windup.py)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ship_controller.anti_windup import AntiWindupState, box_limit, limit_delta_tau
+
+K_C, M_HAT = np.array([15.0, 15.0, 15.0]), np.array([25.0, 25.0, 2.8])
+
+
+def test_box_limit_clips_each_component_to_its_own_limit():
+    assert box_limit((20.0, -20.0, 3.0), np.array([16.0, 15.0, 8.0])) == (16.0, -15.0, 3.0)
+    assert box_limit((-17.0, 14.0, -9.0), np.array([16.0, 15.0, 8.0])) == (-16.0, 14.0, -8.0)
+    assert box_limit((16.0, -15.0, 8.0), np.array([16.0, 15.0, 8.0])) == (16.0, -15.0, 8.0)  # on the limit
+    assert box_limit((1e6, -1e6, 5.0), None) == (1e6, -1e6, 5.0)
+
+
+def test_delta_tau_is_the_box_cut_plus_the_limit_shortfall():
+    limits = np.array([16.0, 15.0, 8.0])
+    assert limit_delta_tau((20.0, -1.0, -9.0), limits, None) == (-4.0, 0.0, 1.0)
+    assert limit_delta_tau((20.0, -1.0, -9.0), limits, np.array([-0.5, 0.25, 0.0])) == (-4.5, 0.25, 1.0)
+    assert limit_delta_tau((2.0, 1.0, 0.5), None, np.zeros(3)) == (0.0, 0.0, 0.0)
+
+
+def test_one_update_is_the_exact_solution_of_the_auxiliary_system():
+    # m zeta_dot = -K_c zeta - J(psi) Delta, Delta held over dt: zeta(dt) = a zeta0 - (1 - a) J Delta / K_c,
+    # a = exp(-K_c dt / m). psi = pi/2: J Delta = (-Delta_y, Delta_x, Delta_n).
+    aw = AntiWindupState(K_C, M_HAT)
+    aw.zeta = (0.02, -0.01, 0.005)
+    dt, delta = 0.1, (-4.0, 2.0, 1.0)
+    zeta = aw.update(dt, math.pi / 2, delta)
+    a = [math.exp(-15.0 * dt / 25.0), math.exp(-15.0 * dt / 25.0), math.exp(-15.0 * dt / 2.8)]
+    drive = (-2.0, -4.0, 1.0)
+    expected = [a[i] * z - (1 - a[i]) * drive[i] / 15.0 for i, z in enumerate((0.02, -0.01, 0.005))]
+    np.testing.assert_allclose(zeta, expected, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(aw.zeta, expected, rtol=0, atol=1e-15)
+    assert aw.update(0.0, 0.0, (1.0, 1.0, 1.0)) == aw.zeta  # no time, no change
+    aw.reset()
+    assert aw.zeta == (0.0, 0.0, 0.0)
+
+
+def test_without_drive_zeta_decays_at_k_c_over_m():
+    aw = AntiWindupState(K_C, M_HAT)
+    aw.zeta = (1.0, 1.0, 1.0)
+    for _ in range(10):
+        aw.update(0.1, 0.3, (0.0, 0.0, 0.0))
+    np.testing.assert_allclose(aw.zeta, [math.exp(-0.6), math.exp(-0.6), math.exp(-15.0 / 2.8)], rtol=1e-12)
+
+
+def test_a_non_finite_state_restarts_from_zero():
+    aw = AntiWindupState(K_C, M_HAT)
+    aw.update(0.1, 0.0, (float("inf"), 0.0, 0.0))
+    assert aw.zeta == (0.0, 0.0, 0.0)
+
+
+@pytest.mark.parametrize(
+    "k_c, inertia",
+    [([15.0, 15.0], [25.0, 25.0, 2.8]), ([15.0, 0.0, 15.0], [25.0, 25.0, 2.8]), ([15.0] * 3, [25.0, -1.0, 2.8])],
+)
+def test_invalid_gains_or_inertia(k_c, inertia):
+    with pytest.raises(ValueError, match="anti-windup"):
+        AntiWindupState(np.array(k_c), np.array(inertia))
