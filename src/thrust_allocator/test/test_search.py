@@ -1,16 +1,14 @@
 """Branch and bound over the union regions finds the optimum that enumeration finds (search.py)."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from marine_common.thrust_regions import convex_hull
-from marine_common.vessel import default_vessel_path, load_vessel
+from marine_common.vessel import default_vessel_path, load_vessel, vessel_path
 from thrust_allocator.allocator import ThrustAllocator
 
 CYBERSHIP = load_vessel(default_vessel_path())
-SIX = load_vessel(Path(__file__).resolve().parents[2] / "marine_common" / "config" / "vessels" / "six_thrusters.yaml")
+SIX = load_vessel(vessel_path("six_thrusters"))
 
 
 def _taus(count, seed, scale):
