@@ -48,6 +48,7 @@ TESTS = (
     "src/ship_controller/test/test_anti_windup_by_hand.py",
     "src/ship_controller/test/test_baseline_and_references.py",
     "src/thrust_allocator/test/test_allocator_core.py",
+    "src/thrust_allocator/test/test_allocator_results.py",
     "src/thrust_allocator/test/test_limit_shortfall.py",
     "src/thrust_allocator/test/test_search.py",
     "test/test_properties.py",

@@ -107,3 +107,89 @@ def test_disk_and_nearest_piece():
     index, point, dist = nearest_piece(pieces, np.array([-3.0, 0.1]))
     assert index == 1 and dist == pytest.approx(0.1)
     np.testing.assert_allclose(point, [-3.0, 0.0], atol=1e-12)
+
+
+def test_sector_vertices_by_hand():
+    # 70 deg of arc, R = 8 N, max error 0.05 N: a chord may span at most 2 acos(1 - 0.05 / 8) =
+    # 12.82 deg, so ceil(70 / 12.82) = 6 chords of 11.667 deg; error 8 (1 - cos(5.833 deg)) = 0.0414 N.
+    vertices, error = sector_vertices(180.0, 35.0, 8.0, 0.05)
+    assert vertices.shape == (8, 2)  # the apex and 7 arc points
+    np.testing.assert_array_equal(vertices[0], [0.0, 0.0])
+    thetas = np.degrees(np.arctan2(vertices[1:, 1], vertices[1:, 0]))
+    np.testing.assert_allclose(thetas, np.linspace(-35.0, 35.0, 7), atol=1e-12)  # ahead is +x, counter-clockwise
+    np.testing.assert_allclose(np.hypot(vertices[1:, 0], vertices[1:, 1]), 8.0, rtol=1e-15)
+    assert error == pytest.approx(8.0 * (1.0 - math.cos(math.radians(70.0 / 12.0))), rel=1e-12)
+    # Around "starboard" (90 deg) the arc is centred on +y (body FRD); one chord for a narrow sector.
+    side, side_error = sector_vertices(90.0, 5.0, 2.0, 0.5)
+    assert side.shape == (3, 2) and side[1:, 1].min() > 1.99
+    assert side_error == pytest.approx(2.0 * (1.0 - math.cos(math.radians(5.0))), rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        ((180.0, 0.0, 8.0, 0.05), "half width"),
+        ((180.0, 91.0, 8.0, 0.05), "half width"),
+        ((180.0, 35.0, 0.0, 0.05), "positive"),
+        ((180.0, 35.0, 8.0, 0.0), "positive"),
+        ((180.0, 35.0, 8.0, 8.0), "smaller than the radius"),
+        ((float("nan"), 35.0, 8.0, 0.05), "non-finite"),
+    ],
+)
+def test_sector_refuses_bad_input(args, message):
+    with pytest.raises(RegionError, match=message):
+        sector_vertices(*args)
+
+
+def test_disk_vertices_by_hand():
+    # R = 5, max error 0.01: a side may span 2 acos(1 - 0.002) = 7.248 deg, so ceil(360 / 7.248) = 50 sides.
+    vertices, error = disk_vertices(5.0, 0.01)
+    assert vertices.shape == (50, 2)
+    np.testing.assert_allclose(vertices[0], [5.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(np.hypot(vertices[:, 0], vertices[:, 1]), 5.0, rtol=1e-15)
+    assert error == pytest.approx(5.0 * (1.0 - math.cos(math.pi / 50)), rel=1e-12) and error <= 0.01
+    assert disk_vertices(1.0, 0.9)[0].shape == (3, 2)  # never fewer than a triangle
+    for bad in ((0.0, 0.01), (5.0, 0.0), (5.0, 5.0), (float("inf"), 0.01)):
+        with pytest.raises(RegionError):
+            disk_vertices(*bad)
+
+
+def test_segment_off_the_axes():
+    # A 45 deg axis (paper convention: astern-starboard), so that both direction components matter.
+    seg = SegmentRegion("diagonal", 45.0, -1.0, 2.0)
+    d = seg.direction
+    np.testing.assert_allclose(d, [-math.sqrt(0.5), math.sqrt(0.5)], atol=1e-15)
+    off = np.array([0.3, 0.5])  # 0.5657 N off the line, thrust along it 0.1414 N
+    assert seg.thrust(off) == pytest.approx(0.2 * math.sqrt(0.5))
+    assert seg.violation(off) == pytest.approx(0.8 * math.sqrt(0.5))
+    beyond = 3.0 * d + np.array([0.1, 0.1])  # 1 N beyond t_max, 0.1414 N off the line
+    assert seg.violation(beyond) == pytest.approx(math.hypot(1.0, 0.1 * math.sqrt(2)))
+    np.testing.assert_allclose(seg.project(beyond), 2.0 * d, atol=1e-12)
+    assert SegmentRegion("point", 0.0, 0.0, 0.0).violation(np.zeros(2)) == 0.0  # t_min == t_max is a point
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        ((float("nan"), 0.0, 1.0), "non-finite"),
+        ((0.0, float("-inf"), 1.0), "non-finite"),
+        ((0.0, 0.0, float("inf")), "non-finite"),
+        ((0.0, 2.0, 1.0), "not ordered"),
+    ],
+)
+def test_segment_refuses_bad_input(args, message):
+    with pytest.raises(RegionError, match=f"segment 'bad'.*{message}|{message}"):
+        SegmentRegion("bad", *args)
+
+
+def test_polygon_shape_checks_name_the_polygon():
+    for vertices in ([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [0.0, 1.0, 2.0]):
+        with pytest.raises(RegionError, match="polygon 'bad'"):
+            PolygonRegion("bad", np.array(vertices, dtype=float))
+    # The rows are the paper's eq. (35) from consecutive vertices, scaled to unit normals.
+    tri = PolygonRegion("tri", np.array([[0.0, 0.0], [2.0, 0.0], [0.0, 2.0]]))
+    a, b = tri.inequalities()
+    np.testing.assert_allclose(a, [[0.0, -1.0], [math.sqrt(0.5), math.sqrt(0.5)], [-1.0, 0.0]], atol=1e-15)
+    np.testing.assert_allclose(b, [0.0, math.sqrt(2.0), 0.0], atol=1e-15)
+    np.testing.assert_allclose(tri.project(np.array([2.0, 2.0])), [1.0, 1.0])  # onto the hypotenuse
+    np.testing.assert_allclose(tri.project(np.array([-1.0, -1.0])), [0.0, 0.0])  # onto a vertex
