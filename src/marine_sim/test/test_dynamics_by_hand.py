@@ -45,6 +45,11 @@ def test_damping_and_coriolis(nu):
     np.testing.assert_allclose(HULL.coriolis(np.array(nu)), c, rtol=0, atol=1e-12)
 
 
+def test_kinetic_energy():
+    # 0.5 nu^T M nu at nu = (0.3, -0.2, 0.1): 0.5 (25.8 * 0.09 + 24.661 * 0.04 + 2 * 1.095 * (-0.02) + 2.76 * 0.01)
+    assert HULL.kinetic_energy([0.3, -0.2, 0.1]) == pytest.approx(0.5 * (2.322 + 0.98644 - 0.0438 + 0.0276), rel=1e-12)
+
+
 def test_inverse_mass_matrix():
     inverse = np.array(HULL._m_inv)
     det = 24.661 * 2.76 - 1.095**2

@@ -38,3 +38,32 @@ def test_weight_law_is_eq20():
 def test_invalid_network(kwargs):
     with pytest.raises(ValueError):
         RbfNetwork(**kwargs)
+
+
+def test_defaults_are_table_1():
+    net = RbfNetwork()
+    assert (net.n_hidden, net.n_inputs, net.n_outputs, net.sigma, net.seed) == (1000, 6, 3, 5.0, 0)
+    np.testing.assert_array_equal(net.centers, np.random.default_rng(0).uniform(-1.0, 1.0, size=(1000, 6)))
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"n_hidden": 0}, "the network needs at least one hidden node and one output"),
+        ({"n_outputs": 0}, "the network needs at least one hidden node and one output"),
+        ({"sigma": 0.0}, "sigma must be positive"),
+        ({"sigma": float("inf")}, "sigma must be positive"),
+        ({"input_scale": [1.0, float("nan"), 1, 1, 1, 1]}, "input scales must be positive finite numbers"),
+        ({"input_scale": [[1.0] * 6]}, "input scales must be positive finite numbers"),
+    ],
+)
+def test_invalid_network_says_why(kwargs, message):
+    with pytest.raises(ValueError, match=f"^{message}$"):
+        RbfNetwork(**kwargs)
+
+
+def test_smallest_valid_network():
+    net = RbfNetwork(1, input_scale=[2.0], n_outputs=1, sigma=0.5)
+    r = net.basis(np.array([2.0 * net.centers[0, 0]]))  # on the center: r = 1
+    assert r.shape == (1,) and r[0] == pytest.approx(1.0)
+    assert net.output(r).shape == (1,)

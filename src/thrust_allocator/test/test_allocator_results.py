@@ -95,18 +95,23 @@ def test_a_rejected_input_repeats_the_previous_setpoints():
 @pytest.mark.parametrize(
     "p, q, beta, message",
     [
-        (np.ones(6), np.ones(2), 1.0, "diagonal of 3"),
+        (np.ones(6), np.ones(2), 1.0, "^weights: P is a diagonal of 2h values, Q a diagonal of 3 values$"),
         (np.ones((2, 3)), np.ones(3), 1.0, "diagonal of 2h"),
-        (np.ones(6), np.array([1.0, np.nan, 1.0]), 1.0, "non-finite"),
+        (np.ones(6), np.array([1.0, np.nan, 1.0]), 1.0, "^weights: non-finite value$"),
         (np.ones(6), np.ones(3), float("inf"), "non-finite"),
         (np.r_[np.ones(5), 0.0], np.ones(3), 1.0, "positive definite"),
         (np.ones(6), np.array([1.0, 0.0, 1.0]), 1.0, "positive definite"),
-        (np.ones(6), np.ones(3), -0.1, "beta >= 0"),
+        (np.ones(6), np.ones(3), -0.1, "^weights: P and Q must be positive definite, beta >= 0$"),
     ],
 )
 def test_invalid_weights(p, q, beta, message):
     with pytest.raises(ValueError, match=message):
         AllocationWeights(p, q, beta)
+
+
+def test_small_positive_weights_are_valid():
+    w = AllocationWeights(np.full(6, 0.5), np.full(3, 0.5), 0.0)
+    assert w.q_diag.tolist() == [0.5, 0.5, 0.5]
 
 
 def test_weights_are_held_as_float_arrays():

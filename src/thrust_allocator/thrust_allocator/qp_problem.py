@@ -108,7 +108,6 @@ class QpForm:
     ) -> None:
         """``limits`` False: the relaxed form, every limit row unbounded (see the module docstring)."""
         self.combination = combination
-        self.limits = limits
         self.weights = weights
         nu_ = b_matrix.shape[1]
         if weights.p_diag.shape != (nu_,):
