@@ -41,6 +41,7 @@ TESTS = (
     "src/marine_common/test/test_thrust_regions.py",
     "src/marine_common/test/test_vessel.py",
     "src/marine_sim/test/test_actuators.py",
+    "src/marine_sim/test/test_actuators_by_hand.py",
     "src/marine_sim/test/test_dynamics.py",
     "src/marine_sim/test/test_dynamics_by_hand.py",
     "src/ship_controller/test/test_rbf_network.py",

@@ -1,0 +1,75 @@
+"""Actuator dynamics and clipping against numbers worked out by hand (actuators.py)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from marine_common.vessel import default_vessel_path, load_vessel
+from marine_sim.actuators import ActuatorDynamics, ThrusterBank, _limit_turn
+
+VESSEL = load_vessel(default_vessel_path())  # tunnel (fixed), two propellers with rudders
+FORWARD = np.array([[0.0, 1.0], [4.0, 0.0], [4.0, 0.0]])
+
+
+def test_first_order_lag_is_exact_over_one_step():
+    bank = ThrusterBank(VESSEL, ActuatorDynamics(time_constant_s=0.5))
+    bank.command(FORWARD)
+    actual = bank.advance(0.1)
+    np.testing.assert_allclose(actual, FORWARD * (1.0 - math.exp(-0.2)), rtol=1e-12)
+    np.testing.assert_allclose(bank.generalized_force(), VESSEL.configuration_matrix @ actual.reshape(-1))
+
+
+def test_force_rate_limit_bounds_the_change_of_each_force_vector():
+    bank = ThrusterBank(VESSEL, ActuatorDynamics(force_rate_n_per_s=2.0))
+    bank.command(FORWARD)
+    actual = bank.advance(0.5)  # at most 1 N per thruster in 0.5 s
+    np.testing.assert_allclose(actual, [[0.0, 1.0], [1.0, 0.0], [1.0, 0.0]], atol=1e-12)
+    bank.advance(0.5)
+    np.testing.assert_allclose(bank.actual[1:], [[2.0, 0.0], [2.0, 0.0]], atol=1e-12)
+    bank.command(np.array([[0.0, 1.0], [2.5, 0.0], [2.5, 0.0]]))
+    np.testing.assert_allclose(bank.advance(0.5)[1:], [[2.5, 0.0], [2.5, 0.0]], atol=1e-12)  # within the limit
+
+
+def test_angle_rate_limit_turns_a_rudder_by_at_most_its_rate():
+    # 4 N ahead, then 4 N at 30 deg of rudder: with 20 deg/s the force turns 10 deg in 0.5 s.
+    bank = ThrusterBank(VESSEL, ActuatorDynamics(angle_rate_deg_per_s=20.0))
+    bank.command(FORWARD)
+    bank.advance(0.01)
+    turned = FORWARD.copy()
+    turned[1] = 4.0 * np.array([math.cos(math.radians(30.0)), math.sin(math.radians(30.0))])
+    bank.command(turned)
+    actual = bank.advance(0.5)
+    np.testing.assert_allclose(actual[1], 4.0 * np.array([math.cos(math.radians(10.0)), math.sin(math.radians(10.0))]))
+    np.testing.assert_allclose(actual[0], [0.0, 1.0])  # the tunnel thruster does not turn: at once
+
+
+def test_limit_turn_by_hand():
+    a, b = np.array([2.0, 0.0]), np.array([0.0, -3.0])  # 90 deg clockwise, magnitudes above 1 N
+    np.testing.assert_allclose(
+        _limit_turn(a, b, math.radians(30.0)), 3.0 * np.array([math.cos(-math.pi / 6), math.sin(-math.pi / 6)])
+    )
+    np.testing.assert_allclose(_limit_turn(a, b, math.radians(90.0)), b)  # exactly the allowed turn
+    # Across +/-180 deg the short way round: from 170 deg to -170 deg is a 20 deg turn.
+    c = 2.0 * np.array([math.cos(math.radians(170.0)), math.sin(math.radians(170.0))])
+    d = 2.0 * np.array([math.cos(math.radians(-170.0)), math.sin(math.radians(-170.0))])
+    np.testing.assert_allclose(_limit_turn(c, d, math.radians(10.0)), 2.0 * np.array([-1.0, 0.0]), atol=1e-12)
+    small = np.array([5e-10, 0.0])
+    np.testing.assert_array_equal(_limit_turn(small, b, 0.1), b)  # no direction to keep from zero
+    np.testing.assert_array_equal(_limit_turn(a, np.array([0.0, 5e-10]), 0.1), [0.0, 5e-10])
+
+
+def test_clipped_commands_accumulate_and_reset_keeps_the_count():
+    bank = ThrusterBank(VESSEL)
+    outside = FORWARD.copy()
+    outside[0] = [0.5, 1.0]  # the tunnel thruster cannot push ahead
+    assert bank.command(outside) == 1 and bank.command(outside) == 1
+    assert bank.clipped_commands == 2
+    np.testing.assert_allclose(bank.actual[0], [0.0, 1.0])  # projected onto its axis
+    assert bank.command(FORWARD) == 0 and bank.clipped_commands == 2
+
+
+@pytest.mark.parametrize("field", ["time_constant_s", "force_rate_n_per_s", "angle_rate_deg_per_s"])
+def test_invalid_dynamics_name_the_field(field):
+    with pytest.raises(ValueError, match=f"^actuator dynamics: {field} must be finite and >= 0, got -1.0$"):
+        ActuatorDynamics(**{field: -1.0})
