@@ -62,3 +62,11 @@ def test_the_paper_initial_pose_has_one_owner():
     assert SimConfig().initial_pose == PAPER_INITIAL_POSE == (0.0, 0.0, math.pi / 3.0)
     scenario = parse_scenario({"duration": 1.0})
     assert scenario.overrides["marine_sim"]["initial_pose"] == list(PAPER_INITIAL_POSE)
+
+
+@pytest.mark.parametrize("node", [c[0] for c in CASES])
+def test_the_names_a_scenario_may_set_are_the_names_the_node_declares(node):
+    from marine_bringup.scenario import check_node_parameters, node_parameter_names
+
+    assert node_parameter_names(node) == set(_node_specs(node)) | {"executor", "use_sim_time"}
+    check_node_parameters(node, ["executor", "use_sim_time"], "test")  # declared by every node: accepted

@@ -42,7 +42,8 @@ def node_values(scenario: Scenario, node: str, overrides: dict[str, dict[str, An
     }
 
 
-def _specs(node: str) -> dict[str, Any]:
+def node_specs(node: str) -> dict[str, Any]:
+    """The node's parameter specs by name, as the node declares them (``executor`` included)."""
     from marine_common.ros.parameters import EXECUTOR_SPEC
 
     if node == "marine_sim":
@@ -56,7 +57,7 @@ def _specs(node: str) -> dict[str, Any]:
 
 def checked_values(node: str, values: dict[str, Any]) -> dict[str, Any]:
     """``values`` normalized by the node's specs (defaults filled in); StartupRefusedError lists every bad one."""
-    specs, out, errors = _specs(node), {}, []
+    specs, out, errors = node_specs(node), {}, []
     for name, spec in specs.items():
         try:
             out[name] = spec.check(values.get(name, spec.default))

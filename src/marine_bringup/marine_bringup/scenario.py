@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import difflib
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -55,12 +55,10 @@ def check_names(names: Any, known: Any, what: str) -> None:
 
 
 def node_parameter_names(node: str) -> set[str]:
-    """Every parameter ``node`` declares: its core config's fields, and use_sim_time."""
-    from ship_controller.controller import ControllerConfig
-    from thrust_allocator.config import AllocatorConfig
+    """Every parameter ``node`` declares (its parameter specs, ``executor`` included) and use_sim_time."""
+    from marine_bringup.preflight import node_specs  # preflight imports this module
 
-    config = {"marine_sim": SimConfig, "ship_controller": ControllerConfig, "thrust_allocator": AllocatorConfig}[node]
-    return {f.name for f in fields(config)} | {"use_sim_time"}
+    return set(node_specs(node)) | {"use_sim_time"}
 
 
 def check_node_parameters(node: str, names: Any, where: str) -> None:
