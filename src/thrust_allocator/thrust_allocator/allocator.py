@@ -96,14 +96,20 @@ class ThrustAllocator:
         self.combinations = combinations(vessel)
         self.forms = [QpForm(self.b_matrix, c, self.weights) for c in self.combinations]
         settings = osqp_settings or OsqpSettings()
-        self.solvers = [] if solver == "pinv" else [make_qp_solver(solver, f, settings) for f in self.forms]
         self._settings = settings
         self._relaxed: dict[int, object] = {}  # combination number -> solver of its relaxed form, made when needed
         self._piece_counts = tuple(len(t.regions) for t in vessel.thrusters)
         self._hulls = tuple(convex_hull(t.regions) for t in vessel.thrusters)
+        # Search node (pieces, HULL for a relaxed thruster) -> its QP solver; every combination's at once.
         self._nodes: dict[tuple[int, ...], object] = (
-            {c.pieces: q for c, q in zip(self.combinations, self.solvers, strict=True)} if self.solvers else {}
+            {}
+            if solver == "pinv"
+            else {
+                c.pieces: make_qp_solver(solver, f, settings)
+                for c, f in zip(self.combinations, self.forms, strict=True)
+            }
         )
+        self._all_pieces = [c.pieces for c in self.combinations]
         self._pieces_of = {c.number: c.pieces for c in self.combinations}
         # Every piece's half-planes of a thruster stacked (eqs. (32), (37)): one product per landing test.
         self._piece_rows = []
@@ -232,7 +238,7 @@ class ThrustAllocator:
             return self._node_solver(pieces).solve(tau)
 
         if self.search == "enumerate":
-            found = enumerate_all([c.pieces for c in self.combinations], solve, previous, self.switching_penalty, h)
+            found = enumerate_all(self._all_pieces, solve, previous, self.switching_penalty, h)
         else:
             found = branch_and_bound(self._piece_counts, solve, self._locate, previous, self.switching_penalty, h)
         best, iterations, failures = found.best, found.iterations, found.failures
