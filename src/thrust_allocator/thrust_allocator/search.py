@@ -2,7 +2,7 @@
 
 Enumeration solves eq. (38) once per combination of the thrusters' convex
 pieces (2^k for k two-piece thrusters) and keeps the cheapest. Branch and
-bound gets the same optimum while usually solving one QP: a node fixes some
+bound gets the same optimum, often with one QP: a node fixes some
 thrusters to a piece and relaxes the others to the convex hull of their
 pieces (``HULL``). The relaxation's optimum is a lower bound of every
 combination below the node; when each relaxed thruster's setpoint lands in
