@@ -34,6 +34,22 @@ def read_with_rosbags(bag: Path) -> dict[str, list]:
     return read_bag(bag)
 
 
+def kill_at(child: str, t_s: float):
+    """(an on_progress callback that SIGKILLs the run's process ``child`` once sim time reaches t_s,
+    the list that records the sim time it did so)."""
+    import os
+    import signal
+
+    killed: list[float] = []
+
+    def on_progress(orch, progress) -> None:
+        if not killed and (progress.get("t") or 0.0) >= t_s:
+            os.kill(orch.children[child].proc.pid, signal.SIGKILL)
+            killed.append(progress["t"])
+
+    return on_progress, killed
+
+
 def raw_messages(bag: Path, topics) -> dict[str, list[bytes]]:
     """{topic: [CDR bytes, ...]} in bag order, as published."""
     from rosbags.highlevel import AnyReader

@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import json
-import os
-import signal
 import subprocess
 import sys
 
 import pytest
 
-from graph_helpers import ROOT, mcap_summary, read_with_rosbags, scenario
+from graph_helpers import ROOT, kill_at, mcap_summary, read_with_rosbags, scenario
 from marine_bringup.bag_recovery import recover
 from marine_bringup.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
 
@@ -74,13 +72,7 @@ def test_reindex_writes_a_closed_bag_of_what_was_recovered(cut_run, tmp_path):
 
 
 def test_recorder_killed_mid_run_leaves_metrics_of_what_it_wrote(tmp_path):
-    killed = []
-
-    def kill_recorder(orch, progress):
-        if not killed and (progress.get("t") or 0.0) >= 5.0:
-            os.kill(orch.children["recorder"].proc.pid, signal.SIGKILL)
-            killed.append(progress["t"])
-
+    kill_recorder, killed = kill_at("recorder", 5.0)
     result = run_scenario(
         RunOptions(
             scenario(tmp_path, duration=30.0),

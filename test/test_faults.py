@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import random
 import signal
 import subprocess
@@ -15,7 +14,7 @@ import time
 import numpy as np
 import pytest
 
-from graph_helpers import ROOT, assert_counts_consistent, mcap_summary, read_with_rosbags, scenario
+from graph_helpers import ROOT, assert_counts_consistent, kill_at, mcap_summary, read_with_rosbags, scenario
 from marine_bringup.bag import LOOP_TOPICS
 from marine_bringup.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
 
@@ -29,13 +28,7 @@ def _stamp(m) -> float:
 
 @pytest.mark.parametrize("victim", ["ship_controller", "thrust_allocator"])
 def test_kill_9_of_a_node_mid_run(tmp_path, victim):
-    killed = []
-
-    def kill_at_3s(orch, progress):
-        if not killed and (progress.get("t") or 0.0) >= 3.0:
-            os.kill(orch.children[victim].proc.pid, signal.SIGKILL)
-            killed.append(progress["t"])
-
+    kill_at_3s, killed = kill_at(victim, 3.0)
     result = run_scenario(
         RunOptions(
             scenario(tmp_path, duration=30.0, nodes=FAST_FALLBACK),
