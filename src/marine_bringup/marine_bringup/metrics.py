@@ -60,12 +60,8 @@ def settling_times(t: np.ndarray, position: np.ndarray) -> dict[str, float | Non
     out: dict[str, float | None] = {}
     for band in SETTLING_BANDS_M:
         outside = np.nonzero(position > band)[0]
-        if outside.size == 0:
-            out[f"{band * 1e3:g}mm"] = float(t[0]) if t.size else None
-        elif outside[-1] + 1 < t.size:
-            out[f"{band * 1e3:g}mm"] = float(t[outside[-1] + 1])
-        else:
-            out[f"{band * 1e3:g}mm"] = None
+        first_inside = outside[-1] + 1 if outside.size else 0  # the first sample of the last stretch inside
+        out[f"{band * 1e3:g}mm"] = float(t[first_inside]) if first_inside < t.size else None
     return out
 
 

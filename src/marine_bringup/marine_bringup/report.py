@@ -93,9 +93,10 @@ def compute_metrics(
                 events.setdefault(node, {})[key[len("events.") :]] = int(value)
         rejected[node] = int(values.get("rejected_total", 0))
     out["messages_published"] = dict(sorted(published.items()))
-    out["messages_lost"] = {t: published[t] - recorded.get(t, 0) for t in published if t in LOOP_TOPICS}
-    if recovery is not None:  # the last counts in the bag predate the cut: losses are not known
-        out["messages_lost"] = None
+    # A cut bag's last counts predate the cut: its losses are not known.
+    out["messages_lost"] = (
+        None if recovery is not None else {t: published[t] - recorded.get(t, 0) for t in published if t in LOOP_TOPICS}
+    )
     if quick:
         out["partial"] = "stopped run: tracking windows and counts only; scripts/plot_run.py makes the rest"
         out["rejected_inputs"] = rejected
