@@ -216,9 +216,12 @@ def test_fuzzed_inputs_are_rejected_counted_and_contained(tmp_path):
             )
             state["thread"].start()
 
+    # The fuzzer needs about 3.5 wall s for its 1500 messages (2 ms apart); the graph must still be
+    # running when the last one arrives, or it is never seen: 90 s of sim time last 6 s or more even
+    # at a real-time factor of 15 (30 s did not at the factor of 9 this machine reaches at times).
     result = run_scenario(
         RunOptions(
-            scenario(tmp_path, duration=30.0),
+            scenario(tmp_path, duration=90.0),
             out_dir=tmp_path / "run",
             quiet=True,
             plots=False,
