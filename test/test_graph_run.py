@@ -134,17 +134,19 @@ def test_composed_and_processes_runs_are_bit_identical(tmp_path, lockstep_run):
 
 
 def test_realtime_mode_keeps_pace_and_converges(tmp_path):
+    # Paced at twice real time: the pacing is what is tested, at half the wall time of 1x.
     result = run_scenario(
         RunOptions(
             scenario(tmp_path, name="realtime", duration=20.0, mode="realtime"),
             out_dir=tmp_path / "run",
+            overrides={"marine_sim": {"real_time_factor": 2.0}},
             quiet=True,
             plots=False,
         )
     )
     assert result.exit_code == 0, result.reason
     metrics = result.metrics
-    assert metrics["real_time_factor"] == pytest.approx(1.0, abs=0.05)
+    assert metrics["real_time_factor"] == pytest.approx(2.0, abs=0.1)
     windows = metrics["windows"]
     assert windows[0]["t1"] == pytest.approx(20.0, abs=0.02)
     messages = read_with_rosbags(result.out_dir / "bag")

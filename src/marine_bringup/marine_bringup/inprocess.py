@@ -27,6 +27,7 @@ class RosGraph:
     def __init__(self) -> None:
         import rclpy
         from rclpy.context import Context
+        from rclpy.task import Future
 
         from marine_bringup.domain import DomainLock
         from marine_common.ros.executor import make_executor
@@ -41,19 +42,19 @@ class RosGraph:
         self.nodes: list[Any] = []
         self._errors: list[BaseException] = []
         self._stop = threading.Event()
+        self._stopped = Future()
         self._thread = threading.Thread(target=self._spin, daemon=True)
         self._thread.start()
         self.helper = self.add(lambda **kw: rclpy.create_node("test_helper", **kw))
 
     def _spin(self) -> None:
-        while not self._stop.is_set():
-            try:
-                self.executor.spin_once(timeout_sec=0.02)
-            except Exception as exc:
-                if self._stop.is_set():
-                    return
+        from marine_common.ros.runtime import spin_until_stopped
+
+        try:
+            spin_until_stopped(self.executor, self._stop.is_set, self._stopped)  # close() ends it
+        except Exception as exc:
+            if not self._stop.is_set():
                 self._errors.append(exc)
-                return
 
     def add(self, factory: Callable[..., Any], **kwargs: Any) -> Any:
         """Create a node with ``factory(context=..., **kwargs)`` and spin it."""
@@ -97,7 +98,10 @@ class RosGraph:
     def close(self) -> None:
         import rclpy
 
+        from marine_common.ros.runtime import request_stop
+
         self._stop.set()
+        request_stop(self.executor, self._stopped)
         self.executor.wake()
         self._thread.join(timeout=2.0)
         for node in self.nodes:

@@ -2,7 +2,9 @@
 
 Subscribes to each topic raw (the serialized CDR as published) with
 reliable QoS and writes it with the rosbags writer, timestamped with the sim
-time (the node runs on use_sim_time, as ``ros2 bag record --use-sim-time``).
+time: the last /clock it took, as ``ros2 bag record --use-sim-time`` stamps
+(read from its own /clock subscription, not through rclpy's time source,
+which would take every /clock a second time).
 On SIGINT/SIGTERM it takes what is still queued, then closes the bag
 (metadata.yaml and the MCAP summary).
 
@@ -36,7 +38,7 @@ from marine_common.ros.parameters import (
     text,
     vector,
 )
-from marine_common.ros.runtime import main_exit, on_sim_time
+from marine_common.ros.runtime import main_exit
 from marine_common.ros.topics import BY_NAME, CLOCK, CONTROLLER_STATE, TOPICS
 from marine_msgs.msg import ControllerState
 
@@ -69,7 +71,7 @@ def emit(event: str, **fields: Any) -> None:
 
 class RecorderNode(Node):
     def __init__(self, **kwargs: Any) -> None:
-        super().__init__("recorder", **on_sim_time(kwargs))
+        super().__init__("recorder", **kwargs)
         self.params = ParameterSet(self, SPECS)
         if not self.params["output"]:
             raise ConfigurationError("output: a bag directory is required")
@@ -95,7 +97,7 @@ class RecorderNode(Node):
             known = BY_NAME.get(topic)
             qos = (known or CLOCK).qos(depth)
             self._subs.append(self.create_subscription(msg_class, topic, self._writer_for(topic, conn), qos, raw=True))
-        self._now_ns = self.get_clock().now().nanoseconds  # sim time of the last /clock (ns)
+        self._now_ns = 0  # sim time of the last /clock (ns); 0 before the first
         self._first_clock: tuple[int, float] | None = None  # (sim ns, wall time) of the first /clock
         self._last_clock_wall = 0.0
         self._last_state: bytes | None = None
@@ -110,8 +112,8 @@ class RecorderNode(Node):
     def _writer_for(self, topic: str, conn: Any):
         """The callback of one topic: write the CDR as received, stamped with the sim time.
 
-        The bag time is the last /clock received (what ``use_sim_time`` makes the node's
-        clock read, without a Time object per message)."""
+        The bag time is the last /clock received (what ``use_sim_time`` would make the
+        node's clock read, without a Time object per message)."""
         write, counts = self.writer.write, self.counts
         if topic == CLOCK.name:
             decode = decoder(CLOCK)

@@ -152,9 +152,10 @@ def summary_table(metrics: dict[str, Any]) -> str:
             f"{th['name']:>15}: force [{th['force_min_n']:6.2f}, {th['force_max_n']:6.2f}] N, angle "
             f"[{th['angle_min_deg']:6.1f}, {th['angle_max_deg']:6.1f}] deg, modes {th['mode_counts']}"
         )
+    violation = metrics.get("setpoint_region_violation_max_n")
     lines.append(
-        f"setpoint region violation (checked against the vessel file): "
-        f"{metrics.get('setpoint_region_violation_max_n', float('nan')):.2e} N"
+        "setpoint region violation (checked against the vessel file): "
+        + (f"{violation:.2e} N" if violation is not None else "not computed (scripts/plot_run.py computes it)")
     )
     lost = metrics.get("messages_lost", {})
     if lost is None:

@@ -23,12 +23,13 @@ from rclpy.executors import Executor, ExternalShutdownException
 from rclpy.logging import get_logger
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
+from rclpy.task import Future
 
-from marine_common.ros.executor import make_executor
+from marine_common.ros.executor import is_events_executor, make_executor
 from marine_common.ros.parameters import ConfigurationError
 
 EXIT_OK, EXIT_FATAL, EXIT_CONFIG = 0, 1, 2
-# Wall seconds one spin_once may block: bounds how long a signal waits to be noticed.
+# Wall seconds of one spin slice: bounds how long a signal waits to be acted on.
 SPIN_SLICE_S = 0.1
 
 NodeFactory = Callable[[], Node]  # makes the node (after rclpy.init)
@@ -48,13 +49,38 @@ class NodeFatalError(RuntimeError):
     """The node cannot go on; the process exits non-zero with this reason."""
 
 
-def spin_until_stopped(executor: Executor, stop: Callable[[], bool]) -> None:
-    """Spin in slices until ``stop()`` or rclpy shuts down (see ``executor.py`` for why slices)."""
+def spin_until_stopped(executor: Executor, stop: Callable[[], bool], stopped: Future) -> None:
+    """Spin in slices until ``stop()`` or rclpy shuts down (see ``executor.py`` for why slices).
+
+    With the EventsExecutor each slice is one ``spin_until_future_complete(stopped)``,
+    which runs every callback that comes in without returning to Python in
+    between (``spin_once`` returns after each). It ends a slice only when its
+    queue is empty at the timeout, which a lockstep loop never lets happen:
+    completing ``stopped`` (:func:`request_stop`) ends it at once.
+    """
+    events = is_events_executor(executor)
     try:
-        while not stop() and rclpy.ok():
-            executor.spin_once(timeout_sec=SPIN_SLICE_S)
+        while not stop() and rclpy.ok(context=executor.context):
+            if events:
+                executor.spin_until_future_complete(stopped, timeout_sec=SPIN_SLICE_S)
+            else:  # its spin_until_future_complete adds a done callback to ``stopped`` per call
+                executor.spin_once(timeout_sec=SPIN_SLICE_S)
     except ExternalShutdownException:
         pass
+
+
+def request_stop(executor: Executor | None, stopped: Future) -> None:
+    """Complete ``stopped`` from inside ``executor``'s spin; safe to call from a signal handler.
+
+    The handler must not complete the future itself: it may interrupt the
+    main thread inside one of that future's methods, holding its lock. A task
+    queued on the EventsExecutor (a C++ queue, not locked while Python runs)
+    completes it between two callbacks instead. The SingleThreadedExecutor's
+    task list is guarded by a Python lock that the handler could meet held;
+    its slices end at their timeout anyway, so it is left to notice the flag.
+    """
+    if executor is not None and is_events_executor(executor) and not stopped.done():
+        executor.create_task(lambda: stopped.done() or stopped.set_result(True))
 
 
 def run_nodes(
@@ -69,9 +95,12 @@ def run_nodes(
     """
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     stop: list[int] = []
+    stopped = Future()
+    executor: Executor | None = None
 
     def on_signal(signum: int, _frame: object) -> None:
         stop.append(signum)
+        request_stop(executor, stopped)
 
     previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     logger = get_logger(name)
@@ -90,7 +119,7 @@ def run_nodes(
         for node in nodes:
             executor.add_node(node)
         try:
-            spin_until_stopped(executor, lambda: bool(stop))
+            spin_until_stopped(executor, lambda: bool(stop), stopped)
         except NodeFatalError as exc:
             logger.fatal(f"stopping: {exc}")
             code = EXIT_FATAL
