@@ -33,10 +33,13 @@ def tracking_errors(arrays: dict[str, Any]) -> tuple[np.ndarray, np.ndarray, np.
     return common / 1e9, position, heading
 
 
-def window_metrics(t: np.ndarray, position: np.ndarray, heading: np.ndarray) -> list[dict[str, float]]:
+def window_metrics(
+    t: np.ndarray, position: np.ndarray, heading: np.ndarray, windows: tuple = WINDOWS
+) -> list[dict[str, float]]:
+    """RMS and max errors (m, deg) over each window (t0, t1) s of ``windows`` (t1 None: to the end)."""
     end = float(t[-1]) if t.size else 0.0
     out = []
-    for t0, t1 in WINDOWS:
+    for t0, t1 in windows:
         t1 = end if t1 is None else min(t1, end)
         if t0 >= end:
             continue
@@ -52,6 +55,39 @@ def window_metrics(t: np.ndarray, position: np.ndarray, heading: np.ndarray) -> 
                 "rms_heading_error_deg": float(math.degrees(math.sqrt(np.mean(heading[mask] ** 2)))),
             }
         )
+    return out
+
+
+# After a fault at t_f: the 20 s that follow, and from 40 s after to the end (the issue's windows).
+FAULT_AFTER_S, FAULT_SETTLED_S = 20.0, 40.0
+# A vessel holds after a fault when its largest error from 40 s after the fault on is below this (m)
+# and not above that of the 20 s after the fault (bounded, not growing): a fine-maneuvering margin of
+# a tenth of the ellipse's smaller semi-axis (2 m).
+HOLD_BOUND_M = 0.2
+
+
+def fault_windows(t: np.ndarray, position: np.ndarray, heading: np.ndarray, fault_t: float) -> dict:
+    """Errors before a fault at ``fault_t`` (s) (from 30 s on, after the initial transient), in the
+    20 s after it and from 40 s after it to the end (None: the run ended first), and whether the
+    vessel holds (None: not known, the run ended within 40 s of the fault)."""
+    spans = {
+        "before": (min(30.0, fault_t), fault_t),
+        "after_20_s": (fault_t, fault_t + FAULT_AFTER_S),
+        "from_40_s": (fault_t + FAULT_SETTLED_S, None),
+    }
+    out: dict = {"t_fault_s": fault_t}
+    for key, span in spans.items():
+        found = window_metrics(t, position, heading, (span,))
+        out[key] = found[0] if found else None
+    late, after = out["from_40_s"], out["after_20_s"]
+    out["holds"] = (
+        None
+        if late is None or after is None
+        else bool(
+            late["max_position_error_m"] < HOLD_BOUND_M
+            and late["max_position_error_m"] <= after["max_position_error_m"]
+        )
+    )
     return out
 
 

@@ -14,7 +14,21 @@ import numpy as np
 _DOF_LABELS = ("X (surge) [N]", "Y (sway) [N]", "N (yaw) [Nm]")
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig, path: Path, marks: Any = ()) -> Path:
+    """Save and close ``fig``; ``marks``: times (s) of thruster faults, drawn on every time axis."""
+    for ax in fig.axes if len(marks) else ():
+        for t in marks:
+            ax.axvline(t, color="C3", ls=":", lw=1.2)
+    if len(marks):
+        fig.axes[0].annotate(
+            "thruster fault",
+            (marks[0], 1.0),
+            xycoords=("data", "axes fraction"),
+            color="C3",
+            fontsize=8,
+            ha="left",
+            va="bottom",
+        )
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -36,7 +50,9 @@ def fig_trajectory(a: dict[str, Any], path: Path, title: str) -> Path:
     return _save(fig, path)
 
 
-def fig_position_error(t: np.ndarray, position: np.ndarray, heading: np.ndarray, path: Path, title: str) -> Path:
+def fig_position_error(
+    t: np.ndarray, position: np.ndarray, heading: np.ndarray, path: Path, title: str, marks: Any = ()
+) -> Path:
     fig, axes = plt.subplots(2, 1, figsize=(7.5, 5.2), sharex=True)
     axes[0].semilogy(t, np.maximum(position, 1e-7) * 1e3)
     axes[0].set_ylabel("position error [mm]")
@@ -46,7 +62,7 @@ def fig_position_error(t: np.ndarray, position: np.ndarray, heading: np.ndarray,
     for ax in axes:
         ax.grid(alpha=0.3, which="both")
     axes[0].set_title(f"Tracking error ({title})")
-    return _save(fig, path)
+    return _save(fig, path, marks)
 
 
 def fig_function_approximation(a: dict[str, Any], path: Path, title: str) -> Path:
@@ -88,7 +104,7 @@ def fig_forces(a: dict[str, Any], path: Path, title: str) -> Path:
     axes[0].legend(loc="upper right")
     axes[-1].set_xlabel("t [s]")
     axes[0].set_title(f"Fig. 7 - control forces and moment ({title})")
-    return _save(fig, path)
+    return _save(fig, path, a.get("fault_t", ()))
 
 
 def fig_combination(a: dict[str, Any], path: Path, title: str) -> Path:
@@ -101,7 +117,7 @@ def fig_combination(a: dict[str, Any], path: Path, title: str) -> Path:
     ax.set_xlabel("t [s]")
     ax.grid(alpha=0.3)
     ax.set_title(f"Fig. 10 - thrust combination sequence ({title})")
-    return _save(fig, path)
+    return _save(fig, path, a.get("fault_t", ()))
 
 
 def fig_thruster(a: dict[str, Any], name: str, number: int, path: Path, title: str) -> Path:
@@ -121,7 +137,7 @@ def fig_thruster(a: dict[str, Any], name: str, number: int, path: Path, title: s
     axes[-1].set_xlabel("t [s]")
     fig_no = 10 + number
     axes[0].set_title(f"Fig. {fig_no} - thruster No. {number} ({name}, {th['type']}) ({title})")
-    return _save(fig, path)
+    return _save(fig, path, a.get("fault_t", ()))
 
 
 def write_figures(a: dict[str, Any], out: Path, title: str = "") -> list[Path]:
@@ -133,7 +149,9 @@ def write_figures(a: dict[str, Any], out: Path, title: str = "") -> list[Path]:
     if "eta" in a and "state_eta_d" in a:
         written.append(fig_trajectory(a, out / "fig04_trajectory.png", title))
         t, position, heading = tracking_errors(a)
-        written.append(fig_position_error(t, position, heading, out / "tracking_error.png", title))
+        written.append(
+            fig_position_error(t, position, heading, out / "tracking_error.png", title, a.get("fault_t", ()))
+        )
     if "state_f_hat" in a:
         written.append(fig_function_approximation(a, out / "fig05_function_approximation.png", title))
     if "nu" in a:

@@ -75,7 +75,9 @@ def build_cores(
     from marine_common.configs import from_mapping
     from marine_common.vessel import VesselError, load_vessel_file
     from marine_sim.config import SimConfig, build_plant
+    from marine_sim.faults import FaultSchedule
     from ship_controller.controller import ShipController, build_law, build_network, build_reference
+    from thrust_allocator.capacity import CapacitySchedule
     from thrust_allocator.config import AllocatorConfig, build_allocator
 
     values = {node: checked_values(node, node_values(scenario, node, overrides)) for node in NODES}
@@ -85,6 +87,7 @@ def build_cores(
     try:
         sim = from_mapping(SimConfig, values[node])
         plant = build_plant(sim, load_vessel_file(sim.vessel_file))
+        FaultSchedule(plant.thrusters.vessel, sim.fault_events)  # the events parse and name its thrusters
         node = "ship_controller"
         p = values[node]
         controller = ShipController(build_law(p, build_network(p) if p["law"] == "rbfnn" else None), build_reference(p))
@@ -92,6 +95,7 @@ def build_cores(
         config = from_mapping(AllocatorConfig, values[node])
         vessel = load_vessel_file(config.vessel_file)
         allocator = build_allocator(config, vessel)
+        CapacitySchedule(vessel, config.thruster_events)
     except (VesselError, ValueError, OSError) as exc:
         raise StartupRefusedError(node, str(exc)) from None
     return Cores(plant, controller, allocator, vessel)

@@ -56,6 +56,16 @@ def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -
 QUICK_TOPICS = ("/controller_state", "/diagnostics")
 
 
+def fault_times(sim_params: dict[str, Any]) -> list[float]:
+    """Sim times (s) at which the plant's thrusters had a fault (not a recovery), in order."""
+    from marine_common.timed_events import parse_event
+    from marine_sim.faults import FAULT_ACTIONS
+
+    text = sim_params.get("fault_events", "") or ""
+    events = [parse_event(part, FAULT_ACTIONS) for part in text.split(";") if part.strip()]
+    return sorted({e.t_s for e in events if e.action != "recover"})
+
+
 def compute_metrics(
     bag_dir: Path, run_dir: Path | None = None, recorder_closed: dict | None = None, quick: bool = False
 ) -> tuple[dict[str, Any], dict[str, Any]]:
@@ -75,6 +85,8 @@ def compute_metrics(
     if "state_t" in arrays:
         t, position, heading = m.tracking_errors(arrays)
         out["windows"] = m.window_metrics(t, position, heading)
+        arrays["fault_t"] = fault_times(sim_params)
+        out["fault_windows"] = [m.fault_windows(t, position, heading, ft) for ft in arrays["fault_t"]]
         out["settling_time_s"] = m.settling_times(t, position)
         out["final_position_error_m"] = float(position[-1]) if position.size else None
     if recorder_closed and recorder_closed.get("clock_wall_span_s"):
@@ -125,6 +137,16 @@ def summary_table(metrics: dict[str, Any]) -> str:
             f"{w['max_position_error_m'] * 1e3:12.3f}  {w['rms_heading_error_deg']:17.4f}"
         )
     rtf = metrics.get("real_time_factor")
+    for fault in metrics.get("fault_windows", []):
+        parts = []
+        for key, label in (("before", "before"), ("after_20_s", "20 s after"), ("from_40_s", "from 40 s after")):
+            w = fault[key]
+            if w is not None:
+                parts.append(
+                    f"{label} RMS {w['rms_position_error_m'] * 1e3:.1f} / max {w['max_position_error_m'] * 1e3:.1f} mm"
+                )
+        verdict = {True: "holds", False: "does not hold", None: "hold not known"}[fault["holds"]]
+        lines.append(f"thruster fault at t = {fault['t_fault_s']:g} s: {'; '.join(parts)}; {verdict}")
     lines.append(f"real-time factor: {rtf:.2f}" if rtf else "real-time factor: n/a")
     if "combination_usage" in metrics:
         lines.append(f"combinations used (Table 3): {metrics['combination_usage']}")

@@ -39,7 +39,9 @@ TOP_KEYS = (
     "actuators",
     "nodes",
     "vessel_file",
+    "events",
 )
+EVENT_KEYS = ("t", "thruster", "fault", "force", "angle", "factor", "announce")
 ACTUATOR_KEYS = ("time_constant", "force_rate", "angle_rate")
 NODE_ENTRY_KEYS = ("params_file", "overrides")
 
@@ -168,6 +170,9 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
     for key, value in reference.items():
         if key != "type":
             controller[key] = value
+    allocator: dict[str, Any] = {}
+    if data.get("events"):
+        sim["fault_events"], allocator["thruster_events"] = parse_events(data["events"])
     nodes = data.get("nodes", {}) or {}
     if not isinstance(nodes, dict) or set(nodes) - set(NODES):
         raise ScenarioError(f"'nodes' may only name {', '.join(NODES)}")
@@ -193,7 +198,7 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
         if not isinstance(own, dict):
             raise ScenarioError(f"nodes.{node}.overrides must be a mapping")
         check_node_parameters(node, own, f"nodes.{node}.overrides")
-        derived = {"marine_sim": sim, "ship_controller": controller, "thrust_allocator": {}}[node]
+        derived = {"marine_sim": sim, "ship_controller": controller, "thrust_allocator": allocator}[node]
         scenario.overrides[node] = {**derived, **own}
     vessel = data.get("vessel_file")
     if vessel is not None:
@@ -203,6 +208,46 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
         scenario.overrides["marine_sim"]["vessel_file"] = str(resolved)
         scenario.overrides["thrust_allocator"]["vessel_file"] = str(resolved)
     return scenario
+
+
+def parse_events(events: Any) -> tuple[str, str]:
+    """A scenario's ``events`` list -> (marine_sim ``fault_events``, thrust_allocator ``thruster_events``).
+
+    Each event: ``{t, thruster, fault}`` with fault stuck_zero, stuck_at (``force`` N,
+    ``angle`` deg), reduced (``factor``) or recover; ``announce`` (default true) also
+    tells the allocator at the same time (stuck: failed, reduced: derated, recover: ok).
+    """
+    from marine_common.timed_events import TimedEvent
+    from marine_sim.faults import FAULT_ACTIONS
+
+    if not isinstance(events, list):
+        raise ScenarioError("'events' must be a list of {t, thruster, fault, ...}")
+    faults, announced = [], []
+    for i, event in enumerate(events):
+        where = f"events[{i}]"
+        if not isinstance(event, dict):
+            raise ScenarioError(f"{where} must be a mapping")
+        check_names(event, EVENT_KEYS, f"key in '{where}'")
+        fault = event.get("fault")
+        if fault not in FAULT_ACTIONS:
+            raise ScenarioError(f"{where}.fault must be one of {', '.join(FAULT_ACTIONS)}, got {fault!r}")
+        args = {"stuck_at": ("force", "angle"), "reduced": ("factor",)}.get(fault, ())
+        try:
+            t = float(event["t"])
+            values = tuple(float(event[k]) for k in args)
+        except (KeyError, TypeError, ValueError):
+            raise ScenarioError(f"{where}: {fault} needs numbers t{''.join(', ' + k for k in args)}") from None
+        if not all(math.isfinite(v) for v in (t, *values)) or t < 0.0:
+            raise ScenarioError(f"{where}: t must be finite and >= 0, the arguments finite")
+        thruster = str(event.get("thruster", ""))
+        faults.append(str(TimedEvent(t, thruster, fault, values)))
+        if event.get("announce", True):
+            if fault == "reduced" and values[0] < 1.0:
+                told = TimedEvent(t, thruster, "derated", values)
+            else:
+                told = TimedEvent(t, thruster, "failed" if fault.startswith("stuck") else "ok")
+            announced.append(str(told))
+    return "; ".join(faults), "; ".join(announced)
 
 
 def load_scenario(path: str | Path) -> Scenario:

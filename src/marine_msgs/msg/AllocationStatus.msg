@@ -28,3 +28,8 @@ float64 solve_time_us              # wall time of all combinations' solves this 
 uint32 iterations                  # solver iterations summed over the combinations
 float64 max_region_violation_n     # largest region constraint violation of the setpoints [N]
 uint64 rejected_inputs             # /tau messages rejected since start
+
+string[] thrusters_in_use          # thrusters the QPs may use (not announced or detected failed)
+bool degraded                      # some thruster is failed or derated
+geometry_msgs/Wrench attainable_min  # per-axis bounds of B U over the usable regions [N, N, Nm]: each
+geometry_msgs/Wrench attainable_max  # axis alone (a box around the attainable set, not all corners reachable)

@@ -17,3 +17,4 @@
     actuator_time_constant: 0.0   # s; 0: no thruster lag (the paper has none)
     actuator_force_rate: 0.0      # N/s; 0: no limit
     actuator_angle_rate: 0.0      # deg/s; 0: no limit
+    fault_events: ""              # "T THRUSTER FAULT [ARGS]; ..." (stuck_zero | stuck_at F_N ANGLE_DEG | reduced FACTOR | recover)

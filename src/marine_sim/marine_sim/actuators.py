@@ -6,8 +6,10 @@ convex pieces, the same regions the allocator uses); what lies outside is
 projected onto the nearest piece and counted. Optional actuator dynamics
 (off by default; the paper has none, its section 5 names them as future work):
 a first-order lag per thruster, a force rate limit (N/s) and an angle rate
-limit (deg/s) for thrusters whose force can turn (rudder or azimuth). The
-applied generalized force is tau = B U, paper eq. (30).
+limit (deg/s) for thrusters whose force can turn (rudder or azimuth). A
+thruster fault (``faults.py``) overrides the command: a stuck thruster gives
+its fixed force, a reduced one is clipped to its scaled region. The applied
+generalized force is tau = B U, paper eq. (30).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import numpy as np
 
 from marine_common.thrust_regions import nearest_piece
 from marine_common.vessel import Vessel
+from marine_sim.faults import ThrusterFault
 
 # A command may lie this far outside its region before it counts as clipped
 # (the allocator's own solutions satisfy the regions to solver precision).
@@ -60,30 +63,49 @@ class ThrusterBank:
         self.count = len(vessel.thrusters)
         self._turnable = [t.type in ("rotatable", "propeller_rudder") for t in vessel.thrusters]
         self.commanded = np.zeros((self.count, 2))
+        self.requested = np.zeros((self.count, 2))  # the last command as given, before regions and faults
         self.actual = np.zeros((self.count, 2))
         self.pieces = [0] * self.count
         self.clipped_commands = 0
+        self.faults: dict[int, ThrusterFault] = {}  # thruster index -> its fault
 
     def reset(self) -> None:
         self.commanded[:] = 0.0
+        self.requested[:] = 0.0
         self.actual[:] = 0.0
-        self.pieces = [0] * self.count
+        self.pieces = [0] * self.count  # faults stay: they are the hardware's, not the initial state
+
+    def set_fault(self, index: int, fault: ThrusterFault | None) -> None:
+        """Give thruster ``index`` a fault (None: whole again), acting on the command in force at once."""
+        if fault is None:
+            self.faults.pop(index, None)
+        else:
+            self.faults[index] = fault
+        self.command(self.requested)
 
     def command(self, forces_n: np.ndarray) -> int:
         """Set the commanded forces (h, 2) N, limited to each region; returns how many were clipped."""
         forces_n = np.asarray(forces_n, dtype=float).reshape(self.count, 2)
+        self.requested = forces_n.copy()
         clipped = 0
         for i, thruster in enumerate(self.vessel.thrusters):
             u = forces_n[i]
+            regions = thruster.regions
+            fault = self.faults.get(i)
+            if fault is not None:
+                if fault.fixed_n is not None:  # stuck: the command has no effect
+                    self.commanded[i] = fault.fixed_n
+                    continue
+                regions = fault.regions
             # Fast path: a valid command lies in one of its pieces (usually the one it used last).
             last = self.pieces[i]
-            order = (last, *(p for p in range(len(thruster.regions)) if p != last))
-            inside = next((p for p in order if thruster.regions[p].constraint_violation(u) <= CLIP_TOLERANCE_N), None)
+            order = (last, *(p for p in range(len(regions)) if p != last))
+            inside = next((p for p in order if regions[p].constraint_violation(u) <= CLIP_TOLERANCE_N), None)
             if inside is not None:
                 self.commanded[i] = u
                 self.pieces[i] = inside
                 continue
-            piece, point, _ = nearest_piece(thruster.regions, u)
+            piece, point, _ = nearest_piece(regions, u)
             self.commanded[i] = point
             self.pieces[i] = piece
             clipped += 1
@@ -98,6 +120,11 @@ class ThrusterBank:
             return self.actual
         dyn = self.dynamics
         for i, thruster in enumerate(self.vessel.thrusters):
+            fault = self.faults.get(i)
+            if fault is not None and fault.fixed_n is not None:  # stuck: no dynamics to follow
+                self.actual[i] = fault.fixed_n
+                continue
+            regions = fault.regions if fault is not None else thruster.regions
             current, target = self.actual[i].copy(), self.commanded[i]
             step = target - current
             if dyn.time_constant_s > 0.0:
@@ -109,11 +136,11 @@ class ThrusterBank:
                 if norm > limit:
                     step *= limit / norm
             new = current + step
-            piece = thruster.regions[self.pieces[i]]
+            piece = regions[self.pieces[i]]
             if dyn.angle_rate_deg_per_s > 0.0 and self._turnable[i] and piece.kind == "polygon":
                 new = _limit_turn(current, new, math.radians(dyn.angle_rate_deg_per_s) * dt)
             # Intermediate states stay physical: back into the region if the path left it.
-            self.actual[i] = nearest_piece(thruster.regions, new)[1]
+            self.actual[i] = nearest_piece(regions, new)[1]
         return self.actual
 
     def generalized_force(self) -> np.ndarray:

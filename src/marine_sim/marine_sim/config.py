@@ -36,6 +36,7 @@ class SimConfig:
     actuator_time_constant: float = 0.0  # s; 0: no thruster lag (the paper has none)
     actuator_force_rate: float = 0.0  # N/s; 0: no limit
     actuator_angle_rate: float = 0.0  # deg/s; 0: no limit
+    fault_events: str = ""  # "T THRUSTER FAULT [ARGS]; ..." (faults.py); empty: none
 
 
 def build_plant(config: SimConfig, vessel: Vessel) -> Plant:

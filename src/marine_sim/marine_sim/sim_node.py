@@ -45,6 +45,7 @@ from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import ThrusterSetpoints
 from marine_sim.config import SimConfig, build_plant
 from marine_sim.disturbance import make_disturbance
+from marine_sim.faults import FaultSchedule
 from marine_sim.plant import PlantDivergedError
 from marine_sim.stepping import CommandFreshness, LockstepGate, Wait
 
@@ -100,6 +101,14 @@ SPECS = [
         non_negative(),
         True,
     ),
+    ParamSpec(
+        "fault_events",
+        _D["fault_events"],
+        "Thruster faults 'T THRUSTER FAULT [ARGS]' separated by ';': stuck_zero, stuck_at FORCE_N ANGLE_DEG, "
+        "reduced FACTOR, recover; applied when sim time reaches T (a past T: at the next step). Setting it "
+        "replaces the pending events",
+        text(),
+    ),
 ]
 
 
@@ -112,6 +121,7 @@ class SimNode(Node):
         try:
             self.vessel = load_vessel_file(config.vessel_file)
             self.plant = build_plant(config, self.vessel)
+            self.faults = FaultSchedule(self.vessel, config.fault_events)
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None
         self.params.on_change = self._on_params
@@ -153,6 +163,8 @@ class SimNode(Node):
 
     # --- parameters -----------------------------------------------------------
     def _on_params(self, values: dict) -> None:
+        if values["fault_events"] != self.params["fault_events"]:
+            self.faults.replace(values["fault_events"])  # raises ValueError: the update is refused
         if (
             values["disturbance"] != self.params["disturbance"]
             or values["disturbance_constant"] != self.params["disturbance_constant"]
@@ -235,6 +247,9 @@ class SimNode(Node):
         if self.gate.lockstep:  # the answer (or the timeout) is in
             for timer in self._step_timers.values():
                 timer.cancel()
+        for event in self.faults.apply_due(self.plant.thrusters, self.plant.t):
+            self.health.event("thruster_faults")
+            self.get_logger().warning(f"t = {self.plant.t:.3f} s: thruster fault '{event}' applied")
         zero, newly_stale = self.freshness.check(self.plant.t_ns)
         if zero:
             if newly_stale:

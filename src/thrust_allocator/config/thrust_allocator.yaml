@@ -12,3 +12,4 @@
     osqp_eps_rel: 1.0e-4
     osqp_max_iter: 4000
     osqp_polishing: true
+    thruster_events: ""           # announced "T THRUSTER failed | derated FACTOR | ok; ..."

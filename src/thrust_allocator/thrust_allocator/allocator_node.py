@@ -33,9 +33,11 @@ from marine_common.ros.parameters import (
 )
 from marine_common.ros.runtime import main_exit, on_sim_time
 from marine_common.ros.topics import ALLOCATION_STATUS, TAU, THRUSTER_SETPOINTS
+from marine_common.thruster_health import attainable_box, in_use
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
 from thrust_allocator.allocator import SEARCHES, ThrustAllocator
+from thrust_allocator.capacity import CapacitySchedule
 from thrust_allocator.config import AllocatorConfig, build_allocator
 from thrust_allocator.polar import polar_setpoint
 from thrust_allocator.solvers import SOLVERS
@@ -70,6 +72,14 @@ SPECS = [
     ParamSpec("osqp_eps_rel", _D["osqp_eps_rel"], "OSQP relative tolerance", positive()),
     ParamSpec("osqp_max_iter", _D["osqp_max_iter"], "OSQP iteration cap", integer(1)),
     ParamSpec("osqp_polishing", _D["osqp_polishing"], "OSQP solution polishing", boolean()),
+    ParamSpec(
+        "thruster_events",
+        _D["thruster_events"],
+        "Announced thruster states 'T THRUSTER failed|derated FACTOR|ok' separated by ';', taken when sim "
+        "time reaches T (a past T: at the next /tau); the next QPs are formed without a failed thruster and "
+        "with a derated one's region scaled. Setting it replaces the pending events",
+        text(),
+    ),
 ]
 
 
@@ -83,6 +93,7 @@ class AllocatorNode(Node):
         self.params = ParameterSet(self, SPECS)
         try:
             self.vessel = load_vessel_file(self.params["vessel_file"])
+            self.capacity = CapacitySchedule(self.vessel, self.params["thruster_events"])
             self.allocator = _allocator(self.vessel, self.params.values)
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None
@@ -96,16 +107,45 @@ class AllocatorNode(Node):
         self._setpoints.thrusters = [ThrusterSetpoint() for _ in self.vessel.thrusters]
         self._status = AllocationStatus()
         self._status.header.frame_id = BODY_FRAME
+        self._describe_capacity(self.vessel)
         self.get_logger().info(
             f"{len(self.allocator.combinations)} region combinations, solver {self.params['solver']}, "
             f"Q = {self.params['q_diag']}, beta = {self.params['beta']}"
         )
 
     def _on_params(self, p: dict[str, Any]) -> None:
-        self.allocator = _allocator(self.vessel, p)  # raises ValueError with a reason
+        # Each raises ValueError with a reason: the update is refused.
+        if p["thruster_events"] != self.params["thruster_events"]:
+            self.capacity.replace(p["thruster_events"])
+        self.allocator = _allocator(self.capacity.vessel(), p)
         self.get_logger().info(f"allocator rebuilt: solver {p['solver']}, Q = {p['q_diag']}, beta = {p['beta']}")
 
+    def _describe_capacity(self, vessel) -> None:
+        s = self._status
+        s.thrusters_in_use = list(in_use(vessel))
+        s.degraded = self.capacity.degraded
+        lower, upper = attainable_box(vessel)
+        fill_wrench(s.attainable_min, lower)
+        fill_wrench(s.attainable_max, upper)
+
+    def _apply_capacity_events(self, t_s: float) -> None:
+        """Rebuild the allocator when announced thruster states come due (before this step's QPs)."""
+        due = self.capacity.apply_due(t_s)
+        if not due:
+            return
+        vessel = self.capacity.vessel()
+        self.allocator = _allocator(vessel, self.params.values)
+        self._describe_capacity(vessel)
+        self.health.event("thruster_reconfigurations")
+        self.get_logger().warning(
+            f"t = {t_s:.3f} s: {'; '.join(str(e) for e in due)}: allocating with "
+            f"{', '.join(self._status.thrusters_in_use) or 'no thruster'} "
+            f"({len(self.allocator.combinations)} region combinations)"
+        )
+
     def _on_tau(self, msg: Wrench) -> None:
+        now_ns = self.get_clock().now().nanoseconds
+        self._apply_capacity_events(now_ns / 1e9)
         tau = wrench_to_array(msg)
         if np.all(np.isfinite(tau)):
             result = self.allocator.allocate(tau)
@@ -114,7 +154,6 @@ class AllocatorNode(Node):
         else:
             self.health.reject("tau", f"non-finite wrench {tau.tolist()}: previous setpoints repeated")
             result = self.allocator.hold(np.zeros(3))
-        now_ns = self.get_clock().now().nanoseconds
         s = self._status
         set_stamp(s.header.stamp, now_ns)
         fill_wrench(s.tau_desired, result.tau_desired)

@@ -33,6 +33,7 @@ class AllocatorConfig:
     osqp_eps_rel: float = 1e-4
     osqp_max_iter: int = 4000
     osqp_polishing: bool = True
+    thruster_events: str = ""  # announced "T THRUSTER failed|derated FACTOR|ok; ..." (capacity.py); empty: none
 
 
 def build_allocator(config: AllocatorConfig, vessel: Vessel) -> ThrustAllocator:

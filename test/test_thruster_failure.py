@@ -1,0 +1,52 @@
+"""A thruster failure through the graph: announced, the allocator stops using it at once."""
+
+import numpy as np
+
+from graph_helpers import assert_counts_consistent, read_with_rosbags, scenario
+from marine_bringup.orchestrator import RunOptions, run_scenario
+
+FAULT_T = 3.0
+
+
+def stamp(m) -> float:
+    return m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+
+
+def test_tunnel_failure_is_taken_within_one_step_and_nothing_is_lost(tmp_path):
+    path = scenario(
+        tmp_path,
+        name="tunnel_failure",
+        duration=6.0,
+        events=[{"t": FAULT_T, "thruster": "tunnel", "fault": "stuck_zero"}],
+    )
+    result = run_scenario(RunOptions(path, out_dir=tmp_path / "run", quiet=True, plots=False))
+    assert result.exit_code == 0, result.reason
+    messages = read_with_rosbags(result.out_dir / "bag")
+    statuses = [(stamp(m), m) for _, m in messages["/allocation_status"]]
+    setpoints = [(stamp(m), m) for _, m in messages["/thruster_setpoints"]]
+    # Before the event: whole, the tunnel used; from the step at the event on: degraded, never used.
+    before = [m for t, m in statuses if t < FAULT_T - 1e-6]
+    after = [m for t, m in statuses if t >= FAULT_T - 1e-6]
+    assert before and after
+    assert all(not m.degraded and "tunnel" in m.thrusters_in_use for m in before)
+    assert all(m.degraded and list(m.thrusters_in_use) == ["main_starboard", "main_port"] for m in after)
+    assert after[0].attainable_max.force.y < before[-1].attainable_max.force.y
+    tunnel = [(t, next(th for th in m.thrusters if th.name == "tunnel").force_n) for t, m in setpoints]
+    assert max(abs(f) for t, f in tunnel if t < FAULT_T - 1e-6) > 1e-3
+    assert all(f == 0.0 for t, f in tunnel if t >= FAULT_T - 1e-6)
+    # What the plant applied over each step is what the setpoints give (B U of the status).
+    achieved = {round(t, 6): m.tau_achieved for t, m in statuses}
+    applied = [(round(stamp(m), 6), m.wrench) for _, m in messages["/applied_wrench"]]
+    for t, w in applied:
+        if t >= FAULT_T and t in achieved:
+            a = achieved[t]
+            np.testing.assert_allclose(
+                [w.force.x, w.force.y, w.torque.z], [a.force.x, a.force.y, a.torque.z], atol=1e-9
+            )
+    # The run completes with every message in the bag.
+    metrics = result.metrics
+    assert metrics["messages_lost"] is not None and not any(metrics["messages_lost"].values())
+    assert_counts_consistent(metrics)
+    assert metrics["node_events"]["marine_sim"].get("thruster_faults") == 1
+    assert metrics["node_events"]["thrust_allocator"].get("thruster_reconfigurations") == 1
+    assert metrics["fault_windows"][0]["t_fault_s"] == FAULT_T
