@@ -12,6 +12,7 @@ import numpy as np
 from marine_bringup import metrics as m
 from marine_bringup.bag import LOOP_TOPICS, last_diagnostics, read_bag_or_recover, run_arrays
 from marine_bringup.scenario import read_params_file
+from marine_common.configs import from_mapping
 from marine_common.vessel import Vessel, load_vessel_file
 from marine_sim.disturbance import make_disturbance
 from marine_sim.dynamics import HullModel
@@ -27,8 +28,23 @@ def effective_params(run_dir: Path, node: str) -> dict[str, Any]:
     return values
 
 
+def current_series(sim_params: dict[str, Any], steps: int) -> np.ndarray:
+    """The plant's current (north, east) m/s over each of its first ``steps`` steps, (steps, 2):
+    the seeded processes of ``marine_sim.current`` replayed from the run's parameters."""
+    from marine_sim.config import SimConfig, current_of
+
+    current = current_of(from_mapping(SimConfig, sim_params))
+    dt = float(sim_params.get("dt", 0.01))
+    out = np.empty((steps, 2))
+    for k in range(steps):
+        out[k] = current.velocity_ned()
+        current.advance(dt)
+    return out
+
+
 def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -> tuple[np.ndarray, np.ndarray] | None:
-    """(t, f) of paper eq. (15) from the recorded state, with marine_sim's model and disturbance."""
+    """(t, f) of paper eq. (15) from the recorded state, with marine_sim's model, disturbance and
+    current (as the added disturbance ``HullModel.current_force``)."""
     if "state_t" not in arrays or "odom_t" not in arrays:
         return None
     hull = HullModel(vessel.rigid_body)
@@ -38,17 +54,18 @@ def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -
     t_odom = np.round(arrays["odom_t"] * 1e9).astype(np.int64)
     t_state = np.round(arrays["state_t"] * 1e9).astype(np.int64)
     common, i_odom, i_state = np.intersect1d(t_odom, t_state, return_indices=True)
+    still = sim_params.get("current", "none") == "none"
+    if not still:
+        dt_ns = round(float(sim_params.get("dt", 0.01)) * 1e9)
+        step_of = common // dt_ns  # the plant's step that starts at each stamp
+        water = current_series(sim_params, int(step_of.max()) + 1 if common.size else 0)
     f = np.empty((common.size, 3))
     for k, (io, is_) in enumerate(zip(i_odom, i_state, strict=True)):
         eta, nu = arrays["eta"][io], arrays["nu"][io]
-        f[k] = hull.true_f(
-            arrays["state_eta_c_dot"][is_],
-            arrays["state_eta_c_ddot"][is_],
-            eta[2],
-            nu[2],
-            nu,
-            np.array(disturbance(common[k] / 1e9)),
-        )
+        delta = np.array(disturbance(common[k] / 1e9))
+        if not still:
+            delta = delta + hull.current_force(eta[2], nu, tuple(water[step_of[k]]))
+        f[k] = hull.true_f(arrays["state_eta_c_dot"][is_], arrays["state_eta_c_ddot"][is_], eta[2], nu[2], nu, delta)
     return common / 1e9, f
 
 

@@ -40,7 +40,18 @@ TOP_KEYS = (
     "nodes",
     "vessel_file",
     "events",
+    "current",
 )
+# scenario current key -> marine_sim parameter
+CURRENT_KEYS = {
+    "type": "current",
+    "speed": "current_speed",
+    "direction": "current_direction",
+    "speed_sigma": "current_speed_sigma",
+    "direction_sigma": "current_direction_sigma",
+    "time_constant": "current_time_constant",
+    "seed": "current_seed",
+}
 EVENT_KEYS = ("t", "thruster", "fault", "force", "angle", "factor", "announce")
 ACTUATOR_KEYS = ("time_constant", "force_rate", "angle_rate")
 NODE_ENTRY_KEYS = ("params_file", "overrides")
@@ -170,6 +181,12 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
     for key, value in reference.items():
         if key != "type":
             controller[key] = value
+    current = data.get("current")
+    if current is not None:
+        if not isinstance(current, dict) or "type" not in current:
+            raise ScenarioError("'current' must be a mapping with a type (none, constant, gauss_markov)")
+        check_names(current, CURRENT_KEYS, "key in 'current'")
+        sim.update({CURRENT_KEYS[k]: v for k, v in current.items()})
     allocator: dict[str, Any] = {}
     if data.get("events"):
         sim["fault_events"], allocator["thruster_events"] = parse_events(data["events"])

@@ -17,4 +17,11 @@
     actuator_time_constant: 0.0   # s; 0: no thruster lag (the paper has none)
     actuator_force_rate: 0.0      # N/s; 0: no limit
     actuator_angle_rate: 0.0      # deg/s; 0: no limit
+    current: none                 # none (the paper) | constant | gauss_markov
+    current_speed: 0.0            # m/s (gauss_markov: mean)
+    current_direction: 0.0        # rad the water flows toward, from north clockwise
+    current_speed_sigma: 0.0      # m/s (gauss_markov)
+    current_direction_sigma: 0.0  # rad (gauss_markov)
+    current_time_constant: 300.0  # s (gauss_markov)
+    current_seed: 0               # (gauss_markov)
     fault_events: ""              # "T THRUSTER FAULT [ARGS]; ..." (stuck_zero | stuck_at F_N ANGLE_DEG | reduced FACTOR | recover)

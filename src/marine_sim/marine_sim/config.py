@@ -14,6 +14,7 @@ import numpy as np
 
 from marine_common.vessel import Vessel
 from marine_sim.actuators import ActuatorDynamics
+from marine_sim.current import make_current
 from marine_sim.disturbance import make_disturbance
 from marine_sim.plant import PAPER_INITIAL_POSE, Plant
 
@@ -36,6 +37,13 @@ class SimConfig:
     actuator_time_constant: float = 0.0  # s; 0: no thruster lag (the paper has none)
     actuator_force_rate: float = 0.0  # N/s; 0: no limit
     actuator_angle_rate: float = 0.0  # deg/s; 0: no limit
+    current: str = "none"  # none (the paper) | constant | gauss_markov (current.py)
+    current_speed: float = 0.0  # m/s (gauss_markov: the mean)
+    current_direction: float = 0.0  # rad, toward which the water flows, from north clockwise (NED)
+    current_speed_sigma: float = 0.0  # m/s, gauss_markov: stationary standard deviation of the speed
+    current_direction_sigma: float = 0.0  # rad, gauss_markov: that of the direction
+    current_time_constant: float = 300.0  # s, gauss_markov: correlation time of both
+    current_seed: int = 0  # gauss_markov: random generator seed
     fault_events: str = ""  # "T THRUSTER FAULT [ARGS]; ..." (faults.py); empty: none
 
 
@@ -50,4 +58,18 @@ def build_plant(config: SimConfig, vessel: Vessel) -> Plant:
         actuator_dynamics=ActuatorDynamics(
             config.actuator_time_constant, config.actuator_force_rate, config.actuator_angle_rate
         ),
+        current=current_of(config),
+    )
+
+
+def current_of(config: SimConfig):
+    """The ocean current of ``config`` (a new one, at its start: the same sequence every time)."""
+    return make_current(
+        config.current,
+        config.current_speed,
+        config.current_direction,
+        config.current_speed_sigma,
+        config.current_direction_sigma,
+        config.current_time_constant,
+        config.current_seed,
     )

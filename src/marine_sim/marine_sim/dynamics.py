@@ -3,6 +3,15 @@
     M nu_dot + C(nu) nu + D(nu) nu + Delta = tau      (eq. 3, body frame FRD)
     eta_dot = J(psi) nu                               (eqs. 4-5, earth frame NED)
 
+In an ocean current of earth-frame velocity v_c the Coriolis and damping
+terms act on the velocity relative to the water, nu_r = nu - nu_c with
+nu_c = J(psi)^T [v_c, 0] (Fossen's standard form, Handbook of Marine Craft
+Hydrodynamics and Motion Control, 2011, section 10.3):
+M nu_dot + C(nu_r) nu_r + D(nu_r) nu_r + Delta = tau. The inertia term stays
+on nu: the model has one M, not its rigid-body and added-mass parts, so the
+current's slow change in the body frame as the ship turns is neglected.
+In still water nu_r = nu exactly and the paper's eq. (3) is unchanged.
+
 State s = [x, y, psi, u, v, r] (m, m, rad, m/s, m/s, rad/s); tau and Delta
 = [X, Y, N] (N, N, Nm). Written with scalars: for 3-vectors plain floats are
 several times faster than small numpy operations, and the plant evaluates
@@ -64,10 +73,11 @@ class HullModel:
         return np.array(self._nu_dot(u, v, r, tau, delta))
 
     def _nu_dot(self, u: float, v: float, r: float, tau, delta) -> tuple[float, float, float]:
+        """nu_dot of eq. (3); (u, v, r) relative to the water (nu_r, the same as nu in still water)."""
         d11, d22, d23, d32, d33 = self._damping_terms(u, v, r)
         a = self._m22 * v + self._m23 * r
         b = self._m11 * u
-        # rhs = tau - Delta - C(nu) nu - D(nu) nu
+        # rhs = tau - Delta - C(nu_r) nu_r - D(nu_r) nu_r
         f0 = tau[0] - delta[0] + a * r - d11 * u
         f1 = tau[1] - delta[1] - b * r - d22 * v - d23 * r
         f2 = tau[2] - delta[2] - a * u + b * v - d32 * v - d33 * r
@@ -78,12 +88,31 @@ class HullModel:
             mi[2][0] * f0 + mi[2][1] * f1 + mi[2][2] * f2,
         )
 
-    def derivative(self, state: np.ndarray, tau: np.ndarray, delta: np.ndarray) -> np.ndarray:
-        """[J(psi) nu, nu_dot] for s = [eta, nu] (eqs. (3)-(4)); shape (6,)."""
+    def derivative(
+        self, state: np.ndarray, tau: np.ndarray, delta: np.ndarray, current_ned: tuple[float, float] = (0.0, 0.0)
+    ) -> np.ndarray:
+        """[J(psi) nu, nu_dot] for s = [eta, nu] (eqs. (3)-(4)) in a current of earth-frame velocity
+        ``current_ned`` (north, east) m/s; shape (6,)."""
         psi, u, v, r = float(state[2]), float(state[3]), float(state[4]), float(state[5])
         c, s = math.cos(psi), math.sin(psi)
-        du, dv, dr = self._nu_dot(u, v, r, tau, delta)
+        cn, ce = current_ned
+        # nu_r = nu - J(psi)^T [v_c, 0]: exactly nu when the water is still.
+        du, dv, dr = self._nu_dot(u - (c * cn + s * ce), v - (c * ce - s * cn), r, tau, delta)
         return np.array([c * u - s * v, s * u + c * v, r, du, dv, dr])
+
+    def current_force(self, psi: float, nu: np.ndarray, current_ned: tuple[float, float]) -> np.ndarray:
+        """The current as an added body-frame disturbance (N, N, Nm), shape (3,):
+
+            Delta_c = C(nu_r) nu_r + D(nu_r) nu_r - C(nu) nu - D(nu) nu
+
+        so that eq. (3) in a current reads M nu_dot + C(nu) nu + D(nu) nu + Delta + Delta_c = tau:
+        what the controller's network must take up beside Delta. For analysis and tests only.
+        """
+        c, s = math.cos(psi), math.sin(psi)
+        cn, ce = current_ned
+        nu = np.asarray(nu, dtype=float)
+        nu_r = nu - np.array([c * cn + s * ce, c * ce - s * cn, 0.0])
+        return (self.coriolis(nu_r) + self.damping(nu_r)) @ nu_r - (self.coriolis(nu) + self.damping(nu)) @ nu
 
     def kinetic_energy(self, nu: np.ndarray) -> float:
         """0.5 nu^T M nu (J)."""

@@ -1,4 +1,4 @@
-"""The plant: hull, disturbance and thrusters integrated together with RK4.
+"""The plant: hull, disturbance, ocean current and thrusters integrated together with RK4.
 
 Time is an integer step count k (t = k dt), so that stamps are exact and two
 runs of the same scenario give the same numbers. The heading is integrated
@@ -13,6 +13,7 @@ import numpy as np
 
 from marine_common.vessel import Vessel
 from marine_sim.actuators import ActuatorDynamics, ThrusterBank
+from marine_sim.current import NoCurrent
 from marine_sim.disturbance import Disturbance, PaperDisturbance
 from marine_sim.dynamics import HullModel
 from marine_sim.integrator import rk4_step
@@ -40,6 +41,7 @@ class Plant:
         nu0: np.ndarray = (0.0, 0.0, 0.0),
         disturbance: Disturbance | None = None,
         actuator_dynamics: ActuatorDynamics | None = None,
+        current: NoCurrent | None = None,
     ) -> None:
         if not (math.isfinite(dt) and dt > 0.0):
             raise ValueError(f"dt must be a positive finite number of seconds, got {dt}")
@@ -48,6 +50,7 @@ class Plant:
         self.hull = HullModel(vessel.rigid_body)
         self.thrusters = ThrusterBank(vessel, actuator_dynamics)
         self.disturbance = disturbance if disturbance is not None else PaperDisturbance()
+        self.current = current if current is not None else NoCurrent()
         self.eta0 = np.array(eta0, dtype=float)
         self.nu0 = np.array(nu0, dtype=float)
         if self.eta0.shape != (3,) or self.nu0.shape != (3,):
@@ -102,9 +105,10 @@ class Plant:
         self.applied_tau = tau
         tau_t = (float(tau[0]), float(tau[1]), float(tau[2]))
         hull, disturbance = self.hull, self.disturbance
+        current = self.current.velocity_ned()  # held over the step
 
         def f(t: float, s: np.ndarray) -> np.ndarray:
-            return hull.derivative(s, tau_t, disturbance(t))
+            return hull.derivative(s, tau_t, disturbance(t), current)
 
         new = rk4_step(f, self.t, self.state, self.dt)
         if not np.all(np.isfinite(new)) or (
@@ -116,3 +120,4 @@ class Plant:
             )
         self.state = new
         self.step_index += 1
+        self.current.advance(self.dt)

@@ -32,6 +32,7 @@ from marine_common.ros.parameters import (
     ParameterSet,
     ParamSpec,
     boolean,
+    integer,
     non_negative,
     one_of,
     positive,
@@ -44,6 +45,7 @@ from marine_common.ros.topics import APPLIED_WRENCH, CLOCK, ODOM, THRUSTER_SETPO
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import ThrusterSetpoints
 from marine_sim.config import SimConfig, build_plant
+from marine_sim.current import CURRENTS
 from marine_sim.disturbance import make_disturbance
 from marine_sim.faults import FaultSchedule
 from marine_sim.plant import PlantDivergedError
@@ -101,6 +103,35 @@ SPECS = [
         non_negative(),
         True,
     ),
+    ParamSpec("current", _D["current"], "Ocean current: none, constant or gauss_markov", one_of(*CURRENTS), True),
+    ParamSpec(
+        "current_speed", _D["current_speed"], "Current speed (m/s); gauss_markov: its mean", non_negative(), True
+    ),
+    ParamSpec(
+        "current_direction",
+        _D["current_direction"],
+        "Direction the water flows toward (rad from north, clockwise); gauss_markov: its mean",
+        real(),
+        True,
+    ),
+    ParamSpec(
+        "current_speed_sigma",
+        _D["current_speed_sigma"],
+        "gauss_markov: speed std deviation (m/s)",
+        non_negative(),
+        True,
+    ),
+    ParamSpec(
+        "current_direction_sigma",
+        _D["current_direction_sigma"],
+        "gauss_markov: direction std deviation (rad)",
+        non_negative(),
+        True,
+    ),
+    ParamSpec(
+        "current_time_constant", _D["current_time_constant"], "gauss_markov: correlation time (s)", positive(), True
+    ),
+    ParamSpec("current_seed", _D["current_seed"], "gauss_markov: random seed", integer(0), True),
     ParamSpec(
         "fault_events",
         _D["fault_events"],
