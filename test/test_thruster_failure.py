@@ -50,3 +50,23 @@ def test_tunnel_failure_is_taken_within_one_step_and_nothing_is_lost(tmp_path):
     assert metrics["node_events"]["marine_sim"].get("thruster_faults") == 1
     assert metrics["node_events"]["thrust_allocator"].get("thruster_reconfigurations") == 1
     assert metrics["fault_windows"][0]["t_fault_s"] == FAULT_T
+
+
+def test_an_unannounced_failure_is_detected_from_the_applied_wrench(tmp_path):
+    # Not told: the allocator sees the tunnel deliver nothing of what it asks (10 steps in a row).
+    steps = 10
+    path = scenario(
+        tmp_path,
+        name="tunnel_failure_detected",
+        duration=4.0,
+        events=[{"t": FAULT_T, "thruster": "tunnel", "fault": "stuck_zero", "announce": False}],
+        nodes={"thrust_allocator": {"fault_detection": True, "fault_detection_steps": steps}},
+    )
+    result = run_scenario(RunOptions(path, out_dir=tmp_path / "run", quiet=True, plots=False))
+    assert result.exit_code == 0, result.reason
+    window = result.metrics["fault_windows"][0]
+    # The tunnel is asked for force at t = 3 s of the paper run, so the earliest possible: the
+    # status of the step after the 10th faulty one.
+    assert window["taken_out_after_s"] is not None and 0.0 < window["taken_out_after_s"] <= (steps + 1) * 0.01 + 1e-9
+    assert result.metrics["node_events"]["thrust_allocator"].get("detected_faults") == 1
+    assert not any(result.metrics["messages_lost"].values())

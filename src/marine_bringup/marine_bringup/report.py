@@ -73,14 +73,24 @@ def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -
 QUICK_TOPICS = ("/controller_state", "/diagnostics")
 
 
-def fault_times(sim_params: dict[str, Any]) -> list[float]:
-    """Sim times (s) at which the plant's thrusters had a fault (not a recovery), in order."""
+def plant_faults(sim_params: dict[str, Any]) -> list[tuple[float, str]]:
+    """(sim time s, thruster) of each fault of the plant's thrusters (not a recovery), in time order."""
     from marine_common.timed_events import parse_event
     from marine_sim.faults import FAULT_ACTIONS
 
     text = sim_params.get("fault_events", "") or ""
     events = [parse_event(part, FAULT_ACTIONS) for part in text.split(";") if part.strip()]
-    return sorted({e.t_s for e in events if e.action != "recover"})
+    return sorted((e.t_s, e.thruster) for e in events if e.action != "recover")
+
+
+def taken_out_after(statuses: list[tuple[int, Any]], t_fault: float, thruster: str) -> float | None:
+    """Seconds from a fault to the first allocation status (stamp >= the fault) that no longer uses
+    the thruster: 0 when announced at the step of the fault; None if it never stops using it."""
+    for _, status in statuses:
+        t = status.header.stamp.sec + status.header.stamp.nanosec * 1e-9
+        if t >= t_fault - 1e-9 and thruster not in status.thrusters_in_use:
+            return round(t - t_fault, 9)
+    return None
 
 
 def compute_metrics(
@@ -102,8 +112,14 @@ def compute_metrics(
     if "state_t" in arrays:
         t, position, heading = m.tracking_errors(arrays)
         out["windows"] = m.window_metrics(t, position, heading)
-        arrays["fault_t"] = fault_times(sim_params)
-        out["fault_windows"] = [m.fault_windows(t, position, heading, ft) for ft in arrays["fault_t"]]
+        faults = plant_faults(sim_params)
+        arrays["fault_t"] = sorted({ft for ft, _ in faults})
+        out["fault_windows"] = []
+        for ft, thruster in faults:
+            window = {"thruster": thruster, **m.fault_windows(t, position, heading, ft)}
+            if "/allocation_status" in messages:
+                window["taken_out_after_s"] = taken_out_after(messages["/allocation_status"], ft, thruster)
+            out["fault_windows"].append(window)
         out["settling_time_s"] = m.settling_times(t, position)
         out["final_position_error_m"] = float(position[-1]) if position.size else None
     if recorder_closed and recorder_closed.get("clock_wall_span_s"):
@@ -163,7 +179,20 @@ def summary_table(metrics: dict[str, Any]) -> str:
                     f"{label} RMS {w['rms_position_error_m'] * 1e3:.1f} / max {w['max_position_error_m'] * 1e3:.1f} mm"
                 )
         verdict = {True: "holds", False: "does not hold", None: "hold not known"}[fault["holds"]]
-        lines.append(f"thruster fault at t = {fault['t_fault_s']:g} s: {'; '.join(parts)}; {verdict}")
+        out_after = fault.get("taken_out_after_s")
+        taken = (
+            ""
+            if "taken_out_after_s" not in fault
+            else (
+                "; the allocator never stopped using it"
+                if out_after is None
+                else f"; out of the QPs after {out_after:.2f} s"
+            )
+        )
+        lines.append(
+            f"{fault.get('thruster', 'thruster')} fault at t = {fault['t_fault_s']:g} s: {'; '.join(parts)}; {verdict}"
+            + taken
+        )
     lines.append(f"real-time factor: {rtf:.2f}" if rtf else "real-time factor: n/a")
     if "combination_usage" in metrics:
         lines.append(f"combinations used (Table 3): {metrics['combination_usage']}")

@@ -12,4 +12,7 @@
     osqp_eps_rel: 1.0e-4
     osqp_max_iter: 4000
     osqp_polishing: true
+    fault_detection: false        # take out a thruster that does not deliver, seen in /applied_wrench
+    fault_detection_threshold: 0.05  # N: pair error that counts
+    fault_detection_steps: 10     # consecutive steps that declare it
     thruster_events: ""           # announced "T THRUSTER failed | derated FACTOR | ok; ..."

@@ -11,13 +11,13 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from geometry_msgs.msg import Wrench
+from geometry_msgs.msg import Wrench, WrenchStamped
 from rclpy.node import Node
 
 from marine_common.configs import as_parameters, from_mapping
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
-from marine_common.ros.conversions import fill_wrench, set_stamp, wrench_to_array
+from marine_common.ros.conversions import fill_wrench, set_stamp, stamp_to_ns, wrench_to_array
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.parameters import (
     ConfigurationError,
@@ -32,13 +32,14 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit, on_sim_time
-from marine_common.ros.topics import ALLOCATION_STATUS, TAU, THRUSTER_SETPOINTS
+from marine_common.ros.topics import ALLOCATION_STATUS, APPLIED_WRENCH, TAU, THRUSTER_SETPOINTS
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
 from thrust_allocator.allocator import SEARCHES, ThrustAllocator
 from thrust_allocator.capacity import CapacitySchedule
 from thrust_allocator.config import AllocatorConfig, build_allocator
+from thrust_allocator.fault_detection import FaultDetector
 from thrust_allocator.polar import polar_setpoint
 from thrust_allocator.solvers import SOLVERS
 
@@ -73,6 +74,26 @@ SPECS = [
     ParamSpec("osqp_max_iter", _D["osqp_max_iter"], "OSQP iteration cap", integer(1)),
     ParamSpec("osqp_polishing", _D["osqp_polishing"], "OSQP solution polishing", boolean()),
     ParamSpec(
+        "fault_detection",
+        _D["fault_detection"],
+        "Take out, without being told, a thruster whose delivered force (from /applied_wrench) differs "
+        "from its command by more than fault_detection_threshold on fault_detection_steps steps in a row. "
+        "Assumes the plant delivers each command within its step: with actuator lag or rate limits a "
+        "lagging thruster reads as failed (leave it off then)",
+        boolean(),
+        True,
+    ),
+    ParamSpec(
+        "fault_detection_threshold",
+        _D["fault_detection_threshold"],
+        "Pair error (N) that counts as not delivered",
+        positive(),
+        True,
+    ),
+    ParamSpec(
+        "fault_detection_steps", _D["fault_detection_steps"], "Consecutive steps that declare a fault", integer(1), True
+    ),
+    ParamSpec(
         "thruster_events",
         _D["thruster_events"],
         "Announced thruster states 'T THRUSTER failed|derated FACTOR|ok' separated by ';', taken when sim "
@@ -102,6 +123,15 @@ class AllocatorNode(Node):
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
         subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
+        self.detector: FaultDetector | None = None
+        self._sent: dict[int, np.ndarray] = {}  # stamp (ns) -> pairs U (h, 2) sent, awaiting the applied wrench
+        if self.params["fault_detection"]:
+            self.detector = FaultDetector(
+                self.vessel, self.params["fault_detection_threshold"], self.params["fault_detection_steps"]
+            )
+            subscribe_decoded(
+                self, APPLIED_WRENCH, self._on_applied, lambda why: self.health.reject("applied_wrench", why)
+            )
         self._setpoints = ThrusterSetpoints()
         self._setpoints.header.frame_id = BODY_FRAME
         self._setpoints.thrusters = [ThrusterSetpoint() for _ in self.vessel.thrusters]
@@ -131,17 +161,39 @@ class AllocatorNode(Node):
     def _apply_capacity_events(self, t_s: float) -> None:
         """Rebuild the allocator when announced thruster states come due (before this step's QPs)."""
         due = self.capacity.apply_due(t_s)
-        if not due:
-            return
+        if due:
+            self._reconfigure(t_s, "; ".join(str(e) for e in due))
+
+    def _reconfigure(self, t_s: float, why: str) -> None:
         vessel = self.capacity.vessel()
         self.allocator = _allocator(vessel, self.params.values)
         self._describe_capacity(vessel)
         self.health.event("thruster_reconfigurations")
         self.get_logger().warning(
-            f"t = {t_s:.3f} s: {'; '.join(str(e) for e in due)}: allocating with "
-            f"{', '.join(self._status.thrusters_in_use) or 'no thruster'} "
+            f"t = {t_s:.3f} s: {why}: allocating with {', '.join(self._status.thrusters_in_use) or 'no thruster'} "
             f"({len(self.allocator.combinations)} region combinations)"
         )
+
+    def _on_applied(self, msg: WrenchStamped) -> None:
+        """Compare what the plant applied over a step with the pairs sent for it (fault detection)."""
+        stamp = stamp_to_ns(msg.header.stamp)
+        u = self._sent.pop(stamp, None)
+        for old in [s for s in self._sent if s < stamp]:  # steps whose wrench will not come
+            del self._sent[old]
+        if u is None:
+            return
+        applied = wrench_to_array(msg.wrench)
+        if not np.all(np.isfinite(applied)):
+            self.health.reject("applied_wrench", "non-finite wrench")
+            return
+        name = self.detector.observe(u, applied)
+        if name is not None and name not in self.capacity.factors:
+            self.capacity.mark_failed(name)
+            self.health.event("detected_faults")
+            self._reconfigure(
+                stamp / 1e9,
+                f"thruster {name} did not deliver its command on {self.detector.steps} steps in a row: taken out",
+            )
 
     def _on_tau(self, msg: Wrench) -> None:
         now_ns = self.get_clock().now().nanoseconds
@@ -181,6 +233,8 @@ class AllocatorNode(Node):
             msg_sp.angle_deg, msg_sp.force_n = polar.angle_deg, polar.force_n
             msg_sp.force_surge_n, msg_sp.force_sway_n = polar.force_surge_n, polar.force_sway_n
         self._setpoints_pub.publish(sp)
+        if self.detector is not None:
+            self._sent[now_ns] = result.u.copy()
 
     def on_shutdown(self) -> None:
         self.health.finish()

@@ -57,6 +57,10 @@ class CapacitySchedule:
                 self.factors[event.thruster] = factor
         return due
 
+    def mark_failed(self, thruster: str) -> None:
+        """Take ``thruster`` out now (a detected fault), whatever the events say."""
+        self.factors[thruster] = 0.0
+
     @property
     def degraded(self) -> bool:
         """Some thruster is failed or derated."""

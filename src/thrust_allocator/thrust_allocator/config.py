@@ -33,6 +33,11 @@ class AllocatorConfig:
     osqp_eps_rel: float = 1e-4
     osqp_max_iter: int = 4000
     osqp_polishing: bool = True
+    # Detection (fault_detection.py): a thruster whose delivered force, seen in /applied_wrench,
+    # differs from its command by more than the threshold on that many steps in a row is taken out.
+    fault_detection: bool = False
+    fault_detection_threshold: float = 0.05  # N, pair error
+    fault_detection_steps: int = 10
     thruster_events: str = ""  # announced "T THRUSTER failed|derated FACTOR|ok; ..." (capacity.py); empty: none
 
 
