@@ -33,6 +33,15 @@ meets the KKT conditions of the relaxed problem (the multipliers of the
 inactive bounds are zero), and the relaxed problem has one optimum in U
 (P > 0), so U_free = U. This is the force the anti-windup must see; the
 weight-caused slack is not a saturation.
+
+A failed thruster (``marine_common.thruster_health``: its only piece the
+origin) is shape by this rule, its bounds all through the origin: what it
+no longer gives is not counted. A derated one keeps its shape with smaller
+limits, which are counted. Counting a failure as a limit at zero (its pair
+left free in the relaxed form) was measured and refused: with the port
+propeller of Cybership II failed on the paper ellipse, the anti-windup then
+backed the law off directions the two thrusters left cannot give, and the
+error after the failure grew from 5.8 mm to 454 mm at most.
 """
 
 from __future__ import annotations
