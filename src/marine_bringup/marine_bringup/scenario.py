@@ -189,7 +189,7 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
         sim.update({CURRENT_KEYS[k]: v for k, v in current.items()})
     allocator: dict[str, Any] = {}
     if data.get("events"):
-        sim["fault_events"], allocator["thruster_events"] = parse_events(data["events"])
+        sim["fault_events"], allocator["thruster_events"] = thruster_events(data["events"])
     nodes = data.get("nodes", {}) or {}
     if not isinstance(nodes, dict) or set(nodes) - set(NODES):
         raise ScenarioError(f"'nodes' may only name {', '.join(NODES)}")
@@ -227,7 +227,7 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
     return scenario
 
 
-def parse_events(events: Any) -> tuple[str, str]:
+def thruster_events(events: Any) -> tuple[str, str]:
     """A scenario's ``events`` list -> (marine_sim ``fault_events``, thrust_allocator ``thruster_events``).
 
     Each event: ``{t, thruster, fault}`` with fault stuck_zero, stuck_at (``force`` N,
