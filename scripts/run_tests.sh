@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Set up everything if needed (scripts/bootstrap.sh), then run the whole test
-# suite with pytest. Exit status is pytest's (5, "no tests collected", fails).
+# suite with pytest on two workers (pytest-xdist; MARINE_TEST_WORKERS=N for
+# another count, 0 for one process). Exit status is pytest's (5, "no tests
+# collected", fails).
 #
 #   scripts/run_tests.sh [PYTEST ARGS...]
 set -euo pipefail
@@ -13,7 +15,7 @@ set +u
 source scripts/env.sh
 set -u
 set +e
-python -m pytest "$@"
+python -m pytest -n "${MARINE_TEST_WORKERS:-2}" "$@"
 status=$?
 set -e
 if [[ $status -eq 5 ]]; then
