@@ -11,6 +11,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ThrusterSetpoints.msg"
   "msg/AllocationStatus.msg"
   "msg/ControllerState.msg"
+  "srv/SetThrusterState.srv"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

@@ -145,3 +145,41 @@ def test_parameters(graph):
     assert node.allocator.solver == "daqp"
     tau.publish(wrench(1.0, 1.0, 0.0))
     ros.wait_for(lambda: statuses and statuses[-1].solver == "daqp", what="daqp status")
+
+
+def test_set_thruster_state_service_takes_a_thruster_out_and_back(graph):
+    from marine_msgs.srv import SetThrusterState
+
+    ros, node, tau, clock, setpoints, statuses = graph
+    client = ros.helper.create_client(SetThrusterState, "/thrust_allocator/set_thruster_state")
+    assert client.wait_for_service(timeout_sec=5.0)
+
+    def call(thruster, state, factor=0.0):
+        result = client.call(SetThrusterState.Request(thruster=thruster, state=state, factor=factor), timeout_sec=5.0)
+        assert result is not None
+        return result
+
+    def allocate(x, y, n):
+        before = len(setpoints)
+        tau.publish(wrench(x, y, n))
+        ros.wait_for(lambda: len(setpoints) > before and len(statuses) > before, what="answer")
+        return setpoints[-1], statuses[-1]
+
+    sp, st = allocate(0.2, 0.6, 0.1)
+    assert abs(sp.thrusters[0].force_n) > 0.01 and not st.degraded
+    done = call("tunnel", "failed")
+    assert done.success and list(done.thrusters_in_use) == ["main_starboard", "main_port"]
+    sp, st = allocate(0.2, 0.6, 0.1)
+    assert sp.thrusters[0].force_n == 0.0 and st.degraded and "tunnel" not in st.thrusters_in_use
+    assert st.attainable_max.force.y < 15.9
+    for args, why in [
+        (("bow", "failed"), "unknown thruster"),
+        (("tunnel", "gone"), "one of"),
+        (("tunnel", "derated", 1.5), "(0, 1)"),
+    ]:
+        refused = call(*args)
+        assert not refused.success and why in refused.message
+    assert call("tunnel", "ok").success
+    sp, st = allocate(0.2, 0.6, 0.1)
+    assert abs(sp.thrusters[0].force_n) > 0.01 and not st.degraded
+    assert node.health.events["thruster_reconfigurations"] == 2

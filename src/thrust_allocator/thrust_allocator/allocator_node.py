@@ -36,6 +36,7 @@ from marine_common.ros.topics import ALLOCATION_STATUS, APPLIED_WRENCH, TAU, THR
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
+from marine_msgs.srv import SetThrusterState
 from thrust_allocator.allocator import SEARCHES, ThrustAllocator
 from thrust_allocator.capacity import CapacitySchedule
 from thrust_allocator.config import AllocatorConfig, build_allocator
@@ -138,6 +139,7 @@ class AllocatorNode(Node):
         self._status = AllocationStatus()
         self._status.header.frame_id = BODY_FRAME
         self._describe_capacity(self.vessel)
+        self.create_service(SetThrusterState, "~/set_thruster_state", self._on_set_state)
         self.get_logger().info(
             f"{len(self.allocator.combinations)} region combinations, solver {self.params['solver']}, "
             f"Q = {self.params['q_diag']}, beta = {self.params['beta']}"
@@ -174,6 +176,22 @@ class AllocatorNode(Node):
             f"({len(self.allocator.combinations)} region combinations)"
         )
 
+    def _on_set_state(
+        self, request: SetThrusterState.Request, response: SetThrusterState.Response
+    ) -> SetThrusterState.Response:
+        """~/set_thruster_state: failed, derated or ok from the next /tau on."""
+        try:
+            self.capacity.set_state(request.thruster, request.state, request.factor)
+        except ValueError as exc:
+            response.success, response.message = False, str(exc)
+            self.get_logger().warning(f"set_thruster_state refused: {exc}")
+        else:
+            detail = f" {request.factor:g}" if request.state == "derated" else ""
+            self._reconfigure(self.get_clock().now().nanoseconds / 1e9, f"{request.thruster} {request.state}{detail}")
+            response.success, response.message = True, f"{request.thruster} {request.state}{detail}"
+        response.thrusters_in_use = list(self._status.thrusters_in_use)
+        return response
+
     def _on_applied(self, msg: WrenchStamped) -> None:
         """Compare what the plant applied over a step with the pairs sent for it (fault detection)."""
         stamp = stamp_to_ns(msg.header.stamp)
@@ -188,7 +206,7 @@ class AllocatorNode(Node):
             return
         name = self.detector.observe(u, applied)
         if name is not None and name not in self.capacity.factors:
-            self.capacity.mark_failed(name)
+            self.capacity.set_state(name, "failed")
             self.health.event("detected_faults")
             self._reconfigure(
                 stamp / 1e9,

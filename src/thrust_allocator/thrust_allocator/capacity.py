@@ -57,9 +57,18 @@ class CapacitySchedule:
                 self.factors[event.thruster] = factor
         return due
 
-    def mark_failed(self, thruster: str) -> None:
-        """Take ``thruster`` out now (a detected fault), whatever the events say."""
-        self.factors[thruster] = 0.0
+    def set_state(self, thruster: str, state: str, factor: float = 0.0) -> None:
+        """Set ``thruster`` failed, derated by ``factor`` or ok now (a detected fault, a service
+        call), whatever the events say. Raises ValueError with the reason."""
+        if thruster not in self.base.thruster_names:
+            raise ValueError(f"unknown thruster {thruster!r} ({', '.join(self.base.thruster_names)})")
+        if state not in CAPACITY_ACTIONS:
+            raise ValueError(f"state must be one of {', '.join(CAPACITY_ACTIONS)}, got {state!r}")
+        value = _factor(TimedEvent(0.0, thruster, state, (factor,) if state == "derated" else ()))
+        if value == 1.0:
+            self.factors.pop(thruster, None)
+        else:
+            self.factors[thruster] = value
 
     @property
     def degraded(self) -> bool:
