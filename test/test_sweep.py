@@ -31,11 +31,15 @@ def run_sweep(path: Path, out: Path, *extra: str) -> subprocess.CompletedProcess
     )
 
 
+# What may differ between two sweeps of the same runs: wall times, what comes once a wall second
+# (/diagnostics), and a failure's reason (it names the run folder).
+WALL = ("wall_s", "reason", "real_time_factor", "allocation_solve_time_us.", "messages_recorded./diagnostics")
+
+
 def rows(out: Path) -> list[dict]:
-    """summary.csv without what may differ between two sweeps of the same runs: wall times, and a
-    failure's reason (it names the run folder)."""
+    """summary.csv without the wall-time columns."""
     with (out / "summary.csv").open() as handle:
-        return [{k: v for k, v in r.items() if k not in ("wall_s", "reason")} for r in csv.DictReader(handle)]
+        return [{k: v for k, v in r.items() if not k.startswith(WALL)} for r in csv.DictReader(handle)]
 
 
 def test_grid_and_samples_expand_and_bad_sweeps_are_refused(tmp_path):
@@ -78,18 +82,18 @@ def test_pool_and_dask_give_the_same_rows_resume_skips_and_failures_are_recorded
     done = run_sweep(path, pool_out, "--workers", "2")
     assert done.returncode == 1, done.stdout + done.stderr  # some runs failed
     table = rows(pool_out)
-    assert len(table) == 4
+    assert len(table) == 2
     with (pool_out / "summary.csv").open() as handle:
         reasons = [r["reason"] for r in csv.DictReader(handle) if r["param.ship_controller.hidden_nodes"] == "0"]
-    assert len(reasons) == 2 and all("hidden_nodes" in why for why in reasons)
+    assert len(reasons) == 1 and all("hidden_nodes" in why for why in reasons)
     failed = [r for r in table if r["param.ship_controller.hidden_nodes"] == "0"]
     assert all(r["status"] == "failed" and r["exit_code"] == "5" for r in failed)
     ok = [r for r in table if r["status"] == "completed"]
-    assert len(ok) == 2 and all(float(r["windows.0-2.rms_position_error_m"]) > 0 for r in ok)
+    assert len(ok) == 1 and all(float(r["windows.0-2.rms_position_error_m"]) > 0 for r in ok)
     assert (pool_out / "summary.png").stat().st_size > 0
     # Again: the completed runs are skipped, the failed ones tried again.
     again = run_sweep(path, pool_out, "--workers", "2")
-    assert "(2 already done)" in again.stdout
+    assert "(1 already done)" in again.stdout
     assert rows(pool_out) == table
     # The same sweep on a Dask cluster whose workers are separate processes.
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:

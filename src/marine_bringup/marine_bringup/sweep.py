@@ -72,11 +72,12 @@ def _check_param(name: Any, where: str) -> None:
     check_node_parameters(node, [param], where)
 
 
+_SAMPLE_FORMS = "expected one of {uniform: [lo, hi]}, {integers: [lo, hi]}, {choice: [...]}"
+
+
 def _draw(rng: np.random.Generator, spec: Any, where: str) -> Any:
     if not isinstance(spec, dict) or len(spec) != 1:
-        raise ScenarioError(
-            f"{where}: expected one of {{uniform: [lo, hi]}}, {{integers: [lo, hi]}}, {{choice: [...]}}"
-        )
+        raise ScenarioError(f"{where}: {_SAMPLE_FORMS}, got {spec!r}")
     ((kind, arg),) = spec.items()
     if kind == "choice" and isinstance(arg, list) and arg:
         return arg[int(rng.integers(len(arg)))]
@@ -85,7 +86,7 @@ def _draw(rng: np.random.Generator, spec: Any, where: str) -> Any:
         if kind == "uniform":
             return float(rng.uniform(float(lo), float(hi)))
         return int(rng.integers(int(lo), int(hi) + 1))
-    raise ScenarioError(f"{where}: bad sample {spec!r}")
+    raise ScenarioError(f"{where}: {_SAMPLE_FORMS}, got {spec!r}")
 
 
 def run_id(index: int, params: dict[str, Any]) -> str:
