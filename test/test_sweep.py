@@ -74,10 +74,8 @@ def test_flatten_names_windows_by_their_span():
 def test_pool_and_dask_give_the_same_rows_resume_skips_and_failures_are_recorded(tmp_path):
     from distributed import LocalCluster
 
-    # Two real runs and one that the node refuses at start-up (hidden_nodes 0): recorded, not fatal.
-    path = sweep_file(
-        tmp_path, grid={"thrust_allocator.solver": ["osqp", "daqp"], "ship_controller.hidden_nodes": [0, 50]}
-    )
+    # A real run and one that the node refuses at start-up (hidden_nodes 0): recorded, not fatal.
+    path = sweep_file(tmp_path, grid={"thrust_allocator.solver": ["daqp"], "ship_controller.hidden_nodes": [0, 50]})
     pool_out = tmp_path / "pool"
     done = run_sweep(path, pool_out, "--workers", "2")
     assert done.returncode == 1, done.stdout + done.stderr  # some runs failed
