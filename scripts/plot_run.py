@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Figures (the paper's Figs. 4-7, 10-13) and metrics.json from a run's bag.
 
-    scripts/plot_run.py BAG_DIR [--out DIR] [--reindex NEW_BAG_DIR]
+    scripts/plot_run.py BAG_DIR [--out DIR] [--reindex NEW_BAG_DIR] [--animate]
 
 BAG_DIR is a rosbag2 directory of the graph's topics. When it lies in a run
 folder of scripts/run_scenario.py, the folder's params/ supplies the
@@ -13,7 +13,9 @@ A damaged bag (a recorder killed by -9 or a full disk: no metadata.yaml, an
 MCAP file without its summary) is read as far as its records are complete;
 the output says how much was recovered. ``--reindex NEW_BAG_DIR`` also
 writes what was recovered as a new, closed bag (summary, index,
-metadata.yaml), as ``ros2 bag reindex`` does.
+metadata.yaml), as ``ros2 bag reindex`` does. ``--animate`` also writes
+DIR/plots/animation.gif: the hull moving along the reference, north up,
+with each thruster's force as an arrow (``marine_bringup/animation.py``).
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ def main() -> int:
     parser.add_argument("bag", type=Path)
     parser.add_argument("--out", type=Path, default=None, help="folder for plots/ and metrics.json")
     parser.add_argument("--reindex", type=Path, default=None, help="write the recovered bag here, closed")
+    parser.add_argument("--animate", action="store_true", help="also write plots/animation.gif")
     args = parser.parse_args()
     try:
         from marine_bringup.bag_recovery import BagError, reindex
@@ -65,6 +68,16 @@ def main() -> int:
             metrics["run"] = old["run"]
     (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
     written = write_figures(arrays, out / "plots", title=run_dir.name)
+    if args.animate:
+        if "eta" in arrays and "state_eta_d" in arrays:
+            from marine_bringup.animation import write_animation
+            from marine_bringup.report import effective_params
+            from marine_common.vessel import load_vessel_file
+
+            vessel = load_vessel_file(effective_params(run_dir, "marine_sim").get("vessel_file", ""))
+            written.append(write_animation(arrays, vessel.positions_m, out / "plots" / "animation.gif"))
+        else:
+            print("plot_run: no /odom and /controller_state in the bag: no animation", file=sys.stderr)
     print(summary_table(metrics))
     print(f"{len(written)} figures in {out / 'plots'}; metrics in {out / 'metrics.json'}")
     return 0
