@@ -120,21 +120,25 @@ def main() -> int:
     job = (str(ROOT), str(sweep.scenario), sweep.duration, str(runs_dir))
     if args.scheduler:
         from distributed import Client
-        from distributed import as_completed as dask_completed
+        from distributed import as_completed as completed
 
-        with Client(args.scheduler) as client:
-            futures = {client.submit(execute_run, *job, s, key=f"{sweep.name}-{s.run_id}", pure=False): s for s in todo}
-            for future in dask_completed(futures):
-                spec = futures[future]
-                outcomes[spec.run_id] = _outcome(future.result, spec)
-                progress.update(spec.run_id, outcomes[spec.run_id]["exit_code"] == 0)
+        engine = Client(args.scheduler)
+
+        def submit(spec):
+            return engine.submit(execute_run, *job, spec, key=f"{sweep.name}-{spec.run_id}", pure=False)
     else:
-        with ProcessPoolExecutor(max_workers=args.workers) as pool:
-            futures = {pool.submit(execute_run, *job, s): s for s in todo}
-            for future in as_completed(futures):
-                spec = futures[future]
-                outcomes[spec.run_id] = _outcome(future.result, spec)
-                progress.update(spec.run_id, outcomes[spec.run_id]["exit_code"] == 0)
+        completed = as_completed
+        engine = ProcessPoolExecutor(max_workers=args.workers)
+
+        def submit(spec):
+            return engine.submit(execute_run, *job, spec)
+
+    with engine:
+        futures = {submit(s): s for s in todo}
+        for future in completed(futures):
+            spec = futures[future]
+            outcomes[spec.run_id] = _outcome(future.result, spec)
+            progress.update(spec.run_id, outcomes[spec.run_id]["exit_code"] == 0)
     progress.close()
     rows = []
     for spec in sweep.runs:
