@@ -186,3 +186,42 @@ def test_the_six_thruster_vessel_runs_through_the_graph_with_the_controller_unch
     assert metrics["setpoint_region_violation_max_n"] <= 1e-6
     assert_counts_consistent(metrics)
     assert set(metrics["combination_usage"]) <= {str(n) for n in range(1, 17)}
+
+
+def test_visualization_markers_decode_from_the_bag_and_sit_on_the_vessel(lockstep_run):
+    # Decoded with the mcap library's own ROS 2 decoder (not rosbags): the hull every 0.1 s of sim
+    # time with its bow half a hull length ahead of the /odom position, one thrust arrow per thruster,
+    # and the controller's reference path once a second.
+    import math
+
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    from marine_common.drawing import HULL_LENGTH_M
+
+    (mcap_file,) = sorted((lockstep_run.out_dir / "bag").glob("*.mcap"))
+    hulls, arrows, paths, odom = {}, {}, [], {}
+    with open(mcap_file, "rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        for _, channel, _, msg in reader.iter_decoded_messages(topics=["/visualization", "/odom"]):
+            if channel.topic == "/odom":
+                p, q = msg.pose.pose.position, msg.pose.pose.orientation
+                odom[(msg.header.stamp.sec, msg.header.stamp.nanosec)] = (p.x, p.y, 2.0 * math.atan2(q.z, q.w))
+                continue
+            for m in msg.markers:
+                key = (m.header.stamp.sec, m.header.stamp.nanosec)
+                assert m.header.frame_id == "world_ned"
+                if m.ns == "hull":
+                    hulls[key] = m
+                elif m.ns == "thrust":
+                    arrows.setdefault(key, []).append(m)
+                elif m.ns == "reference":
+                    paths.append(m)
+    assert 390 <= len(hulls) <= 401  # 40 s at 10 Hz (and t = 0)
+    assert 39 <= len(paths) <= 41 and all(len(p.points) == 120 for p in paths)
+    assert all(len(a) == 3 for a in arrows.values())
+    for key, hull in list(hulls.items())[::50]:
+        x, y, psi = odom[key]
+        bow = hull.points[0]
+        assert bow.x == pytest.approx(x + 0.5 * HULL_LENGTH_M * math.cos(psi), abs=1e-9)
+        assert bow.y == pytest.approx(y + 0.5 * HULL_LENGTH_M * math.sin(psi), abs=1e-9)

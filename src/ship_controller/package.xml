@@ -8,6 +8,7 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>marine_common</exec_depend>
   <exec_depend>marine_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>

@@ -1,11 +1,9 @@
 """An animation of a run: the hull moving along the reference in the north-east plane, thrust arrows.
 
-North up, east right (NED seen from above). The hull is drawn at the
-vessel's length (Cybership II: 1.255 m, paper section 4.1) and a beam of a
-quarter of it, turned by the heading psi (clockwise from north). Each
-thruster's force is an arrow from its position (L_x, L_y) in the body frame
-FRD, both turned into the earth frame by psi; the time, the position error
-and the region combination are written in a corner.
+North up, east right (NED seen from above). Hull and arrows as
+``marine_common.drawing`` draws them (the same as the /visualization
+markers); the time, the position error and the region combination are
+written in a corner.
 """
 
 from __future__ import annotations
@@ -16,26 +14,7 @@ from typing import Any
 
 import numpy as np
 
-# Cybership II, paper section 4.1 (m).
-HULL_LENGTH_M = 1.255
-# Metres of arrow per newton of thrust.
-ARROW_M_PER_N = 0.15
-
-
-def hull_outline(length_m: float) -> np.ndarray:
-    """A ship-shaped outline (k, 2) in the body frame [x forward, y starboard] (m), bow at +x."""
-    half, beam = length_m / 2.0, length_m / 8.0
-    return np.array(
-        [[half, 0.0], [0.25 * half, beam], [-half, beam], [-half, -beam], [0.25 * half, -beam], [half, 0.0]]
-    )
-
-
-def body_to_plot(points: np.ndarray, eta: np.ndarray) -> np.ndarray:
-    """Body-frame points (k, 2) [x fwd, y stbd] -> plot coordinates (k, 2) [east, north] (m) at pose eta."""
-    c, s = math.cos(eta[2]), math.sin(eta[2])
-    north = eta[0] + c * points[:, 0] - s * points[:, 1]
-    east = eta[1] + s * points[:, 0] + c * points[:, 1]
-    return np.column_stack([east, north])
+from marine_common.drawing import HULL_LENGTH_M, hull_outline, thrust_arrows, to_earth
 
 
 def _at(times: np.ndarray, t: float) -> int:
@@ -73,7 +52,7 @@ def write_animation(a: dict[str, Any], positions_m: np.ndarray, path: Path, fram
     ax.set_ylabel("north [m]")
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right", fontsize=8)
-    outline = hull_outline(HULL_LENGTH_M)
+    outline = hull_outline()
     times = np.linspace(float(t_odom[0]), float(t_odom[-1]), frames)
     error_t = a.get("state_t")
 
@@ -81,8 +60,8 @@ def write_animation(a: dict[str, Any], positions_m: np.ndarray, path: Path, fram
         t = times[k]
         i = _at(t_odom, t)
         pose = eta[i]
-        xy = body_to_plot(outline, pose)
-        hull.set_data(xy[:, 0], xy[:, 1])
+        ne = to_earth(outline, pose)
+        hull.set_data(ne[:, 1], ne[:, 0])
         trail.set_data(eta[: i + 1, 1], eta[: i + 1, 0])
         text = f"t = {t:6.1f} s"
         if error_t is not None and "state_eta_error" in a:
@@ -93,12 +72,10 @@ def write_animation(a: dict[str, Any], positions_m: np.ndarray, path: Path, fram
         label.set_text(text)
         if "setpoint_t" in a:
             j = _at(a["setpoint_t"], t)
-            for arrow, name, at in zip(arrows, names, positions_m, strict=True):
-                u = a[f"thruster_{name}"]["u"][j]
-                base = body_to_plot(np.array([at]), pose)[0]
-                tip = body_to_plot(np.array([at + ARROW_M_PER_N * u]), pose)[0]
-                arrow.set_position(tuple(base))
-                arrow.xy = tuple(tip)
+            forces = np.array([a[f"thruster_{name}"]["u"][j] for name in names])
+            for arrow, (start, end) in zip(arrows, thrust_arrows(positions_m, forces, pose), strict=True):
+                arrow.set_position((start[1], start[0]))  # plot axes: east right, north up
+                arrow.xy = (end[1], end[0])
         return [hull, trail, label, *arrows]
 
     animation = FuncAnimation(fig, draw, frames=frames, blit=False)

@@ -21,12 +21,15 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_srvs.srv import Trigger
+from visualization_msgs.msg import Marker, MarkerArray
 
 from marine_common.configs import as_parameters, from_mapping
+from marine_common.drawing import hull_outline, thrust_arrows, to_earth
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_odometry, fill_wrench, set_stamp, stamp_to_ns
 from marine_common.ros.health import NodeHealth
+from marine_common.ros.markers import marker
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
@@ -41,7 +44,7 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import NodeFatalError, main_exit
-from marine_common.ros.topics import APPLIED_WRENCH, CLOCK, ODOM, THRUSTER_SETPOINTS
+from marine_common.ros.topics import APPLIED_WRENCH, CLOCK, ODOM, THRUSTER_SETPOINTS, VISUALIZATION
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import ThrusterSetpoints
 from marine_sim.config import SimConfig, build_plant
@@ -52,6 +55,7 @@ from marine_sim.plant import PlantDivergedError
 from marine_sim.stepping import CommandFreshness, LockstepGate, Wait
 
 _D = as_parameters(SimConfig())  # the defaults, once (lists for vectors)
+HULL_RGBA, THRUST_RGBA = (0.1, 0.4, 0.8, 1.0), (0.9, 0.2, 0.1, 1.0)
 SPECS = [
     ParamSpec(
         "vessel_file", _D["vessel_file"], "Vessel description YAML; empty: marine_common's Cybership II", text(), True
@@ -133,6 +137,12 @@ SPECS = [
     ),
     ParamSpec("current_seed", _D["current_seed"], "gauss_markov: random seed", integer(0), True),
     ParamSpec(
+        "visualization_period",
+        _D["visualization_period"],
+        "Sim seconds between /visualization markers (hull, thrust arrows); 0: none",
+        non_negative(),
+    ),
+    ParamSpec(
         "fault_events",
         _D["fault_events"],
         "Thruster faults 'T THRUSTER FAULT [ARGS]' separated by ';': stuck_zero, stuck_at FORCE_N ANGLE_DEG, "
@@ -165,6 +175,8 @@ class SimNode(Node):
         self._clock_pub = self.health.publisher(CLOCK)
         self._odom_pub = self.health.publisher(ODOM)
         self._wrench_pub = self.health.publisher(APPLIED_WRENCH)
+        self._markers_pub = self.health.publisher(VISUALIZATION)
+        self._positions = self.vessel.positions_m
         subscribe_decoded(
             self, THRUSTER_SETPOINTS, self._on_setpoints, lambda why: self.health.reject("setpoints", why)
         )
@@ -313,6 +325,16 @@ class SimNode(Node):
         self._clock_pub.publish(self._clock_msg)
         fill_odometry(self._odom, t_ns, self.plant.eta, self.plant.nu)
         self._odom_pub.publish(self._odom)
+        every = round(self.params["visualization_period"] / self.plant.dt)
+        if every > 0 and self.plant.step_index % every == 0:
+            self._publish_markers(t_ns)
+
+    def _publish_markers(self, t_ns: int) -> None:
+        eta = self.plant.eta
+        markers = [marker("hull", 0, Marker.LINE_STRIP, to_earth(hull_outline(), eta), t_ns, HULL_RGBA, 0.02)]
+        for i, arrow in enumerate(thrust_arrows(self._positions, self.plant.thrusters.actual, eta)):
+            markers.append(marker("thrust", i, Marker.ARROW, arrow, t_ns, THRUST_RGBA, 0.02))
+        self._markers_pub.publish(MarkerArray(markers=markers))
 
     def _arm(self) -> None:
         """Lockstep: start the bounded wait for the answer; real time: start the step timer."""

@@ -29,3 +29,5 @@
     pid_ki: [1.0, 1.0, 0.3]
     pid_kd: [30.0, 30.0, 5.0]
     allocation_wait_timeout: 0.5  # wall s
+    visualization_period: 1.0     # sim s between /visualization reference-path markers; 0: none
+    visualization_horizon: 60.0   # sim s of reference path ahead drawn

@@ -74,6 +74,8 @@ class ControllerConfig:
     pid_ki: tuple[float, float, float] = (1.0, 1.0, 0.3)
     pid_kd: tuple[float, float, float] = (30.0, 30.0, 5.0)
     allocation_wait_timeout: float = 0.5  # wall s
+    visualization_period: float = 1.0  # sim s between /visualization reference-path markers; 0: none
+    visualization_horizon: float = 60.0  # sim s of reference path ahead drawn
 
 
 DEFAULT_PARAMETERS: dict[str, Any] = as_parameters(ControllerConfig())
@@ -159,6 +161,11 @@ class ShipController:
     def replace_parts(self, law: RbfnnBackstepping | NonlinearPid, reference: Reference) -> None:
         """Swap the law and the reference (a run-time reconfiguration); the step timing carries on."""
         self.law, self.reference = law, reference
+
+    def path_ahead(self, t: float, horizon_s: float, points: int = 120) -> np.ndarray:
+        """The reference poses eta_d (points, 3) [m, m, rad] from t over ``horizon_s`` seconds (after the
+        first step: a station-keeping reference starts there)."""
+        return np.array([self.reference.sample(t + k * horizon_s / (points - 1)).eta for k in range(points)])
 
     def step(self, t: float, eta: np.ndarray, nu: np.ndarray, limit_shortfall: np.ndarray | None) -> ControllerStep:
         """One step at sim time t (s) with eta (NED), nu (body); t must not go backwards.

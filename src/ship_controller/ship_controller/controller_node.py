@@ -19,11 +19,13 @@ from geometry_msgs.msg import Wrench
 from nav_msgs.msg import Odometry
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from visualization_msgs.msg import Marker, MarkerArray
 
 from marine_common.frames import WORLD_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, odometry_to_state, set_stamp, stamp_to_ns, wrench_to_array
 from marine_common.ros.health import NodeHealth
+from marine_common.ros.markers import marker
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
@@ -36,7 +38,7 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit, on_sim_time
-from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU
+from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU, VISUALIZATION
 from marine_msgs.msg import AllocationStatus, ControllerState
 from ship_controller.allocation_sync import AllocationSync, Measurement
 from ship_controller.controller import DEFAULT_PARAMETERS as DEFAULTS
@@ -54,6 +56,7 @@ from ship_controller.controller import (
 )
 
 _pos = vector(3, positive())
+REFERENCE_RGBA = (0.2, 0.2, 0.2, 0.8)
 SPECS = [
     ParamSpec("law", DEFAULTS["law"], "rbfnn (paper) or pid (baseline)", one_of(*LAWS)),
     ParamSpec("reference", DEFAULTS["reference"], "ellipse, station_keeping or waypoints", one_of(*REFERENCES)),
@@ -111,6 +114,15 @@ SPECS = [
     ParamSpec("force_limits", DEFAULTS["force_limits"], "Attainable-force box [X, Y, N] (N, N, Nm)", _pos),
     ParamSpec("pid_kp", DEFAULTS["pid_kp"], "PID proportional gains, body frame", vector(3, non_negative())),
     ParamSpec("pid_ki", DEFAULTS["pid_ki"], "PID integral gains, body frame", vector(3, non_negative())),
+    ParamSpec(
+        "visualization_period",
+        DEFAULTS["visualization_period"],
+        "Sim seconds between /visualization markers of the reference path; 0: none",
+        non_negative(),
+    ),
+    ParamSpec(
+        "visualization_horizon", DEFAULTS["visualization_horizon"], "Sim seconds of reference path drawn", positive()
+    ),
     ParamSpec("pid_kd", DEFAULTS["pid_kd"], "PID derivative gains, body frame", vector(3, non_negative())),
     ParamSpec(
         "allocation_wait_timeout",
@@ -133,6 +145,8 @@ class ControllerNode(Node):
         self.health = NodeHealth(self)
         self._tau_pub = self.health.publisher(TAU)
         self._state_pub = self.health.publisher(CONTROLLER_STATE)
+        self._markers_pub = self.health.publisher(VISUALIZATION)
+        self._next_markers_ns = 0
         # Status first: when both are ready at once, the status is taken first.
         subscribe_decoded(
             self, ALLOCATION_STATUS, self._on_status, lambda why: self.health.reject("allocation_status", why)
@@ -259,6 +273,12 @@ class ControllerNode(Node):
         s.weight_norm = out.weight_norm
         s.rejected_inputs = self.health.rejected_total
         self._state_pub.publish(s)
+        period = self.params["visualization_period"]
+        if period > 0.0 and stamp >= self._next_markers_ns:
+            self._next_markers_ns = stamp + round(period * 1e9)
+            path = self.controller.path_ahead(stamp / 1e9, self.params["visualization_horizon"])
+            ref = marker("reference", 0, Marker.LINE_STRIP, path[:, :2], stamp, REFERENCE_RGBA, 0.01)
+            self._markers_pub.publish(MarkerArray(markers=[ref]))
 
     def on_shutdown(self) -> None:
         self.health.finish()

@@ -45,6 +45,8 @@ CONTROLLER_STATE = Topic("/controller_state", "marine_msgs/msg/ControllerState",
 ALLOCATION_STATUS = Topic("/allocation_status", "marine_msgs/msg/AllocationStatus", (ALLOCATOR,), (CONTROLLER,))
 THRUSTER_SETPOINTS = Topic("/thruster_setpoints", "marine_msgs/msg/ThrusterSetpoints", (ALLOCATOR,), (SIM,))
 DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", GRAPH_NODES, (), per_step=False)
+# Hull and thrust arrows (marine_sim), the reference path (ship_controller), every visualization_period.
+VISUALIZATION = Topic("/visualization", "visualization_msgs/msg/MarkerArray", (SIM, CONTROLLER), (), per_step=False)
 
 TOPICS: tuple[Topic, ...] = (
     CLOCK,
@@ -55,6 +57,7 @@ TOPICS: tuple[Topic, ...] = (
     ALLOCATION_STATUS,
     THRUSTER_SETPOINTS,
     DIAGNOSTICS,
+    VISUALIZATION,
 )
 BY_NAME = {t.name: t for t in TOPICS}
 LOOP_TOPICS = tuple(t.name for t in TOPICS if t.per_step)
