@@ -189,7 +189,7 @@ def test_the_six_thruster_vessel_runs_through_the_graph_with_the_controller_unch
 
 
 def test_visualization_markers_decode_from_the_bag_and_sit_on_the_vessel(lockstep_run):
-    # Decoded with the mcap library's own ROS 2 decoder (not rosbags): the hull every 0.1 s of sim
+    # Decoded with the mcap library's own ROS 2 decoder (not rosbags): the hull every 0.5 s of sim
     # time with its bow half a hull length ahead of the /odom position, one thrust arrow per thruster,
     # and the controller's reference path once a second.
     import math
@@ -217,10 +217,10 @@ def test_visualization_markers_decode_from_the_bag_and_sit_on_the_vessel(lockste
                     arrows.setdefault(key, []).append(m)
                 elif m.ns == "reference":
                     paths.append(m)
-    assert 390 <= len(hulls) <= 401  # 40 s at 10 Hz (and t = 0)
+    assert 79 <= len(hulls) <= 81  # 40 s at 2 Hz (and t = 0)
     assert 39 <= len(paths) <= 41 and all(len(p.points) == 120 for p in paths)
     assert all(len(a) == 3 for a in arrows.values())
-    for key, hull in list(hulls.items())[::50]:
+    for key, hull in list(hulls.items())[::10]:
         x, y, psi = odom[key]
         bow = hull.points[0]
         assert bow.x == pytest.approx(x + 0.5 * HULL_LENGTH_M * math.cos(psi), abs=1e-9)

@@ -24,5 +24,5 @@
     current_direction_sigma: 0.0  # rad (gauss_markov)
     current_time_constant: 300.0  # s (gauss_markov)
     current_seed: 0               # (gauss_markov)
-    visualization_period: 0.1     # sim s between /visualization markers; 0: none
+    visualization_period: 0.5     # sim s between /visualization markers; 0: none
     fault_events: ""              # "T THRUSTER FAULT [ARGS]; ..." (stuck_zero | stuck_at F_N ANGLE_DEG | reduced FACTOR | recover)

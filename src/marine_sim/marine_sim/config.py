@@ -44,7 +44,7 @@ class SimConfig:
     current_direction_sigma: float = 0.0  # rad, gauss_markov: that of the direction
     current_time_constant: float = 300.0  # s, gauss_markov: correlation time of both
     current_seed: int = 0  # gauss_markov: random generator seed
-    visualization_period: float = 0.1  # sim s between /visualization markers (hull, thrust); 0: none
+    visualization_period: float = 0.5  # sim s between /visualization markers (hull, thrust); 0: none
     fault_events: str = ""  # "T THRUSTER FAULT [ARGS]; ..." (faults.py); empty: none
 
 
