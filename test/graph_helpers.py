@@ -34,16 +34,18 @@ def read_with_rosbags(bag: Path) -> dict[str, list]:
     return read_bag(bag)
 
 
-def kill_at(child: str, t_s: float):
+def kill_at(child: str, t_s: float, heard_on: str | None = None):
     """(an on_progress callback that SIGKILLs the run's process ``child`` once sim time reaches t_s,
-    the list that records the sim time it did so)."""
+    and, with ``heard_on``, once the recorder has a message on that topic (a node starved of CPU on a
+    loaded machine may not have answered yet); the list that records the sim time it did so)."""
     import os
     import signal
 
     killed: list[float] = []
 
     def on_progress(orch, progress) -> None:
-        if not killed and (progress.get("t") or 0.0) >= t_s:
+        heard = heard_on is None or (progress.get("counts") or {}).get(heard_on, 0) > 0
+        if not killed and heard and (progress.get("t") or 0.0) >= t_s:
             os.kill(orch.children[child].proc.pid, signal.SIGKILL)
             killed.append(progress["t"])
 

@@ -28,7 +28,8 @@ def _stamp(m) -> float:
 
 @pytest.mark.parametrize("victim", ["ship_controller", "thrust_allocator"])
 def test_kill_9_of_a_node_mid_run(tmp_path, victim):
-    kill_at_3s, killed = kill_at(victim, 3.0)
+    output = {"ship_controller": "/tau", "thrust_allocator": "/thruster_setpoints"}[victim]
+    kill_at_3s, killed = kill_at(victim, 3.0, heard_on=output)
     result = run_scenario(
         RunOptions(
             scenario(tmp_path, duration=30.0, nodes=FAST_FALLBACK),
