@@ -68,6 +68,13 @@ class AllocationResult:
     qp_solves: int = 0  # QPs solved this step
 
 
+def _stacked_rows(regions) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(A, b, starts) of every piece's half-planes A u <= b stacked, and where each piece's rows start."""
+    blocks = [r.inequalities() for r in regions]
+    starts = np.cumsum([0] + [a.shape[0] for a, _ in blocks[:-1]])
+    return np.vstack([a for a, _ in blocks]), np.concatenate([b for _, b in blocks]), starts
+
+
 class ThrustAllocator:
     """Allocates a body-frame tau = [X, Y, N] to the vessel's thrusters."""
 
@@ -99,7 +106,12 @@ class ThrustAllocator:
         self._settings = settings
         self._relaxed: dict[int, object] = {}  # combination number -> solver of its relaxed form, made when needed
         self._piece_counts = tuple(len(t.regions) for t in vessel.thrusters)
-        self._hulls = tuple(convex_hull(t.regions) for t in vessel.thrusters)
+        # Branch and bound only: each thruster's hull (scipy's Qhull, imported then) and every piece's
+        # half-planes stacked (eqs. (32), (37)), one product per landing test. Enumeration needs neither,
+        # and the allocator is rebuilt on every reconfiguration.
+        bnb = search == "branch_and_bound"
+        self._hulls = tuple(convex_hull(t.regions) for t in vessel.thrusters) if bnb else ()
+        self._piece_rows = [_stacked_rows(t.regions) for t in vessel.thrusters] if bnb else []
         # Search node (pieces, HULL for a relaxed thruster) -> its QP solver; every combination's at once.
         self._nodes: dict[tuple[int, ...], object] = (
             {}
@@ -111,12 +123,6 @@ class ThrustAllocator:
         )
         self._all_pieces = [c.pieces for c in self.combinations]
         self._pieces_of = {c.number: c.pieces for c in self.combinations}
-        # Every piece's half-planes of a thruster stacked (eqs. (32), (37)): one product per landing test.
-        self._piece_rows = []
-        for t in vessel.thrusters:
-            blocks = [r.inequalities() for r in t.regions]
-            starts = np.cumsum([0] + [a.shape[0] for a, _ in blocks[:-1]])
-            self._piece_rows.append((np.vstack([a for a, _ in blocks]), np.concatenate([b for _, b in blocks]), starts))
         self._by_pieces = {c.pieces: c.number for c in self.combinations}
         h = len(vessel.thrusters)
         self._previous: tuple[np.ndarray, tuple[int, ...]] | None = None
