@@ -16,10 +16,10 @@ _DOF_LABELS = ("X (surge) [N]", "Y (sway) [N]", "N (yaw) [Nm]")
 
 def _save(fig, path: Path, marks: Any = ()) -> Path:
     """Save and close ``fig``; ``marks``: times (s) of thruster faults, drawn on every time axis."""
-    for ax in fig.axes if len(marks) else ():
-        for t in marks:
-            ax.axvline(t, color="C3", ls=":", lw=1.2)
     if len(marks):
+        for ax in fig.axes:
+            for t in marks:
+                ax.axvline(t, color="C3", ls=":", lw=1.2)
         fig.axes[0].annotate(
             "thruster fault",
             (marks[0], 1.0),

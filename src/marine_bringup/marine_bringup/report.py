@@ -73,13 +73,12 @@ def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -
 QUICK_TOPICS = ("/controller_state", "/diagnostics")
 
 
-def plant_faults(sim_params: dict[str, Any]) -> list[tuple[float, str]]:
+def plant_faults(sim_params: dict[str, Any], vessel: Vessel) -> list[tuple[float, str]]:
     """(sim time s, thruster) of each fault of the plant's thrusters (not a recovery), in time order."""
-    from marine_common.timed_events import parse_event
+    from marine_common.timed_events import parse_events
     from marine_sim.faults import FAULT_ACTIONS
 
-    text = sim_params.get("fault_events", "") or ""
-    events = [parse_event(part, FAULT_ACTIONS) for part in text.split(";") if part.strip()]
+    events = parse_events(sim_params.get("fault_events", "") or "", FAULT_ACTIONS, vessel.thruster_names)
     return sorted((e.t_s, e.thruster) for e in events if e.action != "recover")
 
 
@@ -112,7 +111,7 @@ def compute_metrics(
     if "state_t" in arrays:
         t, position, heading = m.tracking_errors(arrays)
         out["windows"] = m.window_metrics(t, position, heading)
-        faults = plant_faults(sim_params)
+        faults = plant_faults(sim_params, vessel)
         arrays["fault_t"] = sorted({ft for ft, _ in faults})
         out["fault_windows"] = []
         for ft, thruster in faults:
@@ -179,16 +178,12 @@ def summary_table(metrics: dict[str, Any]) -> str:
                     f"{label} RMS {w['rms_position_error_m'] * 1e3:.1f} / max {w['max_position_error_m'] * 1e3:.1f} mm"
                 )
         verdict = {True: "holds", False: "does not hold", None: "hold not known"}[fault["holds"]]
-        out_after = fault.get("taken_out_after_s")
-        taken = (
-            ""
-            if "taken_out_after_s" not in fault
-            else (
-                "; the allocator never stopped using it"
-                if out_after is None
-                else f"; out of the QPs after {out_after:.2f} s"
+        taken = ""
+        if "taken_out_after_s" in fault:
+            after = fault["taken_out_after_s"]
+            taken = (
+                "; the allocator never stopped using it" if after is None else f"; out of the QPs after {after:.2f} s"
             )
-        )
         lines.append(
             f"{fault.get('thruster', 'thruster')} fault at t = {fault['t_fault_s']:g} s: {'; '.join(parts)}; {verdict}"
             + taken

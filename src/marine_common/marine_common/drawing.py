@@ -6,9 +6,9 @@ a quarter of it in beam, whatever the vessel file (it holds no hull shape).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
+
+from marine_common.frames import rotation
 
 HULL_LENGTH_M = 1.255  # Cybership II, paper section 4.1
 ARROW_M_PER_N = 0.15  # metres of arrow per newton of thrust
@@ -25,9 +25,7 @@ def hull_outline(length_m: float = HULL_LENGTH_M) -> np.ndarray:
 def to_earth(points_body: np.ndarray, eta: np.ndarray) -> np.ndarray:
     """Body-frame points (k, 2) [x fwd, y stbd] (m) -> earth-frame points (k, 2) [north, east] (m) at
     the pose eta = [x, y, psi] (eq. (5): a rotation by psi, then the position)."""
-    c, s = math.cos(float(eta[2])), math.sin(float(eta[2]))
-    p = np.asarray(points_body, dtype=float)
-    return np.column_stack([eta[0] + c * p[:, 0] - s * p[:, 1], eta[1] + s * p[:, 0] + c * p[:, 1]])
+    return np.asarray(eta[:2], dtype=float) + np.asarray(points_body, dtype=float) @ rotation(float(eta[2]))[:2, :2].T
 
 
 def thrust_arrows(positions_m: np.ndarray, forces_n: np.ndarray, eta: np.ndarray) -> np.ndarray:

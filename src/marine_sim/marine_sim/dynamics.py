@@ -24,6 +24,7 @@ import math
 
 import numpy as np
 
+from marine_common.frames import earth_to_body
 from marine_common.vessel import RigidBody
 
 
@@ -108,10 +109,8 @@ class HullModel:
         so that eq. (3) in a current reads M nu_dot + C(nu) nu + D(nu) nu + Delta + Delta_c = tau:
         what the controller's network must take up beside Delta. For analysis and tests only.
         """
-        c, s = math.cos(psi), math.sin(psi)
-        cn, ce = current_ned
         nu = np.asarray(nu, dtype=float)
-        nu_r = nu - np.array([c * cn + s * ce, c * ce - s * cn, 0.0])
+        nu_r = nu - earth_to_body(psi, (current_ned[0], current_ned[1], 0.0))
         return (self.coriolis(nu_r) + self.damping(nu_r)) @ nu_r - (self.coriolis(nu) + self.damping(nu)) @ nu
 
     def kinetic_energy(self, nu: np.ndarray) -> float:

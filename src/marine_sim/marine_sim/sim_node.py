@@ -177,6 +177,7 @@ class SimNode(Node):
         self._wrench_pub = self.health.publisher(APPLIED_WRENCH)
         self._markers_pub = self.health.publisher(VISUALIZATION)
         self._positions = self.vessel.positions_m
+        self._hull = hull_outline()
         subscribe_decoded(
             self, THRUSTER_SETPOINTS, self._on_setpoints, lambda why: self.health.reject("setpoints", why)
         )
@@ -331,7 +332,7 @@ class SimNode(Node):
 
     def _publish_markers(self, t_ns: int) -> None:
         eta = self.plant.eta
-        markers = [marker("hull", 0, Marker.LINE_STRIP, to_earth(hull_outline(), eta), t_ns, HULL_RGBA, 0.02)]
+        markers = [marker("hull", 0, Marker.LINE_STRIP, to_earth(self._hull, eta), t_ns, HULL_RGBA, 0.02)]
         for i, arrow in enumerate(thrust_arrows(self._positions, self.plant.thrusters.actual, eta)):
             markers.append(marker("thrust", i, Marker.ARROW, arrow, t_ns, THRUST_RGBA, 0.02))
         self._markers_pub.publish(MarkerArray(markers=markers))

@@ -146,10 +146,11 @@ class AllocatorNode(Node):
         )
 
     def _on_params(self, p: dict[str, Any]) -> None:
-        # Each raises ValueError with a reason: the update is refused.
+        # Each raises ValueError with a reason: the update is refused, with nothing changed.
+        allocator = _allocator(self.capacity.vessel(), p)
         if p["thruster_events"] != self.params["thruster_events"]:
             self.capacity.replace(p["thruster_events"])
-        self.allocator = _allocator(self.capacity.vessel(), p)
+        self.allocator = allocator
         self.get_logger().info(f"allocator rebuilt: solver {p['solver']}, Q = {p['q_diag']}, beta = {p['beta']}")
 
     def _describe_capacity(self, vessel) -> None:

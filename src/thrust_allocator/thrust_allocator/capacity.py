@@ -50,12 +50,15 @@ class CapacitySchedule:
         """Take the events due at ``t_s`` (s) into the factors; returns them (empty: nothing changed)."""
         due = self._schedule.due(t_s)
         for event in due:
-            factor = _factor(event)
-            if factor == 1.0:
-                self.factors.pop(event.thruster, None)
-            else:
-                self.factors[event.thruster] = factor
+            self._take(event)
         return due
+
+    def _take(self, event: TimedEvent) -> None:
+        factor = _factor(event)
+        if factor == 1.0:
+            self.factors.pop(event.thruster, None)
+        else:
+            self.factors[event.thruster] = factor
 
     def set_state(self, thruster: str, state: str, factor: float = 0.0) -> None:
         """Set ``thruster`` failed, derated by ``factor`` or ok now (a detected fault, a service
@@ -64,11 +67,7 @@ class CapacitySchedule:
             raise ValueError(f"unknown thruster {thruster!r} ({', '.join(self.base.thruster_names)})")
         if state not in CAPACITY_ACTIONS:
             raise ValueError(f"state must be one of {', '.join(CAPACITY_ACTIONS)}, got {state!r}")
-        value = _factor(TimedEvent(0.0, thruster, state, (factor,) if state == "derated" else ()))
-        if value == 1.0:
-            self.factors.pop(thruster, None)
-        else:
-            self.factors[thruster] = value
+        self._take(TimedEvent(0.0, thruster, state, (factor,) if state == "derated" else ()))
 
     @property
     def degraded(self) -> bool:
