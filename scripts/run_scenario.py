@@ -4,7 +4,7 @@
     scripts/run_scenario.py SCENARIO.yaml [--out DIR] [--mode lockstep|realtime]
                             [--runtime composed|processes] [--executor events|single_threaded]
                             [--duration S] [--domain-id N] [--no-plots]
-                            [--set NODE.PARAM=VALUE ...]
+                            [--set NODE.PARAM=VALUE ...] [--prefix PROCESS=COMMAND ...]
 
 Needs the workspace environment (source scripts/env.sh). The run folder
 (default runs/<scenario>-<timestamp>/) holds bag/ (rosbag2, MCAP),
@@ -19,12 +19,16 @@ metrics.json hold the part that ran; make the figures with scripts/plot_run.py).
 process on one executor; ``processes`` gives each its own process.
 ``--set ship_controller.anti_windup=false`` sets one node parameter over the
 scenario's (VALUE is read as YAML: 1.5, true, [1, 2, 3]); repeat for more.
+``--prefix marine_sim='ip netns exec hostA'`` starts that process with the
+command before it, as a launch file's ``prefix`` (a debugger, a network
+namespace); README, "Across hosts".
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import sys
 from pathlib import Path
 
@@ -41,7 +45,21 @@ def main() -> int:
     parser.add_argument("--no-localhost-only", action="store_true", help="discover beyond this machine")
     parser.add_argument("--no-plots", action="store_true")
     parser.add_argument("--set", action="append", default=[], metavar="NODE.PARAM=VALUE", help="set a parameter")
+    parser.add_argument(
+        "--prefix",
+        action="append",
+        default=[],
+        metavar="PROCESS=COMMAND",
+        help="start PROCESS (marine_sim, ship_controller, thrust_allocator, recorder; graph when composed) "
+        "with COMMAND before it, e.g. 'marine_sim=ip netns exec hostA'",
+    )
     args = parser.parse_args()
+    prefixes = {}
+    for entry in args.prefix:
+        process, sep, command = entry.partition("=")
+        if not sep or not process or not shlex.split(command):
+            parser.error(f"--prefix {entry!r}: give PROCESS=COMMAND")
+        prefixes[process] = shlex.split(command)
     try:
         from marine_bringup.orchestrator import RunOptions, run_scenario
         from marine_bringup.report import summary_table
@@ -66,6 +84,7 @@ def main() -> int:
                 localhost_only=not args.no_localhost_only,
                 plots=not args.no_plots,
                 overrides=overrides,
+                prefixes=prefixes,
             )
         )
     except (ScenarioError, RuntimeError, ValueError) as exc:

@@ -66,6 +66,26 @@ def raw_messages(bag: Path, topics) -> dict[str, list[bytes]]:
     return out
 
 
+def loop_messages(bag: Path) -> dict[str, list[bytes]]:
+    """Every control-loop message of a bag as published (CDR), for byte-for-byte comparison of two
+    lockstep runs; /allocation_status with its wall-clock solve time cleared, the one field that
+    may differ."""
+    from marine_bringup.bag import LOOP_TOPICS
+    from marine_common.ros.cdr import typestore
+
+    store = typestore()
+    kind = "marine_msgs/msg/AllocationStatus"
+
+    def without_wall_time(data: bytes) -> bytes:
+        msg = store.deserialize_cdr(data, kind)
+        msg.solve_time_us = 0.0
+        return bytes(store.serialize_cdr(msg, kind))
+
+    raw = raw_messages(bag, LOOP_TOPICS)
+    raw["/allocation_status"] = [without_wall_time(x) for x in raw["/allocation_status"]]
+    return raw
+
+
 def mcap_summary(bag: Path) -> dict[str, int]:
     """Per-topic message counts from the MCAP summary, and every message decoded by the mcap
     library's own ROS 2 decoder (independent of rosbags)."""

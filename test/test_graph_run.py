@@ -7,7 +7,14 @@ import json
 import numpy as np
 import pytest
 
-from graph_helpers import ROOT, assert_counts_consistent, mcap_summary, raw_messages, read_with_rosbags, scenario
+from graph_helpers import (
+    ROOT,
+    assert_counts_consistent,
+    loop_messages,
+    mcap_summary,
+    read_with_rosbags,
+    scenario,
+)
 from marine_bringup.bag import LOOP_TOPICS, TOPICS
 from marine_bringup.orchestrator import RunOptions, run_scenario
 
@@ -114,23 +121,9 @@ def test_composed_and_processes_runs_are_bit_identical(tmp_path, lockstep_run):
 
     assert poses(lockstep_run) == poses(again)
 
-    # Every message of the loop, byte for byte; the allocator's status carries its wall-clock
-    # solve time, the one field that may differ, so it is compared with that field cleared.
-    from marine_common.ros.cdr import typestore
-
-    store = typestore()
-
-    def without_wall_time(data: bytes) -> bytes:
-        msg = store.deserialize_cdr(data, "marine_msgs/msg/AllocationStatus")
-        msg.solve_time_us = 0.0
-        return bytes(store.serialize_cdr(msg, "marine_msgs/msg/AllocationStatus"))
-
-    first_raw, second_raw = (raw_messages(run.out_dir / "bag", LOOP_TOPICS) for run in (lockstep_run, again))
+    first, second = (loop_messages(run.out_dir / "bag") for run in (lockstep_run, again))
     for topic in LOOP_TOPICS:
-        a, b = first_raw[topic], second_raw[topic]
-        if topic == "/allocation_status":
-            a, b = [without_wall_time(x) for x in a], [without_wall_time(x) for x in b]
-        assert a == b, topic
+        assert first[topic] == second[topic], topic
 
 
 def test_realtime_mode_keeps_pace_and_converges(tmp_path):

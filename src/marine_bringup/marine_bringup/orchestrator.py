@@ -58,6 +58,7 @@ class RunOptions:
     runtime: str = DEFAULT_RUNTIME  # composed or processes
     executor: str = "events"  # events or single_threaded
     overrides: dict[str, dict[str, Any]] = field(default_factory=dict)  # node -> extra parameters
+    prefixes: dict[str, list[str]] = field(default_factory=dict)  # process -> argv before its command
     startup_timeout: float = 60.0  # wall s
     stall_timeout: float = 20.0  # wall s without sim-time progress
     fault_grace: float = 1.5  # wall s of recording after a node died (the plant's fallback)
@@ -82,6 +83,12 @@ class Orchestrator:
         self.options = options
         if options.runtime not in processes.RUNTIMES:
             raise ValueError(f"runtime must be one of {', '.join(processes.RUNTIMES)}, got {options.runtime!r}")
+        unknown = set(options.prefixes) - set(processes.process_names(options.runtime))
+        if unknown:
+            raise ValueError(
+                f"command prefix for {', '.join(sorted(unknown))}: the {options.runtime} runtime starts "
+                f"{', '.join(processes.process_names(options.runtime))}"
+            )
         if options.executor not in EXECUTORS:
             raise ValueError(f"executor must be one of {', '.join(EXECUTORS)}, got {options.executor!r}")
         self.scenario: Scenario = load_scenario(options.scenario)
@@ -158,7 +165,7 @@ class Orchestrator:
             f"output {self.out_dir}"
         )
         try:
-            self.children = processes.start_graph(o.runtime, folder, files, self._env(), o.executor)
+            self.children = processes.start_graph(o.runtime, folder, files, self._env(), o.executor, o.prefixes)
             holder = next(iter(self.children.values()))
             self.recorder.follow(holder.proc.stdout)
             outcome = self._start_and_watch()

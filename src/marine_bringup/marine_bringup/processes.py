@@ -95,9 +95,24 @@ def _params_args(files: list[Path]) -> list[str]:
 
 
 def start_graph(
-    runtime: str, folder: RunFolder, files: dict[str, list[Path]], env: dict[str, str], executor: str
+    runtime: str,
+    folder: RunFolder,
+    files: dict[str, list[Path]],
+    env: dict[str, str],
+    executor: str,
+    prefixes: dict[str, list[str]] | None = None,
 ) -> dict[str, Child]:
-    """Start the graph; returns {process name: child}, the one holding the recorder first."""
+    """Start the graph; returns {process name: child}, the one holding the recorder first.
+
+    ``prefixes``: {process name: argv put before its command}, as a launch file's ``prefix``
+    (e.g. ``ip netns exec HOST`` to start a node in another network namespace)."""
+    prefixes = prefixes or {}
+    unknown = set(prefixes) - set(process_names(runtime))
+    if unknown:
+        raise ValueError(
+            f"command prefix for {', '.join(sorted(unknown))}: the {runtime} runtime starts "
+            f"{', '.join(process_names(runtime))}"
+        )
     if runtime == "composed":
         argv = [
             str(executable(BRINGUP, "graph_container")),
@@ -106,17 +121,24 @@ def start_graph(
             RECORDER + ":" + ",".join(str(f) for f in files[RECORDER]),
         ]
         argv += [node + ":" + ",".join(str(f) for f in files[node]) for node in NODES]
-        return {COMPOSED: Child(COMPOSED, argv, env, folder.log(COMPOSED), True)}
-    if runtime != "processes":
-        raise ValueError(f"unknown runtime {runtime!r} ({', '.join(RUNTIMES)})")
+        return {COMPOSED: Child(COMPOSED, prefixes.get(COMPOSED, []) + argv, env, folder.log(COMPOSED), True)}
     children = {}
     recorder = [str(executable(BRINGUP, RECORDER)), "--ros-args", *_params_args(files[RECORDER])]
-    children[RECORDER] = Child(RECORDER, recorder, env, folder.log(RECORDER), True)
+    children[RECORDER] = Child(RECORDER, prefixes.get(RECORDER, []) + recorder, env, folder.log(RECORDER), True)
     for node in NODES:
         argv = [str(executable(node, EXECUTABLES[node])), "--ros-args", *_params_args(files[node])]
         argv += ["-p", f"executor:={executor}"]
-        children[node] = Child(node, argv, env, folder.log(node), False)
+        children[node] = Child(node, prefixes.get(node, []) + argv, env, folder.log(node), False)
     return children
+
+
+def process_names(runtime: str) -> tuple[str, ...]:
+    """The processes a runtime starts."""
+    if runtime == "composed":
+        return (COMPOSED,)
+    if runtime != "processes":
+        raise ValueError(f"unknown runtime {runtime!r} ({', '.join(RUNTIMES)})")
+    return (RECORDER, *NODES)
 
 
 def stop_graph(children: dict[str, Child], budget_s: float = 1.5) -> list[str]:

@@ -15,4 +15,5 @@
     fault_detection: false        # take out a thruster that does not deliver, seen in /applied_wrench
     fault_detection_threshold: 0.05  # N: pair error that counts
     fault_detection_steps: 10     # consecutive steps that declare it
+    clock_wait: 0.1               # wall s a /tau ahead of its step's /clock waits for that tick
     thruster_events: ""           # announced "T THRUSTER failed | derated FACTOR | ok; ..."

@@ -85,6 +85,31 @@ def test_wrench_in_setpoints_and_status_out_with_matching_stamps(graph):
     assert sp.thrusters[0].angle_deg == 90.0 and sp.thrusters[0].type == "fixed"
 
 
+def test_a_tau_ahead_of_its_clock_is_answered_with_the_step_it_belongs_to(graph):
+    # Across hosts a /tau can overtake the /clock of its step: it waits for that tick rather than
+    # being stamped with the previous step, which the plant would take for a late duplicate.
+    ros, node, tau, clock, setpoints, statuses = graph
+    for t_ns in (0, 10_000_000):
+        clock.publish(Clock(clock=ns_to_stamp(t_ns)))
+        ros.wait_for(lambda t=t_ns: node.get_clock().now().nanoseconds == t, what="sim time")
+    tau.publish(wrench(1.0, 0.0, 0.0))
+    ros.wait_for(lambda: len(setpoints) == 1, what="the answer of the step at 10 ms")
+    tau.publish(wrench(2.0, 0.0, 0.0))  # the 20 ms step's command, before its /clock
+    ros.wait_for(lambda: node.health.events["commands_ahead_of_clock"] == 1, what="the command held")
+    assert len(setpoints) == 1
+    clock.publish(Clock(clock=ns_to_stamp(20_000_000)))
+    ros.wait_for(lambda: len(setpoints) == 2, what="the held command answered")
+    assert [stamp_to_ns(m.header.stamp) for m in setpoints] == [10_000_000, 20_000_000]
+    assert [stamp_to_ns(m.header.stamp) for m in statuses] == [10_000_000, 20_000_000]
+    assert statuses[1].tau_desired.force.x == 2.0
+    # A tick that never comes (the plant paused): answered at the current time after clock_wait.
+    tau.publish(wrench(3.0, 0.0, 0.0))
+    tau.publish(wrench(4.0, 0.0, 0.0))
+    ros.wait_for(lambda: len(setpoints) == 3, timeout=5.0, what="the answer after clock_wait")
+    assert stamp_to_ns(setpoints[2].header.stamp) == 20_000_000 and statuses[2].tau_desired.force.x == 4.0
+    assert node.health.events["clock_wait_timeouts"] == 1
+
+
 def test_bad_wrench_repeats_the_last_setpoints(graph):
     ros, node, tau, clock, setpoints, statuses = graph
     tau.publish(wrench(2.0, -1.0, 0.2))

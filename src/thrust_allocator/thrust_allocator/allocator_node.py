@@ -12,6 +12,8 @@ from typing import Any
 
 import numpy as np
 from geometry_msgs.msg import Wrench, WrenchStamped
+from rclpy.clock import Clock, ClockType, JumpThreshold
+from rclpy.duration import Duration
 from rclpy.node import Node
 
 from marine_common.configs import as_parameters, from_mapping
@@ -39,6 +41,7 @@ from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoint
 from marine_msgs.srv import SetThrusterState
 from thrust_allocator.allocator import SEARCHES, ThrustAllocator
 from thrust_allocator.capacity import CapacitySchedule
+from thrust_allocator.command_stamps import CommandStamps
 from thrust_allocator.config import AllocatorConfig, build_allocator
 from thrust_allocator.fault_detection import FaultDetector
 from thrust_allocator.polar import polar_setpoint
@@ -95,6 +98,14 @@ SPECS = [
         "fault_detection_steps", _D["fault_detection_steps"], "Consecutive steps that declare a fault", integer(1), True
     ),
     ParamSpec(
+        "clock_wait",
+        _D["clock_wait"],
+        "Wall seconds a /tau that arrived before its step's /clock (possible across hosts) waits for that "
+        "tick before it is answered at the current sim time",
+        positive(),
+        True,
+    ),
+    ParamSpec(
         "thruster_events",
         _D["thruster_events"],
         "Announced thruster states 'T THRUSTER failed|derated FACTOR|ok' separated by ';', taken when sim "
@@ -124,6 +135,18 @@ class AllocatorNode(Node):
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
         subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
+        self._stamps: CommandStamps[Wrench] = CommandStamps()
+        # Every forward step of the sim clock (1 ns threshold) may release a command held for it.
+        self._tick_handle = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=Duration(nanoseconds=1), min_backward=None, on_clock_change=False),
+            post_callback=self._on_tick,
+        )
+        self._clock_wait_timer = self.create_timer(
+            self.params["clock_wait"],
+            self._on_clock_wait_over,
+            clock=Clock(clock_type=ClockType.STEADY_TIME),
+            autostart=False,
+        )
         self.detector: FaultDetector | None = None
         self._sent: dict[int, np.ndarray] = {}  # stamp (ns) -> pairs U (h, 2) sent, awaiting the applied wrench
         if self.params["fault_detection"]:
@@ -215,7 +238,32 @@ class AllocatorNode(Node):
             )
 
     def _on_tau(self, msg: Wrench) -> None:
-        now_ns = self.get_clock().now().nanoseconds
+        stamp = self._stamps.on_command(msg, self.get_clock().now().nanoseconds)
+        if stamp is None:
+            self.health.event("commands_ahead_of_clock")
+            self._clock_wait_timer.reset()
+        else:
+            self._answer(msg, stamp)
+
+    def _on_tick(self, _jump: Any) -> None:
+        held = self._stamps.on_tick(self.get_clock().now().nanoseconds)
+        if held is not None:
+            self._clock_wait_timer.cancel()
+            self._answer(*held)
+
+    def _on_clock_wait_over(self) -> None:
+        self._clock_wait_timer.cancel()
+        held = self._stamps.release(self.get_clock().now().nanoseconds)
+        if held is not None:
+            self.health.event(
+                "clock_wait_timeouts",
+                f"/tau arrived before its step's /clock, which did not come within {self.params['clock_wait']} s: "
+                "answered at the current sim time",
+            )
+            self._answer(*held)
+
+    def _answer(self, msg: Wrench, now_ns: int) -> None:
+        """Allocate ``msg`` and publish the status and setpoints stamped ``now_ns`` (the step answered)."""
         self._apply_capacity_events(now_ns / 1e9)
         tau = wrench_to_array(msg)
         if np.all(np.isfinite(tau)):

@@ -38,6 +38,9 @@ class AllocatorConfig:
     fault_detection: bool = False
     fault_detection_threshold: float = 0.05  # N, pair error
     fault_detection_steps: int = 10
+    # Wall seconds a /tau that arrived before its step's /clock waits for that tick (command_stamps.py)
+    # before it is answered at the current sim time.
+    clock_wait: float = 0.1
     thruster_events: str = ""  # announced "T THRUSTER failed|derated FACTOR|ok; ..." (capacity.py); empty: none
 
 

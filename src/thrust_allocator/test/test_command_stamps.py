@@ -1,0 +1,46 @@
+"""Which step a /tau answers when it overtakes its step's /clock (command_stamps.py)."""
+
+from __future__ import annotations
+
+from thrust_allocator.command_stamps import CommandStamps
+
+MS = 1_000_000
+
+
+def test_before_the_clock_ticks_every_command_is_answered_at_once():
+    # No sim running (a user publishing /tau by hand): nothing waits.
+    stamps = CommandStamps()
+    assert [stamps.on_command(k, 0) for k in range(3)] == [0, 0, 0]
+    assert stamps.held == 0
+
+
+def test_a_command_ahead_of_its_tick_waits_for_it():
+    stamps = CommandStamps()
+    assert stamps.on_tick(0) is None
+    assert stamps.on_command("c0", 0) == 0
+    assert stamps.on_tick(10 * MS) is None  # nothing held
+    assert stamps.on_command("c1", 10 * MS) == 10 * MS  # the usual order: tick, then command
+    assert stamps.on_command("c2", 10 * MS) is None  # computed from the next step's /odom: its /clock is late
+    assert stamps.on_tick(20 * MS) == ("c2", 20 * MS)
+    assert stamps.on_command("c3", 30 * MS) == 30 * MS
+    assert (stamps.held, stamps.superseded) == (1, 0)
+
+
+def test_a_newer_command_supersedes_a_held_one():
+    stamps = CommandStamps()
+    stamps.on_tick(10 * MS)
+    stamps.on_command("a", 10 * MS)
+    assert stamps.on_command("b", 10 * MS) is None
+    assert stamps.on_command("c", 10 * MS) is None
+    assert stamps.on_tick(20 * MS) == ("c", 20 * MS)
+    assert (stamps.held, stamps.superseded) == (2, 1)
+
+
+def test_a_tick_that_does_not_come_releases_the_command_at_the_current_time():
+    stamps = CommandStamps()
+    stamps.on_tick(10 * MS)
+    stamps.on_command("a", 10 * MS)
+    assert stamps.on_command("b", 10 * MS) is None
+    assert stamps.release(10 * MS) == ("b", 10 * MS)  # as an allocator without the wait would stamp it
+    assert stamps.release(10 * MS) is None
+    assert stamps.on_tick(20 * MS) is None
