@@ -160,7 +160,7 @@ class Fuzzer:
         from marine_common.ros.conversions import ns_to_stamp
         from marine_msgs.msg import ThrusterSetpoint, ThrusterSetpoints
 
-        names = ["tunnel", "main_starboard", "main_port"]
+        names = ["tunnel", "main_port", "main_starboard"]
         m = ThrusterSetpoints()
         kind = rng.integers(4)
         if kind == 0:

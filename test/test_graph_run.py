@@ -53,8 +53,8 @@ def test_lockstep_run_completes_with_bag_metrics_and_figures(lockstep_run):
         "fig07_control_forces.png",
         "fig10_combination.png",
         "fig11_thruster1_tunnel.png",
-        "fig12_thruster2_main_starboard.png",
-        "fig13_thruster3_main_port.png",
+        "fig12_thruster2_main_port.png",
+        "fig13_thruster3_main_starboard.png",
     }
     assert (out / "scenario.yaml").is_file() and (out / "params" / "marine_sim.run.yaml").is_file()
     assert metrics["run"]["runtime"] == "composed"  # the default

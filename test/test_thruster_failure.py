@@ -29,7 +29,7 @@ def test_tunnel_failure_is_taken_within_one_step_and_nothing_is_lost(tmp_path):
     after = [m for t, m in statuses if t >= FAULT_T - 1e-6]
     assert before and after
     assert all(not m.degraded and "tunnel" in m.thrusters_in_use for m in before)
-    assert all(m.degraded and list(m.thrusters_in_use) == ["main_starboard", "main_port"] for m in after)
+    assert all(m.degraded and list(m.thrusters_in_use) == ["main_port", "main_starboard"] for m in after)
     assert after[0].attainable_max.force.y < before[-1].attainable_max.force.y
     tunnel = [(t, next(th for th in m.thrusters if th.name == "tunnel").force_n) for t, m in setpoints]
     assert max(abs(f) for t, f in tunnel if t < FAULT_T - 1e-6) > 1e-3

@@ -27,6 +27,7 @@ class LoopResult:
     heading_error_rad: np.ndarray  # (steps,) psi - psi_d, wrapped
     anti_windup_state: np.ndarray  # (steps, 3) the law's anti_windup_state after each step
     limit_shortfall: np.ndarray  # (steps, 3) the allocator's limit-caused shortfall (N, N, Nm) per step
+    combination: np.ndarray  # (steps,) the region combination chosen (paper Table 3 numbering, 1-based)
 
     @property
     def real_time_factor(self) -> float:
@@ -43,6 +44,7 @@ def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver:
     steps = round((duration_s or scenario.duration) / plant.dt)
     errors, heading = np.empty(steps), np.empty(steps)
     zeta, shortfalls = np.empty((steps, 3)), np.empty((steps, 3))
+    combination = np.empty(steps, dtype=int)
     shortfall = None
     forces = np.empty((len(vessel.thrusters), 2))
     started = time.perf_counter()
@@ -53,10 +55,11 @@ def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver:
         heading[k], zeta[k] = out.eta_error[2], out.anti_windup_state
         result = allocator.allocate(out.tau)
         shortfall = shortfalls[k] = result.limit_shortfall
+        combination[k] = result.combination
         for i, (thruster, piece, u) in enumerate(zip(vessel.thrusters, result.pieces, result.u, strict=True)):
             polar = polar_setpoint(thruster, piece, u)
             forces[i] = polar.force_surge_n, polar.force_sway_n
         plant.command(forces)
         plant.step()
     wall = time.perf_counter() - started
-    return LoopResult(steps, wall, steps * plant.dt, errors, heading, zeta, shortfalls)
+    return LoopResult(steps, wall, steps * plant.dt, errors, heading, zeta, shortfalls, combination)

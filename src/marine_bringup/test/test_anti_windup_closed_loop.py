@@ -50,6 +50,23 @@ def test_no_binding_limit_means_no_drive_and_zeta_decays(paper):
     assert rms_mm(paper, 30.0, 60.0) <= 2.0
 
 
+def test_after_the_transient_combinations_1_and_2_are_used_as_in_fig10(paper):
+    # Paper Fig. 10: combinations 1 and 2 only, i.e. (Table 3) No. 2 always in forward mode and
+    # No. 3 switching between forward and reverse. The vessel file numbers the port propeller
+    # No. 2 and the starboard one No. 3 (its comment says why); numbered the other way round,
+    # the run would use combinations 1 and 3.
+    after = paper.combination[round(30.0 / DT) :]
+    used, counts = np.unique(after, return_counts=True)
+    share = dict(zip(used.tolist(), (counts / after.size).tolist(), strict=True))
+    print(f"\ncombination shares after 30 s: {share}")
+    assert share[1] > 0.5 and share[2] > 0.25 and 4 not in share
+    # Once a lap, where No. 3 goes astern at a surge demand near zero (all forces under 0.1 N),
+    # combinations 2 and 3 cost nearly the same and No. 2 goes astern instead for up to 5 steps.
+    assert share.get(3, 0.0) < 0.002
+    runs = np.diff(np.flatnonzero(np.diff(np.concatenate(([0], after == 3, [0])))))[::2]
+    assert runs.size == 0 or runs.max() <= 5
+
+
 @pytest.mark.parametrize("scale", [0.5, 1.5])
 def test_anti_windup_inertia_is_a_tolerant_design_parameter(paper, scale):
     # m_hat sets how fast zeta follows a shortfall, so it shapes the transient; by 100 s zeta has

@@ -31,7 +31,7 @@ def test_failed_thruster_has_the_origin_as_its_only_piece_and_leaves_the_others(
     assert len(failed.thrusters[0].regions) == 1 and failed.thrusters[0].regions[0].constraint_violation([0, 0]) == 0
     assert failed.thrusters[0].regions[0].constraint_violation([0.0, 0.5]) == pytest.approx(0.5)
     assert failed.thrusters[1:] == vessel.thrusters[1:]
-    assert in_use(failed) == ("main_starboard", "main_port")
+    assert in_use(failed) == ("main_port", "main_starboard")
     assert in_use(vessel) == vessel.thruster_names
     with pytest.raises(ValueError, match="unknown thruster"):
         with_capacity(vessel, {"bow": 0.0})

@@ -7,9 +7,9 @@ from marine_common.vessel import VesselError, default_vessel_path, load_vessel, 
 
 def test_cybership2_description():
     vessel = load_vessel(default_vessel_path())
-    assert vessel.thruster_names == ("tunnel", "main_starboard", "main_port")
+    assert vessel.thruster_names == ("tunnel", "main_port", "main_starboard")
     # Paper Table 2 positions.
-    np.testing.assert_allclose(vessel.positions_m, [[1.14, 0.0], [-0.54, 0.075], [-0.54, -0.075]])
+    np.testing.assert_allclose(vessel.positions_m, [[1.14, 0.0], [-0.54, -0.075], [-0.54, 0.075]])
     tunnel = vessel.thrusters[0].regions[0]
     assert (tunnel.kind, tunnel.axis_angle_deg, tunnel.t_min, tunnel.t_max) == ("segment", 90.0, -6.62, 6.76)
     assert [r.mode for r in vessel.thrusters[1].regions] == ["forward", "reverse"]

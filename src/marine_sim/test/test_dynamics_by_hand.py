@@ -104,3 +104,23 @@ def test_a_coupled_mass_matrix_is_inverted_whole():
         n = np.array(nu)
         rhs = TAU - DELTA - hull.coriolis(n) @ n - hull.damping(n) @ n
         np.testing.assert_allclose(hull.acceleration(n, TAU, DELTA), np.linalg.solve(m, rhs), rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize(
+    "psi, current_in_body",
+    [
+        # A current of 0.1 m/s north and 0.2 m/s east seen from the hull, J(psi)^T [v_c, 0]:
+        (np.pi / 2, (0.2, -0.1)),  # heading east: ahead is east, starboard is south
+        (np.pi, (-0.1, -0.2)),  # heading south: ahead is south, starboard is west
+    ],
+)
+def test_the_current_enters_through_the_relative_velocity(psi, current_in_body):
+    # nu = nu_r + the current in the body frame, with nu_r a state worked by hand above: C and D of
+    # nu_r, so nu_dot is that state's, while the pose moves with nu itself (eq. (4)).
+    nu_r = (0.3, -0.2, 0.1)
+    nu = np.add(nu_r, (*current_in_body, 0.0))
+    s = np.array([0.0, 0.0, psi, *nu])
+    out = HULL.derivative(s, TAU, DELTA, current_ned=(0.1, 0.2))
+    np.testing.assert_allclose(out[3:], NU_DOT[nu_r], rtol=0, atol=1e-11)
+    c, si = np.cos(psi), np.sin(psi)
+    np.testing.assert_allclose(out[:3], [c * nu[0] - si * nu[1], si * nu[0] + c * nu[1], 0.1], atol=1e-15)

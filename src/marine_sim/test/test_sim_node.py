@@ -19,7 +19,7 @@ from marine_common.ros.conversions import stamp_to_ns
 from marine_msgs.msg import ThrusterSetpoint, ThrusterSetpoints
 from marine_sim.sim_node import SimNode
 
-NAMES = ("tunnel", "main_starboard", "main_port")
+NAMES = ("tunnel", "main_port", "main_starboard")
 
 
 def setpoints(stamp, forces, names=NAMES):

@@ -23,16 +23,17 @@ def test_stuck_zero_stuck_at_reduced_and_recover():
     np.testing.assert_array_equal(b.actual[0], [0.0, 0.0])  # at once, on the command in force
     b.command(command)  # a new command does not bring it back
     np.testing.assert_array_equal(b.actual[0], [0.0, 0.0])
+    port, starboard = b.vessel.thruster_names.index("main_port"), b.vessel.thruster_names.index("main_starboard")
     faults.apply_due(b, 2.0)
     # Angle 0 in the paper's convention points astern: 1 N along -x (FRD).
-    np.testing.assert_allclose(b.actual[2], [-1.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(b.actual[port], [-1.0, 0.0], atol=1e-15)
     faults.apply_due(b, 3.0)
     # Forward thrust limit 8 N x 0.125 = 1 N: the 2 N command is clipped to 1 N (less the sector
     # polygon's stated inside error, scaled alike), along the same axis.
-    forward = b.vessel.thrusters[1].regions[0]
+    forward = b.vessel.thrusters[starboard].regions[0]
     assert np.max(np.linalg.norm(forward.vertices, axis=1)) == pytest.approx(8.0)
-    assert 1.0 - 0.125 * forward.approximation_error_n - 1e-12 <= b.actual[1][0] <= 1.0 + 1e-12
-    assert b.actual[1][1] == pytest.approx(0.0, abs=1e-12)
+    assert 1.0 - 0.125 * forward.approximation_error_n - 1e-12 <= b.actual[starboard][0] <= 1.0 + 1e-12
+    assert b.actual[starboard][1] == pytest.approx(0.0, abs=1e-12)
     clipped = b.clipped_commands
     b.command(command)
     assert b.clipped_commands == clipped + 1

@@ -63,7 +63,9 @@ class AntiWindupState:
         (r0, r1, r2), (k0, k1, k2), (z0, z1, z2) = self._rate, self._inv_k, self.zeta
         e0, e1, e2 = math.exp(-r0 * dt), math.exp(-r1 * dt), math.exp(-r2 * dt)
         zeta = (e0 * z0 - (1.0 - e0) * d0 * k0, e1 * z1 - (1.0 - e1) * d1 * k1, e2 * z2 - (1.0 - e2) * d2 * k2)
-        self.zeta = zeta if math.isfinite(zeta[0] + zeta[1] + zeta[2]) else (0.0, 0.0, 0.0)
+        # Each component on its own: a sum of large finite values could overflow and reset a valid state.
+        finite = math.isfinite(zeta[0]) and math.isfinite(zeta[1]) and math.isfinite(zeta[2])
+        self.zeta = zeta if finite else (0.0, 0.0, 0.0)
         return self.zeta
 
 

@@ -22,6 +22,7 @@ def test_delta_tau_is_the_box_cut_plus_the_limit_shortfall():
     assert limit_delta_tau((20.0, -1.0, -9.0), limits, None) == (-4.0, 0.0, 1.0)
     assert limit_delta_tau((20.0, -1.0, -9.0), limits, np.array([-0.5, 0.25, 0.0])) == (-4.5, 0.25, 1.0)
     assert limit_delta_tau((2.0, 1.0, 0.5), None, np.zeros(3)) == (0.0, 0.0, 0.0)
+    assert limit_delta_tau((2.0, 1.0, 0.5), None, np.array([0.0, 0.0, -0.25])) == (0.0, 0.0, -0.25)
 
 
 def test_one_update_is_the_exact_solution_of_the_auxiliary_system():
@@ -56,9 +57,47 @@ def test_a_non_finite_state_restarts_from_zero():
 
 
 @pytest.mark.parametrize(
-    "k_c, inertia",
-    [([15.0, 15.0], [25.0, 25.0, 2.8]), ([15.0, 0.0, 15.0], [25.0, 25.0, 2.8]), ([15.0] * 3, [25.0, -1.0, 2.8])],
+    "k_c, inertia, why",
+    [
+        ([15.0, 15.0], [25.0, 25.0, 2.8], "need 3 values each"),
+        ([15.0] * 3, [25.0, 2.8], "need 3 values each"),
+        ([15.0, 0.0, 15.0], [25.0, 25.0, 2.8], "must be positive"),
+        ([15.0] * 3, [25.0, -1.0, 2.8], "must be positive"),
+        ([15.0] * 3, [25.0, 0.0, 2.8], "must be positive"),
+    ],
 )
-def test_invalid_gains_or_inertia(k_c, inertia):
-    with pytest.raises(ValueError, match="anti-windup"):
+def test_invalid_gains_or_inertia(k_c, inertia, why):
+    with pytest.raises(ValueError, match=f"^anti-windup: K_c and inertia {why}$"):
         AntiWindupState(np.array(k_c), np.array(inertia))
+
+
+def test_small_positive_gains_and_inertia_are_accepted_and_a_new_state_is_at_rest():
+    aw = AntiWindupState(np.array([0.5, 0.5, 0.5]), np.array([0.5, 0.5, 0.5]))
+    assert aw.zeta == (0.0, 0.0, 0.0)
+
+
+def test_the_shortfall_is_rotated_into_the_earth_frame():
+    # J(psi) Delta at psi = 0.3, both of cos and sin non-zero: (c dx - s dy, s dx + c dy, dn).
+    aw = AntiWindupState(K_C, M_HAT)
+    dt, (dx, dy, dn), psi = 0.1, (-4.0, 2.0, 1.0), 0.3
+    c, s = math.cos(psi), math.sin(psi)
+    drive = (c * dx - s * dy, s * dx + c * dy, dn)
+    a = [math.exp(-15.0 * dt / 25.0), math.exp(-15.0 * dt / 25.0), math.exp(-15.0 * dt / 2.8)]
+    expected = [-(1 - a[i]) * drive[i] / 15.0 for i in range(3)]
+    np.testing.assert_allclose(aw.update(dt, psi, (dx, dy, dn)), expected, rtol=1e-14, atol=0)
+
+
+@pytest.mark.parametrize("bad", [0, 1, 2])
+def test_any_one_non_finite_component_restarts_the_state(bad):
+    aw = AntiWindupState(K_C, M_HAT)
+    zeta = [0.01, -0.02, 0.03]
+    zeta[bad] = float("nan")
+    aw.zeta = tuple(zeta)
+    assert aw.update(0.1, 0.0, (0.0, 0.0, 0.0)) == (0.0, 0.0, 0.0)
+
+
+def test_a_large_finite_state_is_not_taken_for_a_non_finite_one():
+    aw = AntiWindupState(K_C, M_HAT)
+    aw.zeta = (1e308, 1e308, 0.0)  # finite, though their sum is not
+    zeta = aw.update(0.1, 0.0, (0.0, 0.0, 0.0))
+    assert zeta[0] == zeta[1] == pytest.approx(1e308 * math.exp(-15.0 * 0.1 / 25.0), rel=1e-12)

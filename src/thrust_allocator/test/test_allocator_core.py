@@ -44,17 +44,17 @@ def test_standard_form_is_eq38():
 
 
 def test_polar_output_hand_made():
-    tunnel, starboard = VESSEL.thrusters[0], VESSEL.thrusters[1]
+    tunnel, propeller = VESSEL.thrusters[0], VESSEL.thrusters[1]
     p = polar_setpoint(tunnel, 0, np.array([0.0, -3.0]))
     assert (p.angle_deg, p.force_n, p.mode) == (90.0, -3.0, "fixed")
-    ahead = polar_setpoint(starboard, 0, np.array([4.0, 0.0]))
+    ahead = polar_setpoint(propeller, 0, np.array([4.0, 0.0]))
     assert ahead.angle_deg == pytest.approx(180.0) and ahead.force_n == pytest.approx(4.0)
     # A force with a starboard component: from the stern direction counter-clockwise, less than 180 deg.
-    turned = polar_setpoint(starboard, 0, np.array([4.0, 4.0 * np.tan(np.radians(30.0))]))
+    turned = polar_setpoint(propeller, 0, np.array([4.0, 4.0 * np.tan(np.radians(30.0))]))
     assert turned.angle_deg == pytest.approx(150.0)
-    reverse = polar_setpoint(starboard, 1, np.array([-2.5, 0.0]))
+    reverse = polar_setpoint(propeller, 1, np.array([-2.5, 0.0]))
     assert (reverse.angle_deg, reverse.force_n, reverse.mode) == (0.0, pytest.approx(2.5), "reverse")
-    assert polar_setpoint(starboard, 0, np.zeros(2)).angle_deg == pytest.approx(180.0)  # at rest: ahead
+    assert polar_setpoint(propeller, 0, np.zeros(2)).angle_deg == pytest.approx(180.0)  # at rest: ahead
 
 
 def test_cheapest_combination_wins_and_pure_surge_uses_forward_mode():

@@ -71,7 +71,7 @@ def test_wrench_in_setpoints_and_status_out_with_matching_stamps(graph):
     ros.wait_for(lambda: setpoints and statuses, what="outputs")
     sp, st = setpoints[0], statuses[0]
     assert stamp_to_ns(sp.header.stamp) == stamp_to_ns(st.header.stamp) == 1_230_000_000
-    assert [t.name for t in sp.thrusters] == ["tunnel", "main_starboard", "main_port"]
+    assert [t.name for t in sp.thrusters] == ["tunnel", "main_port", "main_starboard"]
     assert st.status == AllocationStatus.STATUS_OPTIMAL and st.solver == "osqp"
     assert 1 <= st.combination <= 4
     assert (st.tau_desired.force.x, st.tau_desired.force.y, st.tau_desired.torque.z) == (3.0, 1.0, -0.5)
@@ -193,7 +193,7 @@ def test_set_thruster_state_service_takes_a_thruster_out_and_back(graph):
     sp, st = allocate(0.2, 0.6, 0.1)
     assert abs(sp.thrusters[0].force_n) > 0.01 and not st.degraded
     done = call("tunnel", "failed")
-    assert done.success and list(done.thrusters_in_use) == ["main_starboard", "main_port"]
+    assert done.success and list(done.thrusters_in_use) == ["main_port", "main_starboard"]
     sp, st = allocate(0.2, 0.6, 0.1)
     assert sp.thrusters[0].force_n == 0.0 and st.degraded and "tunnel" not in st.thrusters_in_use
     assert st.attainable_max.force.y < 15.9

@@ -40,9 +40,10 @@ STATUS_REJECTED_INPUT = 3
 STATUS_UNCONSTRAINED = 4
 
 # A limit row this close to its bound (N) counts as binding: the shortfall is then solved for, not
-# assumed zero. Wider than the solvers' tolerance so that no binding limit is missed; a row that
-# only touches its bound gives U_free = U and a shortfall at solver precision.
-LIMIT_BINDING_TOL_N = 1e-3
+# assumed zero. Wider than the solvers' tolerance so that no binding limit is missed (OSQP at
+# eps 1e-4 has stopped 1.07e-3 N inside a 5.5 N bound it should sit on, for a demand far beyond
+# the limits); a row that only touches its bound gives U_free = U and a shortfall at solver precision.
+LIMIT_BINDING_TOL_N = 1e-2
 # A relaxed setpoint this close to a piece (N) has landed in it (the projection then puts it inside).
 LANDED_TOL_N = 1e-7
 SEARCHES = ("enumerate", "branch_and_bound")

@@ -135,7 +135,7 @@ class AllocatorNode(Node):
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
         subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
-        self._stamps: CommandStamps[Wrench] = CommandStamps()
+        self._stamps: CommandStamps[np.ndarray] = CommandStamps()
         # Every forward step of the sim clock (1 ns threshold) may release a command held for it.
         self._tick_handle = self.get_clock().create_jump_callback(
             JumpThreshold(min_forward=Duration(nanoseconds=1), min_backward=None, on_clock_change=False),
@@ -238,12 +238,15 @@ class AllocatorNode(Node):
             )
 
     def _on_tau(self, msg: Wrench) -> None:
-        stamp = self._stamps.on_command(msg, self.get_clock().now().nanoseconds)
+        tau = wrench_to_array(msg)
+        if not np.all(np.isfinite(tau)):  # counted on arrival, whether or not it waits for its tick
+            self.health.reject("tau", f"non-finite wrench {tau.tolist()}: previous setpoints repeated")
+        stamp = self._stamps.on_command(tau, self.get_clock().now().nanoseconds)
         if stamp is None:
             self.health.event("commands_ahead_of_clock")
             self._clock_wait_timer.reset()
         else:
-            self._answer(msg, stamp)
+            self._answer(tau, stamp)
 
     def _on_tick(self, _jump: Any) -> None:
         held = self._stamps.on_tick(self.get_clock().now().nanoseconds)
@@ -262,16 +265,15 @@ class AllocatorNode(Node):
             )
             self._answer(*held)
 
-    def _answer(self, msg: Wrench, now_ns: int) -> None:
-        """Allocate ``msg`` and publish the status and setpoints stamped ``now_ns`` (the step answered)."""
+    def _answer(self, tau: np.ndarray, now_ns: int) -> None:
+        """Allocate ``tau`` (3,) [N, N, Nm] and publish the status and setpoints stamped ``now_ns`` (the
+        step answered); a non-finite tau (rejected on arrival) repeats the previous setpoints."""
         self._apply_capacity_events(now_ns / 1e9)
-        tau = wrench_to_array(msg)
         if np.all(np.isfinite(tau)):
             result = self.allocator.allocate(tau)
             if result.status not in (0, 4):
                 self.health.event("solver_fallbacks", f"allocation fallback: {result.status_text}")
         else:
-            self.health.reject("tau", f"non-finite wrench {tau.tolist()}: previous setpoints repeated")
             result = self.allocator.hold(np.zeros(3))
         s = self._status
         set_stamp(s.header.stamp, now_ns)

@@ -33,9 +33,21 @@ thrusters:
     regions:
       # Fixed at 90 deg, sway force in [-6.62, 6.76] N (paper section 4.2).
       - {mode: fixed, shape: segment, angle_deg: 90.0, t_min: -6.62, t_max: 6.76}
-  - name: main_starboard    # No. 2, propeller with rudder (L_y > 0: starboard)
+# Numbering (Nos. 1-3 as in the paper's Table 2, Table 3 and Figs. 10-13): the
+# paper's Table 2 puts No. 2 at L_y = +0.075 m and No. 3 at L_y = -0.075 m, but
+# its L_y is positive to port, not starboard as in our FRD frame:
+#  - its angles grow counter-clockwise seen from above, the positive sense of a
+#    z-up frame, in which y (x forward) points to port;
+#  - its Fig. 10 uses combinations 1 and 2 only, so by Table 3 No. 3 is the
+#    propeller that goes astern, and Fig. 12 keeps No. 2 in forward mode
+#    throughout; run on this model, it is the starboard propeller that goes
+#    astern (combination usage in the README, "What it does").
+# So No. 2 is the port propeller (FRD y = -0.075 m) and No. 3 the starboard one
+# (FRD y = +0.075 m); read with a starboard-positive L_y, our runs would use
+# combinations 1 and 3 instead, against Fig. 10.
+  - name: main_port         # No. 2, propeller with rudder, port (paper L_y = +0.075, port-positive)
     type: propeller_rudder
-    position: [-0.54, 0.075]
+    position: [-0.54, -0.075]
     regions: &propeller_with_rudder
       # ASSUMPTION: the paper gives this region only as a figure (Fig. 9), with
       # forward forces up to about 8 N. Forward mode: propeller thrust plus
@@ -46,7 +58,7 @@ thrusters:
       # ASSUMPTION: reverse mode, the rudder gives no force astern: a segment
       # along the stern direction (0 deg), up to 5.5 N.
       - {mode: reverse, shape: segment, angle_deg: 0.0, t_min: 0.0, t_max: 5.5}
-  - name: main_port         # No. 3, propeller with rudder (L_y < 0: port)
+  - name: main_starboard    # No. 3, propeller with rudder, starboard (paper L_y = -0.075)
     type: propeller_rudder
-    position: [-0.54, -0.075]
+    position: [-0.54, 0.075]
     regions: *propeller_with_rudder
