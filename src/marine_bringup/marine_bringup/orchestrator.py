@@ -83,12 +83,7 @@ class Orchestrator:
         self.options = options
         if options.runtime not in processes.RUNTIMES:
             raise ValueError(f"runtime must be one of {', '.join(processes.RUNTIMES)}, got {options.runtime!r}")
-        unknown = set(options.prefixes) - set(processes.process_names(options.runtime))
-        if unknown:
-            raise ValueError(
-                f"command prefix for {', '.join(sorted(unknown))}: the {options.runtime} runtime starts "
-                f"{', '.join(processes.process_names(options.runtime))}"
-            )
+        processes.check_prefixes(options.runtime, options.prefixes)
         if options.executor not in EXECUTORS:
             raise ValueError(f"executor must be one of {', '.join(EXECUTORS)}, got {options.executor!r}")
         self.scenario: Scenario = load_scenario(options.scenario)

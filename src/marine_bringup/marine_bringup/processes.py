@@ -107,12 +107,7 @@ def start_graph(
     ``prefixes``: {process name: argv put before its command}, as a launch file's ``prefix``
     (e.g. ``ip netns exec HOST`` to start a node in another network namespace)."""
     prefixes = prefixes or {}
-    unknown = set(prefixes) - set(process_names(runtime))
-    if unknown:
-        raise ValueError(
-            f"command prefix for {', '.join(sorted(unknown))}: the {runtime} runtime starts "
-            f"{', '.join(process_names(runtime))}"
-        )
+    check_prefixes(runtime, prefixes)
     if runtime == "composed":
         argv = [
             str(executable(BRINGUP, "graph_container")),
@@ -130,6 +125,16 @@ def start_graph(
         argv += ["-p", f"executor:={executor}"]
         children[node] = Child(node, prefixes.get(node, []) + argv, env, folder.log(node), False)
     return children
+
+
+def check_prefixes(runtime: str, prefixes: dict[str, list[str]]) -> None:
+    """Raise ValueError naming a prefixed process that ``runtime`` does not start."""
+    unknown = set(prefixes) - set(process_names(runtime))
+    if unknown:
+        raise ValueError(
+            f"command prefix for {', '.join(sorted(unknown))}: the {runtime} runtime starts "
+            f"{', '.join(process_names(runtime))}"
+        )
 
 
 def process_names(runtime: str) -> tuple[str, ...]:
