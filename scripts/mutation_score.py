@@ -40,10 +40,12 @@ CORE = {
 TESTS = (
     "src/marine_common/test/test_thrust_regions.py",
     "src/marine_common/test/test_vessel.py",
+    "src/marine_common/test/test_thruster_health.py",
     "src/marine_sim/test/test_actuators.py",
     "src/marine_sim/test/test_actuators_by_hand.py",
     "src/marine_sim/test/test_dynamics.py",
     "src/marine_sim/test/test_dynamics_by_hand.py",
+    "src/marine_sim/test/test_thruster_faults.py",
     "src/ship_controller/test/test_rbf_network.py",
     "src/ship_controller/test/test_control_law_by_hand.py",
     "src/ship_controller/test/test_anti_windup_by_hand.py",
@@ -52,6 +54,7 @@ TESTS = (
     "src/thrust_allocator/test/test_allocator_results.py",
     "src/thrust_allocator/test/test_limit_shortfall.py",
     "src/thrust_allocator/test/test_search.py",
+    "src/thrust_allocator/test/test_capacity.py",
     "test/test_properties.py",
 )
 
