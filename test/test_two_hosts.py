@@ -208,6 +208,8 @@ def test_real_time_across_two_hosts_follows_the_same_trajectory(hosts, one_host,
     n = min(len(lockstep), len(paced))
     assert n >= 0.95 * (DURATION_S / 0.01)
     np.testing.assert_array_equal(lockstep[:n, 0], paced[:n, 0])  # the same steps
-    # In real time the plant steps on the latest command it has; on one host such a run and the
-    # lockstep one part by 1-2 mm over these 5 s (measured).
-    assert np.max(np.hypot(*(lockstep[:n, 1:3] - paced[:n, 1:3]).T)) < 5e-3
+    # In real time the plant steps on the latest command it has, so a late answer moves the path:
+    # measured against the lockstep run, 1-2 mm over these 5 s on a quiet machine (one host or
+    # two), 34 mm with the test suite's other worker loading both cores. The ellipse's semi-axes
+    # are metres; 5 cm says "the same trajectory", not "the same timing".
+    assert np.max(np.hypot(*(lockstep[:n, 1:3] - paced[:n, 1:3]).T)) < 0.05
