@@ -57,9 +57,10 @@ def main() -> int:
     prefixes = {}
     for entry in args.prefix:
         process, sep, command = entry.partition("=")
-        if not sep or not process or not shlex.split(command):
+        argv = shlex.split(command)
+        if not sep or not process or not argv:
             parser.error(f"--prefix {entry!r}: give PROCESS=COMMAND")
-        prefixes[process] = shlex.split(command)
+        prefixes[process] = argv
     try:
         from marine_bringup.orchestrator import RunOptions, run_scenario
         from marine_bringup.report import summary_table

@@ -34,6 +34,24 @@ def read_with_rosbags(bag: Path) -> dict[str, list]:
     return read_bag(bag)
 
 
+def odom_poses(bag: Path) -> np.ndarray:
+    """(stamp s, x m, y m, heading quaternion z) of every /odom of a bag, in bag order; shape (n, 4)."""
+    from marine_bringup.bag import read_bag
+
+    odom = read_bag(bag, ("/odom",))["/odom"]
+    return np.array(
+        [
+            (
+                m.header.stamp.sec + m.header.stamp.nanosec * 1e-9,
+                m.pose.pose.position.x,
+                m.pose.pose.position.y,
+                m.pose.pose.orientation.z,
+            )
+            for _, m in odom
+        ]
+    )
+
+
 def kill_at(child: str, t_s: float, heard_on: str | None = None):
     """(an on_progress callback that SIGKILLs the run's process ``child`` once sim time reaches t_s,
     and, with ``heard_on``, once the recorder has a message on that topic (a node starved of CPU on a

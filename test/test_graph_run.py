@@ -12,6 +12,7 @@ from graph_helpers import (
     assert_counts_consistent,
     loop_messages,
     mcap_summary,
+    odom_poses,
     read_with_rosbags,
     scenario,
 )
@@ -112,14 +113,7 @@ def test_composed_and_processes_runs_are_bit_identical(tmp_path, lockstep_run):
     for log in ("marine_sim", "ship_controller", "thrust_allocator", "recorder"):
         assert (again.out_dir / "logs" / f"{log}.log").stat().st_size > 0
 
-    def poses(run):
-        odom = read_with_rosbags(run.out_dir / "bag")["/odom"]
-        return [
-            (m.header.stamp.sec, m.header.stamp.nanosec, m.pose.pose.position.x, m.pose.pose.position.y)
-            for _, m in odom
-        ]
-
-    assert poses(lockstep_run) == poses(again)
+    np.testing.assert_array_equal(odom_poses(lockstep_run.out_dir / "bag"), odom_poses(again.out_dir / "bag"))
 
     first, second = (loop_messages(run.out_dir / "bag") for run in (lockstep_run, again))
     for topic in LOOP_TOPICS:

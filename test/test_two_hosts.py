@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from graph_helpers import ROOT, loop_messages, read_with_rosbags, scenario
+from graph_helpers import ROOT, loop_messages, odom_poses, scenario
 from marine_bringup.bag import LOOP_TOPICS
 from marine_bringup.orchestrator import RunOptions, run_scenario
 
@@ -141,22 +141,6 @@ def run_across(hosts: Hosts, scenario_file: Path, out: Path, *extra: str) -> sub
     return subprocess.run(argv, env=env, capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
 
 
-def poses(bag: Path) -> np.ndarray:
-    """(stamp s, x m, y m, heading quaternion z) of every /odom, in bag order."""
-    odom = read_with_rosbags(bag)["/odom"]
-    return np.array(
-        [
-            (
-                m.header.stamp.sec + m.header.stamp.nanosec * 1e-9,
-                m.pose.pose.position.x,
-                m.pose.pose.position.y,
-                m.pose.pose.orientation.z,
-            )
-            for _, m in odom
-        ]
-    )
-
-
 @pytest.fixture(scope="module")
 def one_host(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("one_host")
@@ -204,7 +188,7 @@ def test_real_time_across_two_hosts_follows_the_same_trajectory(hosts, one_host,
     metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
     assert metrics["real_time_factor"] == pytest.approx(2.0, abs=0.1)
     assert all(metrics["messages_lost"][t] == 0 for t in LOOP_TOPICS)
-    lockstep, paced = poses(one_host / "bag"), poses(tmp_path / "run" / "bag")
+    lockstep, paced = odom_poses(one_host / "bag"), odom_poses(tmp_path / "run" / "bag")
     n = min(len(lockstep), len(paced))
     assert n >= 0.95 * (DURATION_S / 0.01)
     np.testing.assert_array_equal(lockstep[:n, 0], paced[:n, 0])  # the same steps

@@ -105,9 +105,13 @@ def start_graph(
     """Start the graph; returns {process name: child}, the one holding the recorder first.
 
     ``prefixes``: {process name: argv put before its command}, as a launch file's ``prefix``
-    (e.g. ``ip netns exec HOST`` to start a node in another network namespace)."""
+    (e.g. ``ip netns exec HOST`` to start a node in another network namespace); the caller
+    checks them first (:func:`check_prefixes`)."""
     prefixes = prefixes or {}
-    check_prefixes(runtime, prefixes)
+
+    def start(name: str, argv: list[str], pipe_stdout: bool) -> Child:
+        return Child(name, prefixes.get(name, []) + argv, env, folder.log(name), pipe_stdout)
+
     if runtime == "composed":
         argv = [
             str(executable(BRINGUP, "graph_container")),
@@ -116,14 +120,15 @@ def start_graph(
             RECORDER + ":" + ",".join(str(f) for f in files[RECORDER]),
         ]
         argv += [node + ":" + ",".join(str(f) for f in files[node]) for node in NODES]
-        return {COMPOSED: Child(COMPOSED, prefixes.get(COMPOSED, []) + argv, env, folder.log(COMPOSED), True)}
-    children = {}
+        return {COMPOSED: start(COMPOSED, argv, True)}
+    if runtime != "processes":
+        raise ValueError(f"unknown runtime {runtime!r} ({', '.join(RUNTIMES)})")
     recorder = [str(executable(BRINGUP, RECORDER)), "--ros-args", *_params_args(files[RECORDER])]
-    children[RECORDER] = Child(RECORDER, prefixes.get(RECORDER, []) + recorder, env, folder.log(RECORDER), True)
+    children = {RECORDER: start(RECORDER, recorder, True)}
     for node in NODES:
         argv = [str(executable(node, EXECUTABLES[node])), "--ros-args", *_params_args(files[node])]
         argv += ["-p", f"executor:={executor}"]
-        children[node] = Child(node, prefixes.get(node, []) + argv, env, folder.log(node), False)
+        children[node] = start(node, argv, False)
     return children
 
 
