@@ -44,3 +44,14 @@ def test_a_tick_that_does_not_come_releases_the_command_at_the_current_time():
     assert stamps.release(10 * MS) == ("b", 10 * MS)  # as an allocator without the wait would stamp it
     assert stamps.release(10 * MS) is None
     assert stamps.on_tick(20 * MS) is None
+
+
+def test_after_the_sim_is_reset_to_zero_a_command_is_answered_at_once():
+    # marine_sim's ~/reset sends the clock back to 0; the new run's first command must not wait
+    # for the clock to pass the old run's last stamp.
+    stamps = CommandStamps()
+    stamps.on_tick(5000 * MS)
+    assert stamps.on_command("old", 5000 * MS) == 5000 * MS
+    assert stamps.on_command("new run", 0) == 0
+    assert stamps.on_command("next", 10 * MS) == 10 * MS
+    assert not stamps.holding

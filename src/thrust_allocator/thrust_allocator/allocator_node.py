@@ -249,6 +249,8 @@ class AllocatorNode(Node):
             self._answer(tau, stamp)
 
     def _on_tick(self, _jump: Any) -> None:
+        if not self._stamps.holding:  # every step: read the clock only when a command waits
+            return
         held = self._stamps.on_tick(self.get_clock().now().nanoseconds)
         if held is not None:
             self._clock_wait_timer.cancel()

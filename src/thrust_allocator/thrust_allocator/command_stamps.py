@@ -7,9 +7,10 @@ and the controller's /tau (computed from the plant's /odom of the same
 step) travel different paths, and a /tau can overtake the /clock of its
 step. Stamped with the previous step's time, the answer would be taken by
 the plant for a late duplicate and lockstep would stall. So, once the clock
-is ticking, at most one command is answered per tick: a command that
-arrives before its tick waits for it (or for a wall-time bound, after which
-it is answered at the current time as before).
+is ticking (sim time past zero, where it waits before the start), at most
+one command is answered per tick: a command that arrives before its tick
+waits for it (or for a wall-time bound, after which it is answered at the
+current time as before).
 """
 
 from __future__ import annotations
@@ -24,14 +25,13 @@ class CommandStamps(Generic[C]):
 
     def __init__(self) -> None:
         self.answered_ns: int | None = None  # stamp of the last answer
-        self.ticking = False  # a forward clock step has been seen: the sim is running
         self.pending: C | None = None
         self.held = 0  # commands that waited for their tick
         self.superseded = 0  # held commands replaced by a newer one before their tick
 
     def on_command(self, command: C, now_ns: int) -> int | None:
         """The stamp to answer ``command`` with now, or None: it is held until :meth:`on_tick`."""
-        if self.ticking and self.answered_ns is not None and now_ns <= self.answered_ns:
+        if now_ns > 0 and self.answered_ns is not None and now_ns <= self.answered_ns:
             if self.pending is not None:
                 self.superseded += 1
             self.pending = command
@@ -40,9 +40,13 @@ class CommandStamps(Generic[C]):
         self.answered_ns = now_ns
         return now_ns
 
+    @property
+    def holding(self) -> bool:
+        """A command waits for its tick (only then does a tick need the time)."""
+        return self.pending is not None
+
     def on_tick(self, now_ns: int) -> tuple[C, int] | None:
         """The sim clock stepped forward to ``now_ns``: the held command and its stamp, if any."""
-        self.ticking = True
         if self.pending is None or (self.answered_ns is not None and now_ns <= self.answered_ns):
             return None
         return self.release(now_ns)
