@@ -55,3 +55,10 @@ def test_after_the_sim_is_reset_to_zero_a_command_is_answered_at_once():
     assert stamps.on_command("new run", 0) == 0
     assert stamps.on_command("next", 10 * MS) == 10 * MS
     assert not stamps.holding
+
+
+def test_a_command_released_after_the_clock_went_back_takes_the_current_time():
+    stamps = CommandStamps()
+    stamps.on_command("a", 5000 * MS)
+    assert stamps.on_command("b", 5000 * MS) is None
+    assert stamps.release(30 * MS) == ("b", 30 * MS)  # reset while it waited: the new run's time

@@ -56,5 +56,5 @@ class CommandStamps(Generic[C]):
         command, self.pending = self.pending, None
         if command is None:
             return None
-        self.answered_ns = now_ns if self.answered_ns is None else max(now_ns, self.answered_ns)
-        return command, self.answered_ns
+        self.answered_ns = now_ns
+        return command, now_ns
