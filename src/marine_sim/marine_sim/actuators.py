@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from marine_common.thrust_regions import nearest_piece
+from marine_common.thrust_regions import Region, nearest_piece
 from marine_common.vessel import Vessel
 from marine_sim.faults import ThrusterFault
 
@@ -83,20 +83,25 @@ class ThrusterBank:
             self.faults[index] = fault
         self.command(self.requested)
 
+    def _as_faulted(self, i: int) -> tuple[np.ndarray | None, tuple[Region, ...] | None]:
+        """(the force (2,) N a stuck thruster ``i`` gives, else None; the regions its force is held to,
+        None for a stuck one)."""
+        fault = self.faults.get(i)
+        if fault is None:
+            return None, self.vessel.thrusters[i].regions
+        return fault.fixed_n, fault.regions
+
     def command(self, forces_n: np.ndarray) -> int:
         """Set the commanded forces (h, 2) N, limited to each region; returns how many were clipped."""
         forces_n = np.asarray(forces_n, dtype=float).reshape(self.count, 2)
         self.requested = forces_n.copy()
         clipped = 0
-        for i, thruster in enumerate(self.vessel.thrusters):
+        for i in range(self.count):
             u = forces_n[i]
-            regions = thruster.regions
-            fault = self.faults.get(i)
-            if fault is not None:
-                if fault.fixed_n is not None:  # stuck: the command has no effect
-                    self.commanded[i] = fault.fixed_n
-                    continue
-                regions = fault.regions
+            fixed, regions = self._as_faulted(i)
+            if fixed is not None:  # stuck: the command has no effect
+                self.commanded[i] = fixed
+                continue
             # Fast path: a valid command lies in one of its pieces (usually the one it used last).
             last = self.pieces[i]
             order = (last, *(p for p in range(len(regions)) if p != last))
@@ -119,12 +124,11 @@ class ThrusterBank:
         if not self.dynamics.enabled:
             return self.actual
         dyn = self.dynamics
-        for i, thruster in enumerate(self.vessel.thrusters):
-            fault = self.faults.get(i)
-            if fault is not None and fault.fixed_n is not None:  # stuck: no dynamics to follow
-                self.actual[i] = fault.fixed_n
+        for i in range(self.count):
+            fixed, regions = self._as_faulted(i)
+            if fixed is not None:  # stuck: no dynamics to follow
+                self.actual[i] = fixed
                 continue
-            regions = fault.regions if fault is not None else thruster.regions
             current, target = self.actual[i].copy(), self.commanded[i]
             step = target - current
             if dyn.time_constant_s > 0.0:
