@@ -176,6 +176,7 @@ class SimNode(Node):
         self._odom_pub = self.health.publisher(ODOM)
         self._wrench_pub = self.health.publisher(APPLIED_WRENCH)
         self._markers_pub = self.health.publisher(VISUALIZATION)
+        self._marker_every = self._steps_between_markers(self.params.values)
         self._positions = self.vessel.positions_m
         self._hull = hull_outline()
         subscribe_decoded(
@@ -218,6 +219,7 @@ class SimNode(Node):
         self.plant.nu0 = np.array(values["initial_velocity"])
         self.gate.duration_s = values["duration"]
         self.freshness.timeout_s = values["command_timeout"]
+        self._marker_every = self._steps_between_markers(values)
         if values["real_time_factor"] != self.params["real_time_factor"] and not self.gate.lockstep:
             self._step_timers[Wait.NORMAL].timer_period_ns = round(values["dt"] / values["real_time_factor"] * 1e9)
 
@@ -326,9 +328,12 @@ class SimNode(Node):
         self._clock_pub.publish(self._clock_msg)
         fill_odometry(self._odom, t_ns, self.plant.eta, self.plant.nu)
         self._odom_pub.publish(self._odom)
-        every = round(self.params["visualization_period"] / self.plant.dt)
-        if every > 0 and self.plant.step_index % every == 0:
+        if self._marker_every > 0 and self.plant.step_index % self._marker_every == 0:
             self._publish_markers(t_ns)
+
+    def _steps_between_markers(self, values: dict) -> int:
+        """Plant steps between /visualization markers (0: none), once per parameter change, not per step."""
+        return round(values["visualization_period"] / self.plant.dt)
 
     def _publish_markers(self, t_ns: int) -> None:
         eta = self.plant.eta
