@@ -114,6 +114,7 @@ SPECS = [
     ParamSpec("force_limits", DEFAULTS["force_limits"], "Attainable-force box [X, Y, N] (N, N, Nm)", _pos),
     ParamSpec("pid_kp", DEFAULTS["pid_kp"], "PID proportional gains, body frame", vector(3, non_negative())),
     ParamSpec("pid_ki", DEFAULTS["pid_ki"], "PID integral gains, body frame", vector(3, non_negative())),
+    ParamSpec("pid_kd", DEFAULTS["pid_kd"], "PID derivative gains, body frame", vector(3, non_negative())),
     ParamSpec(
         "visualization_period",
         DEFAULTS["visualization_period"],
@@ -123,7 +124,6 @@ SPECS = [
     ParamSpec(
         "visualization_horizon", DEFAULTS["visualization_horizon"], "Sim seconds of reference path drawn", positive()
     ),
-    ParamSpec("pid_kd", DEFAULTS["pid_kd"], "PID derivative gains, body frame", vector(3, non_negative())),
     ParamSpec(
         "allocation_wait_timeout",
         DEFAULTS["allocation_wait_timeout"],
