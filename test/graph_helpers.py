@@ -34,21 +34,18 @@ def read_with_rosbags(bag: Path) -> dict[str, list]:
     return read_bag(bag)
 
 
+def stamp_s(msg) -> float:
+    """A stamped message's header stamp in seconds."""
+    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+
 def odom_poses(bag: Path) -> np.ndarray:
     """(stamp s, x m, y m, heading quaternion z) of every /odom of a bag, in bag order; shape (n, 4)."""
     from marine_bringup.bag import read_bag
 
     odom = read_bag(bag, ("/odom",))["/odom"]
     return np.array(
-        [
-            (
-                m.header.stamp.sec + m.header.stamp.nanosec * 1e-9,
-                m.pose.pose.position.x,
-                m.pose.pose.position.y,
-                m.pose.pose.orientation.z,
-            )
-            for _, m in odom
-        ]
+        [(stamp_s(m), m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.orientation.z) for _, m in odom]
     )
 
 

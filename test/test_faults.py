@@ -14,16 +14,12 @@ import time
 import numpy as np
 import pytest
 
-from graph_helpers import ROOT, assert_counts_consistent, kill_at, mcap_summary, read_with_rosbags, scenario
+from graph_helpers import ROOT, assert_counts_consistent, kill_at, mcap_summary, read_with_rosbags, scenario, stamp_s
 from marine_bringup.bag import LOOP_TOPICS
 from marine_bringup.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
 
 pytestmark = pytest.mark.graph
 FAST_FALLBACK = {"marine_sim": {"lockstep_timeout": 0.3}}
-
-
-def _stamp(m) -> float:
-    return m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
 
 
 @pytest.mark.parametrize("victim", ["ship_controller", "thrust_allocator"])
@@ -48,8 +44,8 @@ def test_kill_9_of_a_node_mid_run(tmp_path, victim):
     counts = mcap_summary(bag)  # closed, with its summary
     messages = read_with_rosbags(bag)
     assert counts["/odom"] == len(messages["/odom"]) > 300  # everything up to the fault and beyond
-    last_command = max(_stamp(m) for _, m in messages["/thruster_setpoints"])
-    after = [m for _, m in messages["/applied_wrench"] if _stamp(m) > last_command + 0.5 + 1e-6]
+    last_command = max(stamp_s(m) for _, m in messages["/thruster_setpoints"])
+    after = [m for _, m in messages["/applied_wrench"] if stamp_s(m) > last_command + 0.5 + 1e-6]
     assert after, "the plant did not run past command_timeout after the fault"
     assert all(m.wrench.force.x == m.wrench.force.y == m.wrench.torque.z == 0.0 for m in after)
     log = (result.out_dir / "logs" / "marine_sim.log").read_text()

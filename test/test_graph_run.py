@@ -15,6 +15,7 @@ from graph_helpers import (
     odom_poses,
     read_with_rosbags,
     scenario,
+    stamp_s,
 )
 from marine_bringup.bag import LOOP_TOPICS, TOPICS
 from marine_bringup.orchestrator import RunOptions, run_scenario
@@ -68,7 +69,7 @@ def test_bag_is_read_back_by_rosbags_with_the_convergence_trend(lockstep_run):
     messages = read_with_rosbags(lockstep_run.out_dir / "bag")
     assert set(LOOP_TOPICS) <= set(messages)
     states = messages["/controller_state"]
-    t = np.array([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for _, m in states])
+    t = np.array([stamp_s(m) for _, m in states])
     err = np.array([np.hypot(m.eta_error[0], m.eta_error[1]) for _, m in states])
     assert err[0] == pytest.approx(2.0, abs=1e-6)  # eta0 = [0, 0, pi/3] against eta_d(0) = [0, 2, 0]
     late = err[t >= 30.0]

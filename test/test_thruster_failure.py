@@ -2,14 +2,10 @@
 
 import numpy as np
 
-from graph_helpers import assert_counts_consistent, read_with_rosbags, scenario
+from graph_helpers import assert_counts_consistent, read_with_rosbags, scenario, stamp_s
 from marine_bringup.orchestrator import RunOptions, run_scenario
 
 FAULT_T = 3.0
-
-
-def stamp(m) -> float:
-    return m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
 
 
 def test_tunnel_failure_is_taken_within_one_step_and_nothing_is_lost(tmp_path):
@@ -22,8 +18,8 @@ def test_tunnel_failure_is_taken_within_one_step_and_nothing_is_lost(tmp_path):
     result = run_scenario(RunOptions(path, out_dir=tmp_path / "run", quiet=True, plots=False))
     assert result.exit_code == 0, result.reason
     messages = read_with_rosbags(result.out_dir / "bag")
-    statuses = [(stamp(m), m) for _, m in messages["/allocation_status"]]
-    setpoints = [(stamp(m), m) for _, m in messages["/thruster_setpoints"]]
+    statuses = [(stamp_s(m), m) for _, m in messages["/allocation_status"]]
+    setpoints = [(stamp_s(m), m) for _, m in messages["/thruster_setpoints"]]
     # Before the event: whole, the tunnel used; from the step at the event on: degraded, never used.
     before = [m for t, m in statuses if t < FAULT_T - 1e-6]
     after = [m for t, m in statuses if t >= FAULT_T - 1e-6]
@@ -36,7 +32,7 @@ def test_tunnel_failure_is_taken_within_one_step_and_nothing_is_lost(tmp_path):
     assert all(f == 0.0 for t, f in tunnel if t >= FAULT_T - 1e-6)
     # What the plant applied over each step is what the setpoints give (B U of the status).
     achieved = {round(t, 6): m.tau_achieved for t, m in statuses}
-    applied = [(round(stamp(m), 6), m.wrench) for _, m in messages["/applied_wrench"]]
+    applied = [(round(stamp_s(m), 6), m.wrench) for _, m in messages["/applied_wrench"]]
     for t, w in applied:
         if t >= FAULT_T and t in achieved:
             a = achieved[t]

@@ -17,6 +17,7 @@ from rosbags.highlevel import AnyReader
 
 from marine_common.ros import topics as graph_topics
 from marine_common.ros.cdr import typestore
+from marine_common.ros.conversions import stamp_to_ns
 
 # Every topic of the graph with its type, and the control-loop topics (one message per
 # lockstep step: the "nothing lost" set), from the one registry.
@@ -75,7 +76,7 @@ def _series(messages: list[tuple[int, Any]], valid, end_ns: int | None) -> list[
     seen: set[int] = set()
     out = []
     for _, msg in messages:
-        stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        stamp = stamp_to_ns(msg.header.stamp)
         if stamp in seen or (end_ns is not None and stamp > end_ns) or not valid(msg):
             continue
         seen.add(stamp)

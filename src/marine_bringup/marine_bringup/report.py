@@ -13,6 +13,7 @@ from marine_bringup import metrics as m
 from marine_bringup.bag import LOOP_TOPICS, last_diagnostics, read_bag_or_recover, run_arrays
 from marine_bringup.scenario import read_params_file
 from marine_common.configs import from_mapping
+from marine_common.ros.conversions import stamp_to_ns
 from marine_common.vessel import Vessel, load_vessel_file
 from marine_sim.disturbance import make_disturbance
 from marine_sim.dynamics import HullModel
@@ -86,7 +87,7 @@ def taken_out_after(statuses: list[tuple[int, Any]], t_fault: float, thruster: s
     """Seconds from a fault to the first allocation status (stamp >= the fault) that no longer uses
     the thruster: 0 when announced at the step of the fault; None if it never stops using it."""
     for _, status in statuses:
-        t = status.header.stamp.sec + status.header.stamp.nanosec * 1e-9
+        t = stamp_to_ns(status.header.stamp) / 1e9
         if t >= t_fault - 1e-9 and thruster not in status.thrusters_in_use:
             return round(t - t_fault, 9)
     return None
