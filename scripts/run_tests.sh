@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set up everything if needed (scripts/bootstrap.sh), then run the whole test
 # suite with pytest on two workers (pytest-xdist; MARINE_TEST_WORKERS=N for
-# another count, 0 for one process). Exit status is pytest's (5, "no tests
+# another count, 0 for one process; tests marked with one xdist_group run on
+# one worker, one after another). Exit status is pytest's (5, "no tests
 # collected", fails).
 #
 #   scripts/run_tests.sh [PYTEST ARGS...]
@@ -15,7 +16,7 @@ set +u
 source scripts/env.sh
 set -u
 set +e
-python -m pytest -n "${MARINE_TEST_WORKERS:-2}" "$@"
+python -m pytest -n "${MARINE_TEST_WORKERS:-2}" --dist loadgroup "$@"
 status=$?
 set -e
 if [[ $status -eq 5 ]]; then

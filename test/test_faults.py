@@ -18,7 +18,9 @@ from graph_helpers import ROOT, assert_counts_consistent, kill_at, mcap_summary,
 from marine_bringup.bag import LOOP_TOPICS
 from marine_bringup.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
 
-pytestmark = pytest.mark.graph
+# One worker runs this file and the other one of this group in turn (scripts/run_tests.sh: --dist
+# loadgroup): the kill -9 and stop-time bounds are wall-clock, and the two-host runs load both cores.
+pytestmark = [pytest.mark.graph, pytest.mark.xdist_group("wall_clock_graphs")]
 FAST_FALLBACK = {"marine_sim": {"lockstep_timeout": 0.3}}
 
 

@@ -27,7 +27,9 @@ from graph_helpers import ROOT, loop_messages, odom_poses, scenario
 from marine_bringup.bag import LOOP_TOPICS
 from marine_bringup.orchestrator import RunOptions, run_scenario
 
-pytestmark = pytest.mark.graph
+# One worker runs this file and the other one of this group in turn (scripts/run_tests.sh: --dist
+# loadgroup): the kill -9 and stop-time bounds are wall-clock, and the two-host runs load both cores.
+pytestmark = [pytest.mark.graph, pytest.mark.xdist_group("wall_clock_graphs")]
 
 RUN_TIMEOUT_S = 120.0
 DURATION_S = 5.0
