@@ -17,6 +17,7 @@ import pytest
 from graph_helpers import ROOT, assert_counts_consistent, kill_at, mcap_summary, read_with_rosbags, scenario, stamp_s
 from marine_bringup.bag import LOOP_TOPICS
 from marine_bringup.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
+from marine_bringup.report import compute_metrics
 
 # One worker runs this file and the other one of this group in turn (scripts/run_tests.sh: --dist
 # loadgroup): the kill -9 and stop-time bounds are wall-clock, and the two-host runs load both cores.
@@ -94,6 +95,15 @@ def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig, runtime):
     metrics = json.loads((out / "metrics.json").read_text())
     assert_counts_consistent(metrics)
     assert metrics["run"]["exit_code"] == 128 + sig
+    # The stopped run's windows come from the controller's running sums; they are the windows of
+    # the bag, which the full report computes from every /odom and /controller_state.
+    assert "partial" in metrics
+    full, _ = compute_metrics(bag, out)
+    assert [(w["t0"], w["t1"]) for w in metrics["windows"]] == [(w["t0"], w["t1"]) for w in full["windows"]]
+    for got, want in zip(metrics["windows"], full["windows"], strict=True):
+        for key in ("rms_position_error_m", "max_position_error_m", "rms_heading_error_deg"):
+            assert got[key] == pytest.approx(want[key], rel=1e-9, abs=1e-12), key
+    assert metrics["final_position_error_m"] == pytest.approx(full["final_position_error_m"], rel=1e-9)
 
 
 class Fuzzer:

@@ -187,6 +187,27 @@ def run_arrays(
     return arrays
 
 
+def last_diagnostics_from_end(bag_dir: str | Path, nodes: tuple[str, ...]) -> dict[str, dict[str, str]]:
+    """What :func:`last_diagnostics` gives for a closed bag, read from its end with mcap's indexed
+    reader: only the chunks back to the last /diagnostics of every one of ``nodes`` are read, so
+    the cost does not grow with the length of the run."""
+    from mcap.reader import make_reader
+
+    from marine_bringup.bag_recovery import mcap_file
+
+    store = typestore()
+    last: dict[str, dict[str, str]] = {}
+    with open(mcap_file(Path(bag_dir)), "rb") as stream:
+        for schema, _, record in make_reader(stream).iter_messages(
+            topics=[graph_topics.DIAGNOSTICS.name], reverse=True
+        ):
+            for status in store.deserialize_cdr(record.data, schema.name).status:
+                last.setdefault(status.hardware_id or status.name, {kv.key: kv.value for kv in status.values})
+            if all(n in last for n in nodes):
+                break
+    return last
+
+
 def last_diagnostics(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, dict[str, str]]:
     """{node name: {key: value}} from the last /diagnostics message of each node."""
     last: dict[str, dict[str, str]] = {}

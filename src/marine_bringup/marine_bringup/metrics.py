@@ -9,9 +9,9 @@ from typing import Any
 import numpy as np
 
 from marine_common.frames import wrap_angles
+from marine_common.tracking_windows import WINDOWS_S, window_summary
 from marine_common.vessel import Vessel
 
-WINDOWS = ((0.0, 30.0), (30.0, 60.0), (60.0, None), (100.0, None))
 SETTLING_BANDS_M = (0.01, 0.001)  # position error bands of the settling times
 
 
@@ -34,7 +34,7 @@ def tracking_errors(arrays: dict[str, Any]) -> tuple[np.ndarray, np.ndarray, np.
 
 
 def window_metrics(
-    t: np.ndarray, position: np.ndarray, heading: np.ndarray, windows: tuple = WINDOWS
+    t: np.ndarray, position: np.ndarray, heading: np.ndarray, windows: tuple = WINDOWS_S
 ) -> list[dict[str, float]]:
     """RMS and max errors (m, deg) over each window (t0, t1) s of ``windows`` (t1 None: to the end)."""
     end = float(t[-1]) if t.size else 0.0
@@ -46,15 +46,8 @@ def window_metrics(
         mask = (t >= t0) & (t <= t1)
         if not mask.any():
             continue
-        out.append(
-            {
-                "t0": t0,
-                "t1": t1,
-                "rms_position_error_m": float(math.sqrt(np.mean(position[mask] ** 2))),
-                "max_position_error_m": float(np.max(position[mask])),
-                "rms_heading_error_deg": float(math.degrees(math.sqrt(np.mean(heading[mask] ** 2)))),
-            }
-        )
+        p, h = position[mask], heading[mask]
+        out.append(window_summary(t0, t1, int(p.size), float(np.sum(p**2)), float(np.max(p)), float(np.sum(h**2))))
     return out
 
 

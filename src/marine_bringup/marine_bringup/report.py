@@ -10,10 +10,20 @@ from typing import Any
 import numpy as np
 
 from marine_bringup import metrics as m
-from marine_bringup.bag import LOOP_TOPICS, last_diagnostics, read_bag_or_recover, run_arrays
-from marine_bringup.scenario import read_params_file
+from marine_bringup.bag import (
+    LOOP_TOPICS,
+    last_diagnostics,
+    last_diagnostics_from_end,
+    message_counts,
+    read_bag_or_recover,
+    run_arrays,
+)
+from marine_bringup.bag_recovery import BagError
+from marine_bringup.scenario import NODES, read_params_file
 from marine_common.configs import from_mapping
 from marine_common.ros.conversions import stamp_to_ns
+from marine_common.ros.topics import CONTROLLER
+from marine_common.tracking_windows import windows_from_values
 from marine_common.vessel import Vessel, load_vessel_file
 from marine_sim.disturbance import make_disturbance
 from marine_sim.dynamics import HullModel
@@ -93,19 +103,82 @@ def taken_out_after(statuses: list[tuple[int, Any]], t_fault: float, thruster: s
     return None
 
 
+def count_metrics(recorded: dict[str, int], diagnostics: dict[str, dict[str, str]], damaged: bool) -> dict[str, Any]:
+    """Messages recorded, published (each node's last /diagnostics), lost (None for a ``damaged``
+    bag: its last counts predate the cut), inputs rejected and node events."""
+    published: dict[str, int] = {}
+    rejected: dict[str, int] = {}
+    events: dict[str, dict[str, int]] = {}
+    for node, values in diagnostics.items():
+        for key, value in values.items():
+            if key.startswith("published."):
+                published[key[len("published.") :]] = published.get(key[len("published.") :], 0) + int(value)
+            elif key.startswith("events."):
+                events.setdefault(node, {})[key[len("events.") :]] = int(value)
+        rejected[node] = int(values.get("rejected_total", 0))
+    return {
+        "messages_recorded": {t: recorded.get(t, 0) for t in sorted(set(recorded) | set(LOOP_TOPICS))},
+        "messages_published": dict(sorted(published.items())),
+        "messages_lost": None
+        if damaged
+        else {t: published[t] - recorded.get(t, 0) for t in published if t in LOOP_TOPICS},
+        "rejected_inputs": rejected,
+        "node_events": events,
+    }
+
+
+def real_time_factor(recorder_closed: dict | None) -> float | None:
+    if recorder_closed and recorder_closed.get("clock_wall_span_s"):
+        return recorder_closed["clock_span_s"] / recorder_closed["clock_wall_span_s"]
+    return None
+
+
+STOPPED_NOTE = "stopped run: tracking windows and counts only; scripts/plot_run.py makes the rest"
+
+
+def stopped_run_metrics(bag_dir: Path, recorder_closed: dict | None) -> dict[str, Any] | None:
+    """The metrics of a run stopped by the user, in a time that does not grow with the run: the
+    tracking windows from the controller's running sums in its last /diagnostics
+    (``marine_common.tracking_windows``), the counts from the bag's index. None when the bag is
+    not closed or the controller published no sums: :func:`compute_metrics` decodes the bag then."""
+    from mcap.exceptions import McapError
+    from rosbags.highlevel import AnyReaderError
+
+    try:
+        recorded = message_counts(bag_dir)
+        diagnostics = last_diagnostics_from_end(bag_dir, NODES)
+    except (AnyReaderError, FileNotFoundError, McapError, BagError):
+        return None
+    tracking = windows_from_values(diagnostics.get(CONTROLLER, {}))
+    if tracking is None:
+        return None
+    windows, final_error = tracking
+    return {
+        "windows": windows,
+        "final_position_error_m": final_error,
+        "real_time_factor": real_time_factor(recorder_closed),
+        **count_metrics(recorded, diagnostics, damaged=False),
+        "partial": STOPPED_NOTE,
+    }
+
+
 def compute_metrics(
     bag_dir: Path, run_dir: Path | None = None, recorder_closed: dict | None = None, quick: bool = False
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     """(metrics, arrays) of a bag; ``run_dir`` holds the run's params/ (defaults otherwise).
 
-    ``quick``: decode only :data:`QUICK_TOPICS` (windows, counts, losses, rejections), so that a
-    stopped run reports at once; ``scripts/plot_run.py`` makes the full metrics and figures later."""
+    ``quick``: a stopped run's metrics (:func:`stopped_run_metrics`, no arrays), or where those
+    cannot be had, decode only :data:`QUICK_TOPICS` (windows, counts, losses, rejections);
+    ``scripts/plot_run.py`` makes the full metrics and figures later."""
+    if quick:
+        stopped = stopped_run_metrics(bag_dir, recorder_closed)
+        if stopped is not None:
+            return stopped, {}
     run_dir = run_dir if run_dir is not None else bag_dir.parent
     messages, recorded, recovery = read_bag_or_recover(bag_dir, QUICK_TOPICS if quick else None)
     sim_params = effective_params(run_dir, "marine_sim")
     vessel = load_vessel_file(sim_params.get("vessel_file", ""))
     arrays = run_arrays(messages, vessel.thruster_names)
-    diagnostics = last_diagnostics(messages)
     out: dict[str, Any] = {}
     if recovery is not None:
         out["bag"] = {**recovery.as_dict(), "note": recovery.summary()}
@@ -122,36 +195,14 @@ def compute_metrics(
             out["fault_windows"].append(window)
         out["settling_time_s"] = m.settling_times(t, position)
         out["final_position_error_m"] = float(position[-1]) if position.size else None
-    if recorder_closed and recorder_closed.get("clock_wall_span_s"):
-        out["real_time_factor"] = recorder_closed["clock_span_s"] / recorder_closed["clock_wall_span_s"]
-    else:
-        out["real_time_factor"] = None
-    out["messages_recorded"] = {t: recorded.get(t, 0) for t in sorted(set(recorded) | set(LOOP_TOPICS))}
-    published: dict[str, int] = {}
-    rejected: dict[str, int] = {}
-    events: dict[str, dict[str, int]] = {}
-    for node, values in diagnostics.items():
-        for key, value in values.items():
-            if key.startswith("published."):
-                published[key[len("published.") :]] = published.get(key[len("published.") :], 0) + int(value)
-            elif key.startswith("events."):
-                events.setdefault(node, {})[key[len("events.") :]] = int(value)
-        rejected[node] = int(values.get("rejected_total", 0))
-    out["messages_published"] = dict(sorted(published.items()))
-    # A cut bag's last counts predate the cut: its losses are not known.
-    out["messages_lost"] = (
-        None if recovery is not None else {t: published[t] - recorded.get(t, 0) for t in published if t in LOOP_TOPICS}
-    )
+    out["real_time_factor"] = real_time_factor(recorder_closed)
+    out.update(count_metrics(recorded, last_diagnostics(messages), damaged=recovery is not None))
     if quick:
-        out["partial"] = "stopped run: tracking windows and counts only; scripts/plot_run.py makes the rest"
-        out["rejected_inputs"] = rejected
-        out["node_events"] = events
+        out["partial"] = STOPPED_NOTE
         return out, arrays
     out.update(m.allocation_metrics(arrays))
     out["thrusters"] = m.thruster_metrics(arrays)
     out["setpoint_region_violation_max_n"] = m.setpoint_region_violation(arrays, vessel)
-    out["rejected_inputs"] = rejected
-    out["node_events"] = events
     f = true_f(arrays, sim_params, vessel)
     if f is not None:
         arrays["true_f_t"], arrays["true_f"] = f

@@ -7,12 +7,14 @@ controller in tests, scripts and the node.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from marine_common.configs import as_parameters
+from marine_common.tracking_windows import TrackingWindows
 from ship_controller.anti_windup import AntiWindupState
 from ship_controller.backstepping import BacksteppingGains, LawOutput, RbfnnBackstepping
 from ship_controller.pid import NonlinearPid
@@ -157,6 +159,7 @@ class ShipController:
         self.law = law
         self.reference = reference
         self._t_last: float | None = None
+        self.tracking = TrackingWindows()  # the error of every step, for a stopped run's report
 
     def replace_parts(self, law: RbfnnBackstepping | NonlinearPid, reference: Reference) -> None:
         """Swap the law and the reference (a run-time reconfiguration); the step timing carries on."""
@@ -179,4 +182,7 @@ class ShipController:
             raise ValueError(f"time went backwards ({self._t_last} -> {t})")
         self._t_last = t
         sample = self.reference.sample(t)
-        return ControllerStep(t, sample, self.law.step(eta, nu, sample, dt, limit_shortfall))
+        output = self.law.step(eta, nu, sample, dt, limit_shortfall)
+        e = output.eta_error
+        self.tracking.add(t, math.hypot(e[0], e[1]), float(e[2]))
+        return ControllerStep(t, sample, output)

@@ -159,6 +159,7 @@ class ControllerNode(Node):
             autostart=False,
         )
         self.sync = AllocationSync(self.params["anti_windup"])
+        self.health.extra_values = lambda: self.controller.tracking.as_values()
         self._last_odom_ns: int | None = None
         self._state = ControllerState()
         self._state.header.frame_id = WORLD_FRAME

@@ -128,7 +128,8 @@ def test_bad_wrench_repeats_the_last_setpoints(graph):
 def test_unattainable_tau_goes_into_the_slack(graph):
     ros, node, tau, clock, setpoints, statuses = graph
     tau.publish(wrench(40.0, 0.0, 0.0))
-    ros.wait_for(lambda: statuses, what="status")
+    # Setpoints and status are two topics: either may arrive first.
+    ros.wait_for(lambda: setpoints and statuses, what="setpoints and status")
     assert statuses[0].slack_norm > 20.0 and statuses[0].status == AllocationStatus.STATUS_OPTIMAL
     assert _in_regions(setpoints[0]) <= 1e-6
 

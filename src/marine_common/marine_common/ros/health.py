@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 from collections import Counter
+from collections.abc import Callable
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
@@ -28,6 +29,8 @@ class NodeHealth:
         self.rejected: Counter[str] = Counter()
         self.events: Counter[str] = Counter()
         self.published: Counter[str] = Counter()  # topic -> messages published
+        # more key-values of the node's own (e.g. running figures), read at each publication
+        self.extra_values: Callable[[], dict[str, str]] | None = None
         self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS.qos())
         self._timer = node.create_timer(period_s, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
@@ -82,6 +85,8 @@ class NodeHealth:
         values += [KeyValue(key=f"rejected.{k}", value=str(v)) for k, v in sorted(self.rejected.items())]
         values += [KeyValue(key=f"events.{k}", value=str(v)) for k, v in sorted(self.events.items())]
         values += [KeyValue(key=f"published.{k}", value=str(v)) for k, v in sorted(self.published.items())]
+        if self.extra_values is not None:
+            values += [KeyValue(key=k, value=v) for k, v in self.extra_values().items()]
         status.values = values
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = self._node.get_clock().now().to_msg()
