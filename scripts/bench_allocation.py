@@ -8,9 +8,11 @@ Per method and sequence: per-step time (median, p99), QPs solved per step,
 the largest cost gap to an exact reference (Clarabel, interior point, tight
 tolerances) and the largest region violation of the setpoints; and the speed
 ratio to SLSQP measured in the same run. Methods: ``osqp`` and ``daqp`` with
-the default search (enumeration of the combinations), ``*_branch_and_bound``
-with the branch-and-bound search, ``pinv`` and ``slsqp``. The ``vessels``
-section repeats the QP methods on the six-thruster vessel (16 combinations).
+the allocator's default search (``bounded``: enumeration pruned by dual
+bounds), ``*_enumerate`` with one QP per combination (the paper),
+``*_branch_and_bound`` with the convex-hull branch and bound, ``pinv`` and
+``slsqp``. The ``vessels`` section repeats the QP methods on the
+six-thruster vessel (16 combinations).
 
     scripts/bench_allocation.py [--steps N] [--slsqp-steps N] [--json FILE]
 """
@@ -32,8 +34,11 @@ for pkg in ("marine_common", "thrust_allocator"):
 
 from marine_common.vessel import default_vessel_path, load_vessel, vessel_path  # noqa: E402
 from thrust_allocator.allocator import ThrustAllocator  # noqa: E402
+from thrust_allocator.config import AllocatorConfig  # noqa: E402
 from thrust_allocator.qp_problem import QpForm, combinations, paper_weights  # noqa: E402
 from thrust_allocator.reference_qp import solve_reference  # noqa: E402
+
+DEFAULT_SEARCH = AllocatorConfig().search
 
 
 class SlsqpAllocator:
@@ -97,12 +102,14 @@ def violation(vessel, u, pieces) -> float:
     return max(t.regions[p].violation(u[i]) for i, (t, p) in enumerate(zip(vessel.thrusters, pieces, strict=True)))
 
 
-METHODS = {  # name: (solver, search)
-    "osqp": ("osqp", "enumerate"),
-    "daqp": ("daqp", "enumerate"),
+METHODS = {  # name: (solver, search); the bare solver names use the allocator's default search
+    "osqp": ("osqp", DEFAULT_SEARCH),
+    "daqp": ("daqp", DEFAULT_SEARCH),
+    "osqp_enumerate": ("osqp", "enumerate"),
+    "daqp_enumerate": ("daqp", "enumerate"),
     "osqp_branch_and_bound": ("osqp", "branch_and_bound"),
     "daqp_branch_and_bound": ("daqp", "branch_and_bound"),
-    "pinv": ("pinv", "enumerate"),
+    "pinv": ("pinv", DEFAULT_SEARCH),
 }
 
 

@@ -28,6 +28,7 @@ class LoopResult:
     anti_windup_state: np.ndarray  # (steps, 3) the law's anti_windup_state after each step
     limit_shortfall: np.ndarray  # (steps, 3) the allocator's limit-caused shortfall (N, N, Nm) per step
     combination: np.ndarray  # (steps,) the region combination chosen (paper Table 3 numbering, 1-based)
+    tau: np.ndarray  # (steps, 3) the controller's command [X, Y, N] (N, N, Nm) per step
 
     @property
     def real_time_factor(self) -> float:
@@ -45,6 +46,7 @@ def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver:
     errors, heading = np.empty(steps), np.empty(steps)
     zeta, shortfalls = np.empty((steps, 3)), np.empty((steps, 3))
     combination = np.empty(steps, dtype=int)
+    taus = np.empty((steps, 3))
     shortfall = None
     forces = np.empty((len(vessel.thrusters), 2))
     started = time.perf_counter()
@@ -53,6 +55,7 @@ def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver:
         out = step.output
         errors[k] = float(np.hypot(out.eta_error[0], out.eta_error[1]))
         heading[k], zeta[k] = out.eta_error[2], out.anti_windup_state
+        taus[k] = out.tau
         result = allocator.allocate(out.tau)
         shortfall = shortfalls[k] = result.limit_shortfall
         combination[k] = result.combination
@@ -62,4 +65,4 @@ def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver:
         plant.command(forces)
         plant.step()
     wall = time.perf_counter() - started
-    return LoopResult(steps, wall, steps * plant.dt, errors, heading, zeta, shortfalls, combination)
+    return LoopResult(steps, wall, steps * plant.dt, errors, heading, zeta, shortfalls, combination, taus)

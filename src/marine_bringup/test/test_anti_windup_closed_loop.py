@@ -67,6 +67,29 @@ def test_after_the_transient_combinations_1_and_2_are_used_as_in_fig10(paper):
     assert runs.size == 0 or runs.max() <= 5
 
 
+@pytest.mark.parametrize("search", ["bounded", "branch_and_bound"])
+def test_the_searches_find_the_enumeration_optimum_along_the_closed_loop(paper, search):
+    # The paper run's commands over its first 60 s (the saturated transient included), one after the
+    # other as in the loop, so that warm starts and the bounds kept from step to step are exercised.
+    from marine_common.vessel import default_vessel_path, load_vessel
+    from thrust_allocator.allocator import ThrustAllocator
+
+    vessel = load_vessel(default_vessel_path())
+    full = ThrustAllocator(vessel, solver="daqp", search="enumerate")
+    fast = ThrustAllocator(vessel, solver="daqp", search=search)
+    gaps, qps = [], []
+    for tau in paper.tau[: round(60.0 / DT)]:
+        a, b = full.allocate(tau), fast.allocate(tau)
+        gaps.append(abs(b.cost - a.cost) / max(abs(a.cost), 1e-12))
+        qps.append(b.qp_solves)
+        assert b.max_violation_n <= 1e-9
+        assert np.allclose(b.limit_shortfall, a.limit_shortfall, atol=1e-6)
+    print(f"\n{search} along the closed loop: max relative cost gap {max(gaps):.1e}, QPs per step {np.mean(qps):.2f}")
+    assert max(gaps) <= 1e-9
+    if search == "bounded":
+        assert np.mean(qps) <= 1.1  # the previous combination, its optimum certified by the bounds
+
+
 @pytest.mark.parametrize("scale", [0.5, 1.5])
 def test_anti_windup_inertia_is_a_tolerant_design_parameter(paper, scale):
     # m_hat sets how fast zeta follows a shortfall, so it shapes the transient; by 100 s zeta has

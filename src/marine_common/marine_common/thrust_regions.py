@@ -143,6 +143,8 @@ class PolygonRegion:
         scale = np.linalg.norm(a, axis=1)
         object.__setattr__(self, "_a", a / scale[:, None])
         object.__setattr__(self, "_b", b / scale)
+        object.__setattr__(self, "_edges", nxt - v)  # edge i from vertex i to i + 1, (N, 2)
+        object.__setattr__(self, "_edge_len2", np.einsum("ij,ij->i", nxt - v, nxt - v))
 
     def inequalities(self) -> tuple[np.ndarray, np.ndarray]:
         """A_r (N, 2) and b_r (N,) with A_r u <= b_r, paper eqs. (35)-(37).
@@ -160,11 +162,12 @@ class PolygonRegion:
         u = np.asarray(u, dtype=float)
         if self.contains(u):
             return u.copy()
-        v = self.vertices
-        edge = np.roll(v, -1, axis=0) - v
-        t = np.clip(np.einsum("ij,ij->i", u - v, edge) / np.einsum("ij,ij->i", edge, edge), 0.0, 1.0)
-        candidates = v + t[:, None] * edge
-        return candidates[int(np.argmin(np.linalg.norm(candidates - u, axis=1)))]
+        # Outside a convex polygon the nearest point lies on an edge: the nearest point of each edge
+        # segment (parameter t in [0, 1] from vertex i), then the nearest of those.
+        t = np.clip(np.einsum("ij,ij->i", u - self.vertices, self._edges) / self._edge_len2, 0.0, 1.0)
+        candidates = self.vertices + t[:, None] * self._edges
+        offset = candidates - u
+        return candidates[int(np.argmin(np.einsum("ij,ij->i", offset, offset)))]
 
     def violation(self, u: np.ndarray) -> float:
         """Euclidean distance (N) from u to the polygon; 0 inside."""
@@ -265,3 +268,67 @@ def convex_hull(regions: tuple[Region, ...]) -> Region:
             "hull", direction_to_paper_angle(float(axis[0]), float(axis[1])), float(along.min()), float(along.max())
         )
     return PolygonRegion("hull", points[hull.vertices])  # scipy gives 2-D hull vertices counter-clockwise
+
+
+class NearestPieces:
+    """For the union regions of several thrusters at once: the piece of each that holds its pair or
+    lies nearest, and the nearest point (N), as :func:`nearest_piece` gives one by one.
+
+    Every piece is a set of edges (a segment: one, a polygon: its boundary), all stacked: one pass
+    of a few array operations projects every pair onto every edge, whatever the vessel. A pair
+    inside a piece (its half-planes, eqs. (32), (37)) is its own nearest point.
+    """
+
+    def __init__(self, unions: list[tuple[Region, ...]]) -> None:
+        h = len(unions)
+        rows, bounds, row_starts, vertices, edges, owners, local = [], [], [], [], [], [], []
+        self._pieces_of: list[list[int]] = []  # each thruster's pieces (global index)
+        n_rows = 0
+        for i, regions in enumerate(unions):
+            self._pieces_of.append(list(range(len(row_starts), len(row_starts) + len(regions))))
+            for k, region in enumerate(regions):
+                a, b = region.inequalities()
+                wide = np.zeros((a.shape[0], 2 * h))
+                wide[:, 2 * i : 2 * i + 2] = a
+                rows.append(wide)
+                bounds.append(b)
+                row_starts.append(n_rows)
+                n_rows += a.shape[0]
+                if region.kind == "segment":
+                    v = (region.t_min * region.direction)[None, :]
+                    e = ((region.t_max - region.t_min) * region.direction)[None, :]
+                else:
+                    v, e = region.vertices, region._edges
+                vertices.append(v)
+                edges.append(e)
+                owners += [i] * v.shape[0]
+                local += [k] * v.shape[0]
+        self._a, self._b = np.vstack(rows), np.concatenate(bounds)
+        self._row_starts = np.array(row_starts)
+        self._vertices, self._edges = np.vstack(vertices), np.vstack(edges)
+        length2 = np.einsum("ij,ij->i", self._edges, self._edges)
+        self._inv_length2 = np.divide(1.0, length2, out=np.zeros_like(length2), where=length2 > 0.0)
+        self._owners = np.array(owners)  # edges are grouped by thruster, in order
+        self._local_piece = np.array(local)
+        self._thruster_edges = np.searchsorted(self._owners, np.arange(h))  # each thruster's first edge
+
+    def __call__(self, u: np.ndarray, tol_n: float = 1e-9) -> tuple[tuple[int, ...], np.ndarray, list[float]]:
+        """(piece of each thruster, nearest points (h, 2), distances N) for the pairs u (h, 2)."""
+        pair = u[self._owners]  # each edge's thruster pair
+        along = np.einsum("ij,ij->i", pair - self._vertices, self._edges) * self._inv_length2
+        t = np.minimum(np.maximum(along, 0.0), 1.0)  # onto the edge segment (np.clip costs twice this)
+        projected = self._vertices + t[:, None] * self._edges
+        gap = projected - pair
+        squared = np.einsum("ij,ij->i", gap, gap)
+        # per thruster, its nearest edge (ties: the first piece): sorted by thruster, then distance
+        best = np.lexsort((squared, self._owners))[self._thruster_edges]
+        pieces = self._local_piece[best].tolist()
+        points = projected[best]
+        distances = np.sqrt(squared[best]).tolist()
+        holds = (np.maximum.reduceat(self._a @ u.reshape(-1) - self._b, self._row_starts) <= tol_n).tolist()
+        for i, own in enumerate(self._pieces_of):
+            inside = [k for k, g in enumerate(own) if holds[g]]
+            if inside:  # a pair inside a piece is its own nearest point
+                pieces[i], distances[i] = inside[0], 0.0
+                points[i] = u[i]
+        return tuple(pieces), points, distances

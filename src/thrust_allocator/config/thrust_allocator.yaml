@@ -7,7 +7,7 @@
     q_diag: [100.0, 100.0, 1000.0]             # Q = diag(100, 100, 1000)
     beta: 1.0
     switching_penalty: 0.0        # the paper has none
-    search: enumerate             # enumerate | branch_and_bound (same optimum; fewer QPs on many combinations)
+    search: bounded               # bounded (default) | enumerate (the paper) | branch_and_bound: the same optimum
     osqp_eps_abs: 1.0e-4
     osqp_eps_rel: 1.0e-4
     osqp_max_iter: 4000

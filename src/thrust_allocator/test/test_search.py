@@ -1,4 +1,5 @@
-"""Branch and bound over the union regions finds the optimum that enumeration finds (search.py)."""
+"""The bounded searches (dual bounds, branch and bound over the union regions) find the optimum that
+enumeration finds (search.py)."""
 
 import numpy as np
 import pytest
@@ -15,14 +16,15 @@ def _taus(count, seed, scale):
     return np.random.default_rng(seed).uniform(-np.array(scale), np.array(scale), size=(count, 3))
 
 
+@pytest.mark.parametrize("name", ["bounded", "branch_and_bound"])
 @pytest.mark.parametrize(
     "vessel, combinations, taus",
     [(CYBERSHIP, 4, _taus(2000, 20261213, [8.0, 8.0, 3.0])), (SIX, 16, _taus(300, 7, [10.0, 8.0, 3.0]))],
     ids=["cybership2", "six_thrusters"],
 )
-def test_branch_and_bound_equals_enumeration(vessel, combinations, taus):
+def test_the_searches_equal_enumeration(vessel, combinations, taus, name):
     enumerate_ = ThrustAllocator(vessel, solver="daqp", search="enumerate")
-    search = ThrustAllocator(vessel, solver="daqp", search="branch_and_bound")
+    search = ThrustAllocator(vessel, solver="daqp", search=name)
     assert len(search.combinations) == combinations
     gaps, qps = [], []
     for tau in taus:
@@ -33,12 +35,12 @@ def test_branch_and_bound_equals_enumeration(vessel, combinations, taus):
         assert b.max_violation_n <= 1e-9
     print(f"\n{vessel.name}: max relative cost gap {max(gaps):.1e}, QPs per step {np.mean(qps):.2f} of {combinations}")
     assert max(gaps) <= 1e-9
-    assert min(qps) == 1  # often the relaxation lands in the pieces at once
+    assert min(qps) == 1  # often the relaxation lands in the pieces, or the bounds rule out the rest, at once
 
 
 def test_switching_penalty_is_honoured_by_the_search():
     tau_a, tau_b = np.array([0.3, 0.0, 0.0]), np.array([-0.05, 0.0, 0.0])
-    for search in ("enumerate", "branch_and_bound"):
+    for search in ("enumerate", "bounded", "branch_and_bound"):
         sticky = ThrustAllocator(CYBERSHIP, solver="daqp", switching_penalty=100.0, search=search)
         assert sticky.allocate(tau_a).combination == 1
         assert sticky.allocate(tau_b).combination == 1, search

@@ -27,10 +27,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from marine_common.thrust_regions import convex_hull, nearest_piece
+from marine_common.thrust_regions import NearestPieces, convex_hull
 from marine_common.vessel import Vessel
+from thrust_allocator.dual_bounds import DualBounds
 from thrust_allocator.qp_problem import AllocationWeights, Combination, QpForm, combinations, paper_weights
-from thrust_allocator.search import HULL, branch_and_bound, enumerate_all
+from thrust_allocator.search import HULL, SearchResult, bounded_enumeration, branch_and_bound, enumerate_all
 from thrust_allocator.solvers import SOLVERS, OsqpSettings, make_qp_solver
 
 STATUS_OPTIMAL = 0
@@ -46,10 +47,14 @@ STATUS_UNCONSTRAINED = 4
 LIMIT_BINDING_TOL_N = 1e-2
 # A relaxed setpoint this close to a piece (N) has landed in it (the projection then puts it inside).
 LANDED_TOL_N = 1e-7
-SEARCHES = ("enumerate", "branch_and_bound")
+# A solver's pair outside its piece by more than this (N) is projected onto it; what lies within it
+# is published as solved (1e-9 N is far below any thruster's resolution; DAQP and polished OSQP
+# results are usually inside it, so the projection rarely runs).
+PROJECT_TOL_N = 1e-9
+SEARCHES = ("enumerate", "bounded", "branch_and_bound")
 
 
-@dataclass
+@dataclass(slots=True)
 class AllocationResult:
     """One allocation. Forces in N (body frame FRD); generalized forces [X, Y, N] in N, N, Nm."""
 
@@ -86,7 +91,7 @@ class ThrustAllocator:
         solver: str = "osqp",
         switching_penalty: float = 0.0,
         osqp_settings: OsqpSettings | None = None,
-        search: str = "enumerate",
+        search: str = "bounded",
     ) -> None:
         if solver not in SOLVERS:
             raise ValueError(f"unknown solver {solver!r} ({', '.join(SOLVERS)})")
@@ -113,6 +118,7 @@ class ThrustAllocator:
         bnb = search == "branch_and_bound"
         self._hulls = tuple(convex_hull(t.regions) for t in vessel.thrusters) if bnb else ()
         self._piece_rows = [_stacked_rows(t.regions) for t in vessel.thrusters] if bnb else []
+        self._nearest = NearestPieces([t.regions for t in vessel.thrusters])
         # Search node (pieces, HULL for a relaxed thruster) -> its QP solver; every combination's at once.
         self._nodes: dict[tuple[int, ...], object] = (
             {}
@@ -123,6 +129,15 @@ class ThrustAllocator:
             }
         )
         self._all_pieces = [c.pieces for c in self.combinations]
+        # Bounded enumeration only: each combination's dual bound, kept from its last solve.
+        self._dual = DualBounds(self.forms) if search == "bounded" and solver != "pinv" else None
+        self._index = {c.pieces: k for k, c in enumerate(self.combinations)}
+        # Per combination, the thrusters whose piece is one point (a failed thruster: the origin), with
+        # that point: set exactly, whatever the solver's tolerance left there.
+        self._points = [
+            [(i, r.t_min * r.direction) for i, r in enumerate(c.regions) if r.kind == "segment" and r.t_min == r.t_max]
+            for c in self.combinations
+        ]
         self._pieces_of = {c.number: c.pieces for c in self.combinations}
         self._by_pieces = {c.pieces: c.number for c in self.combinations}
         h = len(vessel.thrusters)
@@ -158,26 +173,21 @@ class ThrustAllocator:
 
         Returns (projected pairs, pieces, largest correction N).
         """
+        if pieces is None:
+            nearest, points, distances = self._nearest(u)
+            return points, nearest, max(distances)
         out = np.empty_like(u)
-        chosen = []
         correction = 0.0
-        for i, thruster in enumerate(self.vessel.thrusters):
-            if pieces is None:
-                piece, point, dist = nearest_piece(thruster.regions, u[i])
-            else:
-                piece = pieces[i]
-                point = thruster.regions[piece].project(u[i])
-                dist = math.hypot(float(u[i, 0] - point[0]), float(u[i, 1] - point[1]))
+        for i, (thruster, piece) in enumerate(zip(self.vessel.thrusters, pieces, strict=True)):
+            point = thruster.regions[piece].project(u[i])
+            correction = max(correction, math.hypot(float(u[i, 0] - point[0]), float(u[i, 1] - point[1])))
             out[i] = point
-            chosen.append(piece)
-            correction = max(correction, dist)
-        return out, tuple(chosen), correction
+        return out, tuple(pieces), correction
 
-    def _limit_shortfall(self, u: np.ndarray, number: int, tau: np.ndarray, achieved: np.ndarray) -> np.ndarray:
-        """B U - B U_free (3,) for the optimal U (h, 2) of combination ``number`` (qp_problem docstring)."""
+    def _limit_shortfall(self, number: int, tau: np.ndarray, achieved: np.ndarray) -> np.ndarray:
+        """B U - B U_free (3,) for the optimal U of combination ``number`` (qp_problem docstring), where
+        a thrust limit binds (zero elsewhere), ``achieved`` = B U."""
         form = self.forms[number - 1]
-        if not form.limits_binding(u.reshape(-1), LIMIT_BINDING_TOL_N):
-            return np.zeros(3)
         relaxed = self._relaxed.get(number)
         if relaxed is None:
             relaxed_form = QpForm(self.b_matrix, form.combination, self.weights, limits=False)
@@ -188,8 +198,10 @@ class ThrustAllocator:
             return achieved - tau
         return achieved - self.b_matrix @ sol.z[: form.n_u]
 
-    def _result(self, u, pieces, tau, status, text, started, iterations, violation=None) -> AllocationResult:
-        """The result with the whole slack counted as limit-caused (the optimal path refines it).
+    def _result(
+        self, u, pieces, tau, status, text, started, iterations, violation=None, limit_shortfall=None
+    ) -> AllocationResult:
+        """The result; ``limit_shortfall`` None: the whole slack counted as limit-caused.
 
         ``violation`` None: measured here on ``u``, the pairs that are returned and published.
         """
@@ -206,7 +218,7 @@ class ThrustAllocator:
             tau_desired=tau.copy(),
             tau_achieved=achieved,
             slack=slack,
-            limit_shortfall=slack.copy(),
+            limit_shortfall=slack.copy() if limit_shortfall is None else limit_shortfall,
             cost=cost,
             status=status,
             status_text=text,
@@ -246,16 +258,51 @@ class ThrustAllocator:
 
         if self.search == "enumerate":
             found = enumerate_all(self._all_pieces, solve, previous, self.switching_penalty, h)
+        elif self._dual is not None:
+            dual, index = self._dual, self._index
+
+            def solve_and_keep_bound(pieces: tuple[int, ...]):
+                sol = solve(pieces)
+                dual.keep(index[pieces], sol.y)
+                return sol
+
+            first = solve_and_keep_bound(previous)
+            lower_bounds = dual.bounds(tau, skip=index[previous])
+            lower_bounds[index[previous]] = np.inf
+            if first.ok and lower_bounds.min() + self.switching_penalty >= first.objective:
+                # The usual step in closed loop: no other combination can beat the previous one.
+                found = SearchResult((first.objective, first.z[: 2 * h].reshape(h, 2), previous), first.iterations, 1)
+            else:
+                found = bounded_enumeration(
+                    self._all_pieces, solve_and_keep_bound, lower_bounds, previous, self.switching_penalty, h, first
+                )
         else:
             found = branch_and_bound(self._piece_counts, solve, self._locate, previous, self.switching_penalty, h)
         best, iterations, failures = found.best, found.iterations, found.failures
 
         if best is not None:
             _, u, pieces = best
-            u, pieces, _ = self._project(u, pieces)
+            number = self._by_pieces[pieces]
+            form = self.forms[number - 1]
+            u = u.copy()  # the solver's own buffer is overwritten by its next solve
+            for i, point in self._points[number - 1]:
+                u[i] = point
+            flat = u.reshape(-1)
+            residuals = form.residuals(flat)
+            worst = float(residuals.max())
+            if worst > PROJECT_TOL_N:
+                u, pieces, _ = self._project(u, pieces)
+                flat = u.reshape(-1)
+                residuals = form.residuals(flat)
+                worst = float(residuals.max())
             text = "optimal" if not failures else "optimal; failed combinations " + ", ".join(failures)
-            result = self._result(u, pieces, tau, STATUS_OPTIMAL, text, started, iterations)
-            result.limit_shortfall = self._limit_shortfall(u, result.combination, tau, result.tau_achieved)
+            violation = max(worst, 0.0)
+            binding = form.limits_binding(flat, LIMIT_BINDING_TOL_N, residuals)
+            result = self._result(
+                u, pieces, tau, STATUS_OPTIMAL, text, started, iterations, violation, None if binding else np.zeros(3)
+            )
+            if binding:
+                result.limit_shortfall = self._limit_shortfall(number, tau, result.tau_achieved)
             result.qp_solves = found.qp_solves
             result.solve_time_us = (time.perf_counter() - started) * 1e6
         else:

@@ -70,7 +70,8 @@ SPECS = [
     ParamSpec(
         "search",
         _D["search"],
-        "Combination search: enumerate (one QP per combination, the paper) or branch_and_bound (same optimum)",
+        "Combination search: bounded (enumeration pruned by dual bounds, usually one QP), enumerate (one QP per "
+        "combination, the paper) or branch_and_bound (convex-hull relaxation); all give the same optimum",
         one_of(*SEARCHES),
     ),
     ParamSpec("osqp_eps_abs", _D["osqp_eps_abs"], "OSQP absolute tolerance", positive()),

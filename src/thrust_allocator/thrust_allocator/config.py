@@ -26,9 +26,11 @@ class AllocatorConfig:
     q_diag: tuple[float, float, float] = (100.0, 100.0, 1000.0)  # Q diagonal, eq. (38): slack weights [X, Y, N]
     beta: float = 1.0  # beta, eq. (38): weight of the largest force
     switching_penalty: float = 0.0  # cost added to a combination other than the previous one (the paper: 0)
-    # enumerate: one QP per combination (the paper); branch_and_bound: the same optimum, fewer QPs on
-    # vessels with many combinations. Measured: enumerate is the faster on Cybership II (4 combinations).
-    search: str = "enumerate"
+    # enumerate: one QP per combination (the paper); bounded: the same optimum, a combination solved only
+    # where its dual bound could beat the previous step's (search.py); branch_and_bound: the convex-hull
+    # relaxation. Measured (scripts/bench_allocation.py): bounded solves 1.01 QPs per step on the smooth
+    # sequence, on Cybership II and on the 16-combination vessel alike.
+    search: str = "bounded"
     osqp_eps_abs: float = 1e-4
     osqp_eps_rel: float = 1e-4
     osqp_max_iter: int = 4000

@@ -123,6 +123,7 @@ class QpForm:
             raise ValueError(f"weights: P needs {nu_} diagonal values for {nu_ // 2} thrusters")
         self.n_u, self.n = nu_, nu_ + 4
         self.i_s, self.i_ubar = nu_, nu_ + 3
+        self._p_list, self._q_list = weights.p_diag.tolist(), weights.q_diag.tolist()
         self.hessian = 2.0 * np.diag(np.concatenate([weights.p_diag, weights.q_diag, [0.0]]))
         self.gradient = np.zeros(self.n)
         self.gradient[self.i_ubar] = weights.beta
@@ -166,16 +167,30 @@ class QpForm:
         # restricts a direction, never how much force a thruster gives (module docstring).
         self.upper_limits = inequality & np.isfinite(self.upper) & (self.upper != 0.0)  # (rows,)
         self.lower_limits = inequality & np.isfinite(self.lower) & (self.lower != 0.0)  # (rows,)
-        self._upper_rows = (self.constraints[self.upper_limits, :nu_], self.upper[self.upper_limits].copy())
-        self._lower_rows = (self.constraints[self.lower_limits, :nu_], self.lower[self.lower_limits].copy())
+        # Every finite side of the region rows as one-sided rows A U <= b (unit normals: residuals in N),
+        # and which of them are thrust limits: one product per step gives both (``residuals``).
+        # The limit rows come first, so that they are a slice of the residuals.
+        up, lo = region & np.isfinite(self.upper), region & np.isfinite(self.lower)
+        c_u = self.constraints[:, :nu_]
+        a = np.vstack([c_u[up], -c_u[lo]])
+        b = np.concatenate([self.upper[up], -self.lower[lo]])
+        is_limit = np.concatenate([self.upper_limits[up], self.lower_limits[lo]])
+        order = np.argsort(~is_limit, kind="stable")
+        self._region_a, self._region_b = a[order], b[order]
+        self._limit_rows = int(is_limit.sum())
         if not limits:
             self.upper[self.upper_limits] = np.inf
             self.lower[self.lower_limits] = -np.inf
 
-    def limits_binding(self, u: np.ndarray, tol_n: float) -> bool:
-        """Whether a thrust limit of this combination is within ``tol_n`` (N, unit normals) of its bound at U (2h,)."""
-        (cu, hu), (cl, hl) = self._upper_rows, self._lower_rows
-        return bool(np.any(hu - cu @ u <= tol_n) or np.any(cl @ u - hl <= tol_n))
+    def residuals(self, u: np.ndarray) -> np.ndarray:
+        """A U - b (m,) of every region row side at U (2h,), in N: positive outside."""
+        return self._region_a @ u - self._region_b
+
+    def limits_binding(self, u: np.ndarray, tol_n: float, residuals: np.ndarray | None = None) -> bool:
+        """Whether a thrust limit of this combination is within ``tol_n`` (N, unit normals) of its bound at U
+        (2h,); ``residuals``: those of U, when already worked out."""
+        r = self.residuals(u) if residuals is None else residuals
+        return self._limit_rows > 0 and float(r[: self._limit_rows].max()) >= -tol_n
 
     def bounds(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(l, h) with the tau rows set; copies, the form itself is not changed."""
@@ -186,5 +201,10 @@ class QpForm:
 
     def cost(self, u: np.ndarray, slack: np.ndarray) -> float:
         """U^T P U + S^T Q S + beta max|U| (the paper's objective, not the 0.5 form)."""
-        w = self.weights
-        return float(u @ (w.p_diag * u) + slack @ (w.q_diag * slack) + w.beta * float(np.abs(u).max()))
+        # Python floats: on 2h + 3 values, cheaper than the numpy calls (once per allocation step).
+        us, ss = u.tolist(), slack.tolist()
+        return (
+            sum([p * x * x for p, x in zip(self._p_list, us, strict=True)])
+            + sum([q * x * x for q, x in zip(self._q_list, ss, strict=True)])
+            + self.weights.beta * max(max(us), -min(us))
+        )

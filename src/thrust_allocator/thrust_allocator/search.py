@@ -1,7 +1,9 @@
-"""Which region combination: every one (paper section 3.3), or branch and bound over the union regions.
+"""Which region combination: every one (paper section 3.3), or bounded searches with the same optimum.
 
 Enumeration solves eq. (38) once per combination of the thrusters' convex
-pieces (2^k for k two-piece thrusters) and keeps the cheapest. Branch and
+pieces (2^k for k two-piece thrusters) and keeps the cheapest. Bounded
+enumeration skips every combination whose lower bound from the multipliers
+of its last solve (``dual_bounds``) cannot beat the best found. Branch and
 bound gets the same optimum, often with one QP: a node fixes some
 thrusters to a piece and relaxes the others to the convex hull of their
 pieces (``HULL``). The relaxation's optimum is a lower bound of every
@@ -27,7 +29,7 @@ Solve = Callable[[tuple[int, ...]], object]  # pieces -> solvers.QpSolution
 Locate = Callable[[int, np.ndarray], tuple[int | None, list[float]]]  # (thruster, u_i) -> (piece or None, distances)
 
 
-@dataclass
+@dataclass(slots=True)
 class SearchResult:
     best: tuple[float, np.ndarray, tuple[int, ...]] | None = None  # (ranked cost, U (h, 2) N, pieces)
     iterations: int = 0
@@ -57,8 +59,51 @@ def enumerate_all(
     return out
 
 
+def bounded_enumeration(
+    combinations: list[tuple[int, ...]],
+    solve: Solve,
+    lower_bounds: np.ndarray,
+    previous: tuple[int, ...],
+    penalty: float,
+    h: int,
+    first: object | None = None,
+) -> SearchResult:
+    """The cheapest combination, solving only those whose lower bound (``dual_bounds``: -inf when
+    none is known) could beat the best found: the previous step's combination first (``first``: its
+    solution, when already solved), then the others by increasing bound. Exact: a combination is
+    skipped only when its optimum cannot be below the incumbent's (a tie keeps the incumbent)."""
+    out = SearchResult()
+
+    def attempt(pieces: tuple[int, ...], extra: float, sol=None) -> None:
+        sol = solve(pieces) if sol is None else sol
+        out.iterations += sol.iterations
+        out.qp_solves += 1
+        if not sol.ok:
+            out.failures.append(f"{pieces}: {sol.status}")
+            return
+        ranked = sol.objective + extra
+        if out.best is None or ranked < out.best[0]:
+            out.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
+
+    attempt(previous, 0.0, first)
+    others = lower_bounds + penalty
+    others[combinations.index(previous)] = np.inf
+    if out.best is not None and others.min() >= out.best[0]:
+        return out  # the usual case in closed loop: no other combination can beat the previous one
+    for k in np.argsort(others, kind="stable").tolist():
+        if out.best is not None and others[k] >= out.best[0]:
+            break  # the rest have bounds at least as high
+        attempt(combinations[k], penalty)
+    return out
+
+
 def branch_and_bound(
-    piece_counts: tuple[int, ...], solve: Solve, locate: Locate, previous: tuple[int, ...], penalty: float, h: int
+    piece_counts: tuple[int, ...],
+    solve: Solve,
+    locate: Locate,
+    previous: tuple[int, ...],
+    penalty: float,
+    h: int,
 ) -> SearchResult:
     """The cheapest combination (ranked cost with the switching penalty), exact up to the QP solver."""
     out = SearchResult()

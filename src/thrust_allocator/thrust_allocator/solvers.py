@@ -9,6 +9,7 @@ Both report success only when the solver says optimal.
 
 from __future__ import annotations
 
+import math
 import signal
 from dataclasses import dataclass
 
@@ -20,13 +21,14 @@ from thrust_allocator.qp_problem import QpForm
 _DAQP_INF = 1e30
 
 
-@dataclass
+@dataclass(slots=True)
 class QpSolution:
     z: np.ndarray | None  # (n,) [U, S, ubar] or None on failure
     ok: bool
     status: str
     iterations: int
     objective: float  # 0.5 z^T H z + g^T z = U^T P U + S^T Q S + beta ubar
+    y: np.ndarray | None = None  # (rows,) multipliers, H z + g + C^T y = 0 (y > 0: upper bound active)
 
 
 @dataclass(frozen=True)
@@ -86,7 +88,9 @@ class OsqpQp:
             iterations += result.info.iter
         info = result.info
         ok = info.status_val == self._solved and result.x is not None and np.all(np.isfinite(result.x))
-        return QpSolution(result.x if ok else None, bool(ok), info.status, iterations, info.obj_val)
+        return QpSolution(
+            result.x if ok else None, bool(ok), info.status, iterations, info.obj_val, result.y if ok else None
+        )
 
 
 class DaqpQp:
@@ -115,8 +119,9 @@ class DaqpQp:
         self._upper[:3] = tau
         self._model.update(bupper=self._upper, blower=self._lower)
         x, fval, exitflag, info = self._model.solve()
-        ok = exitflag == 1 and np.isfinite(fval)
-        return QpSolution(np.asarray(x) if ok else None, ok, f"exitflag {exitflag}", info["iterations"], fval)
+        if exitflag == 1 and math.isfinite(fval):
+            return QpSolution(x, True, "optimal", info["iterations"], fval, info["lam"])
+        return QpSolution(None, False, f"exitflag {exitflag}", info["iterations"], fval)
 
 
 SOLVERS = ("osqp", "daqp", "pinv")

@@ -1,0 +1,70 @@
+"""The dual bounds (dual_bounds.py) against the optima they bound, worked out by DAQP and by hand."""
+
+import numpy as np
+import pytest
+
+from marine_common.vessel import default_vessel_path, load_vessel, vessel_path
+from thrust_allocator.dual_bounds import DualBounds
+from thrust_allocator.qp_problem import QpForm, combinations, paper_weights
+from thrust_allocator.solvers import DaqpQp, OsqpQp
+
+
+def forms_of(vessel):
+    b = vessel.configuration_matrix
+    return [QpForm(b, c, paper_weights(len(vessel.thrusters))) for c in combinations(vessel)]
+
+
+@pytest.mark.parametrize("vessel", [load_vessel(default_vessel_path()), load_vessel(vessel_path("six_thrusters"))])
+@pytest.mark.parametrize("solver", [DaqpQp, OsqpQp])
+def test_a_bound_never_exceeds_the_optimum_and_is_tight_where_its_multipliers_come_from(vessel, solver):
+    # Multipliers from either solver; the optima from DAQP (exact active set), since a point of OSQP
+    # at eps 1e-4 may lie that much outside and cost less than the optimum.
+    forms = forms_of(vessel)
+    solvers = [solver(f) for f in forms]
+    exact = [DaqpQp(f) for f in forms]
+    rng = np.random.default_rng(11)
+    for _ in range(30):
+        source = rng.uniform([-8, -8, -3], [8, 8, 3])
+        bounds = DualBounds(forms)
+        for k, s in enumerate(solvers):
+            bounds.keep(k, s.solve(source).y)
+        at_source = bounds.bounds(source)
+        for tau in (source, *rng.uniform([-8, -8, -3], [8, 8, 3], size=(3, 3))):
+            lower = bounds.bounds(tau)
+            for k, s in enumerate(exact):
+                z = s.solve(tau).z
+                u, slack = z[: forms[k].n_u], vessel.configuration_matrix @ z[: forms[k].n_u] - tau
+                optimum = forms[k].cost(u, slack)  # eq. (38) at DAQP's point
+                assert lower[k] <= optimum * (1 + 1e-9) + 1e-9, (k, tau)
+        for k, s in enumerate(exact):
+            optimum = s.solve(source).objective
+            tight = 1e-6 if solver is DaqpQp else 1e-2  # OSQP's multipliers are those of eps 1e-4
+            assert at_source[k] == pytest.approx(optimum, rel=tight, abs=1e-6), k
+
+
+def test_the_bound_is_affine_in_tau_by_hand():
+    # One combination, one stored multiplier vector: d(tau) = a - y_tau . tau, so the bound at the
+    # midpoint of two commands is the mean of the bounds at the two.
+    vessel = load_vessel(default_vessel_path())
+    forms = forms_of(vessel)
+    bounds = DualBounds(forms)
+    bounds.keep(0, DaqpQp(forms[0]).solve(np.array([1.0, 0.5, 0.2])).y)
+    t1, t2 = np.array([2.0, -1.0, 0.3]), np.array([-0.5, 0.4, -0.1])
+    assert bounds.bounds((t1 + t2) / 2)[0] == pytest.approx((bounds.bounds(t1)[0] + bounds.bounds(t2)[0]) / 2)
+    assert np.all(np.isneginf(bounds.bounds(t1)[1:]))  # the others were never solved: no bound
+
+
+def test_multipliers_of_the_wrong_sign_or_size_give_no_false_bound():
+    vessel = load_vessel(default_vessel_path())
+    forms = forms_of(vessel)
+    tau = np.array([1.0, 0.5, 0.2])
+    optimum = DaqpQp(forms[0]).solve(tau).objective
+    rng = np.random.default_rng(5)
+    bounds = DualBounds(forms)
+    for _ in range(200):  # any y at all: made dual-feasible, it bounds from below
+        bounds.keep(0, rng.normal(0.0, 3.0, forms[0].lower.size))
+        assert bounds.bounds(tau)[0] <= optimum + 1e-9
+    bounds.keep(0, np.zeros(3))  # a vector of the wrong size: the bound is dropped
+    assert np.isneginf(bounds.bounds(tau)[0])
+    bounds.keep(0, np.full(forms[0].lower.size, np.nan))
+    assert np.isneginf(bounds.bounds(tau)[0])
