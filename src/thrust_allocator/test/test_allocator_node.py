@@ -89,16 +89,21 @@ def test_a_tau_ahead_of_its_clock_is_answered_with_the_step_it_belongs_to(graph)
     # Across hosts a /tau can overtake the /clock of its step: it waits for that tick rather than
     # being stamped with the previous step, which the plant would take for a late duplicate.
     ros, node, tau, clock, setpoints, statuses = graph
-    for t_ns in (0, 10_000_000):
-        clock.publish(Clock(clock=ns_to_stamp(t_ns)))
-        ros.wait_for(lambda t=t_ns: node.get_clock().now().nanoseconds == t, what="sim time")
-    tau.publish(wrench(1.0, 0.0, 0.0))
-    ros.wait_for(lambda: len(setpoints) == 1, what="the answer of the step at 10 ms")
+    clock.publish(Clock(clock=ns_to_stamp(0)))
+    ros.wait_for(lambda: node._stamps.clock_seen, what="the first /clock")
+    tau.publish(wrench(0.5, 0.0, 0.0))
+    ros.wait_for(lambda: len(setpoints) == len(statuses) == 1, what="the answer of the step at 0")
+    tau.publish(wrench(1.0, 0.0, 0.0))  # the 10 ms step's command, before the first tick
+    ros.wait_for(lambda: node.health.events["commands_ahead_of_clock"] == 1, what="the first command held")
+    clock.publish(Clock(clock=ns_to_stamp(10_000_000)))
+    ros.wait_for(lambda: len(setpoints) == len(statuses) == 2, what="the answer of the step at 10 ms")
+    assert [stamp_to_ns(m.header.stamp) for m in setpoints] == [0, 10_000_000]
+    del setpoints[0], statuses[0]
     tau.publish(wrench(2.0, 0.0, 0.0))  # the 20 ms step's command, before its /clock
-    ros.wait_for(lambda: node.health.events["commands_ahead_of_clock"] == 1, what="the command held")
+    ros.wait_for(lambda: node.health.events["commands_ahead_of_clock"] == 2, what="the command held")
     assert len(setpoints) == 1
     clock.publish(Clock(clock=ns_to_stamp(20_000_000)))
-    ros.wait_for(lambda: len(setpoints) == 2, what="the held command answered")
+    ros.wait_for(lambda: len(setpoints) == len(statuses) == 2, what="the held command answered")
     assert [stamp_to_ns(m.header.stamp) for m in setpoints] == [10_000_000, 20_000_000]
     assert [stamp_to_ns(m.header.stamp) for m in statuses] == [10_000_000, 20_000_000]
     assert statuses[1].tau_desired.force.x == 2.0

@@ -62,3 +62,23 @@ def test_a_command_released_after_the_clock_went_back_takes_the_current_time():
     stamps.on_command("a", 5000 * MS)
     assert stamps.on_command("b", 5000 * MS) is None
     assert stamps.release(30 * MS) == ("b", 30 * MS)  # reset while it waited: the new run's time
+
+
+def test_the_first_tick_is_waited_for_too():
+    # The clock starts at t = 0; the 10 ms step's command can overtake the /clock of 10 ms while
+    # the allocator's time still reads 0, as the answer of step 0 did. It waits for that tick.
+    stamps = CommandStamps()
+    assert stamps.on_tick(0) is None
+    assert stamps.on_command("step 0", 0) == 0
+    assert stamps.on_command("step 1", 0) is None
+    assert stamps.on_tick(10 * MS) == ("step 1", 10 * MS)
+
+
+def test_a_clock_that_goes_back_starts_a_new_run():
+    stamps = CommandStamps()
+    stamps.on_tick(5000 * MS)
+    assert stamps.on_command("old", 5000 * MS) == 5000 * MS
+    assert stamps.on_tick(0) is None  # ~/reset
+    assert stamps.on_command("new run", 0) == 0
+    assert stamps.on_command("its next step", 0) is None
+    assert stamps.on_tick(10 * MS) == ("its next step", 10 * MS)

@@ -12,8 +12,7 @@ from typing import Any
 
 import numpy as np
 from geometry_msgs.msg import Wrench, WrenchStamped
-from rclpy.clock import Clock, ClockType, JumpThreshold
-from rclpy.duration import Duration
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from marine_common.configs import as_parameters, from_mapping
@@ -34,7 +33,7 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit, on_sim_time
-from marine_common.ros.topics import ALLOCATION_STATUS, APPLIED_WRENCH, TAU, THRUSTER_SETPOINTS
+from marine_common.ros.topics import ALLOCATION_STATUS, APPLIED_WRENCH, CLOCK, TAU, THRUSTER_SETPOINTS
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
@@ -137,11 +136,11 @@ class AllocatorNode(Node):
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
         subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
         self._stamps: CommandStamps[np.ndarray] = CommandStamps()
-        # Every forward step of the sim clock (1 ns threshold) may release a command held for it.
-        self._tick_handle = self.get_clock().create_jump_callback(
-            JumpThreshold(min_forward=Duration(nanoseconds=1), min_backward=None, on_clock_change=False),
-            post_callback=self._on_tick,
-        )
+        # Sim time as the last /clock says, read here rather than through rclpy's time source: its
+        # first message (t = 0, where the clock starts) changes no time, and a command that overtakes
+        # a tick must wait for that tick, the first included (command_stamps.py).
+        self._clock_ns: int | None = None
+        subscribe_decoded(self, CLOCK, self._on_clock, lambda why: self.health.reject("clock", why))
         self._clock_wait_timer = self.create_timer(
             self.params["clock_wait"],
             self._on_clock_wait_over,
@@ -242,24 +241,27 @@ class AllocatorNode(Node):
         tau = wrench_to_array(msg)
         if not np.all(np.isfinite(tau)):  # counted on arrival, whether or not it waits for its tick
             self.health.reject("tau", f"non-finite wrench {tau.tolist()}: previous setpoints repeated")
-        stamp = self._stamps.on_command(tau, self.get_clock().now().nanoseconds)
+        stamp = self._stamps.on_command(tau, self._now_ns())
         if stamp is None:
             self.health.event("commands_ahead_of_clock")
             self._clock_wait_timer.reset()
         else:
             self._answer(tau, stamp)
 
-    def _on_tick(self, _jump: Any) -> None:
-        if not self._stamps.holding:  # every step: read the clock only when a command waits
-            return
-        held = self._stamps.on_tick(self.get_clock().now().nanoseconds)
+    def _now_ns(self) -> int:
+        """Sim time (ns) of the last /clock; before any, the node's clock."""
+        return self._clock_ns if self._clock_ns is not None else self.get_clock().now().nanoseconds
+
+    def _on_clock(self, msg: Any) -> None:
+        self._clock_ns = stamp_to_ns(msg.clock)
+        held = self._stamps.on_tick(self._clock_ns)
         if held is not None:
             self._clock_wait_timer.cancel()
             self._answer(*held)
 
     def _on_clock_wait_over(self) -> None:
         self._clock_wait_timer.cancel()
-        held = self._stamps.release(self.get_clock().now().nanoseconds)
+        held = self._stamps.release(self._now_ns())
         if held is not None:
             self.health.event(
                 "clock_wait_timeouts",
