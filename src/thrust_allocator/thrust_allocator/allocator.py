@@ -1,17 +1,18 @@
 """Thrust allocation over the region combinations (paper sections 3.3 and 4.2).
 
 Each step finds the cheapest combination of the thrusters' convex pieces
-(Table 3 for Cybership II) for eq. (38): by solving one QP per combination
-(``search`` enumerate, the default) or by branch and bound over the union
-regions (``search.py``). An
+(Table 3 for Cybership II) for eq. (38): solving a combination only where
+its dual bound could beat the previous step's (``search`` bounded, the
+default), one QP per combination (enumerate, the paper), or by branch and
+bound over the union regions (``search.py``). An
 optional switching penalty is added to the cost of every combination other
 than the previous step's (default 0, as in the paper). On solver failure:
 the previous valid setpoints if they still lie in their regions, else the
 least-squares solution projected into the regions; the status says which.
 The ``pinv`` solver is the unconstrained pseudo-inverse baseline (regions
 ignored). Whatever the path, the setpoints of the QP solvers and fallbacks
-lie inside their regions: each pair is projected onto its piece (a change
-of solver-tolerance size for an optimal solution).
+lie inside their regions: a solver's pair outside its piece by more than
+``PROJECT_TOL_N`` is projected onto it (a change of solver-tolerance size).
 
 Each result also carries the limit-caused shortfall B U - B U_free (see
 ``qp_problem``): zero when no thrust limit binds, else from one more QP,
