@@ -33,6 +33,7 @@ CORE = {
     "ship_controller/anti_windup.py": "ship_controller",
     "thrust_allocator/qp_problem.py": "thrust_allocator",
     "thrust_allocator/allocator.py": "thrust_allocator",
+    "thrust_allocator/dual_bounds.py": "thrust_allocator",
     "marine_common/thrust_regions.py": "marine_common",
 }
 # The fast core tests: the paper-scenario runs and the 2000-tau accuracy sweep are left out (tens of
@@ -54,6 +55,7 @@ TESTS = (
     "src/thrust_allocator/test/test_allocator_results.py",
     "src/thrust_allocator/test/test_limit_shortfall.py",
     "src/thrust_allocator/test/test_search.py",
+    "src/thrust_allocator/test/test_dual_bounds.py",
     "src/thrust_allocator/test/test_capacity.py",
     "test/test_properties.py",
 )

@@ -62,3 +62,39 @@ def test_the_anti_windup_state_enters_as_e_c_minus_zeta():
     r = math.exp(-sum(m**2 for m in mu) / 50.0)
     # e_c = 0, e = (-0.01, 0, 0): W1 = dt r e = (-0.0001 r, 0, 0); tau = W1 r + 15 e at psi = 0.
     np.testing.assert_allclose(out.tau, [-0.0001 * r * r - 0.15, 0.0, 0.0], rtol=0, atol=1e-12)
+
+
+def test_the_force_box_the_outputs_and_the_shortfall_into_zeta_by_hand():
+    # psi = 0 (J = I), eta = eta_d = 0, nu = (0.4, 0, 0), eta_d_dot = (0.1, -0.2, 0.3), eta_d_ddot = 0,
+    # zero weights, force box +/-1:
+    #   eta_dot - eta_d_dot = (0.3, 0.2, -0.3): eta_c_ddot = -K_eta (0.3, 0.2, -0.3) = (-0.075, -0.05, 0.075)
+    #   eta_c_dot = eta_d_dot; e_c = eta_c_dot - eta_dot = (-0.3, -0.2, 0.3) = e (zeta = 0)
+    #   W1 = dt r e, f_hat = dt r^2 e, tau_raw = (K_c + dt r^2) e, tau = the box of tau_raw = (-1, -1, 1)
+    # The next step, with the allocator's limit-caused shortfall s = (0.5, 0, -0.2) for that command:
+    #   Delta_tau = (tau - tau_raw) + s, and zeta_i = -(1 - exp(-K_c dt / m_i)) Delta_tau_i / K_c.
+    from ship_controller.anti_windup import AntiWindupState
+
+    net = RbfNetwork(1, sigma=5.0, seed=4)
+    inertia = np.array([25.0, 25.0, 2.8])
+    law = RbfnnBackstepping(
+        net, BacksteppingGains(), AntiWindupState(np.array([15.0] * 3), inertia), np.array([1.0, 1.0, 1.0])
+    )
+    ref = ReferenceSample(np.zeros(3), np.array([0.1, -0.2, 0.3]), np.zeros(3))
+    eta, nu = np.zeros(3), np.array([0.4, 0.0, 0.0])
+    out = law.step(eta, nu, ref, 0.01, None)
+    x = (-0.075, -0.05, 0.075, 0.1, -0.2, 0.3)
+    r = math.exp(-sum((x[i] - net.centers[0][i]) ** 2 for i in range(6)) / 50.0)
+    e = np.array([-0.3, -0.2, 0.3])
+    np.testing.assert_allclose(out.eta_c_ddot, x[:3], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(out.e_c, e, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(out.f_hat, 0.01 * r * r * e, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(out.tau_raw, (15.0 + 0.01 * r * r) * e, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(out.tau, [-1.0, -1.0, 1.0], rtol=0, atol=0)
+    assert math.isclose(out.weight_norm, 0.01 * r * math.sqrt(0.22), rel_tol=1e-12)  # |W1| = dt r |e|
+    np.testing.assert_array_equal(out.anti_windup_state, [0.0, 0.0, 0.0])
+
+    shortfall = np.array([0.5, 0.0, -0.2])
+    second = law.step(eta, nu, ref, 0.01, shortfall)
+    delta = np.array([-1.0, -1.0, 1.0]) - out.tau_raw + shortfall
+    zeta = -(1.0 - np.exp(-15.0 * 0.01 / inertia)) * delta / 15.0
+    np.testing.assert_allclose(second.anti_windup_state, zeta, rtol=1e-12, atol=0)

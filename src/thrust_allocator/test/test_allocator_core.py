@@ -80,6 +80,9 @@ def test_solver_failure_falls_back_inside_the_regions():
     failing = ThrustAllocator(VESSEL, solver="osqp", osqp_settings=OsqpSettings(max_iter=1, polishing=False))
     first = failing.allocate(tau)
     assert first.status == STATUS_FALLBACK_PROJECTED and "projected" in first.status_text
+    # every combination named with its solver status, one after the other
+    assert first.status_text.startswith("all combinations failed ((0, 0, 0): ")
+    assert first.status_text.count(", (") == 3 and first.qp_solves == 4 and first.iterations >= 4
     assert first.max_violation_n <= 1e-9
     good = ThrustAllocator(VESSEL, solver="osqp")
     good.allocate(tau)
@@ -102,3 +105,93 @@ def test_bad_configuration(kwargs):
         ThrustAllocator(VESSEL, **kwargs)
     with pytest.raises(ValueError):
         AllocationWeights(np.ones(6), np.array([1.0, -1.0, 1.0]), 1.0)
+
+
+def test_a_p_of_the_wrong_size_says_what_it_needs():
+    weights = AllocationWeights(np.ones(4), np.ones(3), 1.0)
+    with pytest.raises(ValueError, match=r"^weights: P needs 6 diagonal values for 3 thrusters$"):
+        QpForm(VESSEL.configuration_matrix, combinations(VESSEL)[0], weights)
+
+
+@pytest.mark.parametrize("number", [1, 2, 3, 4])
+def test_which_rows_are_thrust_limits_from_the_vessel_file(number):
+    # Row by row from the regions (qp_problem's docstring): a segment gives its zero-width row (an
+    # equality, never a limit) and its thrust row (a limit on each side whose bound is not zero); a
+    # polygon one row per edge (a limit where the edge does not pass through the origin); the tau
+    # rows before and the ubar box rows after are never limits.
+    combination = combinations(VESSEL)[number - 1]
+    form = QpForm(VESSEL.configuration_matrix, combination, paper_weights(3))
+    upper, lower, equality = [False] * 3, [False] * 3, [True] * 3
+    for region in combination.regions:
+        if region.kind == "segment":
+            upper += [False, region.t_max != 0.0]
+            lower += [False, region.t_min != 0.0]
+            equality += [True, region.t_min == region.t_max]
+        else:
+            _, b = region.inequalities()
+            upper += [abs(v) > 1e-12 for v in b]
+            lower += [False] * b.size
+            equality += [False] * b.size
+    box = 2 * form.n_u
+    np.testing.assert_array_equal(form.upper_limits, upper + [False] * box)
+    np.testing.assert_array_equal(form.lower_limits, lower + [False] * box)
+    np.testing.assert_array_equal(form.equality, equality + [False] * box)
+
+
+def test_a_result_says_what_was_asked_how_long_it_took_and_how_many_iterations():
+    tau = np.array([1.5, -0.7, 0.3])
+    for solver in ("osqp", "daqp"):
+        result = ThrustAllocator(VESSEL, solver=solver).allocate(tau)
+        np.testing.assert_array_equal(result.tau_desired, tau)
+        assert 1.0 <= result.solve_time_us < 1e6  # microseconds
+        assert isinstance(result.iterations, int) and result.iterations >= 1
+    held = ThrustAllocator(VESSEL, solver="daqp").hold(np.array([0.1, 0.2, 0.3]))
+    np.testing.assert_array_equal(held.tau_desired, [0.1, 0.2, 0.3])
+    assert ThrustAllocator(VESSEL).solver == "osqp"  # the paper's solver by default
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"solver": "cplex"}, r"^unknown solver 'cplex' \(osqp, daqp, pinv\)$"),
+        ({"search": "greedy"}, r"^unknown search 'greedy' \(enumerate, bounded, branch_and_bound\)$"),
+        ({"switching_penalty": -1.0}, r"^switching penalty must be finite and >= 0$"),
+    ],
+)
+def test_bad_configuration_says_why(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        ThrustAllocator(VESSEL, **kwargs)
+
+
+def test_pinv_reports_how_far_outside_its_pairs_are():
+    from marine_common.thrust_regions import nearest_piece
+
+    allocator = ThrustAllocator(VESSEL, solver="pinv")
+    tau = np.array([2.0, 3.0, -0.5])
+    result = allocator.allocate(tau)
+    u = (np.linalg.pinv(VESSEL.configuration_matrix) @ tau).reshape(3, 2)
+    nearest = [nearest_piece(t.regions, u[i]) for i, t in enumerate(VESSEL.thrusters)]
+    assert result.max_violation_n == pytest.approx(max(n[2] for n in nearest), rel=1e-12)
+    clipped = np.array([n[1] for n in nearest])
+    np.testing.assert_allclose(result.limit_shortfall, VESSEL.configuration_matrix @ (clipped - u).reshape(-1))
+
+
+def test_bounded_search_solves_about_one_qp_per_step_on_a_slowly_varying_command():
+    t = 50.0 + 0.01 * np.arange(300)
+    taus = np.column_stack([3 * np.sin(0.1 * t) + 1.0, 2 * np.cos(0.13 * t), 0.5 * np.sin(0.2 * t)])
+    qps = {}
+    for search in ("bounded", "branch_and_bound"):
+        allocator = ThrustAllocator(VESSEL, solver="daqp", search=search)
+        qps[search] = np.mean([allocator.allocate(tau).qp_solves for tau in taus])
+    assert qps["bounded"] <= 1.1  # the previous combination, certified by the other ones' bounds
+    assert qps["branch_and_bound"] > 2.0  # relaxations and branches: a different search
+
+
+def test_a_failed_thruster_is_commanded_exactly_zero():
+    from marine_common.thruster_health import with_capacity
+
+    failed = with_capacity(VESSEL, {"tunnel": 0.0})
+    for solver in ("osqp", "daqp"):
+        allocator = ThrustAllocator(failed, solver=solver)
+        for tau in ([0.2, 0.6, 0.1], [1.0, -0.5, 0.3], [-0.4, 0.2, -0.2]):
+            assert allocator.allocate(np.array(tau)).u[0].tolist() == [0.0, 0.0]

@@ -5,7 +5,7 @@ import pytest
 
 from marine_common.vessel import default_vessel_path, load_vessel, vessel_path
 from thrust_allocator.dual_bounds import DualBounds
-from thrust_allocator.qp_problem import QpForm, combinations, paper_weights
+from thrust_allocator.qp_problem import AllocationWeights, QpForm, combinations, paper_weights
 from thrust_allocator.solvers import DaqpQp, OsqpQp
 
 
@@ -66,5 +66,24 @@ def test_multipliers_of_the_wrong_sign_or_size_give_no_false_bound():
         assert bounds.bounds(tau)[0] <= optimum + 1e-9
     bounds.keep(0, np.zeros(3))  # a vector of the wrong size: the bound is dropped
     assert np.isneginf(bounds.bounds(tau)[0])
+    bounds.keep(0, DaqpQp(forms[0]).solve(tau).y)
+    bounds.keep(0, np.zeros(3))  # ... also when good multipliers wait to be worked out
+    assert np.isneginf(bounds.bounds(tau)[0])
+    # No box multiplier at all: no scaling makes the ubar coefficient zero, so no bound (beta > 0).
+    bounds.keep(0, np.zeros(forms[0].lower.size))
+    assert np.isneginf(bounds.bounds(tau)[0])
     bounds.keep(0, np.full(forms[0].lower.size, np.nan))
     assert np.isneginf(bounds.bounds(tau)[0])
+
+
+def test_without_the_largest_force_term_the_bound_is_tight_too():
+    # beta = 0: the ubar column has no cost, its box multipliers must all be zero (none are scaled).
+    vessel = load_vessel(default_vessel_path())
+    weights = AllocationWeights(np.ones(6), np.array([100.0, 100.0, 1000.0]), 0.0)
+    forms = [QpForm(vessel.configuration_matrix, c, weights) for c in combinations(vessel)]
+    tau = np.array([1.0, 0.5, 0.2])
+    bounds = DualBounds(forms)
+    for k, f in enumerate(forms):
+        sol = DaqpQp(f).solve(tau)
+        bounds.keep(k, sol.y)
+        assert bounds.bounds(tau)[k] == pytest.approx(sol.objective, rel=1e-6, abs=1e-9), k

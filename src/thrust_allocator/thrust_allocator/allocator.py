@@ -22,7 +22,6 @@ whole slack counts as limit-caused (nothing better is known).
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass
 
@@ -169,21 +168,11 @@ class ThrustAllocator:
         self._previous = None
         self._previous_combination = 1
 
-    def _project(self, u: np.ndarray, pieces: tuple[int, ...] | None) -> tuple[np.ndarray, tuple[int, ...], float]:
-        """Each pair onto its piece (or its nearest piece when ``pieces`` is None).
-
-        Returns (projected pairs, pieces, largest correction N).
-        """
-        if pieces is None:
-            nearest, points, distances = self._nearest(u)
-            return points, nearest, max(distances)
-        out = np.empty_like(u)
-        correction = 0.0
-        for i, (thruster, piece) in enumerate(zip(self.vessel.thrusters, pieces, strict=True)):
-            point = thruster.regions[piece].project(u[i])
-            correction = max(correction, math.hypot(float(u[i, 0] - point[0]), float(u[i, 1] - point[1])))
-            out[i] = point
-        return out, tuple(pieces), correction
+    def _onto_pieces(self, u: np.ndarray, pieces: tuple[int, ...]) -> np.ndarray:
+        """Each pair (h, 2) of ``u`` onto its piece of ``pieces`` (N)."""
+        return np.array(
+            [t.regions[p].project(pair) for t, p, pair in zip(self.vessel.thrusters, pieces, u, strict=True)]
+        )
 
     def _limit_shortfall(self, number: int, tau: np.ndarray, achieved: np.ndarray) -> np.ndarray:
         """B U - B U_free (3,) for the optimal U of combination ``number`` (qp_problem docstring), where
@@ -242,7 +231,8 @@ class ThrustAllocator:
         h = len(self.vessel.thrusters)
         if self.solver == "pinv":
             u = (self.b_pinv @ tau).reshape(h, 2)
-            clipped, pieces, outside = self._project(u, None)
+            pieces, clipped, distances = self._nearest(u)
+            outside = max(distances)
             # The baseline's pairs are published as computed: report how far outside they are, and
             # as limit-caused shortfall what the plant's clipping into the regions takes away.
             result = self._result(
@@ -292,7 +282,7 @@ class ThrustAllocator:
             residuals = form.residuals(flat)
             worst = float(residuals.max())
             if worst > PROJECT_TOL_N:
-                u, pieces, _ = self._project(u, pieces)
+                u = self._onto_pieces(u, pieces)
                 flat = u.reshape(-1)
                 residuals = form.residuals(flat)
                 worst = float(residuals.max())
@@ -304,7 +294,6 @@ class ThrustAllocator:
             )
             if binding:
                 result.limit_shortfall = self._limit_shortfall(number, tau, result.tau_achieved)
-            result.qp_solves = found.qp_solves
             result.solve_time_us = (time.perf_counter() - started) * 1e6
         else:
             reason = "all combinations failed (" + ", ".join(failures) + ")"
@@ -320,7 +309,7 @@ class ThrustAllocator:
                     iterations,
                 )
             else:
-                u, pieces, _ = self._project((self.b_pinv @ tau).reshape(h, 2), None)
+                pieces, u, _ = self._nearest((self.b_pinv @ tau).reshape(h, 2))
                 result = self._result(
                     u,
                     pieces,
@@ -330,6 +319,7 @@ class ThrustAllocator:
                     started,
                     iterations,
                 )
+        result.qp_solves = found.qp_solves
         self._previous = (result.u.copy(), result.pieces)
         self._previous_combination = result.combination
         return result

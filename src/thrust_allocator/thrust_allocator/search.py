@@ -86,11 +86,14 @@ def bounded_enumeration(
             out.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
 
     attempt(previous, 0.0, first)
+    k_previous = combinations.index(previous)
     others = lower_bounds + penalty
-    others[combinations.index(previous)] = np.inf
+    others[k_previous] = np.inf
     if out.best is not None and others.min() >= out.best[0]:
         return out  # the usual case in closed loop: no other combination can beat the previous one
     for k in np.argsort(others, kind="stable").tolist():
+        if k == k_previous:
+            continue  # solved first (also when it failed)
         if out.best is not None and others[k] >= out.best[0]:
             break  # the rest have bounds at least as high
         attempt(combinations[k], penalty)
