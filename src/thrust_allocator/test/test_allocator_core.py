@@ -147,6 +147,7 @@ def test_a_result_says_what_was_asked_how_long_it_took_and_how_many_iterations()
         assert isinstance(result.iterations, int) and result.iterations >= 1
     held = ThrustAllocator(VESSEL, solver="daqp").hold(np.array([0.1, 0.2, 0.3]))
     np.testing.assert_array_equal(held.tau_desired, [0.1, 0.2, 0.3])
+    assert 0.1 <= held.solve_time_us < 1e6
     assert ThrustAllocator(VESSEL).solver == "osqp"  # the paper's solver by default
 
 
@@ -166,14 +167,19 @@ def test_bad_configuration_says_why(kwargs, message):
 def test_pinv_reports_how_far_outside_its_pairs_are():
     from marine_common.thrust_regions import nearest_piece
 
+    # The Euclidean distance to the nearest piece, not a constraint residual (which is smaller where a
+    # polygon's corner is nearest): over seeded random commands, one of which has such a corner.
     allocator = ThrustAllocator(VESSEL, solver="pinv")
-    tau = np.array([2.0, 3.0, -0.5])
-    result = allocator.allocate(tau)
-    u = (np.linalg.pinv(VESSEL.configuration_matrix) @ tau).reshape(3, 2)
-    nearest = [nearest_piece(t.regions, u[i]) for i, t in enumerate(VESSEL.thrusters)]
-    assert result.max_violation_n == pytest.approx(max(n[2] for n in nearest), rel=1e-12)
-    clipped = np.array([n[1] for n in nearest])
-    np.testing.assert_allclose(result.limit_shortfall, VESSEL.configuration_matrix @ (clipped - u).reshape(-1))
+    for tau in np.random.default_rng(8).uniform([-8, -8, -3], [8, 8, 3], size=(20, 3)):
+        result = allocator.allocate(tau)
+        u = (np.linalg.pinv(VESSEL.configuration_matrix) @ tau).reshape(3, 2)
+        nearest = [nearest_piece(t.regions, u[i]) for i, t in enumerate(VESSEL.thrusters)]
+        assert result.max_violation_n == pytest.approx(max(n[2] for n in nearest), rel=1e-12)
+        clipped = np.array([n[1] for n in nearest])
+        np.testing.assert_allclose(
+            result.limit_shortfall, VESSEL.configuration_matrix @ (clipped - u).reshape(-1), atol=1e-12
+        )
+        assert 0.1 <= result.solve_time_us < 1e6
 
 
 def test_bounded_search_solves_about_one_qp_per_step_on_a_slowly_varying_command():
@@ -182,7 +188,9 @@ def test_bounded_search_solves_about_one_qp_per_step_on_a_slowly_varying_command
     qps = {}
     for search in ("bounded", "branch_and_bound"):
         allocator = ThrustAllocator(VESSEL, solver="daqp", search=search)
-        qps[search] = np.mean([allocator.allocate(tau).qp_solves for tau in taus])
+        results = [allocator.allocate(tau) for tau in taus]
+        qps[search] = np.mean([r.qp_solves for r in results])
+        assert all(isinstance(r.iterations, int) and r.iterations >= 1 for r in results)
     assert qps["bounded"] <= 1.1  # the previous combination, certified by the other ones' bounds
     assert qps["branch_and_bound"] > 2.0  # relaxations and branches: a different search
 
@@ -195,3 +203,15 @@ def test_a_failed_thruster_is_commanded_exactly_zero():
         allocator = ThrustAllocator(failed, solver=solver)
         for tau in ([0.2, 0.6, 0.1], [1.0, -0.5, 0.3], [-0.4, 0.2, -0.2]):
             assert allocator.allocate(np.array(tau)).u[0].tolist() == [0.0, 0.0]
+
+
+def test_with_every_thruster_failed_nothing_is_commanded_and_the_whole_tau_is_slack():
+    # No thrust limit is left (every bound passes through the origin): the limit test has no row.
+    from marine_common.thruster_health import with_capacity
+
+    none_left = with_capacity(VESSEL, {name: 0.0 for name in VESSEL.thruster_names})
+    for solver in ("osqp", "daqp"):
+        result = ThrustAllocator(none_left, solver=solver).allocate(np.array([1.0, -2.0, 0.5]))
+        assert result.status == STATUS_OPTIMAL and not result.u.any()
+        np.testing.assert_allclose(result.slack, [-1.0, 2.0, -0.5], atol=1e-9)
+        np.testing.assert_array_equal(result.limit_shortfall, np.zeros(3))  # shape, not saturation
