@@ -193,3 +193,25 @@ def test_polygon_shape_checks_name_the_polygon():
     np.testing.assert_allclose(b, [0.0, math.sqrt(2.0), 0.0], atol=1e-15)
     np.testing.assert_allclose(tri.project(np.array([2.0, 2.0])), [1.0, 1.0])  # onto the hypotenuse
     np.testing.assert_allclose(tri.project(np.array([-1.0, -1.0])), [0.0, 0.0])  # onto a vertex
+
+
+def test_nearest_pieces_of_small_regions_and_of_a_failed_thruster_match_nearest_piece():
+    # Edges shorter than 1 N and a piece that is one point (a failed thruster: the origin) are
+    # projected onto as any other: the stacked projection gives what nearest_piece gives one by one.
+    from marine_common.thrust_regions import NearestPieces, PolygonRegion, SegmentRegion, nearest_piece
+
+    small = (
+        PolygonRegion("square", np.array([[0.0, 0.0], [0.3, 0.0], [0.3, 0.3], [0.0, 0.3]])),
+        SegmentRegion("short", 90.0, -0.2, 0.4),
+    )
+    point = (SegmentRegion("failed", 0.0, 0.0, 0.0),)
+    unions = [small, point]
+    nearest = NearestPieces(unions)
+    for u in np.random.default_rng(3).normal(0.0, 1.0, size=(300, 2, 2)):
+        pieces, points, distances = nearest(u)
+        for i, regions in enumerate(unions):
+            piece, expected, distance = nearest_piece(regions, u[i])
+            np.testing.assert_allclose(points[i], expected, atol=1e-12)
+            assert distances[i] == pytest.approx(distance, abs=1e-12)
+            assert regions[pieces[i]].violation(u[i]) == pytest.approx(distance, abs=1e-12)
+        assert points[1].tolist() == [0.0, 0.0]
