@@ -7,6 +7,7 @@ from marine_common.thrust_regions import (
     PolygonRegion,
     RegionError,
     SegmentRegion,
+    convex_hull,
     disk_vertices,
     nearest_piece,
     sector_vertices,
@@ -16,6 +17,7 @@ from marine_common.thruster_geometry import (
     direction_to_paper_angle,
     paper_angle_to_direction,
 )
+from marine_common.vessel import default_vessel_path, load_vessel
 
 
 def test_paper_angle_convention():
@@ -215,3 +217,67 @@ def test_nearest_pieces_of_small_regions_and_of_a_failed_thruster_match_nearest_
             assert distances[i] == pytest.approx(distance, abs=1e-12)
             assert regions[pieces[i]].violation(u[i]) == pytest.approx(distance, abs=1e-12)
         assert points[1].tolist() == [0.0, 0.0]
+
+
+CYBERSHIP = load_vessel(default_vessel_path())
+
+
+@pytest.mark.parametrize(
+    "make, message",
+    [
+        (lambda: SegmentRegion("s", math.nan, 0.0, 1.0), r"^segment 's': non-finite value nan$"),
+        (
+            lambda: PolygonRegion("p", np.array([[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]])),
+            r"^polygon 'p': vertices are not counter-clockwise \(signed area -1\)$",
+        ),
+        (
+            lambda: PolygonRegion("p", np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]])),
+            r"^polygon 'p': vertices are not counter-clockwise \(signed area 0\)$",
+        ),
+        (
+            # a dent at vertex 2, small (a cross product of -0.02): no tolerance lets it through
+            lambda: PolygonRegion("p", 0.1 * np.array([[0.0, 0.0], [2.0, 0.0], [1.0, 0.5], [2.0, 2.0], [0.0, 2.0]])),
+            r"^polygon 'p': not convex \(a reflex vertex at index 2\)$",
+        ),
+        (
+            lambda: PolygonRegion("p", np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]])),
+            r"^polygon 'p': repeated consecutive vertex$",
+        ),
+        (lambda: sector_vertices(math.nan, 35.0, 8.0, 0.1), r"^sector: non-finite value nan$"),
+        (lambda: sector_vertices(0.0, math.inf, 8.0, 0.1), r"^sector: non-finite value inf$"),
+        (lambda: sector_vertices(0.0, 35.0, math.nan, 0.1), r"^sector: non-finite value nan$"),
+        (lambda: sector_vertices(0.0, 35.0, 8.0, math.nan), r"^sector: non-finite value nan$"),
+        (lambda: sector_vertices(0.0, 0.0, 8.0, 0.1), r"^sector: half width must be in \(0, 90\] deg, got 0\.0$"),
+        (lambda: sector_vertices(0.0, 90.5, 8.0, 0.1), r"^sector: half width must be in \(0, 90\] deg, got 90\.5$"),
+        (lambda: sector_vertices(0.0, 35.0, 0.0, 0.1), r"^sector: radius and max error must be positive$"),
+        (lambda: sector_vertices(0.0, 35.0, 8.0, 8.0), r"^sector: max error must be smaller than the radius$"),
+        (lambda: disk_vertices(math.nan, 0.1), r"^disk: non-finite value nan$"),
+        (lambda: disk_vertices(1.0, math.nan), r"^disk: non-finite value nan$"),
+        (lambda: disk_vertices(1.0, 2.0), r"^disk: need radius > 0 and 0 < max error < radius$"),
+    ],
+)
+def test_a_bad_region_says_what_is_wrong(make, message):
+    with pytest.raises(RegionError, match=message):
+        make()
+
+
+def test_regions_at_the_edges_of_what_is_allowed_are_accepted():
+    # a vertex on an edge (a cross product of 0), a polygon of small area, a half width of 90 deg,
+    # radii under 1 N; vertices given as lists come out as float arrays
+    square = PolygonRegion("p", [[0, 0], [0.1, 0], [0.2, 0], [0.2, 0.2], [0, 0.2]])
+    assert isinstance(square.vertices, np.ndarray) and square.vertices.dtype == float
+    assert square.contains(np.array([0.1, 0.1]))
+    vertices, error = sector_vertices(0.0, 90.0, 0.5, 0.01)
+    assert error <= 0.01 and np.allclose(np.hypot(*vertices[1:].T), 0.5)
+    assert len(disk_vertices(0.5, 0.01)[0]) >= 3
+
+
+def test_the_hull_of_pieces_on_one_axis_is_the_segment_they_span():
+    tunnel = CYBERSHIP.thrusters[0].regions[0]
+    reverse = SegmentRegion("reverse", tunnel.axis_angle_deg, -3.0, 0.0)
+    line = convex_hull((tunnel, reverse))
+    assert (line.kind, line.mode) == ("segment", "hull")
+    np.testing.assert_allclose(line.direction, tunnel.direction, atol=1e-12)
+    assert (line.t_min, line.t_max) == pytest.approx((min(tunnel.t_min, -3.0), tunnel.t_max))
+    forward, back = CYBERSHIP.thrusters[1].regions
+    assert convex_hull((forward, back)).mode == "hull"
