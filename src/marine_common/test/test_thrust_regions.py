@@ -269,6 +269,7 @@ def test_regions_at_the_edges_of_what_is_allowed_are_accepted():
     assert square.contains(np.array([0.1, 0.1]))
     vertices, error = sector_vertices(0.0, 90.0, 0.5, 0.01)
     assert error <= 0.01 and np.allclose(np.hypot(*vertices[1:].T), 0.5)
+    assert len(sector_vertices(0.0, 0.5, 8.0, 0.1)[0]) == 3  # a half width under 1 deg: one chord
     assert len(disk_vertices(0.5, 0.01)[0]) >= 3
 
 
@@ -281,3 +282,10 @@ def test_the_hull_of_pieces_on_one_axis_is_the_segment_they_span():
     assert (line.t_min, line.t_max) == pytest.approx((min(tunnel.t_min, -3.0), tunnel.t_max))
     forward, back = CYBERSHIP.thrusters[1].regions
     assert convex_hull((forward, back)).mode == "hull"
+
+
+def test_a_pair_in_two_pieces_belongs_to_the_first():
+    # The origin is in a propeller's forward sector and in its reverse segment: the first piece.
+    forward, reverse = CYBERSHIP.thrusters[1].regions
+    piece, point, distance = nearest_piece((forward, reverse), np.zeros(2))
+    assert (piece, point.tolist(), distance) == (0, [0.0, 0.0], 0.0)

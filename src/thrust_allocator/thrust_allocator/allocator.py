@@ -197,10 +197,11 @@ class ThrustAllocator:
         """
         if violation is None:
             violation = self.max_violation(u, pieces)
-        achieved = self.b_matrix @ u.reshape(-1)
+        flat = u.reshape(-1)
+        achieved = self.b_matrix @ flat
         slack = achieved - tau
         number = self._by_pieces.get(pieces, 0)
-        cost = self.forms[number - 1].cost(u.reshape(-1), slack) if number else float("nan")
+        cost = self.forms[number - 1].cost(flat, slack) if number else float("nan")
         return AllocationResult(
             u=u,
             pieces=pieces,
@@ -275,10 +276,10 @@ class ThrustAllocator:
             _, u, pieces = best
             number = self._by_pieces[pieces]
             form = self.forms[number - 1]
-            u = u.copy()  # the solver's own buffer is overwritten by its next solve
+            flat = u.reshape(-1).copy()  # the solver's own buffer is overwritten by its next solve
+            u = flat.reshape(h, 2)
             for i, point in self._points[number - 1]:
                 u[i] = point
-            flat = u.reshape(-1)
             residuals = form.residuals(flat)
             worst = float(residuals.max())
             if worst > PROJECT_TOL_N:
