@@ -73,3 +73,71 @@ def test_clipped_commands_accumulate_and_reset_keeps_the_count():
 def test_invalid_dynamics_name_the_field(field):
     with pytest.raises(ValueError, match=f"^actuator dynamics: {field} must be finite and >= 0, got -1.0$"):
         ActuatorDynamics(**{field: -1.0})
+
+
+def _angle_deg(a: np.ndarray, b: np.ndarray) -> float:
+    return math.degrees(math.acos(float(a @ b) / float(np.linalg.norm(a) * np.linalg.norm(b))))
+
+
+def test_an_azimuth_thruster_turns_by_at_most_its_rate_too():
+    from marine_common.thruster_geometry import paper_angle_to_direction
+    from marine_common.vessel import vessel_path
+
+    six = load_vessel(vessel_path("six_thrusters"))
+    azimuth = six.thruster_names.index("azimuth_starboard")
+    bank = ThrusterBank(six, ActuatorDynamics(angle_rate_deg_per_s=20.0))
+    command = np.zeros((len(six.thrusters), 2))
+    command[azimuth] = 2.0 * paper_angle_to_direction(60.0)
+    bank.command(command)
+    bank.advance(0.01)
+    start = bank.actual[azimuth].copy()
+    command[azimuth] = 2.0 * paper_angle_to_direction(150.0)
+    bank.command(command)
+    assert _angle_deg(bank.advance(0.5)[azimuth], start) == pytest.approx(10.0)
+
+
+def test_rates_under_one_and_no_angle_rate_by_hand():
+    # A force rate of 0.5 N/s moves 0.25 N in 0.5 s; an angle rate of 0.5 deg/s turns 0.25 deg.
+    bank = ThrusterBank(VESSEL, ActuatorDynamics(force_rate_n_per_s=0.5))
+    bank.command(FORWARD)
+    np.testing.assert_allclose(bank.advance(0.5)[1], [0.25, 0.0], atol=1e-12)
+    slow = ThrusterBank(VESSEL, ActuatorDynamics(angle_rate_deg_per_s=0.5))
+    slow.command(FORWARD)
+    slow.advance(0.01)
+    turned = FORWARD.copy()
+    turned[1] = 4.0 * np.array([math.cos(math.radians(30.0)), math.sin(math.radians(30.0))])
+    slow.command(turned)
+    assert _angle_deg(slow.advance(0.5)[1], FORWARD[1]) == pytest.approx(0.25)
+    # With a lag and no angle rate, a rudder command is followed along the straight line at once.
+    lag = ThrusterBank(VESSEL, ActuatorDynamics(time_constant_s=0.5))
+    lag.command(FORWARD)
+    for _ in range(200):
+        lag.advance(0.05)
+    lag.command(turned)
+    expected = FORWARD[1] + (turned[1] - FORWARD[1]) * (1.0 - math.exp(-0.2))
+    np.testing.assert_allclose(lag.advance(0.1)[1], expected, atol=1e-7)  # exp(-20) of the first step left
+
+
+def test_limit_turn_under_one_newton_and_the_short_way_past_180_deg():
+    a, b = np.array([0.5, 0.0]), np.array([0.0, 0.5])
+    np.testing.assert_allclose(_limit_turn(a, b, math.radians(30.0)), 0.5 * np.array([math.cos(math.pi / 6), 0.5]))
+    # From 100 deg to -100 deg: the short way is +160 deg (counter-clockwise), not -200 deg.
+    c = np.array([math.cos(math.radians(100.0)), math.sin(math.radians(100.0))])
+    d = np.array([math.cos(math.radians(-100.0)), math.sin(math.radians(-100.0))])
+    got = _limit_turn(c, d, math.radians(10.0))
+    np.testing.assert_allclose(got, [math.cos(math.radians(110.0)), math.sin(math.radians(110.0))], atol=1e-12)
+
+
+def test_a_stuck_thruster_under_dynamics_leaves_the_others_to_theirs():
+    from marine_sim.faults import ThrusterFault
+
+    bank = ThrusterBank(VESSEL, ActuatorDynamics(time_constant_s=0.5))
+    assert bank.requested.shape == (3, 2) and not bank.requested.any()
+    bank.command(FORWARD)
+    bank.set_fault(0, ThrusterFault("stuck_zero", fixed_n=np.zeros(2)))
+    actual = bank.advance(0.1)
+    np.testing.assert_array_equal(actual[0], [0.0, 0.0])
+    np.testing.assert_allclose(actual[1:], FORWARD[1:] * (1.0 - math.exp(-0.2)), rtol=1e-12)
+    bank.set_fault(2, None)  # a thruster without a fault made whole: nothing to undo
+    bank.set_fault(0, None)
+    assert 0 not in bank.faults
