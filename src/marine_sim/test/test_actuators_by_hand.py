@@ -10,6 +10,17 @@ from marine_sim.actuators import ActuatorDynamics, ThrusterBank, _limit_turn
 
 VESSEL = load_vessel(default_vessel_path())  # tunnel (fixed), two propellers with rudders
 FORWARD = np.array([[0.0, 1.0], [4.0, 0.0], [4.0, 0.0]])
+TURNED = FORWARD.copy()  # the port propeller's 4 N at 30 deg of rudder
+TURNED[1] = 4.0 * np.array([math.cos(math.radians(30.0)), math.sin(math.radians(30.0))])
+
+
+def _turned_for_half_a_second(angle_rate_deg_per_s: float) -> np.ndarray:
+    """The actual forces 0.5 s after the rudder command, from 4 N ahead, with that angle rate."""
+    bank = ThrusterBank(VESSEL, ActuatorDynamics(angle_rate_deg_per_s=angle_rate_deg_per_s))
+    bank.command(FORWARD)
+    bank.advance(0.01)
+    bank.command(TURNED)
+    return bank.advance(0.5)
 
 
 def test_first_order_lag_is_exact_over_one_step():
@@ -33,13 +44,7 @@ def test_force_rate_limit_bounds_the_change_of_each_force_vector():
 
 def test_angle_rate_limit_turns_a_rudder_by_at_most_its_rate():
     # 4 N ahead, then 4 N at 30 deg of rudder: with 20 deg/s the force turns 10 deg in 0.5 s.
-    bank = ThrusterBank(VESSEL, ActuatorDynamics(angle_rate_deg_per_s=20.0))
-    bank.command(FORWARD)
-    bank.advance(0.01)
-    turned = FORWARD.copy()
-    turned[1] = 4.0 * np.array([math.cos(math.radians(30.0)), math.sin(math.radians(30.0))])
-    bank.command(turned)
-    actual = bank.advance(0.5)
+    actual = _turned_for_half_a_second(20.0)
     np.testing.assert_allclose(actual[1], 4.0 * np.array([math.cos(math.radians(10.0)), math.sin(math.radians(10.0))]))
     np.testing.assert_allclose(actual[0], [0.0, 1.0])  # the tunnel thruster does not turn: at once
 
@@ -101,20 +106,14 @@ def test_rates_under_one_and_no_angle_rate_by_hand():
     bank = ThrusterBank(VESSEL, ActuatorDynamics(force_rate_n_per_s=0.5))
     bank.command(FORWARD)
     np.testing.assert_allclose(bank.advance(0.5)[1], [0.25, 0.0], atol=1e-12)
-    slow = ThrusterBank(VESSEL, ActuatorDynamics(angle_rate_deg_per_s=0.5))
-    slow.command(FORWARD)
-    slow.advance(0.01)
-    turned = FORWARD.copy()
-    turned[1] = 4.0 * np.array([math.cos(math.radians(30.0)), math.sin(math.radians(30.0))])
-    slow.command(turned)
-    assert _angle_deg(slow.advance(0.5)[1], FORWARD[1]) == pytest.approx(0.25)
+    assert _angle_deg(_turned_for_half_a_second(0.5)[1], FORWARD[1]) == pytest.approx(0.25)
     # With a lag and no angle rate, a rudder command is followed along the straight line at once.
     lag = ThrusterBank(VESSEL, ActuatorDynamics(time_constant_s=0.5))
     lag.command(FORWARD)
     for _ in range(200):
         lag.advance(0.05)
-    lag.command(turned)
-    expected = FORWARD[1] + (turned[1] - FORWARD[1]) * (1.0 - math.exp(-0.2))
+    lag.command(TURNED)
+    expected = FORWARD[1] + (TURNED[1] - FORWARD[1]) * (1.0 - math.exp(-0.2))
     np.testing.assert_allclose(lag.advance(0.1)[1], expected, atol=1e-7)  # exp(-20) of the first step left
 
 
