@@ -259,11 +259,12 @@ class ThrustAllocator:
                 return sol
 
             first = solve_and_keep_bound(previous)
-            lower_bounds = dual.bounds(tau, skip=index[previous])
-            lower_bounds[index[previous]] = np.inf
+            k_previous = index[previous]
+            lower_bounds = dual.bounds(tau, skip=k_previous)
+            lower_bounds[k_previous] = np.inf
             if first.ok and lower_bounds.min() + self.switching_penalty >= first.objective:
                 # The usual step in closed loop: no other combination can beat the previous one.
-                found = SearchResult((first.objective, first.z[: 2 * h].reshape(h, 2), previous), first.iterations, 1)
+                found = SearchResult((first.objective, first.z[: 2 * h], previous), first.iterations, 1)
             else:
                 found = bounded_enumeration(
                     self._all_pieces, solve_and_keep_bound, lower_bounds, previous, self.switching_penalty, h, first

@@ -96,7 +96,6 @@ class DualBounds:
     def bounds(self, tau: np.ndarray, skip: int | None = None) -> np.ndarray:
         """(K,) lower bounds of every combination's optimum at tau (3,); -inf for one never solved.
         ``skip``: a combination whose bound is not needed (solved first anyway): left as it was."""
-        ks = [k for k in self._pending if k != skip]
-        if ks:
-            self._work_out(ks)
+        if len(self._pending) > (skip in self._pending):  # something besides ``skip`` to work out
+            self._work_out([k for k in self._pending if k != skip])
         return self._a - self._y_tau @ tau

@@ -177,7 +177,7 @@ class QpForm:
         is_limit = np.concatenate([self.upper_limits[up], self.lower_limits[lo]])
         order = np.argsort(~is_limit, kind="stable")
         self._region_a, self._region_b = a[order], b[order]
-        self._limit_rows = int(is_limit.sum())
+        self.limit_rows = int(is_limit.sum())  # the first rows of ``residuals`` that are thrust limits
         if not limits:
             self.upper[self.upper_limits] = np.inf
             self.lower[self.lower_limits] = -np.inf
@@ -190,7 +190,7 @@ class QpForm:
         """Whether a thrust limit of this combination is within ``tol_n`` (N, unit normals) of its bound at U
         (2h,); ``residuals``: those of U, when already worked out."""
         r = self.residuals(u) if residuals is None else residuals
-        return self._limit_rows > 0 and float(r[: self._limit_rows].max()) >= -tol_n
+        return self.limit_rows > 0 and float(r[: self.limit_rows].max()) >= -tol_n
 
     def bounds(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(l, h) with the tau rows set; copies, the form itself is not changed."""
