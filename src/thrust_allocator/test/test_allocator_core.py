@@ -215,3 +215,46 @@ def test_with_every_thruster_failed_nothing_is_commanded_and_the_whole_tau_is_sl
         assert result.status == STATUS_OPTIMAL and not result.u.any()
         np.testing.assert_allclose(result.slack, [-1.0, 2.0, -0.5], atol=1e-9)
         np.testing.assert_array_equal(result.limit_shortfall, np.zeros(3))  # shape, not saturation
+
+
+def test_pinv_distance_past_a_sector_apex_is_the_distance_to_the_apex():
+    # Three propellers with rudders and no reverse mode, commanded astern: every pinv pair points
+    # astern, behind its sector's apex, so the nearest point is the apex (the origin) and the
+    # distance is |u|, larger than any one edge's residual there.
+    import yaml
+
+    from marine_common.vessel import parse_vessel
+
+    data = yaml.safe_load(default_vessel_path().read_text())
+    sector = {"mode": "forward", "shape": "sector", "angle_deg": 180.0, "half_width_deg": 35.0, "radius": 8.0}
+    data["thrusters"] = [
+        {"name": f"p{i}", "type": "propeller_rudder", "position": position, "regions": [{**sector, "max_error": 0.05}]}
+        for i, position in enumerate(([0.9, 0.0], [-0.5, -0.1], [-0.5, 0.1]))
+    ]
+    vessel = parse_vessel(data)
+    result = ThrustAllocator(vessel, solver="pinv").allocate(np.array([-3.0, 0.0, 0.0]))
+    assert np.all(result.u[:, 0] < 0.0)
+    assert result.max_violation_n == pytest.approx(np.linalg.norm(result.u, axis=1).max(), rel=1e-12)
+    assert result.max_violation_n > max(
+        r.constraint_violation(u) for r, u in zip((t.regions[0] for t in vessel.thrusters), result.u, strict=True)
+    )
+
+
+def test_a_combination_that_fails_is_named_and_a_failing_relaxed_qp_counts_the_whole_slack():
+    tau = np.array([2.0, 3.0, -1.0])
+    failing = ThrustAllocator(VESSEL, solver="osqp", osqp_settings=OsqpSettings(max_iter=1, polishing=False))
+    allocator = ThrustAllocator(VESSEL, solver="osqp", search="enumerate")
+    for pieces in ((0, 1, 0), (0, 1, 1)):  # two combinations whose solvers always fail
+        allocator._nodes[pieces] = failing._nodes[pieces]
+    result = allocator.allocate(tau)
+    assert result.status == STATUS_OPTIMAL
+    assert result.status_text.startswith("optimal; failed combinations (0, 1, 0): ")
+    assert ", (0, 1, 1): " in result.status_text
+    # Far beyond the limits, a thrust limit binds: the shortfall needs the relaxed QP; when it fails,
+    # the whole slack counts as limit-caused.
+    big = np.array([40.0, 0.0, 0.0])
+    number = allocator.allocate(big).combination
+    allocator._relaxed[number] = failing._nodes[(0, 0, 0)]
+    again = allocator.allocate(big)
+    assert again.combination == number
+    np.testing.assert_allclose(again.limit_shortfall, again.slack, atol=1e-12)
