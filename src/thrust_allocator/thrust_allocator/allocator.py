@@ -31,7 +31,7 @@ from marine_common.thrust_regions import NearestPieces, convex_hull
 from marine_common.vessel import Vessel
 from thrust_allocator.dual_bounds import DualBounds
 from thrust_allocator.qp_problem import AllocationWeights, Combination, QpForm, combinations, paper_weights
-from thrust_allocator.search import HULL, SearchResult, bounded_enumeration, branch_and_bound, enumerate_all
+from thrust_allocator.search import HULL, bounded_enumeration, branch_and_bound, enumerate_all
 from thrust_allocator.solvers import SOLVERS, OsqpSettings, make_qp_solver
 
 STATUS_OPTIMAL = 0
@@ -131,7 +131,6 @@ class ThrustAllocator:
         self._all_pieces = [c.pieces for c in self.combinations]
         # Bounded enumeration only: each combination's dual bound, kept from its last solve.
         self._dual = DualBounds(self.forms) if search == "bounded" and solver != "pinv" else None
-        self._index = {c.pieces: k for k, c in enumerate(self.combinations)}
         # Per combination, the thrusters whose piece is one point (a failed thruster: the origin), with
         # that point: set exactly, whatever the solver's tolerance left there.
         self._points = [
@@ -251,24 +250,18 @@ class ThrustAllocator:
         if self.search == "enumerate":
             found = enumerate_all(self._all_pieces, solve, previous, self.switching_penalty, h)
         elif self._dual is not None:
-            dual, index = self._dual, self._index
+            dual, numbers = self._dual, self._by_pieces
 
             def solve_and_keep_bound(pieces: tuple[int, ...]):
                 sol = solve(pieces)
-                dual.keep(index[pieces], sol.y)
+                dual.keep(numbers[pieces] - 1, sol.y)
                 return sol
 
-            first = solve_and_keep_bound(previous)
-            k_previous = index[previous]
-            lower_bounds = dual.bounds(tau, skip=k_previous)
-            lower_bounds[k_previous] = np.inf
-            if first.ok and lower_bounds.min() + self.switching_penalty >= first.objective:
-                # The usual step in closed loop: no other combination can beat the previous one.
-                found = SearchResult((first.objective, first.z[: 2 * h], previous), first.iterations, 1)
-            else:
-                found = bounded_enumeration(
-                    self._all_pieces, solve_and_keep_bound, lower_bounds, previous, self.switching_penalty, h, first
-                )
+            k_previous = self._previous_combination - 1
+            lower_bounds = dual.bounds(tau, skip=k_previous)  # the previous one's is not needed: solved first
+            found = bounded_enumeration(
+                self._all_pieces, solve_and_keep_bound, lower_bounds, k_previous, self.switching_penalty, h
+            )
         else:
             found = branch_and_bound(self._piece_counts, solve, self._locate, previous, self.switching_penalty, h)
         best, iterations, failures = found.best, found.iterations, found.failures

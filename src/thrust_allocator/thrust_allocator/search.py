@@ -63,19 +63,19 @@ def bounded_enumeration(
     combinations: list[tuple[int, ...]],
     solve: Solve,
     lower_bounds: np.ndarray,
-    previous: tuple[int, ...],
+    k_previous: int,
     penalty: float,
     h: int,
-    first: object | None = None,
 ) -> SearchResult:
     """The cheapest combination, solving only those whose lower bound (``dual_bounds``: -inf when
-    none is known) could beat the best found: the previous step's combination first (``first``: its
-    solution, when already solved), then the others by increasing bound. Exact: a combination is
-    skipped only when its optimum cannot be below the incumbent's (a tie keeps the incumbent)."""
+    none is known) could beat the best found: the previous step's combination (index ``k_previous``)
+    first, then the others by increasing bound. Exact: a combination is skipped only when its
+    optimum cannot be below the incumbent's (a tie keeps the incumbent)."""
     out = SearchResult()
 
-    def attempt(pieces: tuple[int, ...], extra: float, sol=None) -> None:
-        sol = solve(pieces) if sol is None else sol
+    def attempt(k: int, extra: float) -> None:
+        pieces = combinations[k]
+        sol = solve(pieces)
         out.iterations += sol.iterations
         out.qp_solves += 1
         if not sol.ok:
@@ -85,8 +85,7 @@ def bounded_enumeration(
         if out.best is None or ranked < out.best[0]:
             out.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
 
-    attempt(previous, 0.0, first)
-    k_previous = combinations.index(previous)
+    attempt(k_previous, 0.0)
     others = lower_bounds + penalty
     others[k_previous] = np.inf
     if out.best is not None and others.min() >= out.best[0]:
@@ -96,17 +95,12 @@ def bounded_enumeration(
             continue  # solved first (also when it failed)
         if out.best is not None and others[k] >= out.best[0]:
             break  # the rest have bounds at least as high
-        attempt(combinations[k], penalty)
+        attempt(k, penalty)
     return out
 
 
 def branch_and_bound(
-    piece_counts: tuple[int, ...],
-    solve: Solve,
-    locate: Locate,
-    previous: tuple[int, ...],
-    penalty: float,
-    h: int,
+    piece_counts: tuple[int, ...], solve: Solve, locate: Locate, previous: tuple[int, ...], penalty: float, h: int
 ) -> SearchResult:
     """The cheapest combination (ranked cost with the switching penalty), exact up to the QP solver."""
     out = SearchResult()
