@@ -135,7 +135,7 @@ class AllocatorNode(Node):
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
         subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
-        self._stamps: CommandStamps[np.ndarray] = CommandStamps()
+        self._stamps: CommandStamps[tuple[np.ndarray, bool]] = CommandStamps()  # (tau, finite)
         # Sim time as the last /clock says, read here rather than through rclpy's time source: its
         # first message (t = 0, where the clock starts) changes no time, and a command that overtakes
         # a tick must wait for that tick, the first included (command_stamps.py).
@@ -239,14 +239,15 @@ class AllocatorNode(Node):
 
     def _on_tau(self, msg: Wrench) -> None:
         tau = wrench_to_array(msg)
-        if not np.all(np.isfinite(tau)):  # counted on arrival, whether or not it waits for its tick
+        finite = bool(np.all(np.isfinite(tau)))
+        if not finite:  # counted on arrival, whether or not it waits for its tick
             self.health.reject("tau", f"non-finite wrench {tau.tolist()}: previous setpoints repeated")
-        stamp = self._stamps.on_command(tau, self._now_ns())
+        stamp = self._stamps.on_command((tau, finite), self._now_ns())
         if stamp is None:
             self.health.event("commands_ahead_of_clock")
             self._clock_wait_timer.reset()
         else:
-            self._answer(tau, stamp)
+            self._answer((tau, finite), stamp)
 
     def _now_ns(self) -> int:
         """Sim time (ns) of the last /clock; before any, the node's clock."""
@@ -270,11 +271,13 @@ class AllocatorNode(Node):
             )
             self._answer(*held)
 
-    def _answer(self, tau: np.ndarray, now_ns: int) -> None:
-        """Allocate ``tau`` (3,) [N, N, Nm] and publish the status and setpoints stamped ``now_ns`` (the
-        step answered); a non-finite tau (rejected on arrival) repeats the previous setpoints."""
+    def _answer(self, command: tuple[np.ndarray, bool], now_ns: int) -> None:
+        """Allocate the command's tau (3,) [N, N, Nm] and publish the status and setpoints stamped
+        ``now_ns`` (the step answered); a non-finite tau (its flag False, rejected on arrival) repeats
+        the previous setpoints."""
+        tau, finite = command
         self._apply_capacity_events(now_ns / 1e9)
-        if np.all(np.isfinite(tau)):
+        if finite:
             result = self.allocator.allocate(tau)
             if result.status not in (0, 4):
                 self.health.event("solver_fallbacks", f"allocation fallback: {result.status_text}")
