@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from marine_common.frames import wrap_angles
-from marine_common.tracking_windows import WINDOWS_S, window_summary
+from marine_common.tracking_windows import WINDOWS_S, reported_span, window_summary
 from marine_common.vessel import Vessel
 
 SETTLING_BANDS_M = (0.01, 0.001)  # position error bands of the settling times
@@ -39,10 +39,11 @@ def window_metrics(
     """RMS and max errors (m, deg) over each window (t0, t1) s of ``windows`` (t1 None: to the end)."""
     end = float(t[-1]) if t.size else 0.0
     out = []
-    for t0, t1 in windows:
-        t1 = end if t1 is None else min(t1, end)
-        if t0 >= end:
+    for window in windows:
+        span = reported_span(*window, end)
+        if span is None:
             continue
+        t0, t1 = span
         mask = (t >= t0) & (t <= t1)
         if not mask.any():
             continue

@@ -19,6 +19,14 @@ END_KEY = "tracking.t_end_s"
 FINAL_KEY = "tracking.final_position_error_m"
 
 
+def reported_span(t0: float, t1: float | None, end: float) -> tuple[float, float] | None:
+    """The part (t0, t1) s of a window that a run ending at ``end`` s reports (t1 None: to the end),
+    or None: the run ended before the window began."""
+    if t0 >= end:
+        return None
+    return t0, end if t1 is None else min(t1, end)
+
+
 def window_summary(
     t0: float, t1: float, count: int, sum_sq_position: float, max_position: float, sum_sq_heading: float
 ) -> dict[str, float]:
@@ -83,10 +91,10 @@ def windows_from_values(values: dict[str, str]) -> tuple[list[dict[str, float]],
         if not key.startswith(KEY_PREFIX):
             continue
         t0_text, _, t1_text = key[len(KEY_PREFIX) :].partition(":")
-        t0, t1 = float(t0_text), end if t1_text == "end" else min(float(t1_text), end)
+        span = reported_span(float(t0_text), None if t1_text == "end" else float(t1_text), end)
         n_text, *sums = value.split()
-        if t0 >= end or int(n_text) == 0:
+        if span is None or int(n_text) == 0:
             continue
         p2, p_max, h2 = (float(s) for s in sums)
-        out.append(window_summary(t0, t1, int(n_text), p2, p_max, h2))
+        out.append(window_summary(*span, int(n_text), p2, p_max, h2))
     return sorted(out, key=lambda w: (w["t0"], w["t1"])), float(values[FINAL_KEY])
