@@ -36,6 +36,18 @@ class SearchResult:
     qp_solves: int = 0
     failures: list[str] = field(default_factory=list)
 
+    def offer(self, pieces: tuple[int, ...], sol, extra: float, h: int) -> None:
+        """Count the solve of combination ``pieces`` and keep it if its cost plus ``extra`` (the
+        switching penalty it pays) beats the best so far (a tie keeps the best)."""
+        self.iterations += sol.iterations
+        self.qp_solves += 1
+        if not sol.ok:
+            self.failures.append(f"{pieces}: {sol.status}")
+            return
+        ranked = sol.objective + extra
+        if self.best is None or ranked < self.best[0]:
+            self.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
+
 
 def _ranked(objective: float, pieces: tuple[int, ...], previous: tuple[int, ...], penalty: float) -> float:
     return objective + (penalty if pieces != previous else 0.0)
@@ -47,15 +59,7 @@ def enumerate_all(
     """One QP per combination, in the given order (ties keep the first)."""
     out = SearchResult()
     for pieces in combinations:
-        sol = solve(pieces)
-        out.iterations += sol.iterations
-        out.qp_solves += 1
-        if not sol.ok:
-            out.failures.append(f"{pieces}: {sol.status}")
-            continue
-        ranked = _ranked(sol.objective, pieces, previous, penalty)
-        if out.best is None or ranked < out.best[0]:
-            out.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
+        out.offer(pieces, solve(pieces), 0.0 if pieces == previous else penalty, h)
     return out
 
 
@@ -72,20 +76,7 @@ def bounded_enumeration(
     first, then the others by increasing bound. Exact: a combination is skipped only when its
     optimum cannot be below the incumbent's (a tie keeps the incumbent)."""
     out = SearchResult()
-
-    def attempt(k: int, extra: float) -> None:
-        pieces = combinations[k]
-        sol = solve(pieces)
-        out.iterations += sol.iterations
-        out.qp_solves += 1
-        if not sol.ok:
-            out.failures.append(f"{pieces}: {sol.status}")
-            return
-        ranked = sol.objective + extra
-        if out.best is None or ranked < out.best[0]:
-            out.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
-
-    attempt(k_previous, 0.0)
+    out.offer(combinations[k_previous], solve(combinations[k_previous]), 0.0, h)
     others = lower_bounds + penalty
     others[k_previous] = np.inf
     if out.best is not None and others.min() >= out.best[0]:
@@ -95,7 +86,7 @@ def bounded_enumeration(
             continue  # solved first (also when it failed)
         if out.best is not None and others[k] >= out.best[0]:
             break  # the rest have bounds at least as high
-        attempt(k, penalty)
+        out.offer(combinations[k], solve(combinations[k]), penalty, h)
     return out
 
 
