@@ -202,10 +202,15 @@ def last_diagnostics_from_end(bag_dir: str | Path, nodes: tuple[str, ...]) -> di
             topics=[graph_topics.DIAGNOSTICS.name], reverse=True
         ):
             for status in store.deserialize_cdr(record.data, schema.name).status:
-                last.setdefault(status.hardware_id or status.name, {kv.key: kv.value for kv in status.values})
+                last.setdefault(*_node_values(status))
             if all(n in last for n in nodes):
                 break
     return last
+
+
+def _node_values(status: Any) -> tuple[str, dict[str, str]]:
+    """(node name, {key: value}) of one diagnostic_msgs/DiagnosticStatus."""
+    return status.hardware_id or status.name, {kv.key: kv.value for kv in status.values}
 
 
 def last_diagnostics(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, dict[str, str]]:
@@ -213,5 +218,6 @@ def last_diagnostics(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, di
     last: dict[str, dict[str, str]] = {}
     for _, msg in messages.get("/diagnostics", []):
         for status in msg.status:
-            last[status.hardware_id or status.name] = {kv.key: kv.value for kv in status.values}
+            node, values = _node_values(status)
+            last[node] = values
     return last
