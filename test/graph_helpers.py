@@ -36,7 +36,9 @@ def read_with_rosbags(bag: Path) -> dict[str, list]:
 
 def stamp_s(msg) -> float:
     """A stamped message's header stamp in seconds."""
-    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+    from marine_common.ros.conversions import stamp_to_ns
+
+    return stamp_to_ns(msg.header.stamp) / 1e9
 
 
 def odom_poses(bag: Path) -> np.ndarray:
