@@ -51,18 +51,23 @@ def odom_poses(bag: Path) -> np.ndarray:
     )
 
 
-def kill_at(child: str, t_s: float, heard_on: str | None = None):
+def kill_at(child: str, t_s: float, heard_on: str | None = None, written: Path | None = None):
     """(an on_progress callback that SIGKILLs the run's process ``child`` once sim time reaches t_s,
-    and, with ``heard_on``, once the recorder has a message on that topic (a node starved of CPU on a
-    loaded machine may not have answered yet); the list that records the sim time it did so)."""
+    with ``heard_on``, once the recorder has a message on that topic (a node starved of CPU on a
+    loaded machine may not have answered yet), and with ``written``, once that bag folder holds a
+    non-empty MCAP file (the recorder writes whole chunks; a slow start may not have filled one by
+    t_s); the list that records the sim time it did so)."""
     import os
     import signal
 
     killed: list[float] = []
 
+    def on_disk() -> bool:
+        return written is None or any(f.stat().st_size > 0 for f in written.glob("*.mcap"))
+
     def on_progress(orch, progress) -> None:
         heard = heard_on is None or (progress.get("counts") or {}).get(heard_on, 0) > 0
-        if not killed and heard and (progress.get("t") or 0.0) >= t_s:
+        if not killed and heard and (progress.get("t") or 0.0) >= t_s and on_disk():
             os.kill(orch.children[child].proc.pid, signal.SIGKILL)
             killed.append(progress["t"])
 

@@ -72,7 +72,7 @@ def test_reindex_writes_a_closed_bag_of_what_was_recovered(cut_run, tmp_path):
 
 
 def test_recorder_killed_mid_run_leaves_metrics_of_what_it_wrote(tmp_path):
-    kill_recorder, killed = kill_at("recorder", 5.0)
+    kill_recorder, killed = kill_at("recorder", 5.0, written=tmp_path / "run" / "bag")
     result = run_scenario(
         RunOptions(
             scenario(tmp_path, duration=30.0),

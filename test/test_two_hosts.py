@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from graph_helpers import ROOT, loop_messages, odom_poses, scenario
+from graph_helpers import ROOT, loop_messages, odom_poses, scenario, stamp_s
 from marine_bringup.bag import LOOP_TOPICS
 from marine_bringup.orchestrator import RunOptions, run_scenario
 
@@ -33,6 +33,7 @@ pytestmark = [pytest.mark.graph, pytest.mark.xdist_group("wall_clock_graphs")]
 
 RUN_TIMEOUT_S = 120.0
 DURATION_S = 5.0
+REAL_TIME_FACTOR = 1.0
 # Started on the ellipse at its speed: no transient, whose saturated, switching thrust makes
 # real-time runs on one host differ from each other by centimetres.
 ON_ELLIPSE = {"initial_pose": [0.0, 2.0, 0.0], "initial_velocity": [0.3, 0.0, 0.0]}
@@ -184,11 +185,11 @@ def test_real_time_across_two_hosts_follows_the_same_trajectory(hosts, one_host,
         scenario(tmp_path, name="realtime", duration=DURATION_S, mode="realtime", **ON_ELLIPSE),
         tmp_path / "run",
         "--set",
-        "marine_sim.real_time_factor=2.0",
+        f"marine_sim.real_time_factor={REAL_TIME_FACTOR}",
     )
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
-    assert metrics["real_time_factor"] == pytest.approx(2.0, abs=0.1)
+    assert metrics["real_time_factor"] == pytest.approx(REAL_TIME_FACTOR, abs=0.1)
     assert all(metrics["messages_lost"][t] == 0 for t in LOOP_TOPICS)
     lockstep, paced = odom_poses(one_host / "bag"), odom_poses(tmp_path / "run" / "bag")
     n = min(len(lockstep), len(paced))
@@ -196,6 +197,19 @@ def test_real_time_across_two_hosts_follows_the_same_trajectory(hosts, one_host,
     np.testing.assert_array_equal(lockstep[:n, 0], paced[:n, 0])  # the same steps
     # In real time the plant steps on the latest command it has, so a late answer moves the path:
     # measured against the lockstep run, 1-2 mm over these 5 s on a quiet machine (one host or
-    # two), 34 mm with the test suite's other worker loading both cores. The ellipse's semi-axes
-    # are metres; 5 cm says "the same trajectory", not "the same timing".
-    assert np.max(np.hypot(*(lockstep[:n, 1:3] - paced[:n, 1:3]).T)) < 0.05
+    # two), 34 mm with the test suite's other worker loading both cores (at 2x real time; once
+    # 0.41 m, so the run is paced at 1x). The ellipse's semi-axes are metres; 5 cm says "the same
+    # trajectory", not "the same timing".
+    apart = np.max(np.hypot(*(lockstep[:n, 1:3] - paced[:n, 1:3]).T))
+    assert apart < 0.05, f"{apart:.3f} m apart; commands {command_lateness(tmp_path / 'run' / 'bag')}"
+
+
+def command_lateness(bag: Path) -> str:
+    """When the first thruster command reached the recorder and how late they came (sim s)."""
+    from marine_bringup.bag import read_bag
+
+    setpoints = read_bag(bag, ("/thruster_setpoints",)).get("/thruster_setpoints", [])
+    if not setpoints:
+        return "none recorded"
+    late = [t_ns / 1e9 - stamp_s(m) for t_ns, m in setpoints]
+    return f"first at {setpoints[0][0] / 1e9:.2f} s, up to {max(late):.3f} s late, {len(setpoints)} in all"
