@@ -2,8 +2,10 @@
 
 Also publishes /controller_state (marine_msgs/ControllerState) and listens to
 /allocation_status (marine_msgs/AllocationStatus) for the force the thrusters
-actually produce (anti-windup). Outputs are stamped with the sim time of the
-odometry they answer (the node runs on use_sim_time).
+actually produce (anti-windup). Outputs, /diagnostics included, are stamped with
+the sim time of the odometry they answer: the node takes its time from those
+stamps and does not follow /clock (rclpy's time source would take every /clock
+for nothing, about 4 % of a composed lockstep step).
 
 Lockstep ordering (``allocation_sync.py``): the answer to /odom at t_k needs
 the allocator's status for the command of t_{k-1}; the odometry is held until
@@ -37,7 +39,7 @@ from marine_common.ros.parameters import (
     positive,
     vector,
 )
-from marine_common.ros.runtime import main_exit, on_sim_time
+from marine_common.ros.runtime import main_exit
 from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU, VISUALIZATION
 from marine_msgs.msg import AllocationStatus, ControllerState
 from ship_controller.allocation_sync import AllocationSync, Measurement
@@ -135,7 +137,7 @@ SPECS = [
 
 class ControllerNode(Node):
     def __init__(self, **kwargs: Any) -> None:
-        super().__init__("ship_controller", **on_sim_time(kwargs))
+        super().__init__("ship_controller", **kwargs)
         self.params = ParameterSet(self, SPECS)
         try:
             self._build(self.params.values)
@@ -161,6 +163,7 @@ class ControllerNode(Node):
         self.sync = AllocationSync(self.params["anti_windup"])
         self.health.extra_values = lambda: self.controller.tracking.as_values()
         self._last_odom_ns: int | None = None
+        self.health.stamp_ns = lambda: self._last_odom_ns or 0
         self._state = ControllerState()
         self._state.header.frame_id = WORLD_FRAME
         self._tau = Wrench()

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import Wrench
 from nav_msgs.msg import Odometry
 from rclpy.parameter import Parameter
@@ -13,6 +14,7 @@ from rclpy.qos import ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
 from marine_common.ros.conversions import fill_odometry, ns_to_stamp, odometry_to_state, stamp_to_ns
+from marine_common.ros.qos import diagnostics_qos
 from marine_msgs.msg import AllocationStatus, ControllerState
 from ship_controller.controller import DEFAULT_PARAMETERS, ShipController, build_law, build_reference
 from ship_controller.controller_node import ControllerNode
@@ -52,7 +54,9 @@ def test_topics_types_and_qos(graph):
         if i.node_name == "ship_controller"
     }
     assert subs == {"nav_msgs/msg/Odometry", "marine_msgs/msg/AllocationStatus"}
-    assert node.get_parameter("use_sim_time").value is True
+    # Time comes from the /odom stamps: no /clock subscription (rclpy's time source is off)
+    assert node.get_parameter("use_sim_time").value is False
+    assert not [i for i in ros.helper.get_subscriptions_info_by_topic("/clock") if i.node_name == "ship_controller"]
     assert node.get_parameter("hidden_nodes").value == 1000
     assert node.get_parameter("k_c").value == [15.0, 15.0, 15.0]
 
@@ -61,6 +65,7 @@ def test_odometry_in_tau_and_state_out_as_the_core_computes_them(graph):
     # The node's /tau and /controller_state against the core law stepped in-process on the same
     # measurements with the same parameters: the node adds nothing and loses nothing.
     ros, node, pub, clock, taus, states = graph
+    diagnostics = ros.collect(DiagnosticArray, "/diagnostics", diagnostics_qos())
     p = {**DEFAULT_PARAMETERS, "anti_windup": False, "force_limits_enabled": False}
     core = ShipController(build_law(p), build_reference(p))
     motion = [(0.01 * k, 0.02 * k, math.pi / 3 - 0.01 * k) for k in range(5)]
@@ -90,6 +95,11 @@ def test_odometry_in_tau_and_state_out_as_the_core_computes_them(graph):
     # Eq. (20) from W = 0: W^T r grows along the errors it was trained on (r > 0), whatever the core says.
     trained = np.sum([s.e_c for s in states[1:]], axis=0)
     assert np.all(np.sign(states[-1].f_hat) == np.sign(trained)) and np.all(np.abs(trained) > 1e-3)
+    # /diagnostics (once a wall second) is stamped with the sim time of the last odometry taken
+    before = len(diagnostics)
+    node.health.publish()
+    ros.wait_for(lambda: len(diagnostics) > before, what="/diagnostics")
+    assert stamp_to_ns(diagnostics[before].header.stamp) == 4 * 10_000_000
 
 
 def test_bad_odometry_is_rejected_and_tau_stays_finite(graph):

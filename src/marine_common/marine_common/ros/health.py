@@ -16,6 +16,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
+from marine_common.ros.conversions import set_stamp
 from marine_common.ros.topics import DIAGNOSTICS, Topic
 
 
@@ -31,6 +32,9 @@ class NodeHealth:
         self.published: Counter[str] = Counter()  # topic -> messages published
         # more key-values of the node's own (e.g. running figures), read at each publication
         self.extra_values: Callable[[], dict[str, str]] | None = None
+        # the time (ns) a publication is stamped with; None: the node's clock (a node that takes its
+        # time from its inputs' stamps gives it here)
+        self.stamp_ns: Callable[[], int] | None = None
         self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS.qos())
         self._timer = node.create_timer(period_s, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
@@ -89,7 +93,10 @@ class NodeHealth:
             values += [KeyValue(key=k, value=v) for k, v in self.extra_values().items()]
         status.values = values
         msg = DiagnosticArray(status=[status])
-        msg.header.stamp = self._node.get_clock().now().to_msg()
+        if self.stamp_ns is None:
+            msg.header.stamp = self._node.get_clock().now().to_msg()
+        else:
+            set_stamp(msg.header.stamp, self.stamp_ns())
         self._pub.publish(msg)
 
 

@@ -37,7 +37,8 @@ class Topic:
         return control_qos() if self.per_step else diagnostics_qos()
 
 
-CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", (SIM,), (CONTROLLER, ALLOCATOR))
+# The controller takes its time from the /odom stamps, not from /clock.
+CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", (SIM,), (ALLOCATOR,))
 ODOM = Topic("/odom", "nav_msgs/msg/Odometry", (SIM,), (CONTROLLER,))
 APPLIED_WRENCH = Topic("/applied_wrench", "geometry_msgs/msg/WrenchStamped", (SIM,), ())
 TAU = Topic("/tau", "geometry_msgs/msg/Wrench", (CONTROLLER,), (ALLOCATOR,))
