@@ -98,6 +98,13 @@ def sequences(steps: int) -> dict[str, np.ndarray]:
     return {"smooth": smooth, "random": rand}
 
 
+def eq38_cost(vessel, weights, u: np.ndarray, tau: np.ndarray) -> float:
+    """U^T P U + S^T Q S + beta max|U| with S = B U - tau (paper eq. (38)) of the pairs u (h, 2)."""
+    flat = np.asarray(u, dtype=float).reshape(-1)
+    slack = vessel.configuration_matrix @ flat - tau
+    return float(flat @ (weights.p_diag * flat) + slack @ (weights.q_diag * slack) + weights.beta * np.abs(flat).max())
+
+
 def violation(vessel, u, pieces) -> float:
     return max(t.regions[p].violation(u[i]) for i, (t, p) in enumerate(zip(vessel.thrusters, pieces, strict=True)))
 
@@ -119,19 +126,23 @@ def measure(vessel, weights, method, taus, refs) -> dict:
         if method == "slsqp"
         else ThrustAllocator(vessel, weights, *METHODS[method][:1], search=METHODS[method][1])
     )
-    times, gaps, qps, worst = [], [], [], 0.0
+    times, gaps, reported, qps, worst = [], [], [], [], 0.0
     for tau, ref in zip(taus, refs, strict=True):
         t0 = time.perf_counter()
         out = alloc.allocate(tau)
         times.append(time.perf_counter() - t0)
         if method == "slsqp":
-            (u, pieces, cost), solves = out, len(alloc.forms)
+            (u, pieces, claimed), solves = out, len(alloc.forms)
         else:
-            u, pieces, cost, solves = out.u, out.pieces, out.cost, out.qp_solves
+            u, pieces, claimed, solves = out.u, out.pieces, out.cost, out.qp_solves
         qps.append(solves)
         worst = max(worst, violation(vessel, u, pieces))
         if method != "pinv":
+            # The gap is of the setpoints themselves: their eq. (38) cost worked out here, not the
+            # cost the method reports (which is checked against it separately).
+            cost = eq38_cost(vessel, weights, u, tau)
             gaps.append(abs(cost - ref) / max(abs(ref), 1e-9))
+            reported.append(abs(claimed - cost) / max(abs(ref), 1e-9))
     times_us = np.array(times) * 1e6
     return {
         "steps": len(taus),
@@ -139,6 +150,7 @@ def measure(vessel, weights, method, taus, refs) -> dict:
         "p99_us": float(np.percentile(times_us, 99)),
         "qps_per_step": float(np.mean(qps)),
         "max_rel_cost_gap": float(max(gaps)) if gaps else None,
+        "max_rel_reported_cost_error": float(max(reported)) if reported else None,
         "max_region_violation_n": worst,
     }
 

@@ -272,15 +272,16 @@ class ThrustAllocator:
             form = self.forms[number - 1]
             flat = u.reshape(-1).copy()  # the solver's own buffer is overwritten by its next solve
             u = flat.reshape(h, 2)
-            for i, point in self._points[number - 1]:
+            points = self._points[number - 1]
+            for i, point in points:
                 u[i] = point
-            residuals = form.residuals(flat)
-            worst = float(residuals.max())
+            residuals = form.residuals(flat).tolist()  # a few values: Python's max is cheaper than numpy's
+            worst = max(residuals)
             if worst > PROJECT_TOL_N:
                 u = self._onto_pieces(u, pieces)
                 flat = u.reshape(-1)
-                residuals = form.residuals(flat)
-                worst = float(residuals.max())
+                residuals = form.residuals(flat).tolist()
+                worst = max(residuals)
             text = "optimal" if not failures else "optimal; failed combinations " + ", ".join(failures)
             violation = max(worst, 0.0)
             binding = form.limits_binding(flat, LIMIT_BINDING_TOL_N, residuals)

@@ -186,11 +186,11 @@ class QpForm:
         """A U - b (m,) of every region row side at U (2h,), in N: positive outside."""
         return self._region_a @ u - self._region_b
 
-    def limits_binding(self, u: np.ndarray, tol_n: float, residuals: np.ndarray | None = None) -> bool:
+    def limits_binding(self, u: np.ndarray, tol_n: float, residuals: list[float] | None = None) -> bool:
         """Whether a thrust limit of this combination is within ``tol_n`` (N, unit normals) of its bound at U
-        (2h,); ``residuals``: those of U, when already worked out."""
-        r = self.residuals(u) if residuals is None else residuals
-        return self.limit_rows > 0 and float(r[: self.limit_rows].max()) >= -tol_n
+        (2h,); ``residuals``: those of U as a list, when already worked out."""
+        r = self.residuals(u).tolist() if residuals is None else residuals
+        return self.limit_rows > 0 and max(r[: self.limit_rows]) >= -tol_n
 
     def bounds(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(l, h) with the tau rows set; copies, the form itself is not changed."""
