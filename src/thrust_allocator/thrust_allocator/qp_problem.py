@@ -123,7 +123,7 @@ class QpForm:
             raise ValueError(f"weights: P needs {nu_} diagonal values for {nu_ // 2} thrusters")
         self.n_u, self.n = nu_, nu_ + 4
         self.i_s, self.i_ubar = nu_, nu_ + 3
-        self._p_list, self._q_list = weights.p_diag.tolist(), weights.q_diag.tolist()
+        self._pq_list = weights.p_diag.tolist() + weights.q_diag.tolist()  # the diagonals of P and Q in turn
         self.hessian = 2.0 * np.diag(np.concatenate([weights.p_diag, weights.q_diag, [0.0]]))
         self.gradient = np.zeros(self.n)
         self.gradient[self.i_ubar] = weights.beta
@@ -202,9 +202,8 @@ class QpForm:
     def cost(self, u: np.ndarray, slack: np.ndarray) -> float:
         """U^T P U + S^T Q S + beta max|U| (the paper's objective, not the 0.5 form)."""
         # Python floats: on 2h + 3 values, cheaper than the numpy calls (once per allocation step).
-        us, ss = u.tolist(), slack.tolist()
-        return (
-            sum([p * x * x for p, x in zip(self._p_list, us, strict=True)])
-            + sum([q * x * x for q, x in zip(self._q_list, ss, strict=True)])
-            + self.weights.beta * max(max(us), -min(us))
+        us = u.tolist()
+        z = us + slack.tolist()
+        return sum([w * x * x for w, x in zip(self._pq_list, z, strict=True)]) + self.weights.beta * max(
+            max(us), -min(us)
         )
