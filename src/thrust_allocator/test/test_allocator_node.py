@@ -60,13 +60,16 @@ def test_topics_types_and_qos(graph):
         assert info.topic_type == kind and info.qos_profile.reliability == ReliabilityPolicy.RELIABLE
     assert node.get_parameter("solver").value == "osqp"
     assert node.get_parameter("q_diag").value == [100.0, 100.0, 1000.0]
-    assert node.get_parameter("use_sim_time").value is True
+    # The node follows /clock itself: rclpy's time source (use_sim_time) is off, one /clock subscription
+    assert node.get_parameter("use_sim_time").value is False
+    ros.wait_for(lambda: ros.helper.get_subscriptions_info_by_topic("/clock"), what="/clock subscription")
+    assert [i.node_name for i in ros.helper.get_subscriptions_info_by_topic("/clock")] == ["thrust_allocator"]
 
 
 def test_wrench_in_setpoints_and_status_out_with_matching_stamps(graph):
     ros, node, tau, clock, setpoints, statuses = graph
     clock.publish(Clock(clock=ns_to_stamp(1_230_000_000)))
-    ros.wait_for(lambda: node.get_clock().now().nanoseconds == 1_230_000_000, what="sim time")
+    ros.wait_for(lambda: node.sim_time_ns() == 1_230_000_000, what="sim time")
     tau.publish(wrench(3.0, 1.0, -0.5))
     ros.wait_for(lambda: setpoints and statuses, what="outputs")
     sp, st = setpoints[0], statuses[0]

@@ -2,8 +2,10 @@
 
 Publishes /allocation_status (marine_msgs/AllocationStatus) and then
 /thruster_setpoints (marine_msgs/ThrusterSetpoints), both stamped with the
-sim time at which the /tau arrived (the node runs on use_sim_time; in
-lockstep that is the time of the step the command answers).
+sim time at which the /tau arrived (in lockstep, the time of the step the
+command answers). The node follows /clock with a subscription of its own, not
+through rclpy's time source (use_sim_time stays false), which would take
+every /clock a second time; its /diagnostics carry the same sim time.
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ from marine_common.ros.parameters import (
     text,
     vector,
 )
-from marine_common.ros.runtime import main_exit, on_sim_time
+from marine_common.ros.runtime import main_exit
 from marine_common.ros.topics import ALLOCATION_STATUS, APPLIED_WRENCH, CLOCK, TAU, THRUSTER_SETPOINTS
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.vessel import VesselError, load_vessel_file
@@ -122,7 +124,7 @@ def _allocator(vessel, p: dict[str, Any]) -> ThrustAllocator:
 
 class AllocatorNode(Node):
     def __init__(self, **kwargs: Any) -> None:
-        super().__init__("thrust_allocator", **on_sim_time(kwargs))
+        super().__init__("thrust_allocator", **kwargs)
         self.params = ParameterSet(self, SPECS)
         try:
             self.vessel = load_vessel_file(self.params["vessel_file"])
@@ -132,6 +134,7 @@ class AllocatorNode(Node):
             raise ConfigurationError(str(exc)) from None
         self.params.on_change = self._on_params
         self.health = NodeHealth(self)
+        self.health.stamp_ns = self.sim_time_ns
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
         subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
@@ -211,7 +214,7 @@ class AllocatorNode(Node):
             self.get_logger().warning(f"set_thruster_state refused: {exc}")
         else:
             detail = f" {request.factor:g}" if request.state == "derated" else ""
-            self._reconfigure(self.get_clock().now().nanoseconds / 1e9, f"{request.thruster} {request.state}{detail}")
+            self._reconfigure(self.sim_time_ns() / 1e9, f"{request.thruster} {request.state}{detail}")
             response.success, response.message = True, f"{request.thruster} {request.state}{detail}"
         response.thrusters_in_use = list(self._status.thrusters_in_use)
         return response
@@ -242,16 +245,16 @@ class AllocatorNode(Node):
         finite = bool(np.all(np.isfinite(tau)))
         if not finite:  # counted on arrival, whether or not it waits for its tick
             self.health.reject("tau", f"non-finite wrench {tau.tolist()}: previous setpoints repeated")
-        stamp = self._stamps.on_command((tau, finite), self._now_ns())
+        stamp = self._stamps.on_command((tau, finite), self.sim_time_ns())
         if stamp is None:
             self.health.event("commands_ahead_of_clock")
             self._clock_wait_timer.reset()
         else:
             self._answer((tau, finite), stamp)
 
-    def _now_ns(self) -> int:
-        """Sim time (ns) of the last /clock; before any, the node's clock."""
-        return self._clock_ns if self._clock_ns is not None else self.get_clock().now().nanoseconds
+    def sim_time_ns(self) -> int:
+        """Sim time (ns) of the last /clock; zero before any (where sim time starts)."""
+        return self._clock_ns if self._clock_ns is not None else 0
 
     def _on_clock(self, msg: Any) -> None:
         self._clock_ns = stamp_to_ns(msg.clock)
@@ -262,7 +265,7 @@ class AllocatorNode(Node):
 
     def _on_clock_wait_over(self) -> None:
         self._clock_wait_timer.cancel()
-        held = self._stamps.release(self._now_ns())
+        held = self._stamps.release(self.sim_time_ns())
         if held is not None:
             self.health.event(
                 "clock_wait_timeouts",

@@ -35,16 +35,6 @@ SPIN_SLICE_S = 0.1
 NodeFactory = Callable[[], Node]  # makes the node (after rclpy.init)
 
 
-def on_sim_time(kwargs: dict) -> dict:
-    """Node keyword arguments with use_sim_time=True unless the caller set it (nodes that follow /clock)."""
-    from rclpy.parameter import Parameter
-
-    overrides = list(kwargs.pop("parameter_overrides", None) or [])
-    if not any(p.name == "use_sim_time" for p in overrides):
-        overrides.append(Parameter("use_sim_time", value=True))
-    return {**kwargs, "parameter_overrides": overrides}
-
-
 class NodeFatalError(RuntimeError):
     """The node cannot go on; the process exits non-zero with this reason."""
 
