@@ -276,22 +276,23 @@ class NearestPieces:
 
     Every piece is a set of edges (a segment: one, a polygon: its boundary), all stacked: one pass
     of a few array operations projects every pair onto every edge, whatever the vessel. A pair
-    inside a piece (its half-planes, eqs. (32), (37)) is its own nearest point.
+    inside a piece (its half-planes, eqs. (32), (37)) is its own nearest point. Pairs, vertices,
+    edges and half-plane normals are complex numbers x + iy: a 2-D dot product is then
+    Re(a conj(b)) and a distance abs(a - b), one elementwise operation each on these short arrays,
+    cheaper than numpy's products of (n, 2) arrays.
     """
 
     def __init__(self, unions: list[tuple[Region, ...]]) -> None:
-        h = len(unions)
-        rows, bounds, row_starts, vertices, edges, owners, local = [], [], [], [], [], [], []
+        normals, bounds, row_owners, row_starts, vertices, edges, owners, local = [], [], [], [], [], [], [], []
         self._pieces_of: list[list[int]] = []  # each thruster's pieces (global index)
         n_rows = 0
         for i, regions in enumerate(unions):
             self._pieces_of.append(list(range(len(row_starts), len(row_starts) + len(regions))))
             for k, region in enumerate(regions):
                 a, b = region.inequalities()
-                wide = np.zeros((a.shape[0], 2 * h))
-                wide[:, 2 * i : 2 * i + 2] = a
-                rows.append(wide)
+                normals.append(a)
                 bounds.append(b)
+                row_owners += [i] * a.shape[0]
                 row_starts.append(n_rows)
                 n_rows += a.shape[0]
                 if region.kind == "segment":
@@ -303,29 +304,37 @@ class NearestPieces:
                 edges.append(e)
                 owners += [i] * v.shape[0]
                 local += [k] * v.shape[0]
-        self._a, self._b = np.vstack(rows), np.concatenate(bounds)
+        vertices_xy, edges_xy, normals_xy = np.vstack(vertices), np.vstack(edges), np.vstack(normals)
+        self._vertices = vertices_xy[:, 0] + 1j * vertices_xy[:, 1]  # (E,)
+        self._edges = edges_xy[:, 0] + 1j * edges_xy[:, 1]  # (E,)
+        length2 = np.abs(self._edges) ** 2
+        inv_length2 = np.divide(1.0, length2, out=np.zeros_like(length2), where=length2 > 0.0)
+        self._edges_scaled = np.conj(self._edges) * inv_length2  # Re(d * this) = (d . e) / |e|^2
+        self._normals = np.conj(normals_xy[:, 0] + 1j * normals_xy[:, 1])  # Re(u * this) = a . u, (R,)
+        self._b = np.concatenate(bounds)
+        self._n_edges = len(owners)
+        # each edge's thruster, then each half-plane row's: one gather takes every pair it needs
+        self._owners_all = np.array(owners + row_owners)
+        self._owners = self._owners_all[: self._n_edges]  # edges are grouped by thruster, in order
         self._row_starts = np.array(row_starts)
-        self._vertices, self._edges = np.vstack(vertices), np.vstack(edges)
-        length2 = np.einsum("ij,ij->i", self._edges, self._edges)
-        self._inv_length2 = np.divide(1.0, length2, out=np.zeros_like(length2), where=length2 > 0.0)
-        self._owners = np.array(owners)  # edges are grouped by thruster, in order
         self._local_piece = np.array(local)
-        self._thruster_edges = np.searchsorted(self._owners, np.arange(h))  # each thruster's first edge
+        self._thruster_edges = np.searchsorted(self._owners, np.arange(len(unions)))  # each thruster's first edge
 
     def __call__(self, u: np.ndarray, tol_n: float = 1e-9) -> tuple[tuple[int, ...], np.ndarray, list[float]]:
         """(piece of each thruster, nearest points (h, 2), distances N) for the pairs u (h, 2)."""
-        pair = u[self._owners]  # each edge's thruster pair
-        along = np.einsum("ij,ij->i", pair - self._vertices, self._edges) * self._inv_length2
+        taken = np.ascontiguousarray(u, dtype=float).view(np.complex128).ravel()[self._owners_all]
+        pair, row_pair = taken[: self._n_edges], taken[self._n_edges :]
+        along = ((pair - self._vertices) * self._edges_scaled).real
         t = np.minimum(np.maximum(along, 0.0), 1.0)  # onto the edge segment (np.clip costs twice this)
-        projected = self._vertices + t[:, None] * self._edges
-        gap = projected - pair
-        squared = np.einsum("ij,ij->i", gap, gap)
+        projected = self._vertices + t * self._edges
+        gap = np.abs(projected - pair)
         # per thruster, its nearest edge (ties: the first piece): sorted by thruster, then distance
-        best = np.lexsort((squared, self._owners))[self._thruster_edges]
+        best = np.lexsort((gap, self._owners))[self._thruster_edges]
         pieces = self._local_piece[best].tolist()
-        points = projected[best]
-        distances = np.sqrt(squared[best]).tolist()
-        holds = (np.maximum.reduceat(self._a @ u.reshape(-1) - self._b, self._row_starts) <= tol_n).tolist()
+        points = projected[best].view(np.float64).reshape(-1, 2)
+        distances = gap[best].tolist()
+        residuals = (row_pair * self._normals).real - self._b
+        holds = (np.maximum.reduceat(residuals, self._row_starts) <= tol_n).tolist()
         for i, own in enumerate(self._pieces_of):
             inside = [k for k, g in enumerate(own) if holds[g]]
             if inside:  # a pair inside a piece is its own nearest point

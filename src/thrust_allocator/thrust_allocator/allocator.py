@@ -235,11 +235,10 @@ class ThrustAllocator:
             outside = max(distances)
             # The baseline's pairs are published as computed: report how far outside they are, and
             # as limit-caused shortfall what the plant's clipping into the regions takes away.
-            result = self._result(
-                u, pieces, tau, STATUS_UNCONSTRAINED, "pseudo-inverse, regions ignored", started, 0, outside
+            shortfall = self.b_matrix @ (clipped - u).reshape(-1)
+            return self._result(
+                u, pieces, tau, STATUS_UNCONSTRAINED, "pseudo-inverse, regions ignored", started, 0, outside, shortfall
             )
-            result.limit_shortfall = self.b_matrix @ (clipped - u).reshape(-1)
-            return result
 
         # The solvers' objective is the eq. (38) cost of their solution.
         previous = self._pieces_of[self._previous_combination]
