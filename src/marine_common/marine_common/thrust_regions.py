@@ -308,7 +308,7 @@ class NearestPieces:
         self._vertices = vertices_xy[:, 0] + 1j * vertices_xy[:, 1]  # (E,)
         self._edges = edges_xy[:, 0] + 1j * edges_xy[:, 1]  # (E,)
         length2 = np.abs(self._edges) ** 2
-        inv_length2 = np.divide(1.0, length2, out=np.zeros_like(length2), where=length2 > 0.0)
+        inv_length2 = 1.0 / np.where(length2 > 0.0, length2, np.inf)  # a one-point piece: 0, onto its point
         self._edges_scaled = np.conj(self._edges) * inv_length2  # Re(d * this) = (d . e) / |e|^2
         self._normals = np.conj(normals_xy[:, 0] + 1j * normals_xy[:, 1])  # Re(u * this) = a . u, (R,)
         self._b = np.concatenate(bounds)
