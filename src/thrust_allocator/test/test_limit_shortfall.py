@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
+from marine_common.thrust_regions import SegmentRegion
 from marine_common.vessel import default_vessel_path, load_vessel
 from thrust_allocator.allocator import STATUS_OPTIMAL, ThrustAllocator
-from thrust_allocator.qp_problem import QpForm, combinations, paper_weights
+from thrust_allocator.qp_problem import Combination, QpForm, combinations, paper_weights
 from thrust_allocator.reference_qp import solve_reference
 
 VESSEL = load_vessel(default_vessel_path())
@@ -68,3 +69,16 @@ def test_the_relaxed_form_keeps_the_shape():
     form = QpForm(B, allocator.combinations[result.combination - 1], WEIGHTS, limits=False)
     assert not np.any(np.isfinite(form.upper[form.upper_limits]))
     assert np.array_equal(form.lower[form.equality], form.upper[form.equality])  # the structure rows stay
+
+
+def test_a_single_thrust_limit_is_seen():
+    # One propeller left, in reverse (its segment's one limit is at -2 N), the others failed (one
+    # point each, no limit): a form with exactly one limit row.
+    reverse = SegmentRegion("reverse", 0.0, -2.0, 0.0)
+    failed = SegmentRegion("failed", 0.0, 0.0, 0.0)
+    form = QpForm(B, Combination(0, (0, 0, 0), (failed, reverse, failed)), WEIGHTS)
+    assert form.limit_rows == 1
+    u = np.zeros(form.n_u)
+    assert not form.limits_binding(u, 1e-6)
+    u[2:4] = -2.0 * reverse.direction
+    assert form.limits_binding(u, 1e-6)
