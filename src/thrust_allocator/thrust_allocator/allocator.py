@@ -249,10 +249,10 @@ class ThrustAllocator:
         if self.search == "enumerate":
             found = enumerate_all(self._all_pieces, solve, previous, self.switching_penalty, h)
         elif self._dual is not None:
-            dual, numbers = self._dual, self._by_pieces
+            dual, numbers, solvers = self._dual, self._by_pieces, self._nodes  # every combination's, made
 
             def solve_and_keep_bound(pieces: tuple[int, ...]):
-                sol = solve(pieces)
+                sol = solvers[pieces].solve(tau)
                 dual.keep(numbers[pieces] - 1, sol.y)
                 return sol
 
