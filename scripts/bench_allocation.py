@@ -7,7 +7,9 @@ uniform in [-8, 8] N x [-8, 8] N x [-3, 3] Nm: every step a new problem).
 Per method and sequence: per-step time (median, p99), QPs solved per step,
 the largest cost gap to an exact reference (Clarabel, interior point, tight
 tolerances) and the largest region violation of the setpoints; and the speed
-ratio to SLSQP measured in the same run. Methods: ``osqp`` and ``daqp`` with
+ratio to SLSQP measured in the same run, the methods taking turns over
+slices of the sequence (each with its own warm state), so that the
+machine's drift hits them alike. Methods: ``osqp`` and ``daqp`` with
 the allocator's default search (``bounded``: enumeration pruned by dual
 bounds), ``*_enumerate`` with one QP per combination (the paper),
 ``*_branch_and_bound`` with the convex-hull branch and bound, ``pinv`` and
@@ -120,39 +122,69 @@ METHODS = {  # name: (solver, search); the bare solver names use the allocator's
 }
 
 
-def measure(vessel, weights, method, taus, refs) -> dict:
-    alloc = (
-        SlsqpAllocator(vessel)
-        if method == "slsqp"
-        else ThrustAllocator(vessel, weights, *METHODS[method][:1], search=METHODS[method][1])
-    )
-    times, gaps, reported, qps, worst = [], [], [], [], 0.0
-    for tau, ref in zip(taus, refs, strict=True):
-        t0 = time.perf_counter()
-        out = alloc.allocate(tau)
-        times.append(time.perf_counter() - t0)
-        if method == "slsqp":
-            (u, pieces, claimed), solves = out, len(alloc.forms)
-        else:
-            u, pieces, claimed, solves = out.u, out.pieces, out.cost, out.qp_solves
-        qps.append(solves)
-        worst = max(worst, violation(vessel, u, pieces))
-        if method != "pinv":
-            # The gap is of the setpoints themselves: their eq. (38) cost worked out here, not the
-            # cost the method reports (which is checked against it separately).
-            cost = eq38_cost(vessel, weights, u, tau)
-            gaps.append(abs(cost - ref) / max(abs(ref), 1e-9))
-            reported.append(abs(claimed - cost) / max(abs(ref), 1e-9))
-    times_us = np.array(times) * 1e6
-    return {
-        "steps": len(taus),
-        "median_us": float(np.median(times_us)),
-        "p99_us": float(np.percentile(times_us, 99)),
-        "qps_per_step": float(np.mean(qps)),
-        "max_rel_cost_gap": float(max(gaps)) if gaps else None,
-        "max_rel_reported_cost_error": float(max(reported)) if reported else None,
-        "max_region_violation_n": worst,
-    }
+# Each method steps through its sequence in this many slices, the methods taking turns slice by
+# slice: a drift of the machine's speed (up to 2x within minutes here) then hits every method alike.
+SLICES = 20
+
+
+class Measurement:
+    """One method's steps over a tau sequence, taken a slice at a time, and what they measured."""
+
+    def __init__(self, vessel, weights, method: str, taus: np.ndarray, refs: list[float]) -> None:
+        self.vessel, self.weights, self.method, self.taus, self.refs = vessel, weights, method, taus, refs
+        self.alloc = (
+            SlsqpAllocator(vessel)
+            if method == "slsqp"
+            else ThrustAllocator(vessel, weights, *METHODS[method][:1], search=METHODS[method][1])
+        )
+        self.done = 0
+        self.times: list[float] = []
+        self.gaps: list[float] = []
+        self.reported: list[float] = []
+        self.qps: list[int] = []
+        self.worst = 0.0
+
+    def run_slice(self, k: int) -> None:
+        """Steps up to the end of slice k (of SLICES); each method keeps its own warm state."""
+        end = round(len(self.taus) * (k + 1) / SLICES)
+        for tau, ref in zip(self.taus[self.done : end], self.refs[self.done : end], strict=True):
+            t0 = time.perf_counter()
+            out = self.alloc.allocate(tau)
+            self.times.append(time.perf_counter() - t0)
+            if self.method == "slsqp":
+                (u, pieces, claimed), solves = out, len(self.alloc.forms)
+            else:
+                u, pieces, claimed, solves = out.u, out.pieces, out.cost, out.qp_solves
+            self.qps.append(solves)
+            self.worst = max(self.worst, violation(self.vessel, u, pieces))
+            if self.method != "pinv":
+                # The gap is of the setpoints themselves: their eq. (38) cost worked out here, not the
+                # cost the method reports (which is checked against it separately).
+                cost = eq38_cost(self.vessel, self.weights, u, tau)
+                self.gaps.append(abs(cost - ref) / max(abs(ref), 1e-9))
+                self.reported.append(abs(claimed - cost) / max(abs(ref), 1e-9))
+        self.done = end
+
+    def row(self) -> dict:
+        times_us = np.array(self.times) * 1e6
+        return {
+            "steps": len(self.taus),
+            "median_us": float(np.median(times_us)),
+            "p99_us": float(np.percentile(times_us, 99)),
+            "qps_per_step": float(np.mean(self.qps)),
+            "max_rel_cost_gap": float(max(self.gaps)) if self.gaps else None,
+            "max_rel_reported_cost_error": float(max(self.reported)) if self.reported else None,
+            "max_region_violation_n": self.worst,
+        }
+
+
+def measure_all(vessel, weights, methods: dict[str, int], taus: np.ndarray, refs: list[float]) -> dict:
+    """{method: row} for methods {name: steps} (each on the first ``steps`` tau), taking turns."""
+    runs = {m: Measurement(vessel, weights, m, taus[:n], refs[:n]) for m, n in methods.items()}
+    for k in range(SLICES):
+        for run in runs.values():
+            run.run_slice(k)
+    return {m: run.row() for m, run in runs.items()}
 
 
 def print_rows(title: str, rows: dict) -> None:
@@ -184,10 +216,8 @@ def main() -> int:
     report: dict = {"steps": args.steps, "slsqp_steps": args.slsqp_steps, "numpy_dot6_ns": calibration, "sequences": {}}
     for name, taus in sequences(args.steps).items():
         refs = [solve_reference(vessel, tau, weights.p_diag, weights.q_diag, weights.beta)[0] for tau in taus]
-        rows = {}
-        for method in (*METHODS, "slsqp"):
-            n = args.slsqp_steps if method == "slsqp" else args.steps
-            rows[method] = measure(vessel, weights, method, taus[:n], refs[:n])
+        steps = {m: args.steps for m in METHODS} | {"slsqp": args.slsqp_steps}
+        rows = measure_all(vessel, weights, steps, taus, refs)
         for row in rows.values():
             row["speedup_vs_slsqp"] = rows["slsqp"]["median_us"] / row["median_us"]
         report["sequences"][name] = rows
@@ -198,7 +228,7 @@ def main() -> int:
     for name, taus in sequences(args.steps).items():
         taus = taus[: args.steps // 2]
         refs = [solve_reference(six, tau, six_weights.p_diag, six_weights.q_diag, six_weights.beta)[0] for tau in taus]
-        rows = {m: measure(six, six_weights, m, taus, refs) for m in METHODS if m != "pinv"}
+        rows = measure_all(six, six_weights, {m: len(taus) for m in METHODS if m != "pinv"}, taus, refs)
         report["vessels"]["six_thrusters"]["sequences"][name] = rows
         print_rows(f"{name} tau sequence ({len(taus)} steps), six-thruster vessel (16 combinations)", rows)
     if args.json:
