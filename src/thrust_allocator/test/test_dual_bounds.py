@@ -87,3 +87,20 @@ def test_without_the_largest_force_term_the_bound_is_tight_too():
         sol = DaqpQp(f).solve(tau)
         bounds.keep(k, sol.y)
         assert bounds.bounds(tau)[k] == pytest.approx(sol.objective, rel=1e-6, abs=1e-9), k
+
+
+def test_working_out_one_combination_keeps_the_others_bounds():
+    # Only the combinations solved since the last work-out change: a bound kept from an earlier
+    # step stays as it was when another one is worked out.
+    vessel = load_vessel(default_vessel_path())
+    forms = forms_of(vessel)
+    solvers = [DaqpQp(f) for f in forms]
+    bounds = DualBounds(forms)
+    tau, later = np.array([1.0, 0.5, 0.2]), np.array([2.0, -1.0, 0.3])
+    for k, s in enumerate(solvers):
+        bounds.keep(k, s.solve(tau).y)
+    before = bounds.bounds(later).copy()
+    bounds.keep(2, solvers[2].solve(later).y)  # the step's one solve
+    after = bounds.bounds(later)
+    np.testing.assert_array_equal(np.delete(after, 2), np.delete(before, 2))
+    assert np.all(np.isfinite(after)) and after[2] >= before[2] - 1e-9  # from its own tau: tight

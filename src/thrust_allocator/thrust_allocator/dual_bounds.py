@@ -72,26 +72,28 @@ class DualBounds:
     def _work_out(self, ks: list[int]) -> None:
         # Every combination's row at once (cheaper than selecting the pending ones); only theirs kept.
         y = np.zeros(self._box.shape)
+        kept = np.zeros(self._a.size, dtype=bool)
         for k in ks:
             given = self._pending.pop(k)
             y[k, : given.size] = given
+            kept[k] = True
         positive = y > 0.0
         y *= np.where(positive, self._may_pos, self._may_neg)  # no multiplier on an infinite bound
         total = np.einsum("km,km->k", y, self._box)
-        scale = np.zeros_like(total)  # beta = 0: the box multipliers must all be zero
         if self._beta > 0.0:
             usable = total > 0.0  # otherwise no scaling gives a zero ubar coefficient: no bound
-            np.divide(self._beta, total, out=scale, where=usable)
-        else:
+            scale = self._beta / np.where(usable, total, np.inf)
+        else:  # beta = 0: the box multipliers must all be zero
             usable = np.isfinite(total)
+            scale = np.zeros_like(total)
         y *= self._box * (scale - 1.0)[:, None] + 1.0  # sum(y_box) = beta: g_ubar + (C^T y)_ubar = 0
         w = (self._g + np.matmul(self._ct, y[:, :, None])[:, :, 0])[:, : self._i_ubar]
         inner = -0.5 * ((w * w) @ self._inv_h)  # min over U, S of the Lagrangian
         # sum of y_i h_i where y_i > 0 and y_i l_i where y_i < 0
-        support = np.einsum("km,km->k", y, np.where(positive, self._upper, self._lower))
-        ok = usable & np.isfinite(inner) & np.isfinite(support)
-        self._a[ks] = np.where(ok, inner - support, -np.inf)[ks]
-        self._y_tau[ks] = np.where(ok[:, None], y[:, :3], 0.0)[ks]
+        bound = inner - np.einsum("km,km->k", y, np.where(positive, self._upper, self._lower))
+        ok = usable & np.isfinite(bound)
+        np.copyto(self._a, np.where(ok, bound, -np.inf), where=kept)
+        np.copyto(self._y_tau, np.where(ok[:, None], y[:, :3], 0.0), where=kept[:, None])
 
     def bounds(self, tau: np.ndarray, skip: int | None = None) -> np.ndarray:
         """(K,) lower bounds of every combination's optimum at tau (3,); -inf for one never solved.
