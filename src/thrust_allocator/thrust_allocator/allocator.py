@@ -271,8 +271,7 @@ class ThrustAllocator:
             form = self.forms[number - 1]
             flat = u.reshape(-1).copy()  # the solver's own buffer is overwritten by its next solve
             u = flat.reshape(h, 2)
-            points = self._points[number - 1]
-            for i, point in points:
+            for i, point in self._points[number - 1]:
                 u[i] = point
             residuals = form.residuals(flat).tolist()  # a few values: Python's max is cheaper than numpy's
             worst = max(residuals)

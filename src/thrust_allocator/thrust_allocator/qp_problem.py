@@ -203,7 +203,5 @@ class QpForm:
         """U^T P U + S^T Q S + beta max|U| (the paper's objective, not the 0.5 form)."""
         # Python floats: on 2h + 3 values, cheaper than the numpy calls (once per allocation step).
         us = u.tolist()
-        z = us + slack.tolist()
-        return sum([w * x * x for w, x in zip(self._pq_list, z, strict=True)]) + self.weights.beta * max(
-            max(us), -min(us)
-        )
+        squares = sum([w * x * x for w, x in zip(self._pq_list, us + slack.tolist(), strict=True)])
+        return squares + self.weights.beta * max(max(us), -min(us))
