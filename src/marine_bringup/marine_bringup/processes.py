@@ -17,8 +17,9 @@ import subprocess
 import time
 from pathlib import Path
 
-from marine_bringup.run_folder import RECORDER, RunFolder
+from marine_bringup.run_folder import RunFolder
 from marine_bringup.scenario import EXECUTABLES, NODES
+from marine_common.ros.topics import RECORDER
 
 RUNTIMES = ("composed", "processes")
 COMPOSED = "graph"  # name of the composed container's process

@@ -6,8 +6,8 @@ import os
 import time
 from collections.abc import Callable
 
-from marine_bringup.run_folder import RECORDER
-from marine_common.ros.topics import GRAPH_NODES, TOPICS
+from marine_common.ros.qos import status_qos
+from marine_common.ros.topics import DIAGNOSTICS, GRAPH_NODES, RECORDER, TOPICS
 
 ORCHESTRATOR_NODE = "run_scenario"
 
@@ -35,13 +35,17 @@ def start_when_ready(
     problem: Callable[[], str | None],
     recorder_ready: Callable[[], bool],
 ) -> tuple[str | None, str]:
-    """Wait for the whole graph and the recorder's matches, then call /marine_sim/start.
+    """Wait for the whole graph, the recorder's matches and each graph node's own matches (its
+    /diagnostics say ``endpoints_matched``, marine_common/ros/matching.py), then call
+    /marine_sim/start.
 
     ``problem()`` names a reason to give up early (a dead child, a signal). Returns
     (None, the start service's message) or (what went wrong, "").
     """
     import rclpy
+    from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
 
     # The domain goes to rclpy.init; the discovery range is only read from the environment.
     if localhost_only:
@@ -51,34 +55,45 @@ def start_when_ready(
     missing = "the graph"
     try:
         node = rclpy.create_node(ORCHESTRATOR_NODE, context=context, start_parameter_services=False)
+        matched: dict[str, bool] = {}
+        node.create_subscription(DiagnosticArray, DIAGNOSTICS.name, lambda m: _take_matched(m, matched), status_qos())
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
         try:
             while time.monotonic() < deadline:
                 if (reason := problem()) is not None:
                     return reason, ""
                 missing = missing_on_graph(node)
-                if missing is None and recorder_ready():
-                    time.sleep(0.2)  # let the last matches settle on every side
-                    return _call_start(node, context, deadline)
-                if missing is None:
+                if missing is None and not recorder_ready():
                     missing = "the recorder's matches"
-                time.sleep(0.05)
+                if missing is None and (waiting := [n for n in GRAPH_NODES if not matched.get(n)]):
+                    missing = f"the loop topics of {', '.join(waiting)} to match"
+                if missing is None:
+                    return _call_start(node, executor, deadline)
+                executor.spin_once(timeout_sec=0.05)
             return f"start-up timed out waiting for {missing}", ""
         finally:
+            executor.shutdown(timeout_sec=1.0)
             node.destroy_node()
     finally:
         rclpy.try_shutdown(context=context)
 
 
-def _call_start(node, context, deadline: float) -> tuple[str | None, str]:
-    import rclpy
+def _take_matched(msg, matched: dict[str, bool]) -> None:
+    """Each node's ``endpoints_matched`` from its /diagnostics (the status's hardware_id is its name)."""
+    for status in msg.status:
+        for kv in status.values:
+            if kv.key == "endpoints_matched":
+                matched[status.hardware_id] = kv.value == "true"
+
+
+def _call_start(node, executor, deadline: float) -> tuple[str | None, str]:
     from std_srvs.srv import Trigger
 
     client = node.create_client(Trigger, "/marine_sim/start")
     if not client.wait_for_service(timeout_sec=max(1.0, deadline - time.monotonic())):
         return "the /marine_sim/start service did not appear", ""
     future = client.call_async(Trigger.Request())
-    executor = rclpy.executors.SingleThreadedExecutor(context=context)
-    executor.add_node(node)
     executor.spin_until_future_complete(future, timeout_sec=10.0)
     if not future.done() or not future.result().success:
         return f"/marine_sim/start failed: {future.result().message if future.done() else 'no answer'}", ""

@@ -8,8 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from marine_bringup.scenario import NODES, Scenario, params_yaml
-
-RECORDER = "recorder"
+from marine_common.ros.topics import RECORDER
 
 
 @dataclass(frozen=True)

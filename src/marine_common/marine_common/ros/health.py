@@ -17,7 +17,12 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from marine_common.ros.conversions import set_stamp
+from marine_common.ros.matching import unmatched
+from marine_common.ros.qos import status_qos
 from marine_common.ros.topics import DIAGNOSTICS, Topic
+
+MATCH_CHECK_S = 0.05  # wall s between checks of the endpoints' matching, until matched
+MATCH_FAST_S = 30.0  # wall s of those checks after the node starts
 
 
 class NodeHealth:
@@ -35,8 +40,24 @@ class NodeHealth:
         # the time (ns) a publication is stamped with; None: the node's clock (a node that takes its
         # time from its inputs' stamps gives it here)
         self.stamp_ns: Callable[[], int] | None = None
-        self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS.qos())
-        self._timer = node.create_timer(period_s, self.publish, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        # latched (transient local): a reader that joins later gets the latest, the start-up wait included
+        self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name, status_qos())
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._timer = node.create_timer(period_s, self.publish, clock=steady)
+        # Whether every loop topic's graph peers are matched (matching.py): checked every MATCH_CHECK_S
+        # for the first MATCH_FAST_S, published at once when they are ("endpoints_matched"); after that
+        # (a node run without the rest of the graph) only at each publication.
+        self.matched = False
+        self._match_until = time.monotonic() + MATCH_FAST_S
+        self._match_timer = node.create_timer(MATCH_CHECK_S, self._check_matched, clock=steady)
+
+    def _check_matched(self) -> None:
+        if unmatched(self._node) is None:
+            self.matched = True
+            self._match_timer.cancel()
+            self.publish()
+        elif time.monotonic() > self._match_until:
+            self._match_timer.cancel()
 
     @property
     def rejected_total(self) -> int:
@@ -85,7 +106,12 @@ class NodeHealth:
             message=f"{self.rejected_total} inputs rejected",
             hardware_id=self._node.get_name(),
         )
-        values = [KeyValue(key="rejected_total", value=str(self.rejected_total))]
+        if not self.matched and self._match_timer.is_canceled():
+            self.matched = unmatched(self._node) is None
+        values = [
+            KeyValue(key="rejected_total", value=str(self.rejected_total)),
+            KeyValue(key="endpoints_matched", value=str(self.matched).lower()),
+        ]
         values += [KeyValue(key=f"rejected.{k}", value=str(v)) for k, v in sorted(self.rejected.items())]
         values += [KeyValue(key=f"events.{k}", value=str(v)) for k, v in sorted(self.events.items())]
         values += [KeyValue(key=f"published.{k}", value=str(v)) for k, v in sorted(self.published.items())]

@@ -21,3 +21,14 @@ def control_qos(depth: int = CONTROL_DEPTH) -> QoSProfile:
 
 def diagnostics_qos() -> QoSProfile:
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def status_qos() -> QoSProfile:
+    """A node's /diagnostics: the latest ten kept for a reader that joins later (the orchestrator
+    waiting for the graph's endpoints to match); compatible with volatile readers (the recorder)."""
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST,
+        depth=10,
+        reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    )

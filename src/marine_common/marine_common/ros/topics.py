@@ -16,6 +16,7 @@ from marine_common.ros.qos import control_qos, diagnostics_qos
 
 SIM, CONTROLLER, ALLOCATOR = "marine_sim", "ship_controller", "thrust_allocator"
 GRAPH_NODES = (SIM, CONTROLLER, ALLOCATOR)
+RECORDER = "recorder"  # the recorder node takes every topic
 
 
 @dataclass(frozen=True)
