@@ -23,7 +23,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
@@ -38,7 +37,7 @@ from marine_common.ros.parameters import (
     text,
     vector,
 )
-from marine_common.ros.runtime import main_exit
+from marine_common.ros.runtime import main_exit, wall_timer
 from marine_common.ros.topics import BY_NAME, CLOCK, CONTROLLER_STATE, TOPICS
 from marine_msgs.msg import ControllerState
 
@@ -104,9 +103,8 @@ class RecorderNode(Node):
         self._last_message = time.monotonic()
         self._ready = False
         self._wall0 = time.monotonic()
-        wall = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(0.1, self._check_ready, clock=wall)
-        self.create_timer(self.params["progress_period"], self._progress, clock=wall)
+        wall_timer(self, 0.1, self._check_ready)
+        wall_timer(self, self.params["progress_period"], self._progress)
         self.get_logger().info(f"recording {len(topics)} topics to {self.params['output']}")
 
     def _writer_for(self, topic: str, conn: Any):

@@ -17,7 +17,6 @@ from __future__ import annotations
 import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
-from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_srvs.srv import Trigger
@@ -43,7 +42,7 @@ from marine_common.ros.parameters import (
     text,
     vector,
 )
-from marine_common.ros.runtime import NodeFatalError, main_exit
+from marine_common.ros.runtime import NodeFatalError, main_exit, wall_timer
 from marine_common.ros.topics import APPLIED_WRENCH, CLOCK, ODOM, THRUSTER_SETPOINTS, VISUALIZATION
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import ThrusterSetpoints
@@ -188,17 +187,14 @@ class SimNode(Node):
         self._clock_msg = ClockMsg()
         self._wrench = WrenchStamped()
         self._wrench.header.frame_id = BODY_FRAME
-        wall = Clock(clock_type=ClockType.STEADY_TIME)
         if self.gate.lockstep:
             self._step_timers = {
-                Wait.NORMAL: self.create_timer(p["lockstep_timeout"], self._on_timeout, clock=wall, autostart=False),
-                Wait.DEGRADED: self.create_timer(
-                    p["lockstep_degraded_timeout"], self._on_timeout, clock=wall, autostart=False
-                ),
+                Wait.NORMAL: wall_timer(self, p["lockstep_timeout"], self._on_timeout, autostart=False),
+                Wait.DEGRADED: wall_timer(self, p["lockstep_degraded_timeout"], self._on_timeout, autostart=False),
             }
         else:
             period = p["dt"] / p["real_time_factor"]
-            self._step_timers = {Wait.NORMAL: self.create_timer(period, self._advance, clock=wall, autostart=False)}
+            self._step_timers = {Wait.NORMAL: wall_timer(self, period, self._advance, autostart=False)}
         self.get_logger().info(
             f"vessel '{self.vessel.name}' with thrusters {', '.join(self._names)}; mode {p['mode']}, "
             f"dt {p['dt']} s, disturbance {p['disturbance']}, eta0 {p['initial_pose']}"

@@ -19,7 +19,6 @@ from typing import Any
 import numpy as np
 from geometry_msgs.msg import Wrench
 from nav_msgs.msg import Odometry
-from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -39,7 +38,7 @@ from marine_common.ros.parameters import (
     positive,
     vector,
 )
-from marine_common.ros.runtime import main_exit
+from marine_common.ros.runtime import main_exit, wall_timer
 from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU, VISUALIZATION
 from marine_msgs.msg import AllocationStatus, ControllerState
 from ship_controller.allocation_sync import AllocationSync, Measurement
@@ -154,11 +153,8 @@ class ControllerNode(Node):
             self, ALLOCATION_STATUS, self._on_status, lambda why: self.health.reject("allocation_status", why)
         )
         subscribe_decoded(self, ODOM, self._on_odom, lambda why: self.health.reject("odometry", why))
-        self._wait_timer = self.create_timer(
-            self.params["allocation_wait_timeout"],
-            self._on_wait_timeout,
-            clock=Clock(clock_type=ClockType.STEADY_TIME),
-            autostart=False,
+        self._wait_timer = wall_timer(
+            self, self.params["allocation_wait_timeout"], self._on_wait_timeout, autostart=False
         )
         self.sync = AllocationSync(self.params["anti_windup"])
         self.health.extra_values = lambda: self.controller.tracking.as_values()

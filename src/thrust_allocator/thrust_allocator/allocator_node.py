@@ -14,7 +14,6 @@ from typing import Any
 
 import numpy as np
 from geometry_msgs.msg import Wrench, WrenchStamped
-from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from marine_common.configs import as_parameters, from_mapping
@@ -34,7 +33,7 @@ from marine_common.ros.parameters import (
     text,
     vector,
 )
-from marine_common.ros.runtime import main_exit
+from marine_common.ros.runtime import main_exit, wall_timer
 from marine_common.ros.topics import ALLOCATION_STATUS, APPLIED_WRENCH, CLOCK, TAU, THRUSTER_SETPOINTS
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.vessel import VesselError, load_vessel_file
@@ -144,12 +143,7 @@ class AllocatorNode(Node):
         # a tick must wait for that tick, the first included (command_stamps.py).
         self._clock_ns: int | None = None
         subscribe_decoded(self, CLOCK, self._on_clock, lambda why: self.health.reject("clock", why))
-        self._clock_wait_timer = self.create_timer(
-            self.params["clock_wait"],
-            self._on_clock_wait_over,
-            clock=Clock(clock_type=ClockType.STEADY_TIME),
-            autostart=False,
-        )
+        self._clock_wait_timer = wall_timer(self, self.params["clock_wait"], self._on_clock_wait_over, autostart=False)
         self.detector: FaultDetector | None = None
         self._sent: dict[int, np.ndarray] = {}  # stamp (ns) -> pairs U (h, 2) sent, awaiting the applied wrench
         if self.params["fault_detection"]:

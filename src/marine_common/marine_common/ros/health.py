@@ -13,12 +13,12 @@ from collections import Counter
 from collections.abc import Callable
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 from marine_common.ros.conversions import set_stamp
 from marine_common.ros.matching import unmatched
 from marine_common.ros.qos import status_qos
+from marine_common.ros.runtime import wall_timer
 from marine_common.ros.topics import DIAGNOSTICS, Topic
 
 MATCH_CHECK_S = 0.05  # wall s between checks of the endpoints' matching, until matched
@@ -42,14 +42,13 @@ class NodeHealth:
         self.stamp_ns: Callable[[], int] | None = None
         # latched (transient local): a reader that joins later gets the latest, the start-up wait included
         self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name, status_qos())
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self._timer = node.create_timer(period_s, self.publish, clock=steady)
+        self._timer = wall_timer(node, period_s, self.publish)
         # Whether every loop topic's graph peers are matched (matching.py): checked every MATCH_CHECK_S
         # for the first MATCH_FAST_S, published at once when they are ("endpoints_matched"); after that
         # (a node run without the rest of the graph) only at each publication.
         self.matched = False
         self._match_until = time.monotonic() + MATCH_FAST_S
-        self._match_timer = node.create_timer(MATCH_CHECK_S, self._check_matched, clock=steady)
+        self._match_timer = wall_timer(node, MATCH_CHECK_S, self._check_matched)
 
     def _check_matched(self) -> None:
         if unmatched(self._node) is None:

@@ -35,6 +35,14 @@ SPIN_SLICE_S = 0.1
 NodeFactory = Callable[[], Node]  # makes the node (after rclpy.init)
 
 
+def wall_timer(node: Node, period_s: float, callback: Callable[[], None], autostart: bool = True):
+    """A timer of ``node`` on the steady wall clock, not the node's (sim) clock: the waits, watchdogs
+    and reports that must run whatever sim time does (s of wall time)."""
+    from rclpy.clock import Clock, ClockType
+
+    return node.create_timer(period_s, callback, clock=Clock(clock_type=ClockType.STEADY_TIME), autostart=autostart)
+
+
 class NodeFatalError(RuntimeError):
     """The node cannot go on; the process exits non-zero with this reason."""
 
