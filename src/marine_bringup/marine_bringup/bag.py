@@ -17,7 +17,7 @@ from rosbags.highlevel import AnyReader
 
 from marine_common.ros import topics as graph_topics
 from marine_common.ros.cdr import typestore
-from marine_common.ros.conversions import stamp_to_ns
+from marine_common.ros.conversions import stamp_to_ns, status_values
 
 # Every topic of the graph with its type, and the control-loop topics (one message per
 # lockstep step: the "nothing lost" set), from the one registry.
@@ -202,15 +202,10 @@ def last_diagnostics_from_end(bag_dir: str | Path, nodes: tuple[str, ...]) -> di
             topics=[graph_topics.DIAGNOSTICS.name], reverse=True
         ):
             for status in store.deserialize_cdr(record.data, schema.name).status:
-                last.setdefault(*_node_values(status))
+                last.setdefault(*status_values(status))
             if all(n in last for n in nodes):
                 break
     return last
-
-
-def _node_values(status: Any) -> tuple[str, dict[str, str]]:
-    """(node name, {key: value}) of one diagnostic_msgs/DiagnosticStatus."""
-    return status.hardware_id or status.name, {kv.key: kv.value for kv in status.values}
 
 
 def last_diagnostics(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, dict[str, str]]:
@@ -218,6 +213,6 @@ def last_diagnostics(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, di
     last: dict[str, dict[str, str]] = {}
     for _, msg in messages.get("/diagnostics", []):
         for status in msg.status:
-            node, values = _node_values(status)
+            node, values = status_values(status)
             last[node] = values
     return last

@@ -6,7 +6,8 @@ import os
 import time
 from collections.abc import Callable
 
-from marine_common.ros.qos import status_qos
+from marine_common.ros.conversions import status_values
+from marine_common.ros.health import MATCHED_KEY
 from marine_common.ros.topics import DIAGNOSTICS, GRAPH_NODES, RECORDER, TOPICS
 
 ORCHESTRATOR_NODE = "run_scenario"
@@ -56,7 +57,9 @@ def start_when_ready(
     try:
         node = rclpy.create_node(ORCHESTRATOR_NODE, context=context, start_parameter_services=False)
         matched: dict[str, bool] = {}
-        node.create_subscription(DiagnosticArray, DIAGNOSTICS.name, lambda m: _take_matched(m, matched), status_qos())
+        node.create_subscription(
+            DiagnosticArray, DIAGNOSTICS.name, lambda m: _take_matched(m, matched), DIAGNOSTICS.qos()
+        )
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         try:
@@ -80,11 +83,11 @@ def start_when_ready(
 
 
 def _take_matched(msg, matched: dict[str, bool]) -> None:
-    """Each node's ``endpoints_matched`` from its /diagnostics (the status's hardware_id is its name)."""
+    """Each node's ``endpoints_matched`` (``MATCHED_KEY``) from its /diagnostics."""
     for status in msg.status:
-        for kv in status.values:
-            if kv.key == "endpoints_matched":
-                matched[status.hardware_id] = kv.value == "true"
+        node, values = status_values(status)
+        if MATCHED_KEY in values:
+            matched[node] = values[MATCHED_KEY] == "true"
 
 
 def _call_start(node, executor, deadline: float) -> tuple[str | None, str]:

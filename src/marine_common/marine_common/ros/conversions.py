@@ -8,6 +8,7 @@ Times travel as integer nanoseconds so that lockstep stamps compare exactly.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -17,6 +18,12 @@ from nav_msgs.msg import Odometry
 from marine_common.frames import BODY_FRAME, WORLD_FRAME, quaternion_to_yaw, wrap_angle, yaw_to_quaternion
 
 NS_PER_S = 1_000_000_000
+
+
+def status_values(status: Any) -> tuple[str, dict[str, str]]:
+    """(node name, {key: value}) of one diagnostic_msgs/DiagnosticStatus (the name is its hardware_id,
+    as ``NodeHealth`` fills it, else its name)."""
+    return status.hardware_id or status.name, {kv.key: kv.value for kv in status.values}
 
 
 def stamp_to_ns(stamp: Time) -> int:

@@ -17,10 +17,10 @@ from rclpy.node import Node
 
 from marine_common.ros.conversions import set_stamp
 from marine_common.ros.matching import unmatched
-from marine_common.ros.qos import status_qos
 from marine_common.ros.runtime import wall_timer
 from marine_common.ros.topics import DIAGNOSTICS, Topic
 
+MATCHED_KEY = "endpoints_matched"  # /diagnostics key: every loop topic's graph peers matched (matching.py)
 MATCH_CHECK_S = 0.05  # wall s between checks of the endpoints' matching, until matched
 MATCH_FAST_S = 30.0  # wall s of those checks after the node starts
 
@@ -40,11 +40,10 @@ class NodeHealth:
         # the time (ns) a publication is stamped with; None: the node's clock (a node that takes its
         # time from its inputs' stamps gives it here)
         self.stamp_ns: Callable[[], int] | None = None
-        # latched (transient local): a reader that joins later gets the latest, the start-up wait included
-        self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name, status_qos())
+        self._pub = node.create_publisher(DiagnosticArray, DIAGNOSTICS.name, DIAGNOSTICS.qos())
         self._timer = wall_timer(node, period_s, self.publish)
         # Whether every loop topic's graph peers are matched (matching.py): checked every MATCH_CHECK_S
-        # for the first MATCH_FAST_S, published at once when they are ("endpoints_matched"); after that
+        # for the first MATCH_FAST_S, published at once when they are (MATCHED_KEY); after that
         # (a node run without the rest of the graph) only at each publication.
         self.matched = False
         self._match_until = time.monotonic() + MATCH_FAST_S
@@ -109,7 +108,7 @@ class NodeHealth:
             self.matched = unmatched(self._node) is None
         values = [
             KeyValue(key="rejected_total", value=str(self.rejected_total)),
-            KeyValue(key="endpoints_matched", value=str(self.matched).lower()),
+            KeyValue(key=MATCHED_KEY, value=str(self.matched).lower()),
         ]
         values += [KeyValue(key=f"rejected.{k}", value=str(v)) for k, v in sorted(self.rejected.items())]
         values += [KeyValue(key=f"events.{k}", value=str(v)) for k, v in sorted(self.events.items())]

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from rclpy.qos import QoSProfile
 
-from marine_common.ros.qos import control_qos, diagnostics_qos
+from marine_common.ros.qos import control_qos, diagnostics_qos, status_qos
 
 SIM, CONTROLLER, ALLOCATOR = "marine_sim", "ship_controller", "thrust_allocator"
 GRAPH_NODES = (SIM, CONTROLLER, ALLOCATOR)
@@ -26,6 +26,7 @@ class Topic:
     publishers: tuple[str, ...]  # graph nodes that publish it
     subscribers: tuple[str, ...]  # graph nodes that subscribe to it (the recorder takes every topic)
     per_step: bool = True  # one message per lockstep step: the "nothing lost" set
+    latched: bool = False  # transient local: a reader that joins later gets the latest (status_qos)
 
     def msg_class(self) -> type:
         package, _, name = self.type_name.split("/")
@@ -35,6 +36,8 @@ class Topic:
         """The topic's QoS; ``depth`` given (a recorder's deep queue): reliable with that depth."""
         if depth is not None:
             return control_qos(depth)
+        if self.latched:
+            return status_qos()
         return control_qos() if self.per_step else diagnostics_qos()
 
 
@@ -46,7 +49,10 @@ TAU = Topic("/tau", "geometry_msgs/msg/Wrench", (CONTROLLER,), (ALLOCATOR,))
 CONTROLLER_STATE = Topic("/controller_state", "marine_msgs/msg/ControllerState", (CONTROLLER,), ())
 ALLOCATION_STATUS = Topic("/allocation_status", "marine_msgs/msg/AllocationStatus", (ALLOCATOR,), (CONTROLLER,))
 THRUSTER_SETPOINTS = Topic("/thruster_setpoints", "marine_msgs/msg/ThrusterSetpoints", (ALLOCATOR,), (SIM,))
-DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", GRAPH_NODES, (), per_step=False)
+# Latched: the orchestrator, joining late, reads each node's endpoints_matched (readiness.py).
+DIAGNOSTICS = Topic(
+    "/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", GRAPH_NODES, (), per_step=False, latched=True
+)
 # Hull and thrust arrows (marine_sim), the reference path (ship_controller), every visualization_period.
 VISUALIZATION = Topic("/visualization", "visualization_msgs/msg/MarkerArray", (SIM, CONTROLLER), (), per_step=False)
 
