@@ -5,7 +5,7 @@ Also publishes /controller_state (marine_msgs/ControllerState) and listens to
 actually produce (anti-windup). Outputs, /diagnostics included, are stamped with
 the sim time of the odometry they answer: the node takes its time from those
 stamps and does not follow /clock (rclpy's time source would take every /clock
-for nothing, about 4 % of a composed lockstep step).
+for nothing, about 3 % of a composed lockstep step).
 
 Lockstep ordering (``allocation_sync.py``): the answer to /odom at t_k needs
 the allocator's status for the command of t_{k-1}; the odometry is held until

@@ -54,7 +54,7 @@ def test_after_the_sim_is_reset_to_zero_a_command_is_answered_at_once():
     assert stamps.on_command("old", 5000 * MS) == 5000 * MS
     assert stamps.on_command("new run", 0) == 0
     assert stamps.on_command("next", 10 * MS) == 10 * MS
-    assert not stamps.holding
+    assert stamps.pending is None  # nothing waits
 
 
 def test_a_command_released_after_the_clock_went_back_takes_the_current_time():

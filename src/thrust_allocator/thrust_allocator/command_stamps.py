@@ -43,11 +43,6 @@ class CommandStamps(Generic[C]):
         self.answered_ns = now_ns
         return now_ns
 
-    @property
-    def holding(self) -> bool:
-        """A command waits for its tick."""
-        return self.pending is not None
-
     def on_tick(self, now_ns: int) -> tuple[C, int] | None:
         """A /clock at ``now_ns``: the held command and its stamp, if its tick has come."""
         self.clock_seen = True
