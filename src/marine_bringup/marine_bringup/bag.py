@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 from rosbags.highlevel import AnyReader
 
+from marine_common.finite import all_finite
 from marine_common.ros import topics as graph_topics
 from marine_common.ros.cdr import typestore
 from marine_common.ros.conversions import stamp_to_ns, status_values
@@ -85,7 +86,7 @@ def _series(messages: list[tuple[int, Any]], valid, end_ns: int | None) -> list[
 
 
 def _finite(*values: float) -> bool:
-    return bool(np.all(np.isfinite(np.asarray(values, dtype=float))))
+    return all_finite(np.asarray(values, dtype=float))
 
 
 def _valid_odometry(m: Any) -> bool:

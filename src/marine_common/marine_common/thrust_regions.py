@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from marine_common.finite import all_finite
 from marine_common.thruster_geometry import direction_to_paper_angle, paper_angle_to_direction
 
 
@@ -119,7 +120,7 @@ class PolygonRegion:
         v = np.asarray(self.vertices, dtype=float)
         if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
             raise RegionError(f"polygon '{self.mode}': need (N >= 3, 2) vertices, got {v.shape}")
-        if not np.all(np.isfinite(v)):
+        if not all_finite(v):
             raise RegionError(f"polygon '{self.mode}': non-finite vertex")
         edges = np.roll(v, -1, axis=0) - v
         if np.any(np.linalg.norm(edges, axis=1) < 1e-12):

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from marine_common.finite import all_finite
 from marine_common.thrust_regions import (
     PolygonRegion,
     Region,
@@ -89,7 +90,7 @@ def _vector(data: dict[str, Any], key: str, length: int, where: str) -> np.ndarr
         raise VesselError(f"{where}.{key}: not a list of numbers ({exc})") from None
     if value.shape != (length,):
         raise VesselError(f"{where}.{key}: expected {length} numbers, got shape {value.shape}")
-    if not np.all(np.isfinite(value)):
+    if not all_finite(value):
         raise VesselError(f"{where}.{key}: non-finite value")
     return value
 
@@ -110,7 +111,7 @@ def _parse_rigid_body(data: Any) -> RigidBody:
         mass = np.asarray(data.get("mass_matrix"), dtype=float)
     except (TypeError, ValueError):
         raise VesselError("rigid_body.mass_matrix: not a 3x3 list of numbers") from None
-    if mass.shape != (3, 3) or not np.all(np.isfinite(mass)):
+    if mass.shape != (3, 3) or not all_finite(mass):
         raise VesselError("rigid_body.mass_matrix: expected a finite 3x3 matrix")
     if not np.allclose(mass, mass.T):
         raise VesselError("rigid_body.mass_matrix: not symmetric")

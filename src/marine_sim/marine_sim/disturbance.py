@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from marine_common.finite import all_finite
+
 
 class PaperDisturbance:
     """The time-varying Delta(t) of section 4.1 (N, N, Nm), t in s."""
@@ -29,7 +31,7 @@ class ConstantDisturbance:
 
     def __init__(self, value: np.ndarray) -> None:
         value = np.asarray(value, dtype=float)
-        if value.shape != (3,) or not np.all(np.isfinite(value)):
+        if value.shape != (3,) or not all_finite(value):
             raise ValueError(f"constant disturbance must be 3 finite numbers, got {value!r}")
         self._value = tuple(float(x) for x in value)
 

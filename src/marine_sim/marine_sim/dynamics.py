@@ -94,12 +94,18 @@ class HullModel:
     ) -> np.ndarray:
         """[J(psi) nu, nu_dot] for s = [eta, nu] (eqs. (3)-(4)) in a current of earth-frame velocity
         ``current_ned`` (north, east) m/s; shape (6,)."""
+        return np.array(self.derivative_values(state, tau, delta, current_ned))
+
+    def derivative_values(
+        self, state, tau, delta, current_ned: tuple[float, float] = (0.0, 0.0)
+    ) -> tuple[float, float, float, float, float, float]:
+        """:meth:`derivative` as six floats, for a state of six floats (the plant's RK4 step)."""
         psi, u, v, r = float(state[2]), float(state[3]), float(state[4]), float(state[5])
         c, s = math.cos(psi), math.sin(psi)
         cn, ce = current_ned
         # nu_r = nu - J(psi)^T [v_c, 0]: exactly nu when the water is still.
         du, dv, dr = self._nu_dot(u - (c * cn + s * ce), v - (c * ce - s * cn), r, tau, delta)
-        return np.array([c * u - s * v, s * u + c * v, r, du, dv, dr])
+        return (c * u - s * v, s * u + c * v, r, du, dv, dr)
 
     def current_force(self, psi: float, nu: np.ndarray, current_ned: tuple[float, float]) -> np.ndarray:
         """The current as an added body-frame disturbance (N, N, Nm), shape (3,):

@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from marine_common.finite import all_finite
 from marine_common.vessel import Vessel
 from marine_sim.actuators import ActuatorDynamics, ThrusterBank
 from marine_sim.current import NoCurrent
@@ -55,7 +56,7 @@ class Plant:
         self.nu0 = np.array(nu0, dtype=float)
         if self.eta0.shape != (3,) or self.nu0.shape != (3,):
             raise ValueError("eta0 and nu0 must have 3 elements each")
-        if not (np.all(np.isfinite(self.eta0)) and np.all(np.isfinite(self.nu0))):
+        if not (all_finite(self.eta0) and all_finite(self.nu0)):
             raise ValueError("eta0 and nu0 must be finite")
         self.step_index = 0
         self.state = np.concatenate([self.eta0, self.nu0])
@@ -107,17 +108,17 @@ class Plant:
         hull, disturbance = self.hull, self.disturbance
         current = self.current.velocity_ned()  # held over the step
 
-        def f(t: float, s: np.ndarray) -> np.ndarray:
-            return hull.derivative(s, tau_t, disturbance(t), current)
+        def f(t: float, s: list[float]) -> tuple[float, ...]:
+            return hull.derivative_values(s, tau_t, disturbance(t), current)
 
-        new = rk4_step(f, self.t, self.state, self.dt)
-        if not np.all(np.isfinite(new)) or (
+        new = rk4_step(f, self.t, self.state.tolist(), self.dt)
+        if not all(map(math.isfinite, new)) or (
             max(abs(new[3]), abs(new[4])) > MAX_SPEED_M_S or abs(new[5]) > MAX_YAW_RATE_RAD_S
         ):
             raise PlantDivergedError(
-                f"integration diverged at t = {self.t:.3f} s: state {np.array2string(new, precision=4)} "
+                f"integration diverged at t = {self.t:.3f} s: state {np.array2string(np.array(new), precision=4)} "
                 f"under tau {np.array2string(tau, precision=3)}"
             )
-        self.state = new
+        self.state = np.array(new)
         self.step_index += 1
         self.current.advance(self.dt)

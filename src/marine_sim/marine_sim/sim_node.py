@@ -24,6 +24,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from marine_common.configs import as_parameters, from_mapping
 from marine_common.drawing import hull_outline, thrust_arrows, to_earth
+from marine_common.finite import all_finite
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_odometry, fill_wrench, set_stamp, stamp_to_ns
@@ -195,6 +196,7 @@ class SimNode(Node):
         else:
             period = p["dt"] / p["real_time_factor"]
             self._step_timers = {Wait.NORMAL: wall_timer(self, period, self._advance, autostart=False)}
+        self._armed = None  # lockstep: the wait timer running, if any
         self.get_logger().info(
             f"vessel '{self.vessel.name}' with thrusters {', '.join(self._names)}; mode {p['mode']}, "
             f"dt {p['dt']} s, disturbance {p['disturbance']}, eta0 {p['initial_pose']}"
@@ -278,7 +280,7 @@ class SimNode(Node):
                 return None
             seen.add(i)
             forces[i] = sp.force_surge_n, sp.force_sway_n
-        if not np.all(np.isfinite(forces)):
+        if not all_finite(forces):
             self.health.reject("setpoints", "non-finite force")
             return None
         return forces
@@ -286,9 +288,9 @@ class SimNode(Node):
     # --- stepping -------------------------------------------------------------
     def _advance(self) -> None:
         """Apply the command in force over one step, integrate, publish the new state."""
-        if self.gate.lockstep:  # the answer (or the timeout) is in
-            for timer in self._step_timers.values():
-                timer.cancel()
+        if self._armed is not None:  # lockstep: the answer (or the timeout) is in
+            self._armed.cancel()
+            self._armed = None
         for event in self.faults.apply_due(self.plant.thrusters, self.plant.t):
             self.health.event("thruster_faults")
             self.get_logger().warning(f"t = {self.plant.t:.3f} s: thruster fault '{event}' applied")
@@ -340,7 +342,10 @@ class SimNode(Node):
 
     def _arm(self) -> None:
         """Lockstep: start the bounded wait for the answer; real time: start the step timer."""
-        self._step_timers[self.gate.wait].reset()
+        timer = self._step_timers[self.gate.wait]
+        timer.reset()
+        if self.gate.lockstep:
+            self._armed = timer  # the one wait to cancel when the answer comes (not every timer)
 
     def _on_timeout(self) -> None:
         if self.gate.on_timeout():

@@ -22,6 +22,7 @@ from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from visualization_msgs.msg import Marker, MarkerArray
 
+from marine_common.finite import all_finite
 from marine_common.frames import WORLD_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, odometry_to_state, set_stamp, stamp_to_ns, wrench_to_array
@@ -197,7 +198,7 @@ class ControllerNode(Node):
     # --- inputs ---------------------------------------------------------------
     def _on_status(self, msg: AllocationStatus) -> None:
         shortfall = wrench_to_array(msg.limit_shortfall)
-        if not np.all(np.isfinite(shortfall)):
+        if not all_finite(shortfall):
             self.health.reject("allocation_status", "non-finite limit_shortfall")
             return
         ready, back = self.sync.on_status(stamp_to_ns(msg.header.stamp), shortfall)
@@ -247,7 +248,7 @@ class ControllerNode(Node):
         shortfall = self.sync.shortfall()
         step = self.controller.step(stamp / 1e9, eta, m.nu, shortfall)
         out = step.output
-        if not np.all(np.isfinite(out.tau)):
+        if not all_finite(out.tau):
             # Never publish a non-finite command: restart the law from zero weights.
             self.health.event("non_finite_command", "law produced a non-finite command: law reset, zero force sent")
             self.controller.law.reset()

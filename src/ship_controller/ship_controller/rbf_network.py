@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from marine_common.finite import all_finite
+
 
 class RbfNetwork:
     """Gaussian RBF network with a weight matrix W (n, p) that starts at zero."""
@@ -26,7 +28,7 @@ class RbfNetwork:
         input_scale = np.asarray(input_scale, dtype=float)
         if n_hidden < 1 or n_outputs < 1:
             raise ValueError("the network needs at least one hidden node and one output")
-        if input_scale.ndim != 1 or not np.all(np.isfinite(input_scale)) or np.any(input_scale <= 0.0):
+        if input_scale.ndim != 1 or not all_finite(input_scale) or np.any(input_scale <= 0.0):
             raise ValueError("input scales must be positive finite numbers")
         if not (np.isfinite(sigma) and sigma > 0.0):
             raise ValueError("sigma must be positive")

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from marine_common.finite import all_finite
 from marine_common.frames import wrap_angle
 
 
@@ -80,7 +81,7 @@ class StationKeepingReference:
 
     def __init__(self, target: np.ndarray, omega: float = 0.2, start: np.ndarray | None = None) -> None:
         target = np.asarray(target, dtype=float)
-        if target.shape != (3,) or not np.all(np.isfinite(target)):
+        if target.shape != (3,) or not all_finite(target):
             raise ValueError("station keeping: target must be 3 finite numbers [x, y, psi]")
         if not omega > 0.0:
             raise ValueError("station keeping: omega must be positive")
@@ -120,7 +121,7 @@ class WaypointReference:
         waypoints = np.asarray(waypoints, dtype=float)
         if waypoints.ndim != 2 or waypoints.shape[1] != 3 or waypoints.shape[0] < 1:
             raise ValueError("waypoints: need a list of [x, y, psi] triples")
-        if not np.all(np.isfinite(waypoints)):
+        if not all_finite(waypoints):
             raise ValueError("waypoints: non-finite value")
         if not (transit_s > 0.0 and hold_s >= 0.0):
             raise ValueError("waypoints: transit time must be > 0 and hold time >= 0")

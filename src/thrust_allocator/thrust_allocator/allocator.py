@@ -22,6 +22,7 @@ whole slack counts as limit-caused (nothing better is known).
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -72,6 +73,11 @@ class AllocationResult:
     iterations: int
     max_violation_n: float  # largest constraint residual (N) of a returned pair in its piece (pinv: distance)
     qp_solves: int = 0  # QPs solved this step
+
+    @property
+    def slack_norm(self) -> float:
+        """|S| of eq. (38), mixed units (N and Nm) as the status reports it."""
+        return math.hypot(*self.slack.tolist())
 
 
 def _stacked_rows(regions) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

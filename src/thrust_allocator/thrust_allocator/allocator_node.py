@@ -17,6 +17,7 @@ from geometry_msgs.msg import Wrench, WrenchStamped
 from rclpy.node import Node
 
 from marine_common.configs import as_parameters, from_mapping
+from marine_common.finite import all_finite
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, set_stamp, stamp_to_ns, wrench_to_array
@@ -222,7 +223,7 @@ class AllocatorNode(Node):
         if u is None:
             return
         applied = wrench_to_array(msg.wrench)
-        if not np.all(np.isfinite(applied)):
+        if not all_finite(applied):
             self.health.reject("applied_wrench", "non-finite wrench")
             return
         name = self.detector.observe(u, applied)
@@ -236,7 +237,7 @@ class AllocatorNode(Node):
 
     def _on_tau(self, msg: Wrench) -> None:
         tau = wrench_to_array(msg)
-        finite = bool(np.all(np.isfinite(tau)))
+        finite = all_finite(tau)
         if not finite:  # counted on arrival, whether or not it waits for its tick
             self.health.reject("tau", f"non-finite wrench {tau.tolist()}: previous setpoints repeated")
         stamp = self._stamps.on_command((tau, finite), self.sim_time_ns())
@@ -285,7 +286,7 @@ class AllocatorNode(Node):
         fill_wrench(s.tau_desired, result.tau_desired)
         fill_wrench(s.tau_achieved, result.tau_achieved)
         fill_wrench(s.slack, result.slack)
-        s.slack_norm = float(np.linalg.norm(result.slack))
+        s.slack_norm = result.slack_norm
         fill_wrench(s.limit_shortfall, result.limit_shortfall)
         s.combination = result.combination
         s.cost = result.cost

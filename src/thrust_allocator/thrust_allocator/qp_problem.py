@@ -51,6 +51,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from marine_common.finite import all_finite
 from marine_common.thrust_regions import Region
 from marine_common.vessel import Vessel
 
@@ -67,7 +68,7 @@ class AllocationWeights:
         p, q = np.asarray(self.p_diag, dtype=float), np.asarray(self.q_diag, dtype=float)
         if q.shape != (3,) or p.ndim != 1:
             raise ValueError("weights: P is a diagonal of 2h values, Q a diagonal of 3 values")
-        if not (np.all(np.isfinite(p)) and np.all(np.isfinite(q)) and np.isfinite(self.beta)):
+        if not (all_finite(p) and all_finite(q) and np.isfinite(self.beta)):
             raise ValueError("weights: non-finite value")
         if np.any(p <= 0.0) or np.any(q <= 0.0) or self.beta < 0.0:
             raise ValueError("weights: P and Q must be positive definite, beta >= 0")

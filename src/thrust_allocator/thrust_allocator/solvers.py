@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from marine_common.finite import all_finite
 from thrust_allocator.qp_problem import QpForm
 
 # DAQP reads |bound| >= 1e30 as "no bound".
@@ -87,7 +88,7 @@ class OsqpQp:
             result = self._solver.solve(raise_error=False)
             iterations += result.info.iter
         info = result.info
-        ok = info.status_val == self._solved and result.x is not None and np.all(np.isfinite(result.x))
+        ok = info.status_val == self._solved and result.x is not None and all_finite(result.x)
         return QpSolution(
             result.x if ok else None, bool(ok), info.status, iterations, info.obj_val, result.y if ok else None
         )
