@@ -285,10 +285,10 @@ class NearestPieces:
 
     def __init__(self, unions: list[tuple[Region, ...]]) -> None:
         normals, bounds, row_owners, row_starts, vertices, edges, owners, local = [], [], [], [], [], [], [], []
-        self._pieces_of: list[list[int]] = []  # each thruster's pieces (global index)
+        self.pieces_of: list[list[int]] = []  # each thruster's pieces (global index, as piece_residuals)
         n_rows = 0
         for i, regions in enumerate(unions):
-            self._pieces_of.append(list(range(len(row_starts), len(row_starts) + len(regions))))
+            self.pieces_of.append(list(range(len(row_starts), len(row_starts) + len(regions))))
             for k, region in enumerate(regions):
                 a, b = region.inequalities()
                 normals.append(a)
@@ -316,6 +316,7 @@ class NearestPieces:
         self._n_edges = len(owners)
         # each edge's thruster, then each half-plane row's: one gather takes every pair it needs
         self._owners_all = np.array(owners + row_owners)
+        self._row_owners = self._owners_all[self._n_edges :]
         self._owners = self._owners_all[: self._n_edges]  # edges are grouped by thruster, in order
         self._row_starts = np.array(row_starts)
         self._local_piece = np.array(local)
@@ -334,11 +335,20 @@ class NearestPieces:
         pieces = self._local_piece[best].tolist()
         points = projected[best].view(np.float64).reshape(-1, 2)
         distances = gap[best].tolist()
-        residuals = (row_pair * self._normals).real - self._b
-        holds = (np.maximum.reduceat(residuals, self._row_starts) <= tol_n).tolist()
-        for i, own in enumerate(self._pieces_of):
+        holds = [r <= tol_n for r in self._largest_residuals(row_pair)]
+        for i, own in enumerate(self.pieces_of):
             inside = [k for k, g in enumerate(own) if holds[g]]
             if inside:  # a pair inside a piece is its own nearest point
                 pieces[i], distances[i] = inside[0], 0.0
                 points[i] = u[i]
         return tuple(pieces), points, distances
+
+    def piece_residuals(self, u: np.ndarray) -> list[float]:
+        """The largest half-plane residual (N, unit normals; <= 0 inside) of every piece at its
+        thruster's pair of u (h, 2), the pieces of all thrusters in turn (``pieces_of``)."""
+        pairs = np.ascontiguousarray(u, dtype=float).view(np.complex128).ravel()
+        return self._largest_residuals(pairs[self._row_owners])
+
+    def _largest_residuals(self, row_pair: np.ndarray) -> list[float]:
+        """Per piece, the largest of A u - b (eqs. (32), (37)) over its rows, each row's pair given."""
+        return np.maximum.reduceat((row_pair * self._normals).real - self._b, self._row_starts).tolist()

@@ -289,3 +289,26 @@ def test_a_pair_in_two_pieces_belongs_to_the_first():
     forward, reverse = CYBERSHIP.thrusters[1].regions
     piece, point, distance = nearest_piece((forward, reverse), np.zeros(2))
     assert (piece, point.tolist(), distance) == (0, [0.0, 0.0], 0.0)
+
+
+def test_piece_residuals_are_each_pieces_largest_half_plane_residual():
+    from marine_common.thrust_regions import NearestPieces
+
+    vessel = load_vessel(default_vessel_path())
+    unions = [t.regions for t in vessel.thrusters]
+    nearest = NearestPieces(unions)
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        u = rng.uniform(-3.0, 3.0, size=(len(unions), 2))
+        got = nearest.piece_residuals(u)
+        want = []
+        for i, regions in enumerate(unions):
+            for region in regions:
+                a, b = region.inequalities()
+                want.append(float(np.max(a @ u[i] - b)))
+        assert len(got) == len(want) == sum(len(p) for p in nearest.pieces_of)
+        np.testing.assert_allclose(got, want, rtol=0.0, atol=1e-12)
+        # each thruster's entries are its own pieces, in order
+        for i, own in enumerate(nearest.pieces_of):
+            inside = [k for k, g in enumerate(own) if got[g] <= 1e-9]
+            assert inside == [k for k, r in enumerate(unions[i]) if r.violation(u[i]) <= 1e-9]

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from marine_common.thrust_regions import Region, nearest_piece
+from marine_common.thrust_regions import NearestPieces, Region, nearest_piece
 from marine_common.vessel import Vessel
 from marine_sim.faults import ThrusterFault
 
@@ -68,6 +68,8 @@ class ThrusterBank:
         self.pieces = [0] * self.count
         self.clipped_commands = 0
         self.faults: dict[int, ThrusterFault] = {}  # thruster index -> its fault
+        # Every whole thruster's pieces at once: one pass gives each piece's largest residual.
+        self._pieces = NearestPieces([t.regions for t in vessel.thrusters])
 
     def reset(self) -> None:
         self.commanded[:] = 0.0
@@ -96,16 +98,22 @@ class ThrusterBank:
         forces_n = np.asarray(forces_n, dtype=float).reshape(self.count, 2)
         self.requested = forces_n.copy()
         clipped = 0
+        residuals = self._pieces.piece_residuals(forces_n)  # of the vessel's own regions
         for i in range(self.count):
             u = forces_n[i]
             fixed, regions = self._as_faulted(i)
             if fixed is not None:  # stuck: the command has no effect
                 self.commanded[i] = fixed
                 continue
-            # Fast path: a valid command lies in one of its pieces (usually the one it used last).
+            if i in self.faults:  # reduced: its own regions
+                own = [regions[p].constraint_violation(u) for p in range(len(regions))]
+            else:
+                own = [residuals[g] for g in self._pieces.pieces_of[i]]
+            # A valid command lies in one of its pieces: the one it used last first (the origin is in two).
             last = self.pieces[i]
-            order = (last, *(p for p in range(len(regions)) if p != last))
-            inside = next((p for p in order if regions[p].constraint_violation(u) <= CLIP_TOLERANCE_N), None)
+            inside = last if last < len(own) and own[last] <= CLIP_TOLERANCE_N else None
+            if inside is None:
+                inside = next((p for p, r in enumerate(own) if r <= CLIP_TOLERANCE_N), None)
             if inside is not None:
                 self.commanded[i] = u
                 self.pieces[i] = inside
