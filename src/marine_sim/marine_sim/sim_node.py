@@ -308,11 +308,13 @@ class SimNode(Node):
             self.plant.step()
         except PlantDivergedError as exc:
             raise NodeFatalError(str(exc)) from None
+        finished = self.gate.after_step(self.plant.t)
+        self._publish_state()
+        # After the new state, which the controller waits for: the wrench applied over the step
+        # (stamped with its start) goes out while the others compute.
         set_stamp(self._wrench.header.stamp, self.plant.t_ns - self.plant.dt_ns)
         fill_wrench(self._wrench.wrench, self.plant.applied_tau)
         self._wrench_pub.publish(self._wrench)
-        finished = self.gate.after_step(self.plant.t)
-        self._publish_state()
         if finished:
             for timer in self._step_timers.values():
                 timer.cancel()

@@ -270,7 +270,7 @@ class AllocatorNode(Node):
             self._answer(*held)
 
     def _answer(self, command: tuple[np.ndarray, bool], now_ns: int) -> None:
-        """Allocate the command's tau (3,) [N, N, Nm] and publish the status and setpoints stamped
+        """Allocate the command's tau (3,) [N, N, Nm] and publish the setpoints and status stamped
         ``now_ns`` (the step answered); a non-finite tau (its flag False, rejected on arrival) repeats
         the previous setpoints."""
         tau, finite = command
@@ -281,6 +281,20 @@ class AllocatorNode(Node):
                 self.health.event("solver_fallbacks", f"allocation fallback: {result.status_text}")
         else:
             result = self.allocator.hold(np.zeros(3))
+        # The setpoints first: the plant waits for them, the status can follow while it steps
+        # (in separate processes, the status is built and sent while the plant integrates).
+        sp = self._setpoints
+        set_stamp(sp.header.stamp, now_ns)
+        for msg_sp, thruster, piece, u in zip(
+            sp.thrusters, self.vessel.thrusters, result.pieces, result.u, strict=True
+        ):
+            polar = polar_setpoint(thruster, piece, u)
+            msg_sp.name, msg_sp.type, msg_sp.mode, msg_sp.region = polar.name, polar.type, polar.mode, polar.region
+            msg_sp.angle_deg, msg_sp.force_n = polar.angle_deg, polar.force_n
+            msg_sp.force_surge_n, msg_sp.force_sway_n = polar.force_surge_n, polar.force_sway_n
+        if self.detector is not None:
+            self._sent[now_ns] = result.u.copy()
+        self._setpoints_pub.publish(sp)
         s = self._status
         set_stamp(s.header.stamp, now_ns)
         fill_wrench(s.tau_desired, result.tau_desired)
@@ -298,18 +312,6 @@ class AllocatorNode(Node):
         s.max_region_violation_n = result.max_violation_n
         s.rejected_inputs = self.health.rejected_total
         self._status_pub.publish(s)
-        sp = self._setpoints
-        set_stamp(sp.header.stamp, now_ns)
-        for msg_sp, thruster, piece, u in zip(
-            sp.thrusters, self.vessel.thrusters, result.pieces, result.u, strict=True
-        ):
-            polar = polar_setpoint(thruster, piece, u)
-            msg_sp.name, msg_sp.type, msg_sp.mode, msg_sp.region = polar.name, polar.type, polar.mode, polar.region
-            msg_sp.angle_deg, msg_sp.force_n = polar.angle_deg, polar.force_n
-            msg_sp.force_surge_n, msg_sp.force_sway_n = polar.force_surge_n, polar.force_sway_n
-        self._setpoints_pub.publish(sp)
-        if self.detector is not None:
-            self._sent[now_ns] = result.u.copy()
 
     def on_shutdown(self) -> None:
         self.health.finish()
