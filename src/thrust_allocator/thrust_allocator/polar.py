@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -14,8 +15,10 @@ from marine_common.vessel import Thruster
 _ZERO_FORCE_N = 1e-9
 
 
-@dataclass(frozen=True)
-class PolarSetpoint:
+class PolarSetpoint(NamedTuple):
+    """One thruster's setpoint (a named tuple: built per thruster per step, a third of a frozen
+    dataclass's cost)."""
+
     name: str
     type: str
     mode: str
@@ -42,10 +45,10 @@ def polar_setpoint(thruster: Thruster, piece: int, u: np.ndarray) -> PolarSetpoi
     a polygon mode reports the force direction and magnitude.
     """
     region = thruster.regions[piece]
-    ux, uy = float(u[0]), float(u[1])
+    ux, uy = u.tolist()
     if region.kind == "segment":
         angle, force = region.axis_angle_deg % 360.0, region.thrust(u)
     else:
-        force = float(np.hypot(ux, uy))
+        force = math.hypot(ux, uy)
         angle = direction_to_paper_angle(ux, uy) if force > _ZERO_FORCE_N else _resting_angle(region)
     return PolarSetpoint(thruster.name, thruster.type, region.mode, piece, angle, force, ux, uy)

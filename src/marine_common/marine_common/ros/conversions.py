@@ -45,8 +45,8 @@ def wrench_to_array(msg: Wrench) -> np.ndarray:
 
 
 def fill_wrench(msg: Wrench, tau: np.ndarray) -> Wrench:
-    """Write [X, Y, N] into ``msg`` (the other components stay zero)."""
-    msg.force.x, msg.force.y, msg.torque.z = float(tau[0]), float(tau[1]), float(tau[2])
+    """Write [X, Y, N] (3,) into ``msg`` (the other components stay zero)."""
+    msg.force.x, msg.force.y, msg.torque.z = tau.tolist()  # Python floats, as the message fields take
     return msg
 
 
@@ -56,10 +56,11 @@ def fill_odometry(msg: Odometry, stamp_ns: int, eta: np.ndarray, nu: np.ndarray)
     msg.header.frame_id = WORLD_FRAME
     msg.child_frame_id = BODY_FRAME
     pose, twist = msg.pose.pose, msg.twist.twist
-    pose.position.x, pose.position.y = float(eta[0]), float(eta[1])
-    qx, qy, qz, qw = yaw_to_quaternion(wrap_angle(float(eta[2])))
+    x, y, psi = eta.tolist()
+    pose.position.x, pose.position.y = x, y
+    qx, qy, qz, qw = yaw_to_quaternion(wrap_angle(psi))
     pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w = qx, qy, qz, qw
-    twist.linear.x, twist.linear.y, twist.angular.z = float(nu[0]), float(nu[1]), float(nu[2])
+    twist.linear.x, twist.linear.y, twist.angular.z = nu.tolist()
     return msg
 
 
