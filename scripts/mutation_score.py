@@ -28,6 +28,7 @@ PACKAGES = ("marine_common", "marine_sim", "ship_controller", "thrust_allocator"
 CORE = {
     "marine_sim/dynamics.py": "marine_sim",
     "marine_sim/actuators.py": "marine_sim",
+    "marine_sim/integrator.py": "marine_sim",
     "ship_controller/rbf_network.py": "ship_controller",
     "ship_controller/backstepping.py": "ship_controller",
     "ship_controller/anti_windup.py": "ship_controller",
@@ -35,11 +36,14 @@ CORE = {
     "thrust_allocator/allocator.py": "thrust_allocator",
     "thrust_allocator/dual_bounds.py": "thrust_allocator",
     "marine_common/thrust_regions.py": "marine_common",
+    "marine_common/finite.py": "marine_common",
+    "thrust_allocator/polar.py": "thrust_allocator",
 }
 # The fast core tests: the paper-scenario runs and the 2000-tau accuracy sweep are left out (tens of
 # seconds per surviving mutant); the hand-computed, reference and property tests stay.
 TESTS = (
     "src/marine_common/test/test_thrust_regions.py",
+    "src/marine_common/test/test_finite.py",
     "src/marine_common/test/test_vessel.py",
     "src/marine_common/test/test_thruster_health.py",
     "src/marine_sim/test/test_actuators.py",

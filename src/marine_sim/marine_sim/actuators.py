@@ -111,7 +111,7 @@ class ThrusterBank:
                 own = [residuals[g] for g in self._pieces.pieces_of[i]]
             # A valid command lies in one of its pieces: the one it used last first (the origin is in two).
             last = self.pieces[i]
-            inside = last if last < len(own) and own[last] <= CLIP_TOLERANCE_N else None
+            inside = last if own[last] <= CLIP_TOLERANCE_N else None  # a fault keeps the pieces' count
             if inside is None:
                 inside = next((p for p, r in enumerate(own) if r <= CLIP_TOLERANCE_N), None)
             if inside is not None:

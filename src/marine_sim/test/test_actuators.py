@@ -47,3 +47,19 @@ def test_lag_and_rate_limits():
     assert angles[100] < 35.0 - 1.0 and angles[-1] == pytest.approx(35.0, abs=0.5)
     with pytest.raises(ValueError):
         ActuatorDynamics(time_constant_s=-1.0)
+
+
+def test_a_command_in_two_pieces_keeps_the_piece_in_use():
+    # Zero thrust lies in both of a main propeller's pieces (forward sector, reverse segment): the
+    # piece the thruster used last stays, so a reverse stretch does not jump to forward at rest.
+    bank = ThrusterBank(VESSEL)
+    assert bank.pieces == [0, 0, 0]
+    bank.command(np.array([[0.0, 1.0], [-2.0, 0.0], [2.0, 0.0]]))
+    assert bank.pieces == [0, 1, 0]
+    assert bank.command(np.zeros((3, 2))) == 0
+    assert bank.pieces == [0, 1, 0]
+    bank.command(np.array([[0.0, 0.0], [2.0, 0.0], [-2.0, 0.0]]))
+    assert bank.pieces == [0, 0, 1]
+    bank.command(np.zeros((3, 2)))
+    assert bank.pieces == [0, 0, 1]
+    np.testing.assert_array_equal(bank.actual, np.zeros((3, 2)))

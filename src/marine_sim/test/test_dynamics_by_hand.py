@@ -124,3 +124,19 @@ def test_the_current_enters_through_the_relative_velocity(psi, current_in_body):
     np.testing.assert_allclose(out[3:], NU_DOT[nu_r], rtol=0, atol=1e-11)
     c, si = np.cos(psi), np.sin(psi)
     np.testing.assert_allclose(out[:3], [c * nu[0] - si * nu[1], si * nu[0] + c * nu[1], 0.1], atol=1e-15)
+
+
+def test_a_derivative_of_the_wrong_length_is_an_error():
+    # Every stage pairs the state with a derivative of its own length; a shorter one must not
+    # silently drop state entries.
+    s0 = [0.0, 0.0, 0.0, 0.1, 0.0, 0.0]
+    for bad_stage in range(4):
+        calls = []
+
+        def f(t, s, bad_stage=bad_stage, calls=calls):
+            calls.append(t)
+            out = list(HULL.derivative_values(s, TAU, DELTA))
+            return out[:5] if len(calls) == bad_stage + 1 else out
+
+        with pytest.raises(ValueError):
+            rk4_step(f, 0.0, s0, 0.01)

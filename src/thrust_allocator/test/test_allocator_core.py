@@ -258,3 +258,29 @@ def test_a_combination_that_fails_is_named_and_a_failing_relaxed_qp_counts_the_w
     again = allocator.allocate(big)
     assert again.combination == number
     np.testing.assert_allclose(again.limit_shortfall, again.slack, atol=1e-12)
+
+
+def test_polar_setpoint_carries_the_thruster_and_pair_and_the_resting_angle_of_its_piece():
+    from marine_common.thrust_regions import PolygonRegion, SegmentRegion, disk_vertices, sector_vertices
+    from marine_common.vessel import Thruster
+
+    propeller = VESSEL.thrusters[2]
+    p = polar_setpoint(propeller, 0, np.array([3.0, -1.0]))
+    assert (p.name, p.type, p.mode, p.region) == (propeller.name, propeller.type, "forward", 0)
+    assert (p.force_surge_n, p.force_sway_n) == (3.0, -1.0)
+    assert p.force_n == pytest.approx(np.hypot(3.0, 1.0))  # the magnitude, sway included
+    assert p.angle_deg == pytest.approx(180.0 + np.degrees(np.arctan2(1.0, 3.0)))  # toward port
+    assert polar_setpoint(propeller, 1, np.array([-2.0, 0.0])).region == 1
+    # At rest a polygon mode shows its piece's own direction (a sector toward starboard: 90 deg),
+    # a piece around the origin (an azimuth's disk) 0 deg.
+    starboard, _ = sector_vertices(90.0, 30.0, 4.0, 0.01)
+    disk, _ = disk_vertices(4.0, 0.01)
+    side = Thruster("side", "rotatable", np.zeros(2), (PolygonRegion("sector", starboard),))
+    azimuth = Thruster("azimuth", "rotatable", np.zeros(2), (PolygonRegion("disk", disk),))
+    assert polar_setpoint(side, 0, np.zeros(2)).angle_deg == pytest.approx(90.0)
+    assert polar_setpoint(azimuth, 0, np.zeros(2)).angle_deg == 0.0
+    assert polar_setpoint(azimuth, 0, np.array([0.0, 2.0])).angle_deg == pytest.approx(90.0)
+    # A segment mode reports its axis angle in [0, 360), whatever way the file wrote it.
+    port = Thruster("port", "fixed", np.zeros(2), (SegmentRegion("fixed", -90.0, -3.0, 3.0),))
+    q = polar_setpoint(port, 0, np.array([0.0, -2.0]))
+    assert (q.angle_deg, q.force_n) == (270.0, pytest.approx(2.0))
