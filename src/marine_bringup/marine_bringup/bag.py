@@ -86,7 +86,7 @@ def _series(messages: list[tuple[int, Any]], valid, end_ns: int | None) -> list[
 
 
 def _finite(*values: float) -> bool:
-    return all_finite(np.asarray(values, dtype=float))
+    return all_finite(values)
 
 
 def _valid_odometry(m: Any) -> bool:

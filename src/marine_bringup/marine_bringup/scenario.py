@@ -16,6 +16,7 @@ from typing import Any
 
 import yaml
 
+from marine_common.finite import all_finite
 from marine_sim.config import SimConfig
 
 NODES = ("marine_sim", "ship_controller", "thrust_allocator")
@@ -254,7 +255,7 @@ def thruster_events(events: Any) -> tuple[str, str]:
             values = tuple(float(event[k]) for k in args)
         except (KeyError, TypeError, ValueError):
             raise ScenarioError(f"{where}: {fault} needs numbers t{''.join(', ' + k for k in args)}") from None
-        if not all(math.isfinite(v) for v in (t, *values)) or t < 0.0:
+        if not all_finite((t, *values)) or t < 0.0:
             raise ScenarioError(f"{where}: t must be finite and >= 0, the arguments finite")
         thruster = str(event.get("thruster", ""))
         faults.append(str(TimedEvent(t, thruster, fault, values)))

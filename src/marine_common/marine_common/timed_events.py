@@ -10,9 +10,10 @@ into a running graph (``ros2 param set /marine_sim fault_events "0 tunnel stuck_
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+
+from marine_common.finite import all_finite
 
 # An event at T is due at the step whose time is T to within this (s): sim times are sums of dt.
 DUE_TOLERANCE_S = 1e-9
@@ -41,7 +42,7 @@ def parse_event(text: str, actions: Mapping[str, int]) -> TimedEvent:
         values = [float(w) for w in (words[0], *words[3:])]
     except ValueError:
         raise ValueError(f"event {text!r}: time and arguments must be numbers") from None
-    if not all(math.isfinite(v) for v in values) or values[0] < 0.0:
+    if not all_finite(values) or values[0] < 0.0:
         raise ValueError(f"event {text!r}: time must be finite and >= 0, arguments finite")
     action = words[2]
     if action not in actions:

@@ -31,3 +31,9 @@ def test_it_agrees_with_numpy_on_a_strided_view():
     view = values[:, ::2]  # not contiguous: holds the nan
     assert all_finite(view) == bool(np.all(np.isfinite(view))) is False
     assert all_finite(values[:, 1::2]) == bool(np.all(np.isfinite(values[:, 1::2]))) is True
+
+
+def test_plain_floats_are_checked_alike():
+    assert all_finite((1.0, -2.5, 0.0)) and all_finite([]) and all_finite(iter([3.0]))
+    for bad in (math.nan, math.inf, -math.inf):
+        assert not all_finite((1.0, bad, 2.0)) and not all_finite([bad])

@@ -112,9 +112,7 @@ class Plant:
             return hull.derivative_values(s, tau_t, disturbance(t), current)
 
         new = rk4_step(f, self.t, self.state.tolist(), self.dt)
-        if not all(map(math.isfinite, new)) or (
-            max(abs(new[3]), abs(new[4])) > MAX_SPEED_M_S or abs(new[5]) > MAX_YAW_RATE_RAD_S
-        ):
+        if not all_finite(new) or (max(abs(new[3]), abs(new[4])) > MAX_SPEED_M_S or abs(new[5]) > MAX_YAW_RATE_RAD_S):
             raise PlantDivergedError(
                 f"integration diverged at t = {self.t:.3f} s: state {np.array2string(np.array(new), precision=4)} "
                 f"under tau {np.array2string(tau, precision=3)}"

@@ -34,6 +34,8 @@ import math
 
 import numpy as np
 
+from marine_common.finite import all_finite
+
 
 class AntiWindupState:
     """zeta (3,), earth frame [m/s, m/s, rad/s]."""
@@ -64,8 +66,7 @@ class AntiWindupState:
         e0, e1, e2 = math.exp(-r0 * dt), math.exp(-r1 * dt), math.exp(-r2 * dt)
         zeta = (e0 * z0 - (1.0 - e0) * d0 * k0, e1 * z1 - (1.0 - e1) * d1 * k1, e2 * z2 - (1.0 - e2) * d2 * k2)
         # Each component on its own: a sum of large finite values could overflow and reset a valid state.
-        finite = math.isfinite(zeta[0]) and math.isfinite(zeta[1]) and math.isfinite(zeta[2])
-        self.zeta = zeta if finite else (0.0, 0.0, 0.0)
+        self.zeta = zeta if all_finite(zeta) else (0.0, 0.0, 0.0)
         return self.zeta
 
 

@@ -1,7 +1,7 @@
 """thrust_allocator node: /tau (geometry_msgs/Wrench, body frame) in, setpoints out.
 
-Publishes /allocation_status (marine_msgs/AllocationStatus) and then
-/thruster_setpoints (marine_msgs/ThrusterSetpoints), both stamped with the
+Publishes /thruster_setpoints (marine_msgs/ThrusterSetpoints) and then
+/allocation_status (marine_msgs/AllocationStatus), both stamped with the
 sim time at which the /tau arrived (in lockstep, the time of the step the
 command answers). The node follows /clock with a subscription of its own, not
 through rclpy's time source (use_sim_time stays false), which would take

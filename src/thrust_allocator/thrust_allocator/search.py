@@ -49,8 +49,9 @@ class SearchResult:
             self.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
 
 
-def _ranked(objective: float, pieces: tuple[int, ...], previous: tuple[int, ...], penalty: float) -> float:
-    return objective + (penalty if pieces != previous else 0.0)
+def _switching(pieces: tuple[int, ...], previous: tuple[int, ...], penalty: float) -> float:
+    """The switching penalty combination ``pieces`` pays: none for the previous step's."""
+    return penalty if pieces != previous else 0.0
 
 
 def enumerate_all(
@@ -59,7 +60,7 @@ def enumerate_all(
     """One QP per combination, in the given order (ties keep the first)."""
     out = SearchResult()
     for pieces in combinations:
-        out.offer(pieces, solve(pieces), 0.0 if pieces == previous else penalty, h)
+        out.offer(pieces, solve(pieces), _switching(pieces, previous, penalty), h)
     return out
 
 
@@ -126,7 +127,7 @@ def branch_and_bound(
                 worst = (min(distances), i, distances)
         if worst is None:
             pieces = tuple(landed)
-            ranked = _ranked(sol.objective, pieces, previous, penalty)
+            ranked = sol.objective + _switching(pieces, previous, penalty)
             if out.best is None or ranked < out.best[0]:
                 out.best = (ranked, u, pieces)
             if penalty > 0.0 and holds_previous and pieces != previous:

@@ -7,7 +7,6 @@ Times travel as integer nanoseconds so that lockstep stamps compare exactly.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -15,6 +14,7 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Wrench
 from nav_msgs.msg import Odometry
 
+from marine_common.finite import all_finite
 from marine_common.frames import BODY_FRAME, WORLD_FRAME, quaternion_to_yaw, wrap_angle, yaw_to_quaternion
 
 NS_PER_S = 1_000_000_000
@@ -72,7 +72,7 @@ def odometry_to_state(msg: Odometry) -> tuple[np.ndarray, np.ndarray]:
     p, q = msg.pose.pose.position, msg.pose.pose.orientation
     t = msg.twist.twist
     values = (p.x, p.y, t.linear.x, t.linear.y, t.angular.z, q.x, q.y, q.z, q.w)
-    if not all(math.isfinite(v) for v in values):
+    if not all_finite(values):
         raise ValueError("non-finite value in pose or twist")
     psi = quaternion_to_yaw(q.x, q.y, q.z, q.w)
     return np.array([p.x, p.y, psi]), np.array([t.linear.x, t.linear.y, t.angular.z])
