@@ -14,6 +14,8 @@ with the latest valid command (zero-order hold). In both, a command older than
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
@@ -52,7 +54,7 @@ from marine_sim.current import CURRENTS
 from marine_sim.disturbance import make_disturbance
 from marine_sim.faults import FaultSchedule
 from marine_sim.plant import PlantDivergedError
-from marine_sim.stepping import CommandFreshness, LockstepGate, Wait
+from marine_sim.stepping import CommandFreshness, LockstepGate, RealTimePacer, Wait
 
 _D = as_parameters(SimConfig())  # the defaults, once (lists for vectors)
 HULL_RGBA, THRUST_RGBA = (0.1, 0.4, 0.8, 1.0), (0.9, 0.2, 0.1, 1.0)
@@ -195,7 +197,8 @@ class SimNode(Node):
             }
         else:
             period = p["dt"] / p["real_time_factor"]
-            self._step_timers = {Wait.NORMAL: wall_timer(self, period, self._advance, autostart=False)}
+            self._step_timers = {Wait.NORMAL: wall_timer(self, period, self._on_tick, autostart=False)}
+        self.pacer = RealTimePacer(p["dt"], p["real_time_factor"])
         self._armed = None  # lockstep: the wait timer running, if any
         self.get_logger().info(
             f"vessel '{self.vessel.name}' with thrusters {', '.join(self._names)}; mode {p['mode']}, "
@@ -220,6 +223,8 @@ class SimNode(Node):
         self._marker_every = self._steps_between_markers(values)
         if values["real_time_factor"] != self.params["real_time_factor"] and not self.gate.lockstep:
             self._step_timers[Wait.NORMAL].timer_period_ns = round(values["dt"] / values["real_time_factor"] * 1e9)
+            self.pacer.factor = values["real_time_factor"]
+            self.pacer.start(time.monotonic(), self.plant.step_index)
 
     # --- services -------------------------------------------------------------
     def _on_start(self, _request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
@@ -241,6 +246,7 @@ class SimNode(Node):
         self.gate.start()
         self.get_logger().info("time starts")
         self._publish_state()
+        self.pacer.start(time.monotonic(), self.plant.step_index)
         self._arm()
 
     # --- commands -------------------------------------------------------------
@@ -286,6 +292,13 @@ class SimNode(Node):
         return forces
 
     # --- stepping -------------------------------------------------------------
+    def _on_tick(self) -> None:
+        """Real time: the steps due by now (more than one when the tick came late)."""
+        for _ in range(self.pacer.due(time.monotonic(), self.plant.step_index)):
+            if self.gate.finished:
+                return
+            self._advance()
+
     def _advance(self) -> None:
         """Apply the command in force over one step, integrate, publish the new state."""
         if self._armed is not None:  # lockstep: the answer (or the timeout) is in

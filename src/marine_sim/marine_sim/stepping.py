@@ -16,6 +16,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
+# Real time: a tick this many steps behind gives up catching up and holds the pace from there
+# (a process stopped for a while does not then run a burst of the whole gap).
+MAX_CATCH_UP_STEPS = 50
+
 
 class Wait(Enum):
     NORMAL = "normal"  # lockstep_timeout
@@ -110,3 +114,33 @@ class CommandFreshness:
         newly = not self.stale
         self.stale = True
         return True, newly
+
+
+class RealTimePacer:
+    """Real time: the steps due at each tick, so that sim time keeps to wall time x ``factor``.
+
+    A wall timer that fires late skips the periods it missed; counting the steps due from the
+    start instead keeps the pace (a late tick steps more than once). Beyond
+    ``MAX_CATCH_UP_STEPS`` behind, the pace starts again from that tick.
+    """
+
+    def __init__(self, dt_s: float, factor: float) -> None:
+        self.dt_s, self.factor = dt_s, factor
+        self._wall0: float | None = None  # wall s of the pace's start
+        self._step0 = 0  # steps done then
+
+    def start(self, wall_s: float, steps_done: int) -> None:
+        """The pace starts (again) at ``wall_s`` with ``steps_done`` steps taken."""
+        self._wall0, self._step0 = wall_s, steps_done
+
+    def due(self, wall_s: float, steps_done: int) -> int:
+        """Steps to take at a tick at ``wall_s`` (rounded to the nearest step: a tick a little early
+        or late at its period boundary takes one)."""
+        if self._wall0 is None:
+            self.start(wall_s, steps_done)
+        target = self._step0 + round((wall_s - self._wall0) * self.factor / self.dt_s)
+        behind = target - steps_done
+        if behind > MAX_CATCH_UP_STEPS:
+            self.start(wall_s - self.dt_s / self.factor, steps_done)
+            return 1
+        return max(behind, 0)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from marine_sim.stepping import CommandFreshness, LockstepGate, Wait
+from marine_sim.stepping import MAX_CATCH_UP_STEPS, CommandFreshness, LockstepGate, RealTimePacer, Wait
 
 DT = 10_000_000  # 10 ms in ns
 
@@ -87,3 +87,42 @@ def test_staleness_watchdog():
     assert w.check(600_000_000) == (False, False)
     w.reset()
     assert w.command_ns is None and not w.stale
+
+
+def test_real_time_ticks_on_time_take_one_step_each():
+    pacer = RealTimePacer(dt_s=0.01, factor=2.0)  # a step every 5 ms of wall time
+    pacer.start(100.0, 0)
+    steps = 0
+    for k in range(1, 200):
+        # ticks a little early or late around their period boundary: one step each
+        n = pacer.due(100.0 + k * 0.005 + (0.001 if k % 2 else -0.001), steps)
+        assert n == 1, k
+        steps += n
+
+
+def test_a_late_tick_catches_up_the_steps_it_missed():
+    pacer = RealTimePacer(dt_s=0.01, factor=1.0)
+    pacer.start(0.0, 0)
+    assert pacer.due(0.01, 0) == 1
+    assert pacer.due(0.0505, 1) == 4  # three periods skipped by the timer: steps 2-5 due now
+    assert pacer.due(0.0505, 5) == 0  # nothing more due at the same moment
+    assert pacer.due(0.06, 5) == 1  # and the pace goes on: 6 steps at 0.06 s
+
+
+def test_a_long_stall_resets_the_pace_instead_of_a_burst():
+    pacer = RealTimePacer(dt_s=0.01, factor=1.0)
+    pacer.start(0.0, 0)
+    stall = (MAX_CATCH_UP_STEPS + 10) * 0.01
+    assert pacer.due(stall, 0) == 1
+    assert pacer.due(stall + 0.01, 1) == 1  # the pace goes on from the stalled tick
+    assert pacer.due(stall + 0.02, 2) == 1
+
+
+def test_the_pace_starts_at_the_first_tick_when_not_started_and_follows_a_new_factor():
+    pacer = RealTimePacer(dt_s=0.01, factor=1.0)
+    assert pacer.due(5.0, 7) == 0  # the first tick starts the pace
+    assert pacer.due(5.01, 7) == 1
+    pacer.factor = 4.0
+    pacer.start(5.01, 8)
+    assert pacer.due(5.0125, 8) == 1  # 2.5 ms of wall time is one step at 4x
+    assert pacer.due(5.02, 9) == 3
