@@ -48,7 +48,9 @@ def test_kill_9_of_a_node_mid_run(tmp_path, victim):
     messages = read_with_rosbags(bag)
     assert counts["/odom"] == len(messages["/odom"]) > 300  # everything up to the fault and beyond
     last_command = max(stamp_s(m) for _, m in messages["/thruster_setpoints"])
-    after = [m for _, m in messages["/applied_wrench"] if stamp_s(m) > last_command + 0.5 + 1e-6]
+    # Killed mid-send, the allocator's last setpoints can reach the plant and not the recorder:
+    # the plant's last command is then one step (0.01 s) later than the bag's.
+    after = [m for _, m in messages["/applied_wrench"] if stamp_s(m) > last_command + 0.01 + 0.5 + 1e-6]
     assert after, "the plant did not run past command_timeout after the fault"
     assert all(m.wrench.force.x == m.wrench.force.y == m.wrench.torque.z == 0.0 for m in after)
     log = (result.out_dir / "logs" / "marine_sim.log").read_text()

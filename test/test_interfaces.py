@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from marine_common.ros.cdr import marine_msgs_dir, typestore
-from marine_msgs.msg import AllocationStatus, ControllerState, ThrusterSetpoint, ThrusterSetpoints
+from marine_msgs.msg import AllocationCapacity, AllocationStatus, ControllerState, ThrusterSetpoint, ThrusterSetpoints
 
 
 def _setpoints():
@@ -42,10 +42,17 @@ def _setpoints():
 def _status():
     m = AllocationStatus()
     m.header.stamp.sec = 3
-    m.tau_desired.force.x, m.tau_achieved.force.x, m.slack.force.x = 2.0, 1.9, -0.1
+    m.tau_achieved.force.x, m.slack.force.x = 1.9, -0.1
     m.slack_norm, m.combination, m.cost, m.solver = 0.1, 2, 12.5, "osqp"
     m.status, m.status_text, m.solve_time_us, m.iterations = AllocationStatus.STATUS_FALLBACK_PREVIOUS, "x", 321.0, 25
     m.max_region_violation_n, m.rejected_inputs = 1e-9, 7
+    return m
+
+
+def _capacity():
+    m = AllocationCapacity(thrusters_in_use=["main_port", "main_starboard"], degraded=True)
+    m.header.stamp.sec, m.header.frame_id = 3, "base_link_frd"
+    m.attainable_min.force.x, m.attainable_max.torque.z = -4.0, 2.5
     return m
 
 
@@ -61,7 +68,9 @@ def _state():
     return m
 
 
-@pytest.mark.parametrize("make, topic", [(_setpoints, "/sp"), (_status, "/status"), (_state, "/state")])
+@pytest.mark.parametrize(
+    "make, topic", [(_setpoints, "/sp"), (_status, "/status"), (_capacity, "/capacity"), (_state, "/state")]
+)
 def test_round_trip_over_dds(ros, make, topic):
     sent = make()
     received = ros.collect(type(sent), topic)
@@ -74,7 +83,7 @@ def test_round_trip_over_dds(ros, make, topic):
 
 def test_rosbags_type_hashes_match_rosidl():
     store = typestore()
-    for name in ("ThrusterSetpoint", "ThrusterSetpoints", "AllocationStatus", "ControllerState"):
+    for name in ("ThrusterSetpoint", "ThrusterSetpoints", "AllocationStatus", "AllocationCapacity", "ControllerState"):
         description = json.loads((marine_msgs_dir() / f"{name}.json").read_text())
         expected = description["type_hashes"][0]["hash_string"]
         assert store.hash_rihs01(f"marine_msgs/msg/{name}") == expected, name

@@ -1,6 +1,7 @@
 """A thruster failure through the graph: announced, the allocator stops using it at once."""
 
 import numpy as np
+import pytest
 
 from graph_helpers import assert_counts_consistent, read_with_rosbags, scenario, stamp_s
 from marine_bringup.orchestrator import RunOptions, run_scenario
@@ -20,13 +21,15 @@ def test_tunnel_failure_is_taken_within_one_step_and_nothing_is_lost(tmp_path):
     messages = read_with_rosbags(result.out_dir / "bag")
     statuses = [(stamp_s(m), m) for _, m in messages["/allocation_status"]]
     setpoints = [(stamp_s(m), m) for _, m in messages["/thruster_setpoints"]]
-    # Before the event: whole, the tunnel used; from the step at the event on: degraded, never used.
-    before = [m for t, m in statuses if t < FAULT_T - 1e-6]
-    after = [m for t, m in statuses if t >= FAULT_T - 1e-6]
-    assert before and after
-    assert all(not m.degraded and "tunnel" in m.thrusters_in_use for m in before)
-    assert all(m.degraded and list(m.thrusters_in_use) == ["main_port", "main_starboard"] for m in after)
-    assert after[0].attainable_max.force.y < before[-1].attainable_max.force.y
+    # The capacity: whole from the start (announced before the recorder joined: latched), degraded
+    # without the tunnel from the step at the event on; the tunnel never used from then.
+    capacities = [(stamp_s(m), m) for _, m in messages["/allocation_capacity"]]
+    assert [t for t, _ in capacities] == pytest.approx([0.0, FAULT_T])
+    (_, whole), (_, out) = capacities
+    assert not whole.degraded and "tunnel" in whole.thrusters_in_use
+    assert out.degraded and list(out.thrusters_in_use) == ["main_port", "main_starboard"]
+    assert out.attainable_max.force.y < whole.attainable_max.force.y
+    assert result.metrics["fault_windows"][0]["taken_out_after_s"] == 0.0
     tunnel = [(t, next(th for th in m.thrusters if th.name == "tunnel").force_n) for t, m in setpoints]
     assert max(abs(f) for t, f in tunnel if t < FAULT_T - 1e-6) > 1e-3
     assert all(f == 0.0 for t, f in tunnel if t >= FAULT_T - 1e-6)

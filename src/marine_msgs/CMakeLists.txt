@@ -10,6 +10,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ThrusterSetpoint.msg"
   "msg/ThrusterSetpoints.msg"
   "msg/AllocationStatus.msg"
+  "msg/AllocationCapacity.msg"
   "msg/ControllerState.msg"
   "srv/SetThrusterState.srv"
   DEPENDENCIES std_msgs geometry_msgs

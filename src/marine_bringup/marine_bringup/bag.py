@@ -151,7 +151,7 @@ def run_arrays(
     status = _series(messages.get("/allocation_status", []), lambda m: True, end)
     if status:
         arrays["alloc_t"] = _vec([t for t, _ in status])
-        wrenches = ("tau_desired", "tau_achieved", "slack", "limit_shortfall")
+        wrenches = ("tau_achieved", "slack", "limit_shortfall")
         # limit_shortfall is absent from bags recorded before the field existed.
         for key in (k for k in wrenches if hasattr(status[0][1], k)):
             arrays[key] = _vec(

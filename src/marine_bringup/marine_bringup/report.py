@@ -93,12 +93,16 @@ def plant_faults(sim_params: dict[str, Any], vessel: Vessel) -> list[tuple[float
     return sorted((e.t_s, e.thruster) for e in events if e.action != "recover")
 
 
-def taken_out_after(statuses: list[tuple[int, Any]], t_fault: float, thruster: str) -> float | None:
-    """Seconds from a fault to the first allocation status (stamp >= the fault) that no longer uses
-    the thruster: 0 when announced at the step of the fault; None if it never stops using it."""
-    for _, status in statuses:
-        t = stamp_to_ns(status.header.stamp) / 1e9
-        if t >= t_fault - 1e-9 and thruster not in status.thrusters_in_use:
+def taken_out_after(capacities: list[tuple[int, Any]], t_fault: float, thruster: str) -> float | None:
+    """Seconds from a fault to when the allocator's capacity (/allocation_capacity, each holding from
+    its stamp on) no longer has the thruster in use: 0 when it is out at the step of the fault (announced
+    for it, or out before); None if it never goes out."""
+    stamped = [(stamp_to_ns(c.header.stamp) / 1e9, c) for _, c in capacities]
+    holding = [c for t, c in stamped if t <= t_fault + 1e-9]
+    if holding and thruster not in holding[-1].thrusters_in_use:
+        return 0.0
+    for t, capacity in stamped:
+        if t > t_fault + 1e-9 and thruster not in capacity.thrusters_in_use:
             return round(t - t_fault, 9)
     return None
 
@@ -190,8 +194,8 @@ def compute_metrics(
         out["fault_windows"] = []
         for ft, thruster in faults:
             window = {"thruster": thruster, **m.fault_windows(t, position, heading, ft)}
-            if "/allocation_status" in messages:
-                window["taken_out_after_s"] = taken_out_after(messages["/allocation_status"], ft, thruster)
+            if "/allocation_capacity" in messages:
+                window["taken_out_after_s"] = taken_out_after(messages["/allocation_capacity"], ft, thruster)
             out["fault_windows"].append(window)
         out["settling_time_s"] = m.settling_times(t, position)
         out["final_position_error_m"] = float(position[-1]) if position.size else None

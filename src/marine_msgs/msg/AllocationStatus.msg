@@ -3,6 +3,9 @@
 # header.stamp: sim time of the /tau it answers; header.frame_id: "base_link_frd".
 # Generalized forces are in the body frame FRD: force.x = surge X [N],
 # force.y = sway Y [N], torque.z = yaw moment N [Nm]; other fields are zero.
+# The commanded tau itself is the /tau answered (also /controller_state tau_commanded), and
+# tau = tau_achieved - slack. What the allocator may use (thrusters in use, the attainable force
+# box) changes only on a reconfiguration: /allocation_capacity (AllocationCapacity), latched.
 
 uint8 STATUS_OPTIMAL=0             # the QP solved to tolerance
 uint8 STATUS_FALLBACK_PREVIOUS=1   # solver failed; previous valid setpoints reused
@@ -11,9 +14,8 @@ uint8 STATUS_REJECTED_INPUT=3      # /tau was malformed (non-finite); previous s
 uint8 STATUS_UNCONSTRAINED=4       # the pinv baseline: regions ignored
 
 std_msgs/Header header
-geometry_msgs/Wrench tau_desired   # the commanded tau from /tau
 geometry_msgs/Wrench tau_achieved  # B U: what the setpoints produce (paper eq. 30)
-geometry_msgs/Wrench slack         # S = B U - tau_desired (paper eq. 38)
+geometry_msgs/Wrench slack         # S = B U - tau (paper eq. 38)
 float64 slack_norm                 # Euclidean norm of S (mixed units: N and Nm)
 geometry_msgs/Wrench limit_shortfall  # B U - B U_free: the part of S the thrust limits cause, zero when
                                       # none binds (U_free: the same QP without the limits; feeds the
@@ -28,8 +30,3 @@ float64 solve_time_us              # wall time of all combinations' solves this 
 uint32 iterations                  # solver iterations summed over the combinations
 float64 max_region_violation_n     # largest region constraint violation of the setpoints [N]
 uint64 rejected_inputs             # /tau messages rejected since start
-
-string[] thrusters_in_use          # thrusters the QPs may use (not announced or detected failed)
-bool degraded                      # some thruster is failed or derated
-geometry_msgs/Wrench attainable_min  # per-axis bounds of B U over the usable regions [N, N, Nm]: each
-geometry_msgs/Wrench attainable_max  # axis alone (a box around the attainable set, not all corners reachable)

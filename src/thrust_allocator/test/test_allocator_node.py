@@ -10,9 +10,10 @@ from rclpy.qos import ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
 from marine_common.ros.conversions import ns_to_stamp, stamp_to_ns
+from marine_common.ros.topics import ALLOCATION_CAPACITY
 from marine_common.thruster_geometry import paper_angle_to_direction
 from marine_common.vessel import default_vessel_path, load_vessel
-from marine_msgs.msg import AllocationStatus, ThrusterSetpoints
+from marine_msgs.msg import AllocationCapacity, AllocationStatus, ThrusterSetpoints
 from thrust_allocator.allocator_node import AllocatorNode
 
 VESSEL = load_vessel(default_vessel_path())
@@ -34,6 +35,12 @@ def graph(ros):
     ros.wait_matched(tau)
     ros.wait_matched(clock)
     return ros, node, tau, clock, setpoints, statuses
+
+
+def _answered(status) -> list[float]:
+    """The tau [X, Y, N] a status answers: B U - S (eq. (38))."""
+    a, s = status.tau_achieved, status.slack
+    return [a.force.x - s.force.x, a.force.y - s.force.y, a.torque.z - s.torque.z]
 
 
 def _in_regions(msg):
@@ -77,7 +84,7 @@ def test_wrench_in_setpoints_and_status_out_with_matching_stamps(graph):
     assert [t.name for t in sp.thrusters] == ["tunnel", "main_port", "main_starboard"]
     assert st.status == AllocationStatus.STATUS_OPTIMAL and st.solver == "osqp"
     assert 1 <= st.combination <= 4
-    assert (st.tau_desired.force.x, st.tau_desired.force.y, st.tau_desired.torque.z) == (3.0, 1.0, -0.5)
+    assert _answered(st) == pytest.approx([3.0, 1.0, -0.5])
     u = np.array([[t.force_surge_n, t.force_sway_n] for t in sp.thrusters]).reshape(-1)
     achieved = VESSEL.configuration_matrix @ u
     np.testing.assert_allclose(achieved, [st.tau_achieved.force.x, st.tau_achieved.force.y, st.tau_achieved.torque.z])
@@ -109,12 +116,14 @@ def test_a_tau_ahead_of_its_clock_is_answered_with_the_step_it_belongs_to(graph)
     ros.wait_for(lambda: len(setpoints) == len(statuses) == 2, what="the held command answered")
     assert [stamp_to_ns(m.header.stamp) for m in setpoints] == [10_000_000, 20_000_000]
     assert [stamp_to_ns(m.header.stamp) for m in statuses] == [10_000_000, 20_000_000]
-    assert statuses[1].tau_desired.force.x == 2.0
+    assert _answered(statuses[1]) == pytest.approx([2.0, 0.0, 0.0])
     # A tick that never comes (the plant paused): answered at the current time after clock_wait.
     tau.publish(wrench(3.0, 0.0, 0.0))
     tau.publish(wrench(4.0, 0.0, 0.0))
     ros.wait_for(lambda: len(setpoints) == 3, timeout=5.0, what="the answer after clock_wait")
-    assert stamp_to_ns(setpoints[2].header.stamp) == 20_000_000 and statuses[2].tau_desired.force.x == 4.0
+    assert stamp_to_ns(setpoints[2].header.stamp) == 20_000_000 and _answered(statuses[2]) == pytest.approx(
+        [4.0, 0.0, 0.0]
+    )
     assert node.health.events["clock_wait_timeouts"] == 1
 
 
@@ -185,6 +194,9 @@ def test_set_thruster_state_service_takes_a_thruster_out_and_back(graph):
     from marine_msgs.srv import SetThrusterState
 
     ros, node, tau, clock, setpoints, statuses = graph
+    capacities = ros.collect(AllocationCapacity, "/allocation_capacity", ALLOCATION_CAPACITY.qos(10))
+    ros.wait_for(lambda: capacities, what="the capacity announced at start (latched)")
+    assert not capacities[0].degraded and list(capacities[0].thrusters_in_use) == list(VESSEL.thruster_names)
     client = ros.helper.create_client(SetThrusterState, "/thrust_allocator/set_thruster_state")
     assert client.wait_for_service(timeout_sec=5.0)
 
@@ -200,12 +212,15 @@ def test_set_thruster_state_service_takes_a_thruster_out_and_back(graph):
         return setpoints[-1], statuses[-1]
 
     sp, st = allocate(0.2, 0.6, 0.1)
-    assert abs(sp.thrusters[0].force_n) > 0.01 and not st.degraded
+    assert abs(sp.thrusters[0].force_n) > 0.01
     done = call("tunnel", "failed")
     assert done.success and list(done.thrusters_in_use) == ["main_port", "main_starboard"]
     sp, st = allocate(0.2, 0.6, 0.1)
-    assert sp.thrusters[0].force_n == 0.0 and st.degraded and "tunnel" not in st.thrusters_in_use
-    assert st.attainable_max.force.y < 15.9
+    assert sp.thrusters[0].force_n == 0.0
+    ros.wait_for(lambda: len(capacities) == 2, what="the capacity without the tunnel")
+    out = capacities[-1]
+    assert out.degraded and list(out.thrusters_in_use) == ["main_port", "main_starboard"]
+    assert out.attainable_max.force.y < capacities[0].attainable_max.force.y
     for args, why in [
         (("bow", "failed"), "unknown thruster"),
         (("tunnel", "gone"), "one of"),
@@ -215,5 +230,7 @@ def test_set_thruster_state_service_takes_a_thruster_out_and_back(graph):
         assert not refused.success and why in refused.message
     assert call("tunnel", "ok").success
     sp, st = allocate(0.2, 0.6, 0.1)
-    assert abs(sp.thrusters[0].force_n) > 0.01 and not st.degraded
+    assert abs(sp.thrusters[0].force_n) > 0.01
+    ros.wait_for(lambda: len(capacities) == 3, what="the capacity back")
+    assert not capacities[-1].degraded and list(capacities[-1].thrusters_in_use) == list(VESSEL.thruster_names)
     assert node.health.events["thruster_reconfigurations"] == 2

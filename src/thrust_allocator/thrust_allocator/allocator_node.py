@@ -3,7 +3,9 @@
 Publishes /thruster_setpoints (marine_msgs/ThrusterSetpoints) and then
 /allocation_status (marine_msgs/AllocationStatus), both stamped with the
 sim time at which the /tau arrived (in lockstep, the time of the step the
-command answers). The node follows /clock with a subscription of its own, not
+command answers); and /allocation_capacity (marine_msgs/AllocationCapacity,
+latched) at start and on every reconfiguration, stamped with the sim time
+from which it holds. The node follows /clock with a subscription of its own, not
 through rclpy's time source (use_sim_time stays false), which would take
 every /clock a second time; its /diagnostics carry the same sim time.
 """
@@ -35,10 +37,17 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit, wall_timer
-from marine_common.ros.topics import ALLOCATION_STATUS, APPLIED_WRENCH, CLOCK, TAU, THRUSTER_SETPOINTS
+from marine_common.ros.topics import (
+    ALLOCATION_CAPACITY,
+    ALLOCATION_STATUS,
+    APPLIED_WRENCH,
+    CLOCK,
+    TAU,
+    THRUSTER_SETPOINTS,
+)
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.vessel import VesselError, load_vessel_file
-from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
+from marine_msgs.msg import AllocationCapacity, AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
 from marine_msgs.srv import SetThrusterState
 from thrust_allocator.allocator import SEARCHES, ThrustAllocator
 from thrust_allocator.capacity import CapacitySchedule
@@ -137,6 +146,7 @@ class AllocatorNode(Node):
         self.health.stamp_ns = self.sim_time_ns
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
+        self._capacity_pub = self.health.publisher(ALLOCATION_CAPACITY)
         subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
         self._stamps: CommandStamps[tuple[np.ndarray, bool]] = CommandStamps()  # (tau, finite)
         # Sim time as the last /clock says, read here rather than through rclpy's time source: its
@@ -159,7 +169,8 @@ class AllocatorNode(Node):
         self._setpoints.thrusters = [ThrusterSetpoint() for _ in self.vessel.thrusters]
         self._status = AllocationStatus()
         self._status.header.frame_id = BODY_FRAME
-        self._describe_capacity(self.vessel)
+        self._in_use: list[str] = []
+        self._announce_capacity(self.vessel, 0)
         self.create_service(SetThrusterState, "~/set_thruster_state", self._on_set_state)
         self.get_logger().info(
             f"{len(self.allocator.combinations)} region combinations, solver {self.params['solver']}, "
@@ -174,27 +185,30 @@ class AllocatorNode(Node):
         self.allocator = allocator
         self.get_logger().info(f"allocator rebuilt: solver {p['solver']}, Q = {p['q_diag']}, beta = {p['beta']}")
 
-    def _describe_capacity(self, vessel) -> None:
-        s = self._status
-        s.thrusters_in_use = list(in_use(vessel))
-        s.degraded = self.capacity.degraded
+    def _announce_capacity(self, vessel, t_ns: int) -> None:
+        """/allocation_capacity: the thrusters in use and the attainable box from sim time ``t_ns`` on."""
+        self._in_use = list(in_use(vessel))
+        msg = AllocationCapacity(thrusters_in_use=self._in_use, degraded=self.capacity.degraded)
+        msg.header.frame_id = BODY_FRAME
+        set_stamp(msg.header.stamp, t_ns)
         lower, upper = attainable_box(vessel)
-        fill_wrench(s.attainable_min, lower)
-        fill_wrench(s.attainable_max, upper)
+        fill_wrench(msg.attainable_min, lower)
+        fill_wrench(msg.attainable_max, upper)
+        self._capacity_pub.publish(msg)
 
-    def _apply_capacity_events(self, t_s: float) -> None:
+    def _apply_capacity_events(self, t_ns: int) -> None:
         """Rebuild the allocator when announced thruster states come due (before this step's QPs)."""
-        due = self.capacity.apply_due(t_s)
+        due = self.capacity.apply_due(t_ns / 1e9)
         if due:
-            self._reconfigure(t_s, "; ".join(str(e) for e in due))
+            self._reconfigure(t_ns, "; ".join(str(e) for e in due))
 
-    def _reconfigure(self, t_s: float, why: str) -> None:
+    def _reconfigure(self, t_ns: int, why: str) -> None:
         vessel = self.capacity.vessel()
         self.allocator = _allocator(vessel, self.params.values)
-        self._describe_capacity(vessel)
+        self._announce_capacity(vessel, t_ns)
         self.health.event("thruster_reconfigurations")
         self.get_logger().warning(
-            f"t = {t_s:.3f} s: {why}: allocating with {', '.join(self._status.thrusters_in_use) or 'no thruster'} "
+            f"t = {t_ns / 1e9:.3f} s: {why}: allocating with {', '.join(self._in_use) or 'no thruster'} "
             f"({len(self.allocator.combinations)} region combinations)"
         )
 
@@ -209,9 +223,9 @@ class AllocatorNode(Node):
             self.get_logger().warning(f"set_thruster_state refused: {exc}")
         else:
             detail = f" {request.factor:g}" if request.state == "derated" else ""
-            self._reconfigure(self.sim_time_ns() / 1e9, f"{request.thruster} {request.state}{detail}")
+            self._reconfigure(self.sim_time_ns(), f"{request.thruster} {request.state}{detail}")
             response.success, response.message = True, f"{request.thruster} {request.state}{detail}"
-        response.thrusters_in_use = list(self._status.thrusters_in_use)
+        response.thrusters_in_use = list(self._in_use)
         return response
 
     def _on_applied(self, msg: WrenchStamped) -> None:
@@ -231,7 +245,7 @@ class AllocatorNode(Node):
             self.capacity.set_state(name, "failed")
             self.health.event("detected_faults")
             self._reconfigure(
-                stamp / 1e9,
+                stamp,
                 f"thruster {name} did not deliver its command on {self.detector.steps} steps in a row: taken out",
             )
 
@@ -274,7 +288,7 @@ class AllocatorNode(Node):
         ``now_ns`` (the step answered); a non-finite tau (its flag False, rejected on arrival) repeats
         the previous setpoints."""
         tau, finite = command
-        self._apply_capacity_events(now_ns / 1e9)
+        self._apply_capacity_events(now_ns)
         if finite:
             result = self.allocator.allocate(tau)
             if result.status not in (0, 4):
@@ -297,7 +311,6 @@ class AllocatorNode(Node):
         self._setpoints_pub.publish(sp)
         s = self._status
         set_stamp(s.header.stamp, now_ns)
-        fill_wrench(s.tau_desired, result.tau_desired)
         fill_wrench(s.tau_achieved, result.tau_achieved)
         fill_wrench(s.slack, result.slack)
         s.slack_norm = result.slack_norm

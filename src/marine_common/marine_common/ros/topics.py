@@ -10,7 +10,7 @@ from __future__ import annotations
 import importlib
 from dataclasses import dataclass
 
-from rclpy.qos import QoSProfile
+from rclpy.qos import DurabilityPolicy, QoSProfile
 
 from marine_common.ros.qos import control_qos, diagnostics_qos, status_qos
 
@@ -35,7 +35,10 @@ class Topic:
     def qos(self, depth: int | None = None) -> QoSProfile:
         """The topic's QoS; ``depth`` given (a recorder's deep queue): reliable with that depth."""
         if depth is not None:
-            return control_qos(depth)
+            qos = control_qos(depth)
+            if self.latched:  # what was published before this reader matched reaches it too
+                qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
+            return qos
         if self.latched:
             return status_qos()
         return control_qos() if self.per_step else diagnostics_qos()
@@ -48,6 +51,10 @@ APPLIED_WRENCH = Topic("/applied_wrench", "geometry_msgs/msg/WrenchStamped", (SI
 TAU = Topic("/tau", "geometry_msgs/msg/Wrench", (CONTROLLER,), (ALLOCATOR,))
 CONTROLLER_STATE = Topic("/controller_state", "marine_msgs/msg/ControllerState", (CONTROLLER,), ())
 ALLOCATION_STATUS = Topic("/allocation_status", "marine_msgs/msg/AllocationStatus", (ALLOCATOR,), (CONTROLLER,))
+# What the allocator may use: at start and on every reconfiguration, latched (AllocationCapacity.msg).
+ALLOCATION_CAPACITY = Topic(
+    "/allocation_capacity", "marine_msgs/msg/AllocationCapacity", (ALLOCATOR,), (), per_step=False, latched=True
+)
 THRUSTER_SETPOINTS = Topic("/thruster_setpoints", "marine_msgs/msg/ThrusterSetpoints", (ALLOCATOR,), (SIM,))
 # Latched: the orchestrator, joining late, reads each node's endpoints_matched (readiness.py).
 DIAGNOSTICS = Topic(
@@ -64,6 +71,7 @@ TOPICS: tuple[Topic, ...] = (
     CONTROLLER_STATE,
     ALLOCATION_STATUS,
     THRUSTER_SETPOINTS,
+    ALLOCATION_CAPACITY,
     DIAGNOSTICS,
     VISUALIZATION,
 )

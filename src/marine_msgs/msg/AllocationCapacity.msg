@@ -1,0 +1,12 @@
+# What the thrust allocator may use (paper section 3): published when the node starts and on every
+# reconfiguration (an announced thruster state coming due, a detected fault, ~/set_thruster_state),
+# latched (transient local), so that a reader joining later gets the one in force.
+#
+# header.stamp: sim time from which it holds (the step whose QPs it first shapes);
+# header.frame_id: "base_link_frd". Generalized forces as in AllocationStatus.
+
+std_msgs/Header header
+string[] thrusters_in_use            # thrusters the QPs may use (not announced or detected failed)
+bool degraded                        # some thruster is failed or derated
+geometry_msgs/Wrench attainable_min  # per-axis bounds of B U over the usable regions [N, N, Nm]: each
+geometry_msgs/Wrench attainable_max  # axis alone (a box around the attainable set, not all corners reachable)
