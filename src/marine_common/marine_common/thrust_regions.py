@@ -277,10 +277,11 @@ class NearestPieces:
 
     Every piece is a set of edges (a segment: one, a polygon: its boundary), all stacked: one pass
     of a few array operations projects every pair onto every edge, whatever the vessel. A pair
-    inside a piece (its half-planes, eqs. (32), (37)) is its own nearest point. Pairs, vertices,
-    edges and half-plane normals are complex numbers x + iy: a 2-D dot product is then
-    Re(a conj(b)) and a distance abs(a - b), one elementwise operation each on these short arrays,
-    cheaper than numpy's products of (n, 2) arrays.
+    inside a piece (its half-planes, eqs. (32), (37)) is its own nearest point. What is linear in
+    the pairs (where along each edge the nearest point lies, each half-plane's residual) is one
+    matrix product with the pairs (2h,); vertices, edges and pairs are then complex numbers x + iy,
+    so that a point on an edge and a distance abs(a - b) are one elementwise operation each on
+    these short arrays, cheaper than numpy's operations on (n, 2) arrays.
     """
 
     def __init__(self, unions: list[tuple[Region, ...]]) -> None:
@@ -310,24 +311,32 @@ class NearestPieces:
         self._edges = edges_xy[:, 0] + 1j * edges_xy[:, 1]  # (E,)
         length2 = np.abs(self._edges) ** 2
         inv_length2 = 1.0 / np.where(length2 > 0.0, length2, np.inf)  # a one-point piece: 0, onto its point
-        self._edges_scaled = np.conj(self._edges) * inv_length2  # Re(d * this) = (d . e) / |e|^2
-        self._normals = np.conj(normals_xy[:, 0] + 1j * normals_xy[:, 1])  # Re(u * this) = a . u, (R,)
         self._b = np.concatenate(bounds)
         self._n_edges = len(owners)
-        # each edge's thruster, then each half-plane row's: one gather takes every pair it needs
-        self._owners_all = np.array(owners + row_owners)
-        self._row_owners = self._owners_all[self._n_edges :]
-        self._owners = self._owners_all[: self._n_edges]  # edges are grouped by thruster, in order
+        self._owners = np.array(owners)  # edges are grouped by thruster, in order
         self._row_starts = np.array(row_starts)
         self._local_piece = np.array(local)
         self._thruster_edges = np.searchsorted(self._owners, np.arange(len(unions)))  # each thruster's first edge
+        # Per edge e from vertex v, then per half-plane row (a, b), a row of one matrix on the pairs
+        # (2h,), in its thruster's two columns: e / |e|^2 (with offset v . e / |e|^2: along = (u - v) . e
+        # / |e|^2, 0 to 1 on the edge) and a (with offset b: the residual a . u - b).
+        coefficients = np.vstack([edges_xy * inv_length2[:, None], normals_xy])
+        column = 2 * np.array(owners + row_owners)
+        linear = np.zeros((len(column), 2 * len(unions)))
+        linear[np.arange(len(column)), column] = coefficients[:, 0]
+        linear[np.arange(len(column)), column + 1] = coefficients[:, 1]
+        self._linear = linear
+        along_offset = np.einsum("ij,ij->i", vertices_xy, coefficients[: self._n_edges])
+        self._offset = np.concatenate([along_offset, self._b])
+        self._half_planes = np.ascontiguousarray(linear[self._n_edges :])
 
     def __call__(self, u: np.ndarray, tol_n: float = 1e-9) -> tuple[tuple[int, ...], np.ndarray, list[float]]:
         """(piece of each thruster, nearest points (h, 2), distances N) for the pairs u (h, 2)."""
-        taken = np.ascontiguousarray(u, dtype=float).view(np.complex128).ravel()[self._owners_all]
-        pair, row_pair = taken[: self._n_edges], taken[self._n_edges :]
-        along = ((pair - self._vertices) * self._edges_scaled).real
-        t = np.minimum(np.maximum(along, 0.0), 1.0)  # onto the edge segment (np.clip costs twice this)
+        flat = np.ascontiguousarray(u, dtype=float).reshape(-1)
+        linear = self._linear @ flat - self._offset
+        t = linear[: self._n_edges]
+        np.minimum(np.maximum(t, 0.0, out=t), 1.0, out=t)  # onto the edge segment (np.clip costs twice this)
+        pair = flat.view(np.complex128)[self._owners]
         projected = self._vertices + t * self._edges
         gap = np.abs(projected - pair)
         # per thruster, its nearest edge (ties: the first piece): sorted by thruster, then distance
@@ -335,20 +344,18 @@ class NearestPieces:
         pieces = self._local_piece[best].tolist()
         points = projected[best].view(np.float64).reshape(-1, 2)
         distances = gap[best].tolist()
-        holds = [r <= tol_n for r in self._largest_residuals(row_pair)]
-        for i, own in enumerate(self.pieces_of):
-            inside = [k for k, g in enumerate(own) if holds[g]]
-            if inside:  # a pair inside a piece is its own nearest point
-                pieces[i], distances[i] = inside[0], 0.0
-                points[i] = u[i]
+        residuals = np.maximum.reduceat(linear[self._n_edges :], self._row_starts).tolist()
+        if min(residuals) <= tol_n:  # some pair inside a piece: its own nearest point
+            for i, own in enumerate(self.pieces_of):
+                for k, g in enumerate(own):
+                    if residuals[g] <= tol_n:
+                        pieces[i], distances[i] = k, 0.0
+                        points[i] = u[i]
+                        break
         return tuple(pieces), points, distances
 
     def piece_residuals(self, u: np.ndarray) -> list[float]:
         """The largest half-plane residual (N, unit normals; <= 0 inside) of every piece at its
         thruster's pair of u (h, 2), the pieces of all thrusters in turn (``pieces_of``)."""
-        pairs = np.ascontiguousarray(u, dtype=float).view(np.complex128).ravel()
-        return self._largest_residuals(pairs[self._row_owners])
-
-    def _largest_residuals(self, row_pair: np.ndarray) -> list[float]:
-        """Per piece, the largest of A u - b (eqs. (32), (37)) over its rows, each row's pair given."""
-        return np.maximum.reduceat((row_pair * self._normals).real - self._b, self._row_starts).tolist()
+        flat = np.ascontiguousarray(u, dtype=float).reshape(-1)
+        return np.maximum.reduceat(self._half_planes @ flat - self._b, self._row_starts).tolist()

@@ -207,20 +207,21 @@ class ThrustAllocator:
         slack = achieved - tau
         number = self._by_pieces.get(pieces, 0)
         cost = self.forms[number - 1].cost(flat, slack) if number else float("nan")
+        # Positional, in the fields' order: a third of the keyword form's cost, once per step.
         return AllocationResult(
-            u=u,
-            pieces=pieces,
-            combination=number,
-            tau_desired=tau.copy(),
-            tau_achieved=achieved,
-            slack=slack,
-            limit_shortfall=slack.copy() if limit_shortfall is None else limit_shortfall,
-            cost=cost,
-            status=status,
-            status_text=text,
-            solve_time_us=(time.perf_counter() - started) * 1e6,
-            iterations=iterations,
-            max_violation_n=violation,
+            u,
+            pieces,
+            number,  # combination
+            tau.copy(),  # tau_desired
+            achieved,  # tau_achieved
+            slack,
+            slack.copy() if limit_shortfall is None else limit_shortfall,
+            cost,
+            status,
+            text,  # status_text
+            (time.perf_counter() - started) * 1e6,  # solve_time_us
+            iterations,
+            violation,  # max_violation_n
         )
 
     def max_violation(self, u: np.ndarray, pieces: tuple[int, ...]) -> float:
@@ -252,9 +253,7 @@ class ThrustAllocator:
         def solve(pieces: tuple[int, ...]):
             return self._node_solver(pieces).solve(tau)
 
-        if self.search == "enumerate":
-            found = enumerate_all(self._all_pieces, solve, previous, self.switching_penalty, h)
-        elif self._dual is not None:
+        if self._dual is not None:
             dual, numbers, solvers = self._dual, self._by_pieces, self._nodes  # every combination's, made
 
             def solve_and_keep_bound(pieces: tuple[int, ...]):
@@ -267,6 +266,8 @@ class ThrustAllocator:
             found = bounded_enumeration(
                 self._all_pieces, solve_and_keep_bound, lower_bounds, k_previous, self.switching_penalty, h
             )
+        elif self.search == "enumerate":
+            found = enumerate_all(self._all_pieces, solve, previous, self.switching_penalty, h)
         else:
             found = branch_and_bound(self._piece_counts, solve, self._locate, previous, self.switching_penalty, h)
         best, iterations, failures = found.best, found.iterations, found.failures

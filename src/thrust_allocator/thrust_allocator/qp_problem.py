@@ -204,5 +204,7 @@ class QpForm:
         """U^T P U + S^T Q S + beta max|U| (the paper's objective, not the 0.5 form)."""
         # Python floats: on 2h + 3 values, cheaper than the numpy calls (once per allocation step).
         us = u.tolist()
-        squares = sum([w * x * x for w, x in zip(self._pq_list, us + slack.tolist(), strict=True)])
+        squares = 0.0
+        for w, x in zip(self._pq_list, us + slack.tolist(), strict=True):
+            squares += w * x * x
         return squares + self.weights.beta * max(max(us), -min(us))

@@ -78,14 +78,15 @@ def bounded_enumeration(
     optimum cannot be below the incumbent's (a tie keeps the incumbent)."""
     out = SearchResult()
     out.offer(combinations[k_previous], solve(combinations[k_previous]), 0.0, h)
-    others = (lower_bounds + penalty).tolist()  # a few values: Python's min is cheaper than numpy's
+    # Each other combination pays the penalty: its bound plus it (adding one number keeps the order).
+    others = lower_bounds.tolist()  # a few values: Python's min is cheaper than numpy's
     others[k_previous] = np.inf
-    if out.best is not None and min(others) >= out.best[0]:
+    if out.best is not None and min(others) + penalty >= out.best[0]:
         return out  # the usual case in closed loop: no other combination can beat the previous one
     for k in sorted(range(len(others)), key=others.__getitem__):  # stable, as argsort kind="stable"
         if k == k_previous:
             continue  # solved first (also when it failed)
-        if out.best is not None and others[k] >= out.best[0]:
+        if out.best is not None and others[k] + penalty >= out.best[0]:
             break  # the rest have bounds at least as high
         out.offer(combinations[k], solve(combinations[k]), penalty, h)
     return out
