@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pytest
 from geometry_msgs.msg import Wrench
@@ -221,6 +223,10 @@ def test_set_thruster_state_service_takes_a_thruster_out_and_back(graph):
     out = capacities[-1]
     assert out.degraded and list(out.thrusters_in_use) == ["main_port", "main_starboard"]
     assert out.attainable_max.force.y < capacities[0].attainable_max.force.y
+    late = ros.collect(AllocationCapacity, "/allocation_capacity", ALLOCATION_CAPACITY.qos(10))
+    ros.wait_for(lambda: late, what="the capacity for a reader that joins later")
+    time.sleep(0.3)  # anything older would come with it
+    assert len(late) == 1 and late[0] == out  # the one in force, not the history
     for args, why in [
         (("bow", "failed"), "unknown thruster"),
         (("tunnel", "gone"), "one of"),

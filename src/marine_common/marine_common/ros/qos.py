@@ -23,12 +23,13 @@ def diagnostics_qos() -> QoSProfile:
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE)
 
 
-def status_qos() -> QoSProfile:
-    """A node's /diagnostics: the latest ten kept for a reader that joins later (the orchestrator
-    waiting for the graph's endpoints to match); compatible with volatile readers (the recorder)."""
+def status_qos(depth: int = 10) -> QoSProfile:
+    """A latched topic: the latest ``depth`` kept for a reader that joins later (a node's /diagnostics:
+    ten, for the orchestrator waiting for the graph's endpoints to match); compatible with volatile
+    readers."""
     return QoSProfile(
         history=HistoryPolicy.KEEP_LAST,
-        depth=10,
+        depth=depth,
         reliability=ReliabilityPolicy.RELIABLE,
         durability=DurabilityPolicy.TRANSIENT_LOCAL,
     )

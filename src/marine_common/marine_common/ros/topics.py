@@ -27,6 +27,7 @@ class Topic:
     subscribers: tuple[str, ...]  # graph nodes that subscribe to it (the recorder takes every topic)
     per_step: bool = True  # one message per lockstep step: the "nothing lost" set
     latched: bool = False  # transient local: a reader that joins later gets the latest (status_qos)
+    latched_depth: int = 10  # latched: how many of the latest a reader that joins later gets
 
     def msg_class(self) -> type:
         package, _, name = self.type_name.split("/")
@@ -40,7 +41,7 @@ class Topic:
                 qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
             return qos
         if self.latched:
-            return status_qos()
+            return status_qos(self.latched_depth)
         return control_qos() if self.per_step else diagnostics_qos()
 
 
@@ -51,9 +52,16 @@ APPLIED_WRENCH = Topic("/applied_wrench", "geometry_msgs/msg/WrenchStamped", (SI
 TAU = Topic("/tau", "geometry_msgs/msg/Wrench", (CONTROLLER,), (ALLOCATOR,))
 CONTROLLER_STATE = Topic("/controller_state", "marine_msgs/msg/ControllerState", (CONTROLLER,), ())
 ALLOCATION_STATUS = Topic("/allocation_status", "marine_msgs/msg/AllocationStatus", (ALLOCATOR,), (CONTROLLER,))
-# What the allocator may use: at start and on every reconfiguration, latched (AllocationCapacity.msg).
+# What the allocator may use: at start and on every reconfiguration, latched: a reader that joins
+# later gets the one in force (AllocationCapacity.msg).
 ALLOCATION_CAPACITY = Topic(
-    "/allocation_capacity", "marine_msgs/msg/AllocationCapacity", (ALLOCATOR,), (), per_step=False, latched=True
+    "/allocation_capacity",
+    "marine_msgs/msg/AllocationCapacity",
+    (ALLOCATOR,),
+    (),
+    per_step=False,
+    latched=True,
+    latched_depth=1,
 )
 THRUSTER_SETPOINTS = Topic("/thruster_setpoints", "marine_msgs/msg/ThrusterSetpoints", (ALLOCATOR,), (SIM,))
 # Latched: the orchestrator, joining late, reads each node's endpoints_matched (readiness.py).
