@@ -205,8 +205,8 @@ class ThrustAllocator:
         flat = u.reshape(-1)
         achieved = self.b_matrix @ flat
         slack = achieved - tau
-        number = self._by_pieces.get(pieces, 0)
-        cost = self.forms[number - 1].cost(flat, slack) if number else float("nan")
+        number = self._by_pieces[pieces]  # every thruster's piece: one of the combinations
+        cost = self.forms[number - 1].cost(flat, slack)
         # Positional, in the fields' order: a third of the keyword form's cost, once per step.
         return AllocationResult(
             u,
