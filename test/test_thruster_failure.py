@@ -44,7 +44,7 @@ def test_tunnel_failure_is_taken_within_one_step_and_nothing_is_lost(tmp_path):
             )
     # The run completes with every message in the bag.
     metrics = result.metrics
-    assert metrics["messages_lost"] is not None and not any(metrics["messages_lost"].values())
+    assert metrics["messages_lost"] is not None and all(n == 0 for n in metrics["messages_lost"].values())
     assert_counts_consistent(metrics)
     assert metrics["node_events"]["marine_sim"].get("thruster_faults") == 1
     assert metrics["node_events"]["thrust_allocator"].get("thruster_reconfigurations") == 1
@@ -68,4 +68,4 @@ def test_an_unannounced_failure_is_detected_from_the_applied_wrench(tmp_path):
     # status of the step after the 10th faulty one.
     assert window["taken_out_after_s"] is not None and 0.0 < window["taken_out_after_s"] <= (steps + 1) * 0.01 + 1e-9
     assert result.metrics["node_events"]["thrust_allocator"].get("detected_faults") == 1
-    assert not any(result.metrics["messages_lost"].values())
+    assert all(n == 0 for n in result.metrics["messages_lost"].values())

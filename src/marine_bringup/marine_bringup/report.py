@@ -125,7 +125,9 @@ def count_metrics(recorded: dict[str, int], diagnostics: dict[str, dict[str, str
         "messages_published": dict(sorted(published.items())),
         "messages_lost": None
         if damaged
-        else {t: published[t] - recorded.get(t, 0) for t in published if t in LOOP_TOPICS},
+        # A loop topic whose publisher's counts never came (its /diagnostics did not reach the bag):
+        # None, not known, rather than left out.
+        else {t: published[t] - recorded.get(t, 0) if t in published else None for t in LOOP_TOPICS},
         "rejected_inputs": rejected,
         "node_events": events,
     }
@@ -280,7 +282,12 @@ def summary_table(metrics: dict[str, Any]) -> str:
     if lost is None:
         lines.append("messages lost: not known (the bag was cut before the nodes' last counts)")
     else:
-        lines.append("messages lost: " + ("none" if lost and not any(lost.values()) else str(lost)))
+        unknown = [t for t, n in lost.items() if n is None]
+        known = {t: n for t, n in lost.items() if n is not None}
+        text = "none" if known and not any(known.values()) else str(known)
+        if unknown:
+            text += f"; not known for {', '.join(unknown)} (no count from their publisher reached the bag)"
+        lines.append("messages lost: " + text)
     if metrics.get("nn_approximation"):
         lines.append(
             f"NN f_hat vs true f (t >= 30 s): relative RMS error "

@@ -28,6 +28,7 @@ class Topic:
     per_step: bool = True  # one message per lockstep step: the "nothing lost" set
     latched: bool = False  # transient local: a reader that joins later gets the latest (status_qos)
     latched_depth: int = 10  # latched: how many of the latest a reader that joins later gets
+    recorded_latched: bool = False  # the recorder also takes what was published before it matched
 
     def msg_class(self) -> type:
         package, _, name = self.type_name.split("/")
@@ -37,7 +38,7 @@ class Topic:
         """The topic's QoS; ``depth`` given (a recorder's deep queue): reliable with that depth."""
         if depth is not None:
             qos = control_qos(depth)
-            if self.latched:  # what was published before this reader matched reaches it too
+            if self.recorded_latched:  # what was published before this reader matched reaches it too
                 qos.durability = DurabilityPolicy.TRANSIENT_LOCAL
             return qos
         if self.latched:
@@ -62,6 +63,7 @@ ALLOCATION_CAPACITY = Topic(
     per_step=False,
     latched=True,
     latched_depth=1,
+    recorded_latched=True,  # the capacity of the start is in the bag, whenever the recorder joined
 )
 THRUSTER_SETPOINTS = Topic("/thruster_setpoints", "marine_msgs/msg/ThrusterSetpoints", (ALLOCATOR,), (SIM,))
 # Latched: the orchestrator, joining late, reads each node's endpoints_matched (readiness.py).
