@@ -85,13 +85,9 @@ def _series(messages: list[tuple[int, Any]], valid, end_ns: int | None) -> list[
     return sorted(out, key=lambda x: x[0])
 
 
-def _finite(*values: float) -> bool:
-    return all_finite(values)
-
-
 def _valid_odometry(m: Any) -> bool:
     p, q, t = m.pose.pose.position, m.pose.pose.orientation, m.twist.twist
-    return _finite(p.x, p.y, q.x, q.y, q.z, q.w, t.linear.x, t.linear.y, t.angular.z) and (
+    return all_finite((p.x, p.y, q.x, q.y, q.z, q.w, t.linear.x, t.linear.y, t.angular.z)) and (
         q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w > 1e-12
     )
 
@@ -162,8 +158,8 @@ def run_arrays(
 
     def valid_setpoints(m: Any) -> bool:
         names = tuple(sp.name for sp in m.thrusters)
-        return (thruster_names is None or names == thruster_names) and _finite(
-            *(v for sp in m.thrusters for v in (sp.force_surge_n, sp.force_sway_n, sp.angle_deg, sp.force_n))
+        return (thruster_names is None or names == thruster_names) and all_finite(
+            v for sp in m.thrusters for v in (sp.force_surge_n, sp.force_sway_n, sp.angle_deg, sp.force_n)
         )
 
     setpoints = _series(messages.get("/thruster_setpoints", []), valid_setpoints, end)
