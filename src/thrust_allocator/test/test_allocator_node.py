@@ -122,7 +122,8 @@ def test_a_tau_ahead_of_its_clock_is_answered_with_the_step_it_belongs_to(graph)
     # A tick that never comes (the plant paused): answered at the current time after clock_wait.
     tau.publish(wrench(3.0, 0.0, 0.0))
     tau.publish(wrench(4.0, 0.0, 0.0))
-    ros.wait_for(lambda: len(setpoints) == 3, timeout=5.0, what="the answer after clock_wait")
+    # Setpoints go out before the status: wait for both, or the status may not be in yet.
+    ros.wait_for(lambda: len(setpoints) == len(statuses) == 3, timeout=5.0, what="the answer after clock_wait")
     assert stamp_to_ns(setpoints[2].header.stamp) == 20_000_000 and _answered(statuses[2]) == pytest.approx(
         [4.0, 0.0, 0.0]
     )
@@ -132,10 +133,10 @@ def test_a_tau_ahead_of_its_clock_is_answered_with_the_step_it_belongs_to(graph)
 def test_bad_wrench_repeats_the_last_setpoints(graph):
     ros, node, tau, clock, setpoints, statuses = graph
     tau.publish(wrench(2.0, -1.0, 0.2))
-    ros.wait_for(lambda: len(setpoints) == 1, what="first setpoints")
+    ros.wait_for(lambda: len(setpoints) == len(statuses) == 1, what="first setpoints")
     for bad in (wrench(float("nan"), 0, 0), wrench(0, float("inf"), 0), wrench(0, 0, float("-inf"))):
         tau.publish(bad)
-    ros.wait_for(lambda: len(setpoints) == 4, what="answers to the bad wrenches")
+    ros.wait_for(lambda: len(setpoints) == len(statuses) == 4, what="answers to the bad wrenches")
     assert node.health.rejected["tau"] == 3
     first = [(t.force_surge_n, t.force_sway_n) for t in setpoints[0].thrusters]
     for msg, status in zip(setpoints[1:], statuses[1:], strict=True):
