@@ -248,11 +248,6 @@ class ThrustAllocator:
             )
 
         # The solvers' objective is the eq. (38) cost of their solution.
-        previous = self._pieces_of[self._previous_combination]
-
-        def solve(pieces: tuple[int, ...]):
-            return self._node_solver(pieces).solve(tau)
-
         if self._dual is not None:
             dual, numbers, solvers = self._dual, self._by_pieces, self._nodes  # every combination's, made
 
@@ -266,18 +261,24 @@ class ThrustAllocator:
             found = bounded_enumeration(
                 self._all_pieces, solve_and_keep_bound, lower_bounds, k_previous, self.switching_penalty, h
             )
-        elif self.search == "enumerate":
-            found = enumerate_all(self._all_pieces, solve, previous, self.switching_penalty, h)
         else:
-            found = branch_and_bound(self._piece_counts, solve, self._locate, previous, self.switching_penalty, h)
+            previous = self._pieces_of[self._previous_combination]
+
+            def solve(pieces: tuple[int, ...]):
+                return self._node_solver(pieces).solve(tau)
+
+            if self.search == "enumerate":
+                found = enumerate_all(self._all_pieces, solve, previous, self.switching_penalty, h)
+            else:
+                found = branch_and_bound(self._piece_counts, solve, self._locate, previous, self.switching_penalty, h)
         best, iterations, failures = found.best, found.iterations, found.failures
 
         if best is not None:
             _, u, pieces = best
             number = self._by_pieces[pieces]
             form = self.forms[number - 1]
-            flat = u.reshape(-1).copy()  # the solver's own buffer is overwritten by its next solve
-            u = flat.reshape(h, 2)
+            u = u.copy()  # the solver's own buffer is overwritten by its next solve
+            flat = u.reshape(-1)
             for i, point in self._points[number - 1]:
                 u[i] = point
             residuals = form.residuals(flat).tolist()  # a few values: Python's max is cheaper than numpy's

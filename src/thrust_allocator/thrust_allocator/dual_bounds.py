@@ -42,7 +42,7 @@ class DualBounds:
         self._g = form.gradient
         self._beta = form.weights.beta
         self._i_ubar = form.i_ubar
-        self._rows = np.array([f.lower.size for f in forms])
+        self._rows = [(f.lower.size,) for f in forms]  # each combination's multiplier shape
         self._ct = np.zeros((k, n, m))  # C^T per combination, padded with zero rows
         self._may_pos = np.zeros((k, m))  # 1 where y may be positive (a finite upper bound)
         self._may_neg = np.zeros((k, m))  # 1 where y may be negative (a finite lower bound)
@@ -63,7 +63,7 @@ class DualBounds:
 
     def keep(self, k: int, y: np.ndarray | None) -> None:
         """The multipliers y (rows,) of combination k's (0-based) latest solve."""
-        if y is not None and y.shape == (self._rows[k],):
+        if y is not None and y.shape == self._rows[k]:
             self._pending[k] = y.copy()
         elif y is not None:  # not this combination's rows: no bound from it
             self._pending.pop(k, None)

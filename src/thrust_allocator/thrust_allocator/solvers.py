@@ -41,6 +41,13 @@ class OsqpSettings:
     warm_starting: bool = True
 
 
+def _bound_rows(lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(l, h, tau rows): l and h (m,) as the two rows of one array, and the view (2, 3) of both
+    bounds of the tau rows, so that a step sets them with one assignment."""
+    both = np.vstack([lower, upper])
+    return both[0], both[1], both[:, :3]
+
+
 class OsqpQp:
     name = "osqp"
 
@@ -52,8 +59,8 @@ class OsqpQp:
         self._solved = osqp.SolverStatus.OSQP_SOLVED
         self._interrupted = osqp.SolverStatus.OSQP_SIGINT
         self._solver = osqp.OSQP()
-        lower, upper = form.bounds(np.zeros(3))
-        self._lower, self._upper = lower, upper
+        self._lower, self._upper, self._tau_rows = _bound_rows(*form.bounds(np.zeros(3)))
+        lower, upper = self._lower, self._upper
         self._zero_x, self._zero_y = np.zeros(form.n), np.zeros(lower.size)
         self._rho0 = 0.1  # OSQP's default initial rho
         self._solver.setup(
@@ -71,8 +78,7 @@ class OsqpQp:
         )
 
     def solve(self, tau: np.ndarray) -> QpSolution:
-        self._lower[:3] = tau
-        self._upper[:3] = tau
+        self._tau_rows[:] = tau  # l = h = tau on the tau rows
         self._solver.update(l=self._lower, u=self._upper)
         result = self._solver.solve(raise_error=False)
         iterations = result.info.iter
@@ -103,8 +109,9 @@ class DaqpQp:
         self.form = form
         self._model = daqp.Model()
         lower, upper = form.bounds(np.zeros(3))
-        self._lower = np.where(np.isfinite(lower), lower, -_DAQP_INF)
-        self._upper = np.where(np.isfinite(upper), upper, _DAQP_INF)
+        self._lower, self._upper, self._tau_rows = _bound_rows(
+            np.where(np.isfinite(lower), lower, -_DAQP_INF), np.where(np.isfinite(upper), upper, _DAQP_INF)
+        )
         sense = np.where(form.equality, 5, 0).astype(np.int32)
         self._model.setup(
             np.ascontiguousarray(form.hessian),
@@ -116,8 +123,7 @@ class DaqpQp:
         )
 
     def solve(self, tau: np.ndarray) -> QpSolution:
-        self._lower[:3] = tau
-        self._upper[:3] = tau
+        self._tau_rows[:] = tau  # l = h = tau on the tau rows
         self._model.update(bupper=self._upper, blower=self._lower)
         x, fval, exitflag, info = self._model.solve()
         if exitflag == 1 and math.isfinite(fval):
