@@ -30,6 +30,7 @@ from marine_common.finite import all_finite
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_odometry, fill_wrench, set_stamp, stamp_to_ns
+from marine_common.ros.deadline import WallDeadline
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.markers import marker
 from marine_common.ros.parameters import (
@@ -57,6 +58,8 @@ from marine_sim.plant import PlantDivergedError
 from marine_sim.stepping import CommandFreshness, LockstepGate, RealTimePacer, Wait
 
 _D = as_parameters(SimConfig())  # the defaults, once (lists for vectors)
+# The parameter that bounds each kind of lockstep wait (wall s).
+WAIT_TIMEOUTS = {Wait.NORMAL: "lockstep_timeout", Wait.DEGRADED: "lockstep_degraded_timeout"}
 HULL_RGBA, THRUST_RGBA = (0.1, 0.4, 0.8, 1.0), (0.9, 0.2, 0.1, 1.0)
 SPECS = [
     ParamSpec(
@@ -155,6 +158,11 @@ SPECS = [
 ]
 
 
+def _shortest_wait_s(p: dict) -> float:
+    """The shorter of the two lockstep waits (wall s): the deadline's checks are spaced by it."""
+    return min(p["lockstep_timeout"], p["lockstep_degraded_timeout"])
+
+
 class SimNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("marine_sim", **kwargs)
@@ -190,16 +198,11 @@ class SimNode(Node):
         self._clock_msg = ClockMsg()
         self._wrench = WrenchStamped()
         self._wrench.header.frame_id = BODY_FRAME
-        if self.gate.lockstep:
-            self._step_timers = {
-                Wait.NORMAL: wall_timer(self, p["lockstep_timeout"], self._on_timeout, autostart=False),
-                Wait.DEGRADED: wall_timer(self, p["lockstep_degraded_timeout"], self._on_timeout, autostart=False),
-            }
-        else:
-            period = p["dt"] / p["real_time_factor"]
-            self._step_timers = {Wait.NORMAL: wall_timer(self, period, self._on_tick, autostart=False)}
+        # Lockstep: the bounded wait for each step's answer (deadline.py: no timer cancelled or reset);
+        # real time: the step timer, made when time starts.
+        self._wait = WallDeadline(self, _shortest_wait_s(p), self._on_timeout) if self.gate.lockstep else None
+        self._tick_timer = None
         self.pacer = RealTimePacer(p["dt"], p["real_time_factor"])
-        self._armed = None  # lockstep: the wait timer running, if any
         self.get_logger().info(
             f"vessel '{self.vessel.name}' with thrusters {', '.join(self._names)}; mode {p['mode']}, "
             f"dt {p['dt']} s, disturbance {p['disturbance']}, eta0 {p['initial_pose']}"
@@ -221,8 +224,11 @@ class SimNode(Node):
         self.gate.duration_s = values["duration"]
         self.freshness.timeout_s = values["command_timeout"]
         self._marker_every = self._steps_between_markers(values)
+        if self._wait is not None and _shortest_wait_s(values) != _shortest_wait_s(self.params):
+            self._wait.set_shortest_timeout(_shortest_wait_s(values))
         if values["real_time_factor"] != self.params["real_time_factor"] and not self.gate.lockstep:
-            self._step_timers[Wait.NORMAL].timer_period_ns = round(values["dt"] / values["real_time_factor"] * 1e9)
+            if self._tick_timer is not None:
+                self._tick_timer.timer_period_ns = round(values["dt"] / values["real_time_factor"] * 1e9)
             self.pacer.factor = values["real_time_factor"]
             self.pacer.start(time.monotonic(), self.plant.step_index)
 
@@ -294,6 +300,8 @@ class SimNode(Node):
     # --- stepping -------------------------------------------------------------
     def _on_tick(self) -> None:
         """Real time: the steps due by now (more than one when the tick came late)."""
+        if self.gate.finished:
+            return
         for _ in range(self.pacer.due(time.monotonic(), self.plant.step_index)):
             if self.gate.finished:
                 return
@@ -301,9 +309,8 @@ class SimNode(Node):
 
     def _advance(self) -> None:
         """Apply the command in force over one step, integrate, publish the new state."""
-        if self._armed is not None:  # lockstep: the answer (or the timeout) is in
-            self._armed.cancel()
-            self._armed = None
+        if self._wait is not None:  # lockstep: the answer (or the timeout) is in
+            self._wait.disarm()
         for event in self.faults.apply_due(self.plant.thrusters, self.plant.t):
             self.health.event("thruster_faults")
             self.get_logger().warning(f"t = {self.plant.t:.3f} s: thruster fault '{event}' applied")
@@ -329,8 +336,6 @@ class SimNode(Node):
         fill_wrench(self._wrench.wrench, self.plant.applied_tau)
         self._wrench_pub.publish(self._wrench)
         if finished:
-            for timer in self._step_timers.values():
-                timer.cancel()
             self.get_logger().info(f"duration reached at t = {self.plant.t:.3f} s; stepping stopped")
         elif self.gate.lockstep:
             self._arm()
@@ -356,11 +361,11 @@ class SimNode(Node):
         self._markers_pub.publish(MarkerArray(markers=markers))
 
     def _arm(self) -> None:
-        """Lockstep: start the bounded wait for the answer; real time: start the step timer."""
-        timer = self._step_timers[self.gate.wait]
-        timer.reset()
-        if self.gate.lockstep:
-            self._armed = timer  # the one wait to cancel when the answer comes (not every timer)
+        """Lockstep: start the bounded wait for the answer; real time: start the step timer (once)."""
+        if self._wait is not None:
+            self._wait.arm(self.params[WAIT_TIMEOUTS[self.gate.wait]])
+        elif self._tick_timer is None:
+            self._tick_timer = wall_timer(self, self.params["dt"] / self.params["real_time_factor"], self._on_tick)
 
     def _on_timeout(self) -> None:
         if self.gate.on_timeout():

@@ -26,6 +26,7 @@ from marine_common.finite import all_finite
 from marine_common.frames import WORLD_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, odometry_to_state, set_stamp, stamp_to_ns, wrench_to_array
+from marine_common.ros.deadline import WallDeadline
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.markers import marker
 from marine_common.ros.parameters import (
@@ -39,7 +40,7 @@ from marine_common.ros.parameters import (
     positive,
     vector,
 )
-from marine_common.ros.runtime import main_exit, wall_timer
+from marine_common.ros.runtime import main_exit
 from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU, VISUALIZATION
 from marine_msgs.msg import AllocationStatus, ControllerState
 from ship_controller.allocation_sync import AllocationSync, Measurement
@@ -154,9 +155,8 @@ class ControllerNode(Node):
             self, ALLOCATION_STATUS, self._on_status, lambda why: self.health.reject("allocation_status", why)
         )
         subscribe_decoded(self, ODOM, self._on_odom, lambda why: self.health.reject("odometry", why))
-        self._wait_timer = wall_timer(
-            self, self.params["allocation_wait_timeout"], self._on_wait_timeout, autostart=False
-        )
+        # The bounded wait for the previous step's allocation status (deadline.py: no timer cancelled or reset).
+        self._wait = WallDeadline(self, self.params["allocation_wait_timeout"], self._on_wait_timeout)
         self.sync = AllocationSync(self.params["anti_windup"])
         self.health.extra_values = lambda: self.controller.tracking.as_values()
         self._last_odom_ns: int | None = None
@@ -193,7 +193,7 @@ class ControllerNode(Node):
         update_law(self.controller.law, p)
         self.sync.needed = p["anti_windup"]
         if "allocation_wait_timeout" in changed:
-            self._wait_timer.timer_period_ns = round(p["allocation_wait_timeout"] * 1e9)
+            self._wait.set_shortest_timeout(p["allocation_wait_timeout"])
 
     # --- inputs ---------------------------------------------------------------
     def _on_status(self, msg: AllocationStatus) -> None:
@@ -205,7 +205,7 @@ class ControllerNode(Node):
         if back:
             self.get_logger().info("allocation statuses are back")
         if ready is not None:
-            self._wait_timer.cancel()
+            self._wait.disarm()
             self._process(ready)
 
     def _on_odom(self, msg: Odometry) -> None:
@@ -223,15 +223,14 @@ class ControllerNode(Node):
         self._last_odom_ns = stamp
         ready, superseded = self.sync.on_measurement(Measurement(stamp, eta, nu))
         if superseded:
-            self._wait_timer.cancel()
+            self._wait.disarm()
             self.health.event("superseded_odometry")
         if ready is None:
-            self._wait_timer.reset()
+            self._wait.arm(self.params["allocation_wait_timeout"])
         else:
             self._process(ready)
 
     def _on_wait_timeout(self) -> None:
-        self._wait_timer.cancel()
         held = self.sync.on_timeout()
         if held is None:
             return

@@ -76,7 +76,7 @@ def test_odometry_in_tau_and_state_out_as_the_core_computes_them(graph):
         clock.publish(Clock(clock=ns_to_stamp(t_ns)))
         pub.publish(msg)
         expected.append(core.step(t_ns / 1e9, *odometry_to_state(msg), None))
-        ros.wait_for(lambda k=k: len(states) > k, what=f"state {k}")
+        ros.wait_for(lambda k=k: len(states) > k and len(taus) > k, what=f"state and tau {k}")
     assert len(taus) == 5
     assert [stamp_to_ns(s.header.stamp) for s in states] == [k * 10_000_000 for k in range(5)]
     for tau, state, step in zip(taus, states, expected, strict=True):
@@ -122,7 +122,8 @@ def test_bad_odometry_is_rejected_and_tau_stays_finite(graph):
         pub.publish(msg)
     ros.wait_for(lambda: node.health.rejected["odometry"] == len(bad), what="rejections")
     pub.publish(odom(50_000_000))
-    ros.wait_for(lambda: len(taus) == 2, what="second tau")
+    # /tau goes out before /controller_state: wait for both before reading the state.
+    ros.wait_for(lambda: len(taus) == len(states) == 2, what="second tau and state")
     assert all(np.all(np.isfinite([t.force.x, t.force.y, t.torque.z])) for t in taus)
     assert states[-1].rejected_inputs == len(bad)
 
@@ -171,7 +172,7 @@ def test_waits_for_the_allocation_status_of_the_previous_step(ros):
     s.header.stamp = ns_to_stamp(0)
     s.limit_shortfall.force.x = -1.5
     status.publish(s)
-    ros.wait_for(lambda: len(taus) == 2, what="tau once the status is in")
+    ros.wait_for(lambda: len(taus) == len(states) == 2, what="tau and state once the status is in")
     assert states[-1].limit_shortfall_known and states[-1].limit_shortfall.force.x == -1.5
     assert node.health.rejected_total == 0
 

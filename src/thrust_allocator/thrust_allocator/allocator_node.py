@@ -23,6 +23,7 @@ from marine_common.finite import all_finite
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, set_stamp, stamp_to_ns, wrench_to_array
+from marine_common.ros.deadline import WallDeadline
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.parameters import (
     ConfigurationError,
@@ -36,7 +37,7 @@ from marine_common.ros.parameters import (
     text,
     vector,
 )
-from marine_common.ros.runtime import main_exit, wall_timer
+from marine_common.ros.runtime import main_exit
 from marine_common.ros.topics import (
     ALLOCATION_CAPACITY,
     ALLOCATION_STATUS,
@@ -154,7 +155,8 @@ class AllocatorNode(Node):
         # a tick must wait for that tick, the first included (command_stamps.py).
         self._clock_ns: int | None = None
         subscribe_decoded(self, CLOCK, self._on_clock, lambda why: self.health.reject("clock", why))
-        self._clock_wait_timer = wall_timer(self, self.params["clock_wait"], self._on_clock_wait_over, autostart=False)
+        # The bounded wait of a /tau for its /clock tick (deadline.py: no timer cancelled or reset).
+        self._clock_wait = WallDeadline(self, self.params["clock_wait"], self._on_clock_wait_over)
         self.detector: FaultDetector | None = None
         self._sent: dict[int, np.ndarray] = {}  # stamp (ns) -> pairs U (h, 2) sent, awaiting the applied wrench
         if self.params["fault_detection"]:
@@ -257,7 +259,7 @@ class AllocatorNode(Node):
         stamp = self._stamps.on_command((tau, finite), self.sim_time_ns())
         if stamp is None:
             self.health.event("commands_ahead_of_clock")
-            self._clock_wait_timer.reset()
+            self._clock_wait.arm(self.params["clock_wait"])
         else:
             self._answer((tau, finite), stamp)
 
@@ -269,11 +271,10 @@ class AllocatorNode(Node):
         self._clock_ns = stamp_to_ns(msg.clock)
         held = self._stamps.on_tick(self._clock_ns)
         if held is not None:
-            self._clock_wait_timer.cancel()
+            self._clock_wait.disarm()
             self._answer(*held)
 
     def _on_clock_wait_over(self) -> None:
-        self._clock_wait_timer.cancel()
         held = self._stamps.release(self.sim_time_ns())
         if held is not None:
             self.health.event(

@@ -47,15 +47,18 @@ class NodeHealth:
         # (a node run without the rest of the graph) only at each publication.
         self.matched = False
         self._match_until = time.monotonic() + MATCH_FAST_S
+        self._matching_over = False
         self._match_timer = wall_timer(node, MATCH_CHECK_S, self._check_matched)
 
     def _check_matched(self) -> None:
+        # Once done the timer only returns (deadline.py: the nodes' timers are never cancelled).
+        if self._matching_over:
+            return
         if unmatched(self._node) is None:
-            self.matched = True
-            self._match_timer.cancel()
+            self.matched = self._matching_over = True
             self.publish()
         elif time.monotonic() > self._match_until:
-            self._match_timer.cancel()
+            self._matching_over = True
 
     @property
     def rejected_total(self) -> int:
@@ -104,7 +107,7 @@ class NodeHealth:
             message=f"{self.rejected_total} inputs rejected",
             hardware_id=self._node.get_name(),
         )
-        if not self.matched and self._match_timer.is_canceled():
+        if not self.matched and self._matching_over:
             self.matched = unmatched(self._node) is None
         values = [
             KeyValue(key="rejected_total", value=str(self.rejected_total)),

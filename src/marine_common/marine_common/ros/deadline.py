@@ -1,0 +1,63 @@
+"""A bounded wait on the steady wall clock: a deadline checked by one periodic timer.
+
+The nodes' waits (the plant's lockstep answer, the controller's allocation
+status, the allocator's /clock tick) used to be timers cancelled when the
+awaited message came and reset for the next wait, thousands of times a
+second. In one run under load, right after the plant's wait timer fired,
+cancelled itself in its callback and its degraded-wait timer was reset,
+rclpy's EventsExecutor (Jazzy, 7.1.5) dispatched no timer of that process
+any more, its 1 Hz /diagnostics included, while messages and signals were
+still handled: the plant never stepped again. A timer that only ever runs
+periodically (as every node's /diagnostics timer) is the case that executor
+has always served, so a wait here is a deadline in Python, checked by such
+a timer and never cancelled or reset.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+from rclpy.node import Node
+
+from marine_common.ros.runtime import wall_timer
+
+# Checks per shortest timeout: a wait ends at most this fraction of it after its deadline.
+CHECKS_PER_TIMEOUT = 4
+
+
+class WallDeadline:
+    """``on_expired()`` once the wall-clock deadline of the armed wait has passed (checked every
+    ``shortest_timeout_s / CHECKS_PER_TIMEOUT`` s); arming again replaces the deadline."""
+
+    def __init__(self, node: Node, shortest_timeout_s: float, on_expired: Callable[[], None]) -> None:
+        self._on_expired = on_expired
+        self._due: float | None = None  # time.monotonic() s, None: not armed
+        self._timer = wall_timer(node, self._check_period_s(shortest_timeout_s), self._check)
+
+    @staticmethod
+    def _check_period_s(shortest_timeout_s: float) -> float:
+        return shortest_timeout_s / CHECKS_PER_TIMEOUT
+
+    def set_shortest_timeout(self, shortest_timeout_s: float) -> None:
+        """A new shortest timeout (s): the checks' period follows (the period is exchanged, the
+        timer not reset)."""
+        self._timer.timer_period_ns = round(self._check_period_s(shortest_timeout_s) * 1e9)
+
+    @property
+    def armed(self) -> bool:
+        return self._due is not None
+
+    def arm(self, timeout_s: float) -> None:
+        """Wait ``timeout_s`` wall seconds from now."""
+        self._due = time.monotonic() + timeout_s
+
+    def disarm(self) -> None:
+        """The awaited message came: no expiry."""
+        self._due = None
+
+    def _check(self) -> None:
+        due = self._due
+        if due is not None and time.monotonic() >= due:
+            self._due = None
+            self._on_expired()
