@@ -55,6 +55,9 @@ def test_kill_9_of_a_node_mid_run(tmp_path, victim):
     assert all(m.wrench.force.x == m.wrench.force.y == m.wrench.torque.z == 0.0 for m in after)
     log = (result.out_dir / "logs" / "marine_sim.log").read_text()
     assert "zero thrust" in log
+    # The killed node's last counts predate what it published after them: its losses are not known.
+    lost = result.metrics["messages_lost"]
+    assert lost[output] is None and lost["/odom"] == 0
 
 
 @pytest.mark.parametrize("runtime", ["composed", "processes"])

@@ -22,6 +22,7 @@ from marine_bringup.bag_recovery import BagError
 from marine_bringup.scenario import NODES, read_params_file
 from marine_common.configs import from_mapping
 from marine_common.ros.conversions import stamp_to_ns
+from marine_common.ros.health import FINAL_KEY
 from marine_common.ros.topics import CONTROLLER
 from marine_common.tracking_windows import windows_from_values
 from marine_common.vessel import Vessel, load_vessel_file
@@ -111,23 +112,30 @@ def count_metrics(recorded: dict[str, int], diagnostics: dict[str, dict[str, str
     """Messages recorded, published (each node's last /diagnostics), lost (None for a ``damaged``
     bag: its last counts predate the cut), inputs rejected and node events."""
     published: dict[str, int] = {}
+    # Topics counted by a node whose last count in the bag is not its final one (a node killed, or
+    # its count at shutdown not recorded): published since, so their loss is not known.
+    unfinished: set[str] = set()
     rejected: dict[str, int] = {}
     events: dict[str, dict[str, int]] = {}
     for node, values in diagnostics.items():
         for key, value in values.items():
             if key.startswith("published."):
-                published[key[len("published.") :]] = published.get(key[len("published.") :], 0) + int(value)
+                topic = key[len("published.") :]
+                published[topic] = published.get(topic, 0) + int(value)
+                if values.get(FINAL_KEY) != "true":
+                    unfinished.add(topic)
             elif key.startswith("events."):
                 events.setdefault(node, {})[key[len("events.") :]] = int(value)
         rejected[node] = int(values.get("rejected_total", 0))
+    known = set(published) - unfinished
     return {
         "messages_recorded": {t: recorded.get(t, 0) for t in sorted(set(recorded) | set(LOOP_TOPICS))},
         "messages_published": dict(sorted(published.items())),
         "messages_lost": None
         if damaged
-        # A loop topic whose publisher's counts never came (its /diagnostics did not reach the bag):
-        # None, not known, rather than left out.
-        else {t: published[t] - recorded.get(t, 0) if t in published else None for t in LOOP_TOPICS},
+        # A loop topic whose publisher's final counts never came (its /diagnostics did not reach the
+        # bag, or it was killed): None, not known, rather than left out or negative.
+        else {t: published[t] - recorded.get(t, 0) if t in known else None for t in LOOP_TOPICS},
         "rejected_inputs": rejected,
         "node_events": events,
     }

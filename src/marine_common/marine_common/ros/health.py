@@ -21,6 +21,7 @@ from marine_common.ros.runtime import wall_timer
 from marine_common.ros.topics import DIAGNOSTICS, Topic
 
 MATCHED_KEY = "endpoints_matched"  # /diagnostics key: every loop topic's graph peers matched (matching.py)
+FINAL_KEY = "final"  # /diagnostics key, "true" on the counts a node publishes at shutdown (its last)
 MATCH_CHECK_S = 0.05  # wall s between checks of the endpoints' matching, until matched
 MATCH_FAST_S = 30.0  # wall s of those checks after the node starts
 
@@ -92,7 +93,7 @@ class NodeHealth:
         """Publish the counters once more and wait (bounded) until every reader has them."""
         from rclpy.duration import Duration
 
-        self.publish()
+        self.publish(final=True)
         self._pub.wait_for_all_acked(Duration(seconds=timeout_s))
 
     def finish(self, summary: str = "stopped") -> None:
@@ -100,7 +101,8 @@ class NodeHealth:
         self.publish_final()
         self._node.get_logger().info(f"{summary}; rejected {dict(self.rejected)}, events {dict(self.events)}")
 
-    def publish(self) -> None:
+    def publish(self, final: bool = False) -> None:
+        """The counters on /diagnostics; ``final``: the last ones, at shutdown (``FINAL_KEY``)."""
         status = DiagnosticStatus(
             level=DiagnosticStatus.WARN if self.rejected_total else DiagnosticStatus.OK,
             name=self._node.get_fully_qualified_name(),
@@ -116,6 +118,8 @@ class NodeHealth:
         values += [KeyValue(key=f"rejected.{k}", value=str(v)) for k, v in sorted(self.rejected.items())]
         values += [KeyValue(key=f"events.{k}", value=str(v)) for k, v in sorted(self.events.items())]
         values += [KeyValue(key=f"published.{k}", value=str(v)) for k, v in sorted(self.published.items())]
+        if final:
+            values.append(KeyValue(key=FINAL_KEY, value="true"))
         if self.extra_values is not None:
             values += [KeyValue(key=k, value=v) for k, v in self.extra_values().items()]
         status.values = values
