@@ -16,8 +16,9 @@ def test_a_deadline_expires_once_after_its_timeout_and_never_when_disarmed(ros):
     start = time.monotonic()
     deadline.arm(0.2)
     ros.wait_for(lambda: expired, what="the expiry")
-    # Not before the deadline; at most one check period (plus scheduling) after it.
-    assert 0.2 <= expired[0] - start < 0.2 + 0.05 / CHECKS_PER_TIMEOUT + 0.1
+    # At the check nearest the deadline: within half a check of it (plus scheduling).
+    half_check = 0.5 * 0.05 / CHECKS_PER_TIMEOUT
+    assert 0.2 - half_check <= expired[0] - start < 0.2 + half_check + 0.1
     assert not deadline.armed
     time.sleep(0.2)
     assert len(expired) == 1  # once per arming
@@ -31,7 +32,7 @@ def test_a_deadline_expires_once_after_its_timeout_and_never_when_disarmed(ros):
     deadline.arm(0.05)
     deadline.arm(0.3)  # the later one replaces it
     ros.wait_for(lambda: len(expired) == 2, what="the replaced deadline's expiry")
-    assert expired[1] - start >= 0.3
+    assert expired[1] - start >= 0.3 - half_check
 
 
 def test_a_new_shortest_timeout_spaces_the_checks_by_it(ros):

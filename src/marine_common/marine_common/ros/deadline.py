@@ -22,17 +22,23 @@ from rclpy.node import Node
 
 from marine_common.ros.runtime import wall_timer
 
-# Checks per shortest timeout: a wait ends at most this fraction of it after its deadline.
+# Checks per shortest timeout: a wait ends within half a check of its deadline.
 CHECKS_PER_TIMEOUT = 4
 
 
 class WallDeadline:
-    """``on_expired()`` once the wall-clock deadline of the armed wait has passed (checked every
-    ``shortest_timeout_s / CHECKS_PER_TIMEOUT`` s); arming again replaces the deadline."""
+    """``on_expired()`` once per armed wait, at the check nearest its wall-clock deadline (checks
+    every ``shortest_timeout_s / CHECKS_PER_TIMEOUT`` s); arming again replaces the deadline.
+
+    Nearest, not the first after: a wait armed in a check's callback (the plant's degraded steps)
+    has its deadline on a later check, give or take the timer's jitter, and ends there rather than
+    one check late.
+    """
 
     def __init__(self, node: Node, shortest_timeout_s: float, on_expired: Callable[[], None]) -> None:
         self._on_expired = on_expired
-        self._due: float | None = None  # time.monotonic() s, None: not armed
+        self._due: float | None = None  # time.monotonic() s less half a check, None: not armed
+        self._half_check_s = 0.5 * self._check_period_s(shortest_timeout_s)
         self._timer = wall_timer(node, self._check_period_s(shortest_timeout_s), self._check)
 
     @staticmethod
@@ -42,6 +48,7 @@ class WallDeadline:
     def set_shortest_timeout(self, shortest_timeout_s: float) -> None:
         """A new shortest timeout (s): the checks' period follows (the period is exchanged, the
         timer not reset)."""
+        self._half_check_s = 0.5 * self._check_period_s(shortest_timeout_s)
         self._timer.timer_period_ns = round(self._check_period_s(shortest_timeout_s) * 1e9)
 
     @property
@@ -50,7 +57,7 @@ class WallDeadline:
 
     def arm(self, timeout_s: float) -> None:
         """Wait ``timeout_s`` wall seconds from now."""
-        self._due = time.monotonic() + timeout_s
+        self._due = time.monotonic() + timeout_s - self._half_check_s
 
     def disarm(self) -> None:
         """The awaited message came: no expiry."""
