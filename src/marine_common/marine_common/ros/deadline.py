@@ -1,16 +1,11 @@
 """A bounded wait on the steady wall clock: a deadline checked by one periodic timer.
 
-The nodes' waits (the plant's lockstep answer, the controller's allocation
-status, the allocator's /clock tick) used to be timers cancelled when the
-awaited message came and reset for the next wait, thousands of times a
-second. In one run under load, right after the plant's wait timer fired,
-cancelled itself in its callback and its degraded-wait timer was reset,
-rclpy's EventsExecutor (Jazzy, 7.1.5) dispatched no timer of that process
-any more, its 1 Hz /diagnostics included, while messages and signals were
-still handled: the plant never stepped again. A timer that only ever runs
-periodically (as every node's /diagnostics timer) is the case that executor
-has always served, so a wait here is a deadline in Python, checked by such
-a timer and never cancelled or reset.
+Each of the nodes' waits (the plant's lockstep answer, the controller's
+allocation status, the allocator's /clock tick) is one timer that runs all
+along, never cancelled or reset, and a deadline kept here. A step costs no
+timer call (they were a cancel and a reset per step), and a timeout changed
+at run time holds from the next wait on (the plant's lockstep timeouts kept
+their start values before).
 """
 
 from __future__ import annotations

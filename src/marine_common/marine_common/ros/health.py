@@ -22,6 +22,7 @@ from marine_common.ros.topics import DIAGNOSTICS, Topic
 
 MATCHED_KEY = "endpoints_matched"  # /diagnostics key: every loop topic's graph peers matched (matching.py)
 FINAL_KEY = "final"  # /diagnostics key, "true" on the counts a node publishes at shutdown (its last)
+FINAL_ACK_WAIT_S = 0.3  # wall s a node waits, at most, for its final counts to be acknowledged
 MATCH_CHECK_S = 0.05  # wall s between checks of the endpoints' matching, until matched
 MATCH_FAST_S = 30.0  # wall s of those checks after the node starts
 
@@ -89,15 +90,24 @@ class NodeHealth:
         publisher = self._node.create_publisher(topic.msg_class(), topic.name, topic.qos())
         return CountingPublisher(publisher, topic.name, self.published)
 
-    def publish_final(self, timeout_s: float = 1.0) -> None:
-        """Publish the counters once more and wait (bounded) until every reader has them."""
+    def publish_final(self, ack_wait_s: float = FINAL_ACK_WAIT_S) -> None:
+        """Publish the counters once more, marked final (``FINAL_KEY``), and wait up to ``ack_wait_s``
+        for every reader's acknowledgement.
+
+        In one process (composed) the acknowledgement is immediate. Across processes Fast DDS
+        acknowledges at the writer's next periodic heartbeat, seconds away: the wait runs out, and
+        serves as the time the recorder takes to copy the sample before this process, and with it
+        the shared memory the sample is in, is gone (without it, a run lost the allocator's final
+        counts). It must end well inside the orchestrator's stop budget for a node (0.6 s); at 1 s
+        every node of a processes run was killed, leaving its segments in /dev/shm.
+        """
         from rclpy.duration import Duration
 
         self.publish(final=True)
-        self._pub.wait_for_all_acked(Duration(seconds=timeout_s))
+        self._pub.wait_for_all_acked(Duration(seconds=ack_wait_s))
 
     def finish(self, summary: str = "stopped") -> None:
-        """At shutdown: the final /diagnostics (acknowledged) and one log line with the counts."""
+        """At shutdown: the final /diagnostics and one log line with the counts."""
         self.publish_final()
         self._node.get_logger().info(f"{summary}; rejected {dict(self.rejected)}, events {dict(self.events)}")
 
