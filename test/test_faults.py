@@ -36,7 +36,10 @@ def test_kill_9_of_a_node_mid_run(tmp_path, victim):
             quiet=True,
             plots=False,
             on_progress=kill_at_3s,
-            fault_grace=2.0,
+            # The plant needs about 1 s of wall time to run past command_timeout after the kill (0.3 s
+            # of lockstep wait, then over 0.5 s of sim time at 10 ms per degraded step); in loaded
+            # suite runs it has stalled 0.7-1 s right after a peer's kill -9 (cause not found).
+            fault_grace=4.0,
             runtime="processes",  # fault isolation: one process per node
         )
     )
@@ -93,6 +96,7 @@ def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig, runtime):
     # A user's stop: within 2 s, said as such, with the bag closed and the metrics of the part that ran.
     assert exited <= 2.0, f"orchestrator exited {exited:.2f} s after {sig.name}"
     assert "stopped" in output and "FAILED" not in output, output
+    assert "killed after the stop budget" not in output, output  # each process stopped on its own
     bag = out / "bag"
     counts = mcap_summary(bag)
     messages = read_with_rosbags(bag)

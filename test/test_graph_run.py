@@ -102,6 +102,7 @@ def test_composed_and_processes_runs_are_bit_identical(tmp_path, lockstep_run):
         )
     )
     assert again.exit_code == 0, again.reason
+    assert again.killed == []  # every process stopped on its own, within the stop budget
     first = json.loads((lockstep_run.out_dir / "metrics.json").read_text())
     second = json.loads((again.out_dir / "metrics.json").read_text())
     assert second["run"]["runtime"] == "processes"

@@ -74,6 +74,7 @@ class RunResult:
     reason: str
     failed_node: str | None
     metrics: dict[str, Any] | None
+    killed: list[str] = field(default_factory=list)  # processes that did not stop within the stop budget
 
 
 class Orchestrator:
@@ -100,6 +101,7 @@ class Orchestrator:
         stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
         self.out_dir = Path(options.out_dir) if options.out_dir else Path("runs") / f"{self.scenario.name}-{stamp}"
         self.children: dict[str, processes.Child] = {}
+        self.killed: list[str] = []  # processes that had to be killed at the stop
         self.recorder = RecorderEvents()
         self.domain_id: int | None = None
         self._stop_signal: int | None = None
@@ -169,6 +171,7 @@ class Orchestrator:
             self.recorder.join(timeout=1.0)
             for child in self.children.values():
                 child.close()
+        self.killed = killed
         if killed:
             self.say(f"killed after the stop budget: {', '.join(killed)} (the bag may be incomplete)")
         return folder, outcome
@@ -248,7 +251,7 @@ class Orchestrator:
                 self.say(f"report failed ({type(exc).__name__}: {exc}); the run's exit code stands")
             if stopped:
                 self.say(f"figures and full metrics: scripts/plot_run.py {folder.bag}")
-        return RunResult(self.out_dir, code, outcome.reason, outcome.failed, metrics)
+        return RunResult(self.out_dir, code, outcome.reason, outcome.failed, metrics, self.killed)
 
 
 def run_scenario(options: RunOptions) -> RunResult:
