@@ -118,11 +118,12 @@ def count_metrics(recorded: dict[str, int], diagnostics: dict[str, dict[str, str
     rejected: dict[str, int] = {}
     events: dict[str, dict[str, int]] = {}
     for node, values in diagnostics.items():
+        final = values.get(FINAL_KEY) == "true"
         for key, value in values.items():
             if key.startswith("published."):
                 topic = key[len("published.") :]
                 published[topic] = published.get(topic, 0) + int(value)
-                if values.get(FINAL_KEY) != "true":
+                if not final:
                     unfinished.add(topic)
             elif key.startswith("events."):
                 events.setdefault(node, {})[key[len("events.") :]] = int(value)
@@ -294,7 +295,7 @@ def summary_table(metrics: dict[str, Any]) -> str:
         known = {t: n for t, n in lost.items() if n is not None}
         text = "none" if known and not any(known.values()) else str(known)
         if unknown:
-            text += f"; not known for {', '.join(unknown)} (no count from their publisher reached the bag)"
+            text += f"; not known for {', '.join(unknown)} (their publisher's final count did not reach the bag)"
         lines.append("messages lost: " + text)
     if metrics.get("nn_approximation"):
         lines.append(
