@@ -16,7 +16,16 @@ bounds), ``*_enumerate`` with one QP per combination (the paper),
 ``slsqp``. The ``vessels`` section repeats the QP methods on the
 six-thruster vessel (16 combinations).
 
+``--resolve`` measures instead which path a failed QP should be taken
+again by: every OSQP failure (iteration limit, inaccurate, polish failed) on
+attainable tau with Q = 1e6 I, where ADMM is ill-conditioned, is solved by
+each candidate (OSQP from a cold start with ten times the iterations, OSQP
+warm from the failed iterate with ten times the iterations, DAQP from a cold
+start): how many it solves, its largest cost above the cheapest point any
+path found (Clarabel stops short on these weights), and its median time.
+
     scripts/bench_allocation.py [--steps N] [--slsqp-steps N] [--json FILE]
+    scripts/bench_allocation.py --resolve [--steps N]
 """
 
 from __future__ import annotations
@@ -34,11 +43,13 @@ ROOT = Path(__file__).resolve().parent.parent
 for pkg in ("marine_common", "thrust_allocator"):
     sys.path.insert(0, str(ROOT / "src" / pkg))
 
+from marine_common.thrust_regions import attainable_forces  # noqa: E402
 from marine_common.vessel import default_vessel_path, load_vessel, vessel_path  # noqa: E402
 from thrust_allocator.allocator import ThrustAllocator  # noqa: E402
 from thrust_allocator.config import AllocatorConfig  # noqa: E402
 from thrust_allocator.qp_problem import QpForm, combinations, paper_weights  # noqa: E402
 from thrust_allocator.reference_qp import solve_reference  # noqa: E402
+from thrust_allocator.solvers import OsqpQp, OsqpSettings, RobustQp  # noqa: E402
 
 DEFAULT_SEARCH = AllocatorConfig().search
 
@@ -202,13 +213,78 @@ def print_rows(title: str, rows: dict) -> None:
         )
 
 
+def attainable_taus(vessel, count: int, seed: int = 7) -> np.ndarray:
+    """tau = B U for U drawn inside the regions (a random piece per thruster)."""
+    rng = np.random.default_rng(seed)
+    unions = [t.regions for t in vessel.thrusters]
+    return np.array([vessel.configuration_matrix @ attainable_forces(unions, rng).reshape(-1) for _ in range(count)])
+
+
+def measure_resolve(vessel, count: int) -> dict:
+    """Each OSQP failure on attainable tau (Q = 1e6 I), taken again by each candidate path."""
+    from thrust_allocator.qp_problem import AllocationWeights
+
+    weights = AllocationWeights(np.ones(6), np.full(3, 1e6), 1.0)
+    forms = [QpForm(vessel.configuration_matrix, c, weights) for c in combinations(vessel)]
+    primary = [OsqpQp(f) for f in forms]
+    longer = OsqpSettings(max_iter=10 * OsqpSettings().max_iter)
+    candidates = {
+        "osqp cold, 10x iterations": lambda k: OsqpQp(forms[k], longer),
+        "osqp warm, 10x iterations": None,  # the failed solver itself, its limit raised
+        "daqp cold (RobustQp)": lambda k: RobustQp(forms[k]),
+    }
+    rows = {name: {"solved": 0, "gaps": [], "times": []} for name in candidates}
+    failures = 0
+    # Clarabel stops short (NumericalError) on Q = 1e6 I: each failure's reference is the cheapest
+    # point any path found, and a path's gap is its cost above that one.
+    for tau in attainable_taus(vessel, count):
+        for k, solver in enumerate(primary):
+            if solver.solve(tau).ok:
+                continue
+            failures += 1
+            costs = {}
+            for name, make in candidates.items():
+                if make is None:
+                    solver._solver.update_settings(max_iter=longer.max_iter)
+                    candidate = solver
+                else:
+                    candidate = make(k)
+                t0 = time.perf_counter()
+                sol = candidate.solve(tau)
+                rows[name]["times"].append(time.perf_counter() - t0)
+                if make is None:
+                    solver._solver.update_settings(max_iter=OsqpSettings().max_iter)
+                if sol.ok:
+                    rows[name]["solved"] += 1
+                    u = sol.z[: forms[k].n_u]
+                    costs[name] = forms[k].cost(u, vessel.configuration_matrix @ u - tau)
+            best = min(costs.values(), default=np.nan)
+            for name, cost in costs.items():
+                rows[name]["gaps"].append((cost - best) / max(abs(best), 1e-9))
+    print(f"\nre-solving OSQP's failures: {failures} failed QPs of {4 * count} (Q = 1e6 I, attainable tau)")
+    print(f"{'path':28} {'solved':>8} {'max gap to best':>15} {'median us':>10}")
+    out = {"failures": failures, "qps": 4 * count, "paths": {}}
+    for name, row in rows.items():
+        gap = max(row["gaps"]) if row["gaps"] else float("nan")
+        median = float(np.median(row["times"]) * 1e6) if row["times"] else float("nan")
+        out["paths"][name] = {"solved": row["solved"], "max_rel_cost_gap": gap, "median_us": median}
+        print(f"{name:28} {row['solved']:>8} {gap:15.1e} {median:10.1f}")
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=1000)
     parser.add_argument("--slsqp-steps", type=int, default=150, help="SLSQP is slow: fewer steps (same sequence)")
     parser.add_argument("--json", type=Path, default=None)
+    parser.add_argument("--resolve", action="store_true", help="measure the re-solve paths of failed QPs only")
     args = parser.parse_args()
     vessel = load_vessel(default_vessel_path())
+    if args.resolve:
+        report = measure_resolve(vessel, min(args.steps, 300))
+        if args.json:
+            args.json.write_text(json.dumps(report, indent=2))
+        return 0
     weights = paper_weights(3)
     a = np.ones(6)
     calibration = min(timeit.repeat(lambda: a @ a, number=20000, repeat=5)) / 20000 * 1e9

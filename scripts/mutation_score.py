@@ -35,6 +35,7 @@ CORE = {
     "thrust_allocator/qp_problem.py": "thrust_allocator",
     "thrust_allocator/allocator.py": "thrust_allocator",
     "thrust_allocator/dual_bounds.py": "thrust_allocator",
+    "thrust_allocator/search.py": "thrust_allocator",
     "marine_common/thrust_regions.py": "marine_common",
     "marine_common/finite.py": "marine_common",
     "thrust_allocator/polar.py": "thrust_allocator",
@@ -59,6 +60,8 @@ TESTS = (
     "src/thrust_allocator/test/test_allocator_results.py",
     "src/thrust_allocator/test/test_limit_shortfall.py",
     "src/thrust_allocator/test/test_search.py",
+    "src/thrust_allocator/test/test_honest_answers.py",
+    "src/thrust_allocator/test/solver_stubs.py",  # the stub solvers those tests import
     "src/thrust_allocator/test/test_dual_bounds.py",
     "src/thrust_allocator/test/test_capacity.py",
     "test/test_properties.py",

@@ -87,3 +87,10 @@ def test_rosbags_type_hashes_match_rosidl():
         description = json.loads((marine_msgs_dir() / f"{name}.json").read_text())
         expected = description["type_hashes"][0]["hash_string"]
         assert store.hash_rihs01(f"marine_msgs/msg/{name}") == expected, name
+
+
+def test_the_allocator_status_codes_are_the_message_constants():
+    from thrust_allocator.allocator import STATUS_NAMES
+
+    constants = {k: getattr(AllocationStatus, k) for k in dir(AllocationStatus) if k.startswith("STATUS_")}
+    assert {f"STATUS_{name.upper()}": code for code, name in STATUS_NAMES.items()} == constants

@@ -185,6 +185,12 @@ class PolygonRegion:
 
 Region = SegmentRegion | PolygonRegion
 
+# The relative rounding of the chord count: a max error equal to a k-gon's error gives k chords, not
+# k + 1. acos near 1 is ill-conditioned: the quotient span / max chord angle has come out k (1 + 1.3e-13)
+# for k = 22 (a 1e-12 absolute allowance missed it); the error then stated may exceed max_error by a
+# relative 2e-9 at most.
+SAMPLING_ROUNDING = 1e-9
+
 
 def sector_vertices(
     center_angle_deg: float, half_width_deg: float, radius_n: float, max_error_n: float
@@ -195,7 +201,8 @@ def sector_vertices(
     (paper convention), half opening ``half_width_deg`` (<= 90 deg, so that the
     polygon is convex) and radius ``radius_n`` (N). The arc is split into
     equal chords so that the radial gap R (1 - cos(delta / 2)) between arc and
-    chord is at most ``max_error_n``. Returns (vertices (N, 2), achieved error N).
+    chord is at most ``max_error_n`` (up to ``SAMPLING_ROUNDING``). Returns (vertices (N, 2), achieved
+    error N).
     """
     _finite("sector", center_angle_deg, half_width_deg, radius_n, max_error_n)
     if not 0.0 < half_width_deg <= 90.0:
@@ -206,7 +213,7 @@ def sector_vertices(
         raise RegionError("sector: max error must be smaller than the radius")
     span = math.radians(2.0 * half_width_deg)
     max_chord_angle = 2.0 * math.acos(1.0 - max_error_n / radius_n)
-    chords = max(1, math.ceil(span / max_chord_angle - 1e-12))
+    chords = max(1, math.ceil(span / max_chord_angle * (1.0 - SAMPLING_ROUNDING)))
     # Math angle theta (from +x toward +y) increases counter-clockwise in (u_x, u_y).
     theta_c = math.radians(180.0 - center_angle_deg)
     thetas = theta_c + np.linspace(-0.5 * span, 0.5 * span, chords + 1)
@@ -224,7 +231,9 @@ def disk_vertices(radius_n: float, max_error_n: float) -> tuple[np.ndarray, floa
     _finite("disk", radius_n, max_error_n)
     if radius_n <= 0.0 or not 0.0 < max_error_n < radius_n:
         raise RegionError("disk: need radius > 0 and 0 < max error < radius")
-    sides = max(3, math.ceil(2.0 * math.pi / (2.0 * math.acos(1.0 - max_error_n / radius_n)) - 1e-12))
+    sides = max(
+        3, math.ceil(2.0 * math.pi / (2.0 * math.acos(1.0 - max_error_n / radius_n)) * (1.0 - SAMPLING_ROUNDING))
+    )
     thetas = np.linspace(0.0, 2.0 * math.pi, sides, endpoint=False)
     vertices = radius_n * np.column_stack([np.cos(thetas), np.sin(thetas)])
     return vertices, radius_n * (1.0 - math.cos(math.pi / sides))
@@ -246,6 +255,19 @@ def region_points(region: Region) -> np.ndarray:
     if region.kind == "segment":
         return np.array([region.t_min * region.direction, region.t_max * region.direction])
     return region.vertices
+
+
+def random_point(region: Region, rng: np.random.Generator) -> np.ndarray:
+    """A point (2,) N inside a piece: uniform along a segment, a random convex combination of a
+    polygon's vertices (for attainable test and benchmark forces)."""
+    if region.kind == "segment":
+        return rng.uniform(region.t_min, region.t_max) * region.direction
+    return rng.dirichlet(np.ones(len(region.vertices))) @ region.vertices
+
+
+def attainable_forces(unions: list[tuple[Region, ...]], rng: np.random.Generator) -> np.ndarray:
+    """One pair (h, 2) N inside each thruster's union region, each in a piece drawn at random."""
+    return np.array([random_point(regions[rng.integers(len(regions))], rng) for regions in unions])
 
 
 def convex_hull(regions: tuple[Region, ...]) -> Region:

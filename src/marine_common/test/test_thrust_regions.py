@@ -312,3 +312,19 @@ def test_piece_residuals_are_each_pieces_largest_half_plane_residual():
         for i, own in enumerate(nearest.pieces_of):
             inside = [k for k, g in enumerate(own) if got[g] <= 1e-9]
             assert inside == [k for k, r in enumerate(unions[i]) if r.violation(u[i]) <= 1e-9]
+
+
+def test_a_max_error_equal_to_an_n_gons_error_gives_that_n_gon():
+    # Asked for exactly the error that k chords (or sides) leave, the sampling gives k, not k + 1: the
+    # quotient span / max chord angle is k up to rounding, which may land just above k.
+    above = 0
+    for k in range(1, 40):
+        error_k = 8.0 * (1.0 - math.cos(math.radians(70.0) / (2 * k)))
+        vertices, error = sector_vertices(180.0, 35.0, 8.0, error_k)
+        assert vertices.shape == (k + 2, 2), k  # the apex and k + 1 arc points
+        assert error == pytest.approx(error_k, rel=1e-12)
+        above += math.radians(70.0) / (2.0 * math.acos(1.0 - error_k / 8.0)) > k
+    for n in range(3, 60):
+        error_n = 5.0 * (1.0 - math.cos(math.pi / n))
+        assert disk_vertices(5.0, error_n)[0].shape == (n, 2), n
+    assert above > 0  # the rounding this guards against does occur among these

@@ -7,11 +7,14 @@
 # tau = tau_achieved - slack. What the allocator may use (thrusters in use, the attainable force
 # box) changes only on a reconfiguration: /allocation_capacity (AllocationCapacity), latched.
 
-uint8 STATUS_OPTIMAL=0             # the QP solved to tolerance
+uint8 STATUS_OPTIMAL=0             # every combination solved (a failed QP re-solved by the robust
+                                   # path) or ruled out by its bound: the optimum over all of them
 uint8 STATUS_FALLBACK_PREVIOUS=1   # solver failed; previous valid setpoints reused
 uint8 STATUS_FALLBACK_PROJECTED=2  # solver failed; least-squares solution projected into the regions
 uint8 STATUS_REJECTED_INPUT=3      # /tau was malformed (non-finite); previous setpoints repeated
 uint8 STATUS_UNCONSTRAINED=4       # the pinv baseline: regions ignored
+uint8 STATUS_SUBOPTIMAL=5          # the best combination solved; others failed on both solver paths
+                                   # and their bounds do not rule them out (named in status_text)
 
 std_msgs/Header header
 geometry_msgs/Wrench tau_achieved  # B U: what the setpoints produce (paper eq. 30)

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from marine_common.thrust_regions import attainable_forces
 from marine_common.vessel import default_vessel_path, load_vessel
 from thrust_allocator.allocator import STATUS_OPTIMAL, ThrustAllocator
 from thrust_allocator.qp_problem import AllocationWeights
@@ -43,18 +44,8 @@ def test_random_tau_inside_regions_and_optimal(solver, reference_costs):
 def _attainable_taus(count, seed=7):
     """tau = B U for U drawn inside the regions (random piece per thruster)."""
     rng = np.random.default_rng(seed)
-    taus = []
-    for _ in range(count):
-        u = []
-        for thruster in VESSEL.thrusters:
-            region = thruster.regions[rng.integers(len(thruster.regions))]
-            if region.kind == "segment":
-                u.append(rng.uniform(region.t_min, region.t_max) * region.direction)
-            else:
-                w = rng.dirichlet(np.ones(len(region.vertices)))
-                u.append(w @ region.vertices)  # a convex combination of the vertices
-        taus.append(VESSEL.configuration_matrix @ np.concatenate(u))
-    return np.array(taus)
+    unions = [t.regions for t in VESSEL.thrusters]
+    return np.array([VESSEL.configuration_matrix @ attainable_forces(unions, rng).reshape(-1) for _ in range(count)])
 
 
 @pytest.mark.parametrize("solver", ["osqp", "daqp"])

@@ -1,17 +1,18 @@
 import numpy as np
 import pytest
+from solver_stubs import FailingQp, fail_combination, fail_everything
 
 from marine_common.vessel import default_vessel_path, load_vessel
 from thrust_allocator.allocator import (
     STATUS_FALLBACK_PREVIOUS,
     STATUS_FALLBACK_PROJECTED,
     STATUS_OPTIMAL,
+    STATUS_SUBOPTIMAL,
     STATUS_UNCONSTRAINED,
     ThrustAllocator,
 )
 from thrust_allocator.polar import polar_setpoint
 from thrust_allocator.qp_problem import AllocationWeights, QpForm, combinations, paper_weights
-from thrust_allocator.solvers import OsqpSettings
 
 VESSEL = load_vessel(default_vessel_path())
 
@@ -77,7 +78,8 @@ def test_switching_penalty_holds_the_combination():
 
 def test_solver_failure_falls_back_inside_the_regions():
     tau = np.array([2.0, 3.0, -1.0])
-    failing = ThrustAllocator(VESSEL, solver="osqp", osqp_settings=OsqpSettings(max_iter=1, polishing=False))
+    failing = ThrustAllocator(VESSEL, solver="osqp")
+    fail_everything(failing)  # every solve fails, on both paths (solver_stubs.py)
     first = failing.allocate(tau)
     assert first.status == STATUS_FALLBACK_PROJECTED and "projected" in first.status_text
     # every combination named with its solver status, one after the other
@@ -86,7 +88,7 @@ def test_solver_failure_falls_back_inside_the_regions():
     assert first.max_violation_n <= 1e-9
     good = ThrustAllocator(VESSEL, solver="osqp")
     good.allocate(tau)
-    good._nodes = failing._nodes  # from now on every solve fails
+    fail_everything(good)  # from now on every solve fails
     second = good.allocate(np.array([1.0, 1.0, 0.0]))
     assert second.status == STATUS_FALLBACK_PREVIOUS
     np.testing.assert_allclose(second.u, good.allocate(tau).u)
@@ -242,19 +244,20 @@ def test_pinv_distance_past_a_sector_apex_is_the_distance_to_the_apex():
 
 def test_a_combination_that_fails_is_named_and_a_failing_relaxed_qp_counts_the_whole_slack():
     tau = np.array([2.0, 3.0, -1.0])
-    failing = ThrustAllocator(VESSEL, solver="osqp", osqp_settings=OsqpSettings(max_iter=1, polishing=False))
     allocator = ThrustAllocator(VESSEL, solver="osqp", search="enumerate")
-    for pieces in ((0, 1, 0), (0, 1, 1)):  # two combinations whose solvers always fail
-        allocator._nodes[pieces] = failing._nodes[pieces]
+    for pieces in ((0, 1, 0), (0, 1, 1)):  # two combinations whose solvers always fail, on both paths
+        fail_combination(allocator, pieces, robust_too=True)
     result = allocator.allocate(tau)
-    assert result.status == STATUS_OPTIMAL
-    assert result.status_text.startswith("optimal; failed combinations (0, 1, 0): ")
+    assert result.status == STATUS_SUBOPTIMAL  # enumeration has no bound to rule them out
+    assert result.status_text.startswith("suboptimal: not solved and not ruled out (0, 1, 0): ")
     assert ", (0, 1, 1): " in result.status_text
-    # Far beyond the limits, a thrust limit binds: the shortfall needs the relaxed QP; when it fails,
-    # the whole slack counts as limit-caused.
+    # Far beyond the limits, a thrust limit binds: the shortfall needs the relaxed QP; when it fails
+    # on both paths, the whole slack counts as limit-caused.
     big = np.array([40.0, 0.0, 0.0])
     number = allocator.allocate(big).combination
-    allocator._relaxed[number] = failing._nodes[(0, 0, 0)]
+    relaxed = allocator._relaxed[number]
+    allocator._relaxed[number] = stub = FailingQp(relaxed.form)
+    allocator._robust[stub] = FailingQp(relaxed.form)
     again = allocator.allocate(big)
     assert again.combination == number
     np.testing.assert_allclose(again.limit_shortfall, again.slack, atol=1e-12)

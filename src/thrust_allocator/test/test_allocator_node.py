@@ -10,6 +10,7 @@ from geometry_msgs.msg import Wrench
 from rclpy.parameter import Parameter
 from rclpy.qos import ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
+from solver_stubs import fail_combination, fail_everything
 
 from marine_common.ros.conversions import ns_to_stamp, stamp_to_ns
 from marine_common.ros.topics import ALLOCATION_CAPACITY
@@ -154,17 +155,11 @@ def test_unattainable_tau_goes_into_the_slack(graph):
     assert _in_regions(setpoints[0]) <= 1e-6
 
 
-def test_solver_failure_publishes_setpoints_inside_the_regions(ros):
-    # Every OSQP solve fails after one iteration: the least-squares fallback is projected into the
-    # regions, and what is published lies in them, as the status says.
-    setpoints = ros.collect(ThrusterSetpoints, "/thruster_setpoints")
-    statuses = ros.collect(AllocationStatus, "/allocation_status")
-    ros.add(
-        AllocatorNode,
-        parameter_overrides=[Parameter("osqp_max_iter", value=1), Parameter("osqp_polishing", value=False)],
-    )
-    tau = ros.publisher(Wrench, "/tau")
-    ros.wait_matched(tau)
+def test_solver_failure_publishes_setpoints_inside_the_regions(graph):
+    # Every solve fails on both paths (solver_stubs.py): the least-squares fallback is projected
+    # into the regions, and what is published lies in them, as the status says.
+    ros, node, tau, clock, setpoints, statuses = graph
+    fail_everything(node.allocator)
     for value in ((2.0, 3.0, -1.0), (0.0, 12.0, 0.0), (-8.0, 2.0, 1.5)):
         tau.publish(wrench(*value))
     ros.wait_for(lambda: len(setpoints) == 3 and len(statuses) == 3, what="three answers")
@@ -173,6 +168,25 @@ def test_solver_failure_publishes_setpoints_inside_the_regions(ros):
         assert st.status in (AllocationStatus.STATUS_FALLBACK_PROJECTED, AllocationStatus.STATUS_FALLBACK_PREVIOUS)
         assert _in_regions(sp) <= 1e-9
         assert st.max_region_violation_n <= 1e-9
+    assert node.health.events["solver_fallbacks"] == 3 and "suboptimal_allocations" not in node.health.events
+
+
+def test_a_step_not_proven_optimal_is_published_and_counted_as_suboptimal(graph):
+    ros, node, tau, clock, setpoints, statuses = graph
+    fail_combination(node.allocator, (0, 1, 1), robust_too=False)  # re-solved: still optimal
+    tau.publish(wrench(-6.0, 0.0, 0.0))  # astern: the optimum is (0, 1, 1), combination 4
+    ros.wait_for(lambda: setpoints and statuses, what="setpoints and status")
+    assert statuses[0].status == AllocationStatus.STATUS_OPTIMAL and statuses[0].combination == 4
+    assert "re-solved by the robust path: (0, 1, 1)" in statuses[0].status_text
+    node.allocator.reset()
+    fail_combination(node.allocator, (0, 1, 1), robust_too=True)
+    tau.publish(wrench(-6.0, 0.0, 0.0))
+    ros.wait_for(lambda: len(setpoints) == 2 and len(statuses) == 2, what="second answer")
+    st = statuses[1]
+    assert st.status == AllocationStatus.STATUS_SUBOPTIMAL and st.combination != 4
+    assert st.status_text.startswith("suboptimal: not solved and not ruled out (0, 1, 1): ")
+    assert _in_regions(setpoints[1]) <= 1e-9
+    assert node.health.events["suboptimal_allocations"] == 1 and node.health.events["robust_resolves"] == 1
 
 
 def test_parameters(graph):

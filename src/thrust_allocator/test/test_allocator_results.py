@@ -4,6 +4,7 @@ import time
 
 import numpy as np
 import pytest
+from solver_stubs import fail_combination, fail_everything
 
 from marine_common.thrust_regions import nearest_piece
 from marine_common.vessel import default_vessel_path, load_vessel
@@ -16,14 +17,9 @@ from thrust_allocator.allocator import (
     ThrustAllocator,
 )
 from thrust_allocator.qp_problem import AllocationWeights
-from thrust_allocator.solvers import OsqpSettings
 
 VESSEL = load_vessel(default_vessel_path())
 B = VESSEL.configuration_matrix
-
-
-def failing_nodes():
-    return ThrustAllocator(VESSEL, solver="osqp", osqp_settings=OsqpSettings(max_iter=1, polishing=False))._nodes
 
 
 def test_an_optimal_step_reports_its_work():
@@ -41,12 +37,12 @@ def test_an_optimal_step_reports_its_work():
 VESSEL_PIECES = {1: (0, 0, 0), 2: (0, 0, 1), 3: (0, 1, 0), 4: (0, 1, 1)}  # paper Table 3
 
 
-def test_a_failed_combination_is_named_in_an_optimal_step():
+def test_a_failed_combination_re_solved_is_named_in_an_optimal_step():
     allocator = ThrustAllocator(VESSEL, solver="osqp")
-    allocator._nodes[(0, 1, 1)] = failing_nodes()[(0, 1, 1)]
+    fail_combination(allocator, (0, 1, 1), robust_too=False)
     result = allocator.allocate(np.array([3.0, 1.0, -0.5]))
-    assert result.status == STATUS_OPTIMAL
-    assert result.status_text.startswith("optimal; failed combinations (0, 1, 1): ")
+    assert result.status == STATUS_OPTIMAL and result.robust_solves == 1
+    assert result.status_text == "optimal; re-solved by the robust path: (0, 1, 1): primary stub failure"
 
 
 def test_the_pinv_baseline_reports_how_far_outside_it_is():
@@ -66,7 +62,8 @@ def test_the_pinv_baseline_reports_how_far_outside_it_is():
 
 def test_fallbacks_say_why_and_what_they_did():
     tau = np.array([2.0, 3.0, -1.0])
-    allocator = ThrustAllocator(VESSEL, solver="osqp", osqp_settings=OsqpSettings(max_iter=1, polishing=False))
+    allocator = ThrustAllocator(VESSEL, solver="osqp")
+    fail_everything(allocator)
     first = allocator.allocate(tau)
     assert first.status == STATUS_FALLBACK_PROJECTED
     assert first.status_text.startswith("all combinations failed ((0, 0, 0): ")

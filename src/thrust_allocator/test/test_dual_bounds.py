@@ -18,7 +18,8 @@ def forms_of(vessel):
 @pytest.mark.parametrize("solver", [DaqpQp, OsqpQp])
 def test_a_bound_never_exceeds_the_optimum_and_is_tight_where_its_multipliers_come_from(vessel, solver):
     # Multipliers from either solver; the optima from DAQP (exact active set), since a point of OSQP
-    # at eps 1e-4 may lie that much outside and cost less than the optimum.
+    # at eps 1e-4 may lie that much outside and cost less than the optimum. A solve that failed (OSQP
+    # can, on some CPU's path) leaves no multipliers: no bound (-inf), never a false one.
     forms = forms_of(vessel)
     solvers = [solver(f) for f in forms]
     exact = [DaqpQp(f) for f in forms]
@@ -26,8 +27,11 @@ def test_a_bound_never_exceeds_the_optimum_and_is_tight_where_its_multipliers_co
     for _ in range(30):
         source = rng.uniform([-8, -8, -3], [8, 8, 3])
         bounds = DualBounds(forms)
+        solved = []
         for k, s in enumerate(solvers):
-            bounds.keep(k, s.solve(source).y)
+            sol = s.solve(source)
+            solved.append(sol.ok)
+            bounds.keep(k, sol.y)
         at_source = bounds.bounds(source)
         for tau in (source, *rng.uniform([-8, -8, -3], [8, 8, 3], size=(3, 3))):
             lower = bounds.bounds(tau)
@@ -37,6 +41,9 @@ def test_a_bound_never_exceeds_the_optimum_and_is_tight_where_its_multipliers_co
                 optimum = forms[k].cost(u, slack)  # eq. (38) at DAQP's point
                 assert lower[k] <= optimum * (1 + 1e-9) + 1e-9, (k, tau)
         for k, s in enumerate(exact):
+            if not solved[k]:
+                assert at_source[k] == -np.inf, k
+                continue
             optimum = s.solve(source).objective
             tight = 1e-6 if solver is DaqpQp else 1e-2  # OSQP's multipliers are those of eps 1e-4
             assert at_source[k] == pytest.approx(optimum, rel=tight, abs=1e-6), k

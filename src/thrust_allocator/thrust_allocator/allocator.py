@@ -6,9 +6,15 @@ its dual bound could beat the previous step's (``search`` bounded, the
 default), one QP per combination (enumerate, the paper), or by branch and
 bound over the union regions (``search.py``). An
 optional switching penalty is added to the cost of every combination other
-than the previous step's (default 0, as in the paper). On solver failure:
-the previous valid setpoints if they still lie in their regions, else the
-least-squares solution projected into the regions; the status says which.
+than the previous step's (default 0, as in the paper).
+
+No answer is called optimal without proof. A QP that fails is solved again
+by the robust path (``solvers.RobustQp``: DAQP from a cold start); one that
+still fails and whose bound does not rule it out makes the step
+``STATUS_SUBOPTIMAL`` (the best combination solved, the others named). When
+every combination fails: the previous valid setpoints if they still lie in
+their regions, else the least-squares solution projected into the regions;
+the status says which.
 The ``pinv`` solver is the unconstrained pseudo-inverse baseline (regions
 ignored). Whatever the path, the setpoints of the QP solvers and fallbacks
 lie inside their regions: a solver's pair outside its piece by more than
@@ -33,13 +39,25 @@ from marine_common.vessel import Vessel
 from thrust_allocator.dual_bounds import DualBounds
 from thrust_allocator.qp_problem import AllocationWeights, Combination, QpForm, combinations, paper_weights
 from thrust_allocator.search import HULL, bounded_enumeration, branch_and_bound, enumerate_all
-from thrust_allocator.solvers import SOLVERS, OsqpSettings, make_qp_solver
+from thrust_allocator.solvers import SOLVERS, OsqpSettings, QpSolution, RobustQp, make_qp_solver
 
+# marine_msgs/AllocationStatus STATUS_* (a test checks that they agree)
 STATUS_OPTIMAL = 0
 STATUS_FALLBACK_PREVIOUS = 1
 STATUS_FALLBACK_PROJECTED = 2
 STATUS_REJECTED_INPUT = 3
 STATUS_UNCONSTRAINED = 4
+STATUS_SUBOPTIMAL = 5
+STATUS_NAMES = {
+    STATUS_OPTIMAL: "optimal",
+    STATUS_FALLBACK_PREVIOUS: "fallback_previous",
+    STATUS_FALLBACK_PROJECTED: "fallback_projected",
+    STATUS_REJECTED_INPUT: "rejected_input",
+    STATUS_UNCONSTRAINED: "unconstrained",
+    STATUS_SUBOPTIMAL: "suboptimal",
+}
+# The statuses of a step whose setpoints are not the optimum of its QPs over every combination.
+NOT_OPTIMAL = frozenset((STATUS_FALLBACK_PREVIOUS, STATUS_FALLBACK_PROJECTED, STATUS_SUBOPTIMAL))
 
 # A limit row this close to its bound (N) counts as binding: the shortfall is then solved for, not
 # assumed zero. Wider than the solvers' tolerance so that no binding limit is missed (OSQP at
@@ -73,6 +91,7 @@ class AllocationResult:
     iterations: int
     max_violation_n: float  # largest constraint residual (N) of a returned pair in its piece (pinv: distance)
     qp_solves: int = 0  # QPs solved this step
+    robust_solves: int = 0  # of them, failed QPs the robust path solved
 
     @property
     def slack_norm(self) -> float:
@@ -117,6 +136,8 @@ class ThrustAllocator:
         settings = osqp_settings or OsqpSettings()
         self._settings = settings
         self._relaxed: dict[int, object] = {}  # combination number -> solver of its relaxed form, made when needed
+        self._robust: dict[object, RobustQp] = {}  # a primary solver -> its robust path, made on its first failure
+        self._resolved: list[str] = []  # this step's QPs that the robust path solved after the primary failed
         self._piece_counts = tuple(len(t.regions) for t in vessel.thrusters)
         # Branch and bound only: each thruster's hull (scipy's Qhull, imported then) and every piece's
         # half-planes stacked (eqs. (32), (37)), one product per landing test. Enumeration needs neither,
@@ -162,6 +183,22 @@ class ThrustAllocator:
             solver = self._nodes[pieces] = make_qp_solver(self.solver, form, self._settings)
         return solver
 
+    def _solve(self, primary, tau: np.ndarray) -> QpSolution:
+        """``primary``'s solution at tau, or when it fails, the robust path's (status: both words)."""
+        sol = primary.solve(tau)
+        if sol.ok:
+            return sol
+        robust = self._robust.get(primary)
+        if robust is None:
+            robust = self._robust[primary] = RobustQp(primary.form)
+        again = robust.solve(tau)
+        again.iterations += sol.iterations
+        if again.ok:
+            self._resolved.append(f"{primary.form.combination.pieces}: {sol.status}")
+        else:
+            again.status = f"{sol.status}, then {robust.name}: {again.status}"
+        return again
+
     def _locate(self, i: int, u: np.ndarray) -> tuple[int | None, list[float]]:
         """The piece of thruster i holding u (N) within LANDED_TOL_N, or None; the distance to each piece."""
         a, b, starts = self._piece_rows[i]
@@ -188,7 +225,7 @@ class ThrustAllocator:
             relaxed_form = QpForm(self.b_matrix, form.combination, self.weights, limits=False)
             relaxed = make_qp_solver(self.solver, relaxed_form, self._settings)
             self._relaxed[number] = relaxed
-        sol = relaxed.solve(tau)
+        sol = self._solve(relaxed, tau)
         if not sol.ok:
             return achieved - tau
         return achieved - self.b_matrix @ sol.z[: form.n_u]
@@ -236,6 +273,7 @@ class ThrustAllocator:
         started = time.perf_counter()
         tau = np.asarray(tau, dtype=float)
         h = len(self.vessel.thrusters)
+        self._resolved = []
         if self.solver == "pinv":
             u = (self.b_pinv @ tau).reshape(h, 2)
             pieces, clipped, distances = self._nearest(u)
@@ -252,7 +290,7 @@ class ThrustAllocator:
             dual, numbers, solvers = self._dual, self._by_pieces, self._nodes  # every combination's, made
 
             def solve_and_keep_bound(pieces: tuple[int, ...]):
-                sol = solvers[pieces].solve(tau)
+                sol = self._solve(solvers[pieces], tau)
                 dual.keep(numbers[pieces] - 1, sol.y)
                 return sol
 
@@ -265,13 +303,14 @@ class ThrustAllocator:
             previous = self._pieces_of[self._previous_combination]
 
             def solve(pieces: tuple[int, ...]):
-                return self._node_solver(pieces).solve(tau)
+                return self._solve(self._node_solver(pieces), tau)
 
             if self.search == "enumerate":
                 found = enumerate_all(self._all_pieces, solve, previous, self.switching_penalty, h)
             else:
                 found = branch_and_bound(self._piece_counts, solve, self._locate, previous, self.switching_penalty, h)
         best, iterations, failures = found.best, found.iterations, found.failures
+        unproven = found.unproven
 
         if best is not None:
             _, u, pieces = best
@@ -288,11 +327,11 @@ class ThrustAllocator:
                 flat = u.reshape(-1)
                 residuals = form.residuals(flat).tolist()
                 worst = max(residuals)
-            text = "optimal" if not failures else "optimal; failed combinations " + ", ".join(failures)
+            status, text = self._words(failures, unproven)
             violation = max(worst, 0.0)
             binding = form.limits_binding(flat, LIMIT_BINDING_TOL_N, residuals)
             result = self._result(
-                u, pieces, tau, STATUS_OPTIMAL, text, started, iterations, violation, None if binding else np.zeros(3)
+                u, pieces, tau, status, text, started, iterations, violation, None if binding else np.zeros(3)
             )
             if binding:
                 result.limit_shortfall = self._limit_shortfall(number, tau, result.tau_achieved)
@@ -322,9 +361,20 @@ class ThrustAllocator:
                     iterations,
                 )
         result.qp_solves = found.qp_solves
+        result.robust_solves = len(self._resolved)
         self._previous = (result.u.copy(), result.pieces)
         self._previous_combination = result.combination
         return result
+
+    def _words(self, failures: list[str], unproven: list[str]) -> tuple[int, str]:
+        """(status, status text) of a step that has an answer, from its failed QPs and this step's
+        re-solved ones."""
+        resolved = "; re-solved by the robust path: " + ", ".join(self._resolved) if self._resolved else ""
+        if unproven:
+            return STATUS_SUBOPTIMAL, "suboptimal: not solved and not ruled out " + ", ".join(unproven) + resolved
+        # failed QPs whose bound cannot beat the answer, or relaxations the search went below
+        ruled_out = "; failed and not needed: " + ", ".join(failures) if failures else ""
+        return STATUS_OPTIMAL, "optimal" + resolved + ruled_out
 
     def hold(self, tau_desired: np.ndarray) -> AllocationResult:
         """The previous setpoints again (zero thrust if none), for a rejected input."""

@@ -50,7 +50,13 @@ from marine_common.thruster_health import attainable_box, in_use
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import AllocationCapacity, AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
 from marine_msgs.srv import SetThrusterState
-from thrust_allocator.allocator import SEARCHES, ThrustAllocator
+from thrust_allocator.allocator import (
+    SEARCHES,
+    STATUS_FALLBACK_PREVIOUS,
+    STATUS_FALLBACK_PROJECTED,
+    STATUS_SUBOPTIMAL,
+    ThrustAllocator,
+)
 from thrust_allocator.capacity import CapacitySchedule
 from thrust_allocator.command_stamps import CommandStamps
 from thrust_allocator.config import AllocatorConfig, build_allocator
@@ -292,8 +298,7 @@ class AllocatorNode(Node):
         self._apply_capacity_events(now_ns)
         if finite:
             result = self.allocator.allocate(tau)
-            if result.status not in (0, 4):
-                self.health.event("solver_fallbacks", f"allocation fallback: {result.status_text}")
+            self._count(result)
         else:
             result = self.allocator.hold(np.zeros(3))
         # The setpoints first: the plant waits for them, the status can follow while it steps
@@ -326,6 +331,15 @@ class AllocatorNode(Node):
         s.max_region_violation_n = result.max_violation_n
         s.rejected_inputs = self.health.rejected_total
         self._status_pub.publish(s)
+
+    def _count(self, result) -> None:
+        """/diagnostics counts of the steps that were not plainly optimal (logged, throttled)."""
+        if result.status in (STATUS_FALLBACK_PREVIOUS, STATUS_FALLBACK_PROJECTED):
+            self.health.event("solver_fallbacks", f"allocation fallback: {result.status_text}")
+        elif result.status == STATUS_SUBOPTIMAL:
+            self.health.event("suboptimal_allocations", f"allocation not proven optimal: {result.status_text}")
+        if result.robust_solves:
+            self.health.event("robust_resolves")
 
     def on_shutdown(self) -> None:
         self.health.finish()

@@ -10,11 +10,12 @@ import numpy as np
 import scipy.sparse as sparse
 
 
-def solve_reference(vessel, tau, p_diag, q_diag, beta, limits=True, pieces=None):
+def solve_reference(vessel, tau, p_diag, q_diag, beta, limits=True, pieces=None, tol=1e-10):
     """min over combinations of min U'PU + S'QS + beta ubar  s.t. BU - S = tau, A U <= b, |U_i| <= ubar.
 
     ``limits`` False: without the thrust limits, the rows of A U <= b with b != 0 (the relaxed
-    problem of the limit-caused shortfall); ``pieces``: that one combination only.
+    problem of the limit-caused shortfall); ``pieces``: that one combination only; ``tol``: Clarabel's
+    gap and feasibility tolerances (ill-conditioned weights such as Q = 1e6 I need a looser one).
     Returns (cost, pieces, U (2h,)).
     """
     b_matrix = vessel.configuration_matrix
@@ -48,7 +49,7 @@ def solve_reference(vessel, tau, p_diag, q_diag, beta, limits=True, pieces=None)
         q[-1] = beta
         settings = clarabel.DefaultSettings()
         settings.verbose = False
-        settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = 1e-10
+        settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = tol
         cones = [clarabel.ZeroConeT(3), clarabel.NonnegativeConeT(a_all.shape[0] - 3)]
         sol = clarabel.DefaultSolver(
             sparse.triu(p).tocsc(), q, sparse.csc_matrix(a_all), b_all, cones, settings

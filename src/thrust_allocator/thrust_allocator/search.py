@@ -14,6 +14,13 @@ outside its pieces, nearest piece first, and prunes nodes whose bound is no
 better than the incumbent. With a switching penalty, a node that cannot
 contain the previous combination has the penalty in its bound, and a landing
 elsewhere is compared with the previous combination solved on its own.
+
+A combination whose QP failed (after the allocator's robust re-solve) may
+still hold the optimum unless its lower bound cannot beat the answer: such
+a failure is ``unproven``, and the answer is then not known to be optimal.
+Enumeration has no bounds (every failure is unproven); branch and bound
+searches below a failed node, so only a failed leaf (no relaxed thruster)
+is unproven.
 """
 
 from __future__ import annotations
@@ -35,18 +42,32 @@ class SearchResult:
     iterations: int = 0
     qp_solves: int = 0
     failures: list[str] = field(default_factory=list)
+    # each failure's lower bound of the ranked cost (-inf: none known), in the order of ``failures``
+    failure_bounds: list[float] = field(default_factory=list)
 
-    def offer(self, pieces: tuple[int, ...], sol, extra: float, h: int) -> None:
+    def offer(self, pieces: tuple[int, ...], sol, extra: float, h: int, bound: float = -np.inf) -> None:
         """Count the solve of combination ``pieces`` and keep it if its cost plus ``extra`` (the
-        switching penalty it pays) beats the best so far (a tie keeps the best)."""
+        switching penalty it pays) beats the best so far (a tie keeps the best). ``bound``: a lower
+        bound of that ranked cost, kept for a failed solve."""
         self.iterations += sol.iterations
         self.qp_solves += 1
         if not sol.ok:
-            self.failures.append(f"{pieces}: {sol.status}")
+            self.fail(pieces, sol, bound)
             return
         ranked = sol.objective + extra
         if self.best is None or ranked < self.best[0]:
             self.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
+
+    def fail(self, pieces: tuple[int, ...], sol, bound: float = -np.inf) -> None:
+        self.failures.append(f"{pieces}: {sol.status}")
+        self.failure_bounds.append(bound)
+
+    @property
+    def unproven(self) -> list[str]:
+        """The failures whose bound does not rule them out against the answer (all, when none)."""
+        if self.best is None:
+            return list(self.failures)
+        return [f for f, b in zip(self.failures, self.failure_bounds, strict=True) if b < self.best[0]]
 
 
 def _switching(pieces: tuple[int, ...], previous: tuple[int, ...], penalty: float) -> float:
@@ -88,7 +109,7 @@ def bounded_enumeration(
             continue  # solved first (also when it failed)
         if out.best is not None and others[k] + penalty >= out.best[0]:
             break  # the rest have bounds at least as high
-        out.offer(combinations[k], solve(combinations[k]), penalty, h)
+        out.offer(combinations[k], solve(combinations[k]), penalty, h, others[k] + penalty)
     return out
 
 
@@ -109,8 +130,9 @@ def branch_and_bound(
         out.qp_solves += 1
         relaxed = [i for i, p in enumerate(node) if p == HULL]
         if not sol.ok:
-            out.failures.append(f"{node}: {sol.status}")
-            if relaxed:  # search below it all the same
+            # A relaxed node is searched below all the same: its failure hides no combination.
+            out.fail(node, sol, np.inf if relaxed else -np.inf)
+            if relaxed:
                 i = relaxed[0]
                 stack.extend((*node[:i], p, *node[i + 1 :]) for p in range(piece_counts[i]))
             continue

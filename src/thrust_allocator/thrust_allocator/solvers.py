@@ -2,9 +2,17 @@
 
 ``OsqpQp``: OSQP (ADMM), set up once; each step updates only the tau rows
 (OSQP takes whole bound vectors, the other entries stay as set up), with
-polishing and warm start so that the active set is solved exactly.
+polishing and warm start so that the active set is solved exactly. With
+polishing on, a solution counts only when its polish succeeded: ADMM's own
+iterate is optimal only to its tolerance, which on ill-conditioned weights
+(Q = 1e6 I) can leave the wrong combination cheapest; the allocator then
+takes the combination to the robust path. Measured: polishing failed on 2
+of 2189 solves of random tau and 1 of 6057 of a smooth sequence (paper
+weights).
 ``DaqpQp``: DAQP (dual active set, exact), one workspace per combination.
-Both report success only when the solver says optimal.
+``RobustQp``: the path a failed solve is taken again by, DAQP from a cold
+start (no working set or iterate carried over: the same answer on every
+machine). Each reports success only when its solver says optimal.
 """
 
 from __future__ import annotations
@@ -57,6 +65,7 @@ class OsqpQp:
 
         self.form = form
         self._solved = osqp.SolverStatus.OSQP_SOLVED
+        self._polishing = settings.polishing
         self._interrupted = osqp.SolverStatus.OSQP_SIGINT
         self._solver = osqp.OSQP()
         self._lower, self._upper, self._tau_rows = _bound_rows(*form.bounds(np.zeros(3)))
@@ -95,8 +104,11 @@ class OsqpQp:
             iterations += result.info.iter
         info = result.info
         ok = info.status_val == self._solved and result.x is not None and all_finite(result.x)
+        status = info.status
+        if ok and self._polishing and info.status_polish != 1:
+            ok, status = False, f"{status}, polishing failed"
         return QpSolution(
-            result.x if ok else None, bool(ok), info.status, iterations, info.obj_val, result.y if ok else None
+            result.x if ok else None, bool(ok), status, iterations, info.obj_val, result.y if ok else None
         )
 
 
@@ -112,23 +124,46 @@ class DaqpQp:
         self._lower, self._upper, self._tau_rows = _bound_rows(
             np.where(np.isfinite(lower), lower, -_DAQP_INF), np.where(np.isfinite(upper), upper, _DAQP_INF)
         )
-        sense = np.where(form.equality, 5, 0).astype(np.int32)
-        self._model.setup(
+        self._matrices = (
             np.ascontiguousarray(form.hessian),
             np.ascontiguousarray(form.gradient),
             np.ascontiguousarray(form.constraints),
-            self._upper,
-            self._lower,
-            sense,
         )
+        self._sense = np.where(form.equality, 5, 0).astype(np.int32)
+        self._model.setup(*self._matrices, self._upper, self._lower, self._sense)
 
     def solve(self, tau: np.ndarray) -> QpSolution:
         self._tau_rows[:] = tau  # l = h = tau on the tau rows
         self._model.update(bupper=self._upper, blower=self._lower)
-        x, fval, exitflag, info = self._model.solve()
-        if exitflag == 1 and math.isfinite(fval):
-            return QpSolution(x, True, "optimal", info["iterations"], fval, info["lam"])
-        return QpSolution(None, False, f"exitflag {exitflag}", info["iterations"], fval)
+        return _daqp_solution(*self._model.solve())
+
+
+def _daqp_solution(x, fval, exitflag, info) -> QpSolution:
+    if exitflag == 1 and math.isfinite(fval):
+        return QpSolution(x, True, "optimal", info["iterations"], fval, info["lam"])
+    return QpSolution(None, False, f"exitflag {exitflag}", info["iterations"], fval)
+
+
+class RobustQp(DaqpQp):
+    """DAQP from a cold start every time (``daqp.solve``): for a combination whose solve failed.
+
+    An active-set method ends in finitely many steps on these strictly convex QPs, and nothing of an
+    earlier problem (a warm iterate, an adapted step size, a working set) enters, so the answer does
+    not depend on the path the primary solver took. Measured against OSQP with ten times the
+    iterations on forced failures: ``scripts/bench_allocation.py --resolve``.
+    """
+
+    name = "daqp (cold)"
+
+    def __init__(self, form: QpForm) -> None:
+        super().__init__(form)
+        import daqp
+
+        self._solve_cold = daqp.solve
+
+    def solve(self, tau: np.ndarray) -> QpSolution:
+        self._tau_rows[:] = tau
+        return _daqp_solution(*self._solve_cold(*self._matrices, self._upper, self._lower, self._sense))
 
 
 SOLVERS = ("osqp", "daqp", "pinv")
