@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Compare run folders side by side: tracking windows, settling, limits, and one figure.
+"""Compare run folders side by side: tracking windows, settling, limits, what the plant applied
+against what the allocator planned, shaft reversals, combination usage, and one figure.
 
     scripts/compare_runs.py RUN_DIR[=LABEL] RUN_DIR[=LABEL] ... [--out FIG.png] [--json FILE]
 
@@ -49,6 +50,13 @@ def main() -> int:
                 "windows": metrics.get("windows", []),
                 "settling_time_s": metrics.get("settling_time_s", {}),
                 "limit_binding_fraction": metrics.get("limit_binding_fraction"),
+                "applied_minus_planned": metrics.get("applied_minus_planned"),
+                "combination_usage": metrics.get("combination_usage"),
+                "mode_changes": {
+                    t["name"]: (t.get("mode_changes_after_20s"), t.get("shortest_between_mode_changes_after_20s_s"))
+                    for t in metrics.get("thrusters", [])
+                    if len(t.get("mode_counts", {})) > 1 or t.get("mode_changes")
+                },
             }
         )
         if args.out is not None:
@@ -70,6 +78,18 @@ def main() -> int:
             + (f"{binding:.1%}" if binding is not None else "n/a")
             + " of the steps"
         )
+        gap = row["applied_minus_planned"]
+        if gap:
+            print(
+                f"{row['label']:<28} |applied - planned|: RMS {gap['rms']:.3e}, max {gap['max']:.3e} "
+                f"(N, Nm; {gap['steps']} steps after the first)"
+            )
+        for name, (count, shortest) in row["mode_changes"].items():
+            between = f"shortest {shortest:.2f} s apart" if shortest is not None else "none twice"
+            print(f"{row['label']:<28} {name}: {count} mode changes after t = 20 s, {between}")
+        if row["combination_usage"]:
+            usage = ", ".join(f"{k}: {v}" for k, v in row["combination_usage"].items())
+            print(f"{row['label']:<28} combination usage (steps): {usage}")
     if args.out is not None:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         fig_compare_position_error(series, args.out, args.title)

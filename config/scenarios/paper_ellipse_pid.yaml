@@ -15,10 +15,7 @@ reference:
   type: ellipse
   ellipse_semi_axes: [3.0, 2.0]
   ellipse_rate: 0.1
-actuators:               # the paper has no actuator dynamics
-  time_constant: 0.0
-  force_rate: 0.0
-  angle_rate: 0.0
+actuators: none           # ideal thrusters: the paper has no actuator dynamics
 nodes:
   marine_sim:
     params_file: ../../src/marine_sim/config/marine_sim.yaml

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from marine_common.actuator_model import mode_changes
 from marine_common.frames import wrap_angles
 from marine_common.tracking_windows import WINDOWS_S, reported_span, window_summary
 from marine_common.vessel import Vessel
@@ -96,6 +97,28 @@ def settling_times(t: np.ndarray, position: np.ndarray) -> dict[str, float | Non
     return out
 
 
+MODE_CHANGES_AFTER_S = 20.0  # s: mode changes are also counted past the start's transient
+
+
+def applied_against_planned(arrays: dict[str, Any]) -> dict[str, Any]:
+    """RMS and largest |applied - planned| (N, Nm) over the steps after the first: /applied_wrench
+    against /allocation_status tau_achieved of the same step (stamp)."""
+    if "applied_t" not in arrays or "alloc_t" not in arrays:
+        return {}
+    planned = {round(float(t) * 1e9): row for t, row in zip(arrays["alloc_t"], arrays["tau_achieved"], strict=True)}
+    gaps = [
+        np.abs(row - planned[key]).max()
+        for t, row in zip(arrays["applied_t"], arrays["applied_tau"], strict=True)
+        if (key := round(float(t) * 1e9)) in planned
+    ][1:]
+    if not gaps:
+        return {}
+    gaps = np.array(gaps)
+    return {
+        "applied_minus_planned": {"rms": float(np.sqrt(np.mean(gaps**2))), "max": float(gaps.max()), "steps": gaps.size}
+    }
+
+
 def thruster_metrics(arrays: dict[str, Any]) -> list[dict[str, Any]]:
     out = []
     for name in arrays.get("thruster_names", []):
@@ -111,10 +134,17 @@ def thruster_metrics(arrays: dict[str, Any]) -> list[dict[str, Any]]:
                 "angle_min_deg": float(th["angle_deg"][sel].min()),
                 "angle_max_deg": float(th["angle_deg"][sel].max()),
             }
+        changes = mode_changes(arrays["setpoint_t"], th["force_n"], th["region"])
+        after = changes[changes > MODE_CHANGES_AFTER_S]
         out.append(
             {
                 "name": name,
                 "type": th["type"],
+                # mode changes (a propeller's shaft reversals), counted on the setpoints
+                # (actuator_model.mode_changes); after t = MODE_CHANGES_AFTER_S, past the start
+                "mode_changes": int(changes.size),
+                "mode_changes_after_20s": int(after.size),
+                "shortest_between_mode_changes_after_20s_s": float(np.diff(after).min()) if after.size > 1 else None,
                 "force_min_n": float(th["force_n"].min()),
                 "force_max_n": float(th["force_n"].max()),
                 "angle_min_deg": float(th["angle_deg"].min()),

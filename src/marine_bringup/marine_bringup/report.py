@@ -216,6 +216,7 @@ def compute_metrics(
         out["partial"] = STOPPED_NOTE
         return out, arrays
     out.update(m.allocation_metrics(arrays))
+    out.update(m.applied_against_planned(arrays))
     out["thrusters"] = m.thruster_metrics(arrays)
     out["setpoint_region_violation_max_n"] = m.setpoint_region_violation(arrays, vessel)
     f = true_f(arrays, sim_params, vessel)

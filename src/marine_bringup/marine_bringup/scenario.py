@@ -54,7 +54,9 @@ CURRENT_KEYS = {
     "seed": "current_seed",
 }
 EVENT_KEYS = ("t", "thruster", "fault", "force", "angle", "factor", "announce")
-ACTUATOR_KEYS = ("time_constant", "force_rate", "angle_rate")
+# 'actuators': none (ideal thrusters, the paper) or vessel (each thruster's dynamics from the vessel
+# file, for the plant and the allocator alike)
+ACTUATOR_CHOICES = ("none", "vessel")
 NODE_ENTRY_KEYS = ("params_file", "overrides")
 
 
@@ -158,17 +160,12 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
         sim["disturbance"] = disturbance
     else:
         raise ScenarioError(f"'disturbance' must be paper, none or [X, Y, N], got {disturbance!r}")
-    actuators = data.get("actuators", {}) or {}
-    if not isinstance(actuators, dict):
-        raise ScenarioError("'actuators' must be a mapping")
-    check_names(actuators, ACTUATOR_KEYS, "key in 'actuators'")
-    for key, param in (
-        ("time_constant", "actuator_time_constant"),
-        ("force_rate", "actuator_force_rate"),
-        ("angle_rate", "actuator_angle_rate"),
-    ):
-        if key in actuators:
-            sim[param] = _number(actuators, key, None, positive=False)
+    actuators = data.get("actuators", "none")
+    if actuators not in ACTUATOR_CHOICES:
+        raise ScenarioError(
+            f"'actuators' must be none (ideal thrusters) or vessel (the vessel file's dynamics), got {actuators!r}"
+        )
+    sim["actuator_dynamics"] = actuators == "vessel"
     controller: dict[str, Any] = {}
     reference = data.get("reference", {"type": "ellipse"})
     if isinstance(reference, str):
@@ -188,7 +185,7 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
             raise ScenarioError("'current' must be a mapping with a type (none, constant, gauss_markov)")
         check_names(current, CURRENT_KEYS, "key in 'current'")
         sim.update({CURRENT_KEYS[k]: v for k, v in current.items()})
-    allocator: dict[str, Any] = {}
+    allocator: dict[str, Any] = {"actuator_dynamics": sim["actuator_dynamics"], "dt": scenario.dt}
     if data.get("events"):
         sim["fault_events"], allocator["thruster_events"] = thruster_events(data["events"])
     nodes = data.get("nodes", {}) or {}

@@ -42,10 +42,14 @@ def test_invalid_scenarios_are_refused(data, message):
 
 
 def test_constant_disturbance_and_actuators():
-    s = parse_scenario({"duration": 5.0, "disturbance": [0.1, 0.0, -0.2], "actuators": {"time_constant": 0.2}})
+    s = parse_scenario({"duration": 5.0, "disturbance": [0.1, 0.0, -0.2], "actuators": "vessel"})
     sim = s.node_overrides("marine_sim")
     assert sim["disturbance"] == "constant" and sim["disturbance_constant"] == [0.1, 0.0, -0.2]
-    assert sim["actuator_time_constant"] == 0.2
+    # the vessel file's dynamics, for the plant and the allocator alike
+    assert sim["actuator_dynamics"] is True and s.node_overrides("thrust_allocator")["actuator_dynamics"] is True
+    assert parse_scenario({"duration": 5.0}).node_overrides("marine_sim")["actuator_dynamics"] is False
+    with pytest.raises(ScenarioError, match=r"'actuators' must be none \(ideal thrusters\) or vessel"):
+        parse_scenario({"duration": 5.0, "actuators": {"time_constant": 0.2}})
 
 
 def test_tracking_windows():

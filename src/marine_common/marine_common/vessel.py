@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from marine_common.actuator_model import NO_DYNAMICS, TURNABLE_TYPES, ThrusterDynamics
 from marine_common.finite import all_finite
 from marine_common.thrust_regions import (
     PolygonRegion,
@@ -52,12 +53,19 @@ class RigidBody:
 
 @dataclass(frozen=True)
 class Thruster:
-    """One thruster: name, type, position (L_x, L_y) in m, and its convex region pieces."""
+    """One thruster: name, type, position (L_x, L_y) in m, its convex region pieces and how its force
+    follows a setpoint (``actuator_model``; none unless the vessel file gives ``dynamics``)."""
 
     name: str
     type: str
     position_m: np.ndarray
     regions: tuple[Region, ...]
+    dynamics: ThrusterDynamics = NO_DYNAMICS
+
+    @property
+    def turnable(self) -> bool:
+        """Whether its force can turn (rudder or azimuth): the angle rate applies to it."""
+        return self.type in TURNABLE_TYPES
 
 
 @dataclass(frozen=True)
@@ -177,7 +185,26 @@ def _parse_thruster(data: Any, index: int) -> Thruster:
     modes = [r.mode for r in regions]
     if len(set(modes)) != len(modes):
         raise VesselError(f"{where}: duplicate mode names {modes}")
-    return Thruster(name=name, type=kind, position_m=position, regions=regions)
+    return Thruster(name=name, type=kind, position_m=position, regions=regions, dynamics=_parse_dynamics(data, where))
+
+
+DYNAMICS_KEYS = ("time_constant_s", "force_rate_n_per_s", "angle_rate_deg_per_s", "min_mode_time_s")
+
+
+def _parse_dynamics(data: dict[str, Any], where: str) -> ThrusterDynamics:
+    """A thruster's ``dynamics`` mapping (keys ``DYNAMICS_KEYS``, each optional, 0 = none)."""
+    given = data.get("dynamics")
+    if given is None:
+        return NO_DYNAMICS
+    if not isinstance(given, dict):
+        raise VesselError(f"{where}.dynamics: expected a mapping with {', '.join(DYNAMICS_KEYS)}")
+    unknown = sorted(set(given) - set(DYNAMICS_KEYS))
+    if unknown:
+        raise VesselError(f"{where}.dynamics: unknown key(s) {unknown} (known: {', '.join(DYNAMICS_KEYS)})")
+    try:
+        return ThrusterDynamics(**{k: given[k] for k in DYNAMICS_KEYS if k in given})
+    except ValueError as exc:
+        raise VesselError(f"{where}.dynamics: {exc}") from None
 
 
 def parse_vessel(data: Any) -> Vessel:

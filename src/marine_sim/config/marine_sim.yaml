@@ -14,9 +14,7 @@
     initial_velocity: [0.0, 0.0, 0.0]
     disturbance: paper            # paper | none | constant
     disturbance_constant: [0.0, 0.0, 0.0]           # N, N, Nm (disturbance: constant)
-    actuator_time_constant: 0.0   # s; 0: no thruster lag (the paper has none)
-    actuator_force_rate: 0.0      # N/s; 0: no limit
-    actuator_angle_rate: 0.0      # deg/s; 0: no limit
+    actuator_dynamics: false      # true: the vessel file's thruster dynamics (the paper has none)
     current: none                 # none (the paper) | constant | gauss_markov
     current_speed: 0.0            # m/s (gauss_markov: mean)
     current_direction: 0.0        # rad the water flows toward, from north clockwise

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from marine_common.vessel import Vessel
-from marine_sim.actuators import ActuatorDynamics
+from marine_sim.actuators import vessel_dynamics
 from marine_sim.current import make_current
 from marine_sim.disturbance import make_disturbance
 from marine_sim.plant import PAPER_INITIAL_POSE, Plant
@@ -34,9 +34,9 @@ class SimConfig:
     initial_velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)  # nu0 [u, v, r] (m/s, m/s, rad/s)
     disturbance: str = "paper"  # paper (section 4.1) | none | constant
     disturbance_constant: tuple[float, float, float] = (0.0, 0.0, 0.0)  # Delta [X, Y, N] (N, N, Nm)
-    actuator_time_constant: float = 0.0  # s; 0: no thruster lag (the paper has none)
-    actuator_force_rate: float = 0.0  # N/s; 0: no limit
-    actuator_angle_rate: float = 0.0  # deg/s; 0: no limit
+    # true: each thruster's force follows its command by the vessel file's dynamics (lag, force and
+    # turn rates; marine_common.actuator_model); false: at once (the paper has none)
+    actuator_dynamics: bool = False
     current: str = "none"  # none (the paper) | constant | gauss_markov (current.py)
     current_speed: float = 0.0  # m/s (gauss_markov: the mean)
     current_direction: float = 0.0  # rad, toward which the water flows, from north clockwise (NED)
@@ -56,9 +56,7 @@ def build_plant(config: SimConfig, vessel: Vessel) -> Plant:
         eta0=np.array(config.initial_pose),
         nu0=np.array(config.initial_velocity),
         disturbance=make_disturbance(config.disturbance, np.array(config.disturbance_constant)),
-        actuator_dynamics=ActuatorDynamics(
-            config.actuator_time_constant, config.actuator_force_rate, config.actuator_angle_rate
-        ),
+        actuator_dynamics=vessel_dynamics(vessel) if config.actuator_dynamics else None,
         current=current_of(config),
     )
 

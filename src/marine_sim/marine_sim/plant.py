@@ -8,12 +8,14 @@ continuously and only wrapped for output.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
+from marine_common.actuator_model import ThrusterDynamics
 from marine_common.finite import all_finite
 from marine_common.vessel import Vessel
-from marine_sim.actuators import ActuatorDynamics, ThrusterBank
+from marine_sim.actuators import ThrusterBank
 from marine_sim.current import NoCurrent
 from marine_sim.disturbance import Disturbance, PaperDisturbance
 from marine_sim.dynamics import HullModel
@@ -41,7 +43,7 @@ class Plant:
         eta0: np.ndarray = PAPER_INITIAL_POSE,
         nu0: np.ndarray = (0.0, 0.0, 0.0),
         disturbance: Disturbance | None = None,
-        actuator_dynamics: ActuatorDynamics | None = None,
+        actuator_dynamics: ThrusterDynamics | Sequence[ThrusterDynamics] | None = None,
         current: NoCurrent | None = None,
     ) -> None:
         if not (math.isfinite(dt) and dt > 0.0):
@@ -88,9 +90,10 @@ class Plant:
         self.thrusters.reset()
         self.applied_tau = np.zeros(3)
 
-    def command(self, forces_n: np.ndarray) -> int:
-        """Thruster force command (h, 2) N for the coming steps; returns the clipped count."""
-        return self.thrusters.command(forces_n)
+    def command(self, forces_n: np.ndarray, pieces: Sequence[int] | None = None) -> int:
+        """Thruster force command (h, 2) N for the coming steps, each meant for its piece of ``pieces``
+        (None: found); returns the clipped count."""
+        return self.thrusters.command(forces_n, pieces)
 
     def step(self, tau_n: np.ndarray | None = None) -> None:
         """Advance one dt: thrusters, then RK4 of eqs. (3)-(4) under tau = B U (eq. (30)).

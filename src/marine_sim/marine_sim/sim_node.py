@@ -92,24 +92,11 @@ SPECS = [
     ),
     ParamSpec("disturbance_constant", _D["disturbance_constant"], "Constant Delta [X, Y, N] (N, N, Nm)", vector(3)),
     ParamSpec(
-        "actuator_time_constant",
-        _D["actuator_time_constant"],
-        "Thruster first-order lag (s); 0: none",
-        non_negative(),
-        True,
-    ),
-    ParamSpec(
-        "actuator_force_rate",
-        _D["actuator_force_rate"],
-        "Thruster force rate limit (N/s); 0: none",
-        non_negative(),
-        True,
-    ),
-    ParamSpec(
-        "actuator_angle_rate",
-        _D["actuator_angle_rate"],
-        "Rudder/azimuth angle rate limit (deg/s); 0: none",
-        non_negative(),
+        "actuator_dynamics",
+        _D["actuator_dynamics"],
+        "Thrusters follow their commands by the vessel file's dynamics (lag, force and turn rates); "
+        "false: at once, as in the paper",
+        boolean(),
         True,
     ),
     ParamSpec("current", _D["current"], "Ocean current: none, constant or gauss_markov", one_of(*CURRENTS), True),
@@ -257,7 +244,7 @@ class SimNode(Node):
 
     # --- commands -------------------------------------------------------------
     def _on_setpoints(self, msg: ThrusterSetpoints) -> None:
-        forces = self._parse(msg)
+        forces = self._parse(msg)  # with the pieces they are meant for
         if forces is None:
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
@@ -268,7 +255,7 @@ class SimNode(Node):
         if decision.ignored:
             self.health.event("out_of_order", "setpoints older than the command in force ignored")
             return
-        clipped = self.plant.command(forces)
+        clipped = self.plant.command(*forces)
         if clipped:
             self.health.event("clipped_commands", f"{clipped} thruster command(s) outside their region clipped")
         if self.freshness.accept(stamp_ns):
@@ -278,12 +265,13 @@ class SimNode(Node):
         if decision.advance:
             self._advance()
 
-    def _parse(self, msg: ThrusterSetpoints) -> np.ndarray | None:
-        """(h, 2) forces in vessel order, or None (rejected and counted)."""
+    def _parse(self, msg: ThrusterSetpoints) -> tuple[np.ndarray, list[int]] | None:
+        """((h, 2) forces, the piece each is meant for) in vessel order, or None (rejected and counted)."""
         if len(msg.thrusters) != len(self._names):
             self.health.reject("setpoints", f"{len(msg.thrusters)} thrusters, expected {len(self._names)}")
             return None
         forces = np.empty((len(self._names), 2))
+        pieces = [0] * len(self._names)
         seen = set()
         for sp in msg.thrusters:
             i = self._index.get(sp.name)
@@ -292,10 +280,11 @@ class SimNode(Node):
                 return None
             seen.add(i)
             forces[i] = sp.force_surge_n, sp.force_sway_n
+            pieces[i] = sp.region
         if not all_finite(forces):
             self.health.reject("setpoints", "non-finite force")
             return None
-        return forces
+        return forces, pieces
 
     # --- stepping -------------------------------------------------------------
     def _on_tick(self) -> None:

@@ -1,8 +1,9 @@
 import numpy as np
 import pytest
 
+from marine_common.actuator_model import ThrusterDynamics
 from marine_common.vessel import default_vessel_path, load_vessel
-from marine_sim.actuators import ActuatorDynamics, ThrusterBank
+from marine_sim.actuators import ThrusterBank
 
 VESSEL = load_vessel(default_vessel_path())
 
@@ -27,7 +28,7 @@ def test_commands_outside_the_region_are_clipped_and_counted():
 
 
 def test_lag_and_rate_limits():
-    dyn = ActuatorDynamics(time_constant_s=0.5, force_rate_n_per_s=4.0, angle_rate_deg_per_s=30.0)
+    dyn = ThrusterDynamics(time_constant_s=0.5, force_rate_n_per_s=4.0, angle_rate_deg_per_s=30.0)
     bank = ThrusterBank(VESSEL, dyn)
     bank.command(np.array([[0.0, 0.0], [6.0, 0.0], [0.0, 0.0]]))
     bank.advance(0.01)
@@ -46,7 +47,7 @@ def test_lag_and_rate_limits():
     assert np.all(np.diff(angles) <= 30.0 * 0.01 + 1e-9)
     assert angles[100] < 35.0 - 1.0 and angles[-1] == pytest.approx(35.0, abs=0.5)
     with pytest.raises(ValueError):
-        ActuatorDynamics(time_constant_s=-1.0)
+        ThrusterDynamics(time_constant_s=-1.0)
 
 
 def test_a_command_in_two_pieces_keeps_the_piece_in_use():

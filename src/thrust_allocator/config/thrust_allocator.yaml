@@ -17,3 +17,6 @@
     fault_detection_steps: 10     # consecutive steps that declare it
     clock_wait: 0.1               # wall s a /tau ahead of its step's /clock waits for that tick
     thruster_events: ""           # announced "T THRUSTER failed | derated FACTOR | ok; ..."
+    actuator_dynamics: false      # true: the vessel file's thruster dynamics (as the plant's)
+    rate_limits: true             # with them: plan forces within reach of the actual ones
+    dt: 0.01                      # s, one allocation step (the plant's)

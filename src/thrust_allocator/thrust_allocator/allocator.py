@@ -24,6 +24,17 @@ Each result also carries the limit-caused shortfall B U - B U_free (see
 ``qp_problem``): zero when no thrust limit binds, else from one more QP,
 the relaxed form of the chosen combination. When every solver failed, the
 whole slack counts as limit-caused (nothing better is known).
+
+With actuator dynamics (``dynamics``, from the vessel file) the allocator
+predicts each thruster's actual force from its own setpoints
+(``actual_forces``). Rate-aware (``rate_limits``, the default then), each
+step's QP chooses the force f each thruster delivers over the next step,
+inside what the model can reach from its actual force (``reachable``): the
+result's ``delivered`` is f and tau_achieved = B f, what the plant will
+apply; the setpoints (``u``) are those that give f. A piece with nothing
+within reach is left out; the bounded search keeps exact with bounds worked
+out at each step's rows (``dual_bounds.StepDualBounds``). Rate-unaware, the
+QP is the paper's and ``delivered`` is only predicted.
 """
 
 from __future__ import annotations
@@ -34,10 +45,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from marine_common.actuator_model import ThrusterDynamics
 from marine_common.thrust_regions import NearestPieces, convex_hull
 from marine_common.vessel import Vessel
-from thrust_allocator.dual_bounds import DualBounds
+from thrust_allocator.actual_forces import ActualForces
+from thrust_allocator.dual_bounds import DualBounds, StepDualBounds
 from thrust_allocator.qp_problem import AllocationWeights, Combination, QpForm, combinations, paper_weights
+from thrust_allocator.reachable import CONE, ReachableSets
 from thrust_allocator.search import HULL, bounded_enumeration, branch_and_bound, enumerate_all
 from thrust_allocator.solvers import SOLVERS, OsqpSettings, QpSolution, RobustQp, make_qp_solver
 
@@ -92,6 +106,7 @@ class AllocationResult:
     max_violation_n: float  # largest constraint residual (N) of a returned pair in its piece (pinv: distance)
     qp_solves: int = 0  # QPs solved this step
     robust_solves: int = 0  # of them, failed QPs the robust path solved
+    delivered: np.ndarray | None = None  # (h, 2) N the thrusters' actual forces over the step (None: u)
 
     @property
     def slack_norm(self) -> float:
@@ -117,7 +132,12 @@ class ThrustAllocator:
         switching_penalty: float = 0.0,
         osqp_settings: OsqpSettings | None = None,
         search: str = "bounded",
+        dynamics: list[ThrusterDynamics] | None = None,
+        dt: float = 0.01,
+        rate_limits: bool = True,
     ) -> None:
+        """``dynamics``: per thruster (None: ideal thrusters, the paper); ``dt`` (s): one allocation
+        step; ``rate_limits``: plan within what the dynamics can reach (module docstring)."""
         if solver not in SOLVERS:
             raise ValueError(f"unknown solver {solver!r} ({', '.join(SOLVERS)})")
         if search not in SEARCHES:
@@ -132,7 +152,15 @@ class ThrustAllocator:
         self.solver = solver
         self.switching_penalty = float(switching_penalty)
         self.combinations = combinations(vessel)
-        self.forms = [QpForm(self.b_matrix, c, self.weights) for c in self.combinations]
+        if not (np.isfinite(dt) and dt > 0.0):
+            raise ValueError(f"dt must be a positive finite number of seconds, got {dt}")
+        enabled = dynamics is not None and any(d.enabled for d in dynamics)
+        self.actual = ActualForces(vessel, dynamics, dt) if enabled else None
+        self.rate_limits = bool(rate_limits and enabled and solver != "pinv")
+        if self.rate_limits and search == "branch_and_bound":
+            raise ValueError("rate limits: the search must be bounded or enumerate (branch_and_bound relaxes pieces)")
+        self._reach = ReachableSets(vessel.thrusters, list(dynamics), dt) if self.rate_limits else None
+        self.forms = [QpForm(self.b_matrix, c, self.weights, extra_rows=self._extra(c)) for c in self.combinations]
         settings = osqp_settings or OsqpSettings()
         self._settings = settings
         self._relaxed: dict[int, object] = {}  # combination number -> solver of its relaxed form, made when needed
@@ -156,8 +184,13 @@ class ThrustAllocator:
             }
         )
         self._all_pieces = [c.pieces for c in self.combinations]
+        self._index_of = {pieces: k for k, pieces in enumerate(self._all_pieces)}
         # Bounded enumeration only: each combination's dual bound, kept from its last solve.
-        self._dual = DualBounds(self.forms) if search == "bounded" and solver != "pinv" else None
+        bounded = search == "bounded" and solver != "pinv"
+        self._dual = DualBounds(self.forms) if bounded and not self.rate_limits else None
+        if self.rate_limits:
+            self._index_rows()
+            self._step_dual = StepDualBounds(self.forms, self._cone_rows) if bounded else None
         # Per combination, the thrusters whose piece is one point (a failed thruster: the origin), with
         # that point: set exactly, whatever the solver's tolerance left there.
         self._points = [
@@ -170,6 +203,48 @@ class ThrustAllocator:
         self._previous: tuple[np.ndarray, tuple[int, ...]] | None = None
         self._previous_combination = 1
         self._zero = (np.zeros((h, 2)), tuple(0 for _ in range(h)))
+
+    def _extra(self, combination: Combination) -> list[np.ndarray] | None:
+        """The rate rows of each thruster's piece in ``combination`` (``reachable``), or None."""
+        if self._reach is None:
+            return None
+        rows = self._reach.normals
+        return [
+            rows[self._reach.blocks[(i, p)]][
+                len(t.regions[p].inequalities()[1]) if t.regions[p].kind == "polygon" else 2 :
+            ]
+            for i, (t, p) in enumerate(zip(self.vessel.thrusters, combination.pieces, strict=True))
+        ]
+
+    def _index_rows(self) -> None:
+        """Where each combination's rows take their bounds in the step's extended vector
+        [tau (3) | every piece's rows (M) | box rows (4h) | 0], and which rows are the turn-rate cone."""
+        reach, h = self._reach, len(self.vessel.thrusters)
+        m_rows = reach.lo.size
+        m = max(f.lower.size for f in self.forms)
+        self._ext_lo = np.concatenate([np.zeros(3), reach.lo, np.full(4 * h, -np.inf), [0.0]])
+        self._ext_hi = np.concatenate([np.zeros(3), reach.hi, np.zeros(4 * h), [0.0]])
+        pad = self._ext_lo.size - 1
+        self._row_index = np.full((len(self.forms), m), pad)
+        self._cone_rows: list[np.ndarray] = []
+        self._cone_of: list[list[tuple[int, np.ndarray]]] = []  # per combination: (thruster, its cone rows)
+        for k, c in enumerate(self.combinations):
+            idx = [0, 1, 2]
+            cones = []
+            for i, p in enumerate(c.pieces):
+                block = reach.blocks[(i, p)]
+                start = len(idx)
+                idx += [3 + g for g in range(block.start, block.stop)]
+                local = np.flatnonzero(reach.kinds[block] == CONE)
+                if local.size:
+                    cones.append((i, start + local))
+            idx += [3 + m_rows + j for j in range(4 * h)]
+            assert len(idx) == self.forms[k].lower.size
+            self._row_index[k, : len(idx)] = idx
+            self._cone_of.append(cones)
+            self._cone_rows.append(np.concatenate([r for _, r in cones]) if cones else np.zeros(0, dtype=int))
+        self._sizes = [f.lower.size for f in self.forms]
+        self._m_rows = m_rows
 
     def _node_solver(self, pieces: tuple[int, ...]):
         """The QP solver of a search node (``HULL`` for a relaxed thruster), made once, warm from then on."""
@@ -191,6 +266,8 @@ class ThrustAllocator:
         robust = self._robust.get(primary)
         if robust is None:
             robust = self._robust[primary] = RobustQp(primary.form)
+        if self.rate_limits:
+            robust.load(primary)  # this step's rows and bounds
         again = robust.solve(tau)
         again.iterations += sol.iterations
         if again.ok:
@@ -209,6 +286,8 @@ class ThrustAllocator:
     def reset(self) -> None:
         self._previous = None
         self._previous_combination = 1
+        if self.actual is not None:
+            self.actual.reset()
 
     def _onto_pieces(self, u: np.ndarray, pieces: tuple[int, ...]) -> np.ndarray:
         """Each pair (h, 2) of ``u`` onto its piece of ``pieces`` (N)."""
@@ -231,15 +310,16 @@ class ThrustAllocator:
         return achieved - self.b_matrix @ sol.z[: form.n_u]
 
     def _result(
-        self, u, pieces, tau, status, text, started, iterations, violation=None, limit_shortfall=None
+        self, u, pieces, tau, status, text, started, iterations, violation=None, limit_shortfall=None, delivered=None
     ) -> AllocationResult:
         """The result; ``limit_shortfall`` None: the whole slack counted as limit-caused.
 
         ``violation`` None: measured here on ``u``, the pairs that are returned and published.
+        ``delivered``: the forces the plant will apply (rate-aware), tau_achieved = B delivered.
         """
         if violation is None:
             violation = self.max_violation(u, pieces)
-        flat = u.reshape(-1)
+        flat = (u if delivered is None else delivered).reshape(-1)
         achieved = self.b_matrix @ flat
         slack = achieved - tau
         number = self._by_pieces[pieces]  # every thruster's piece: one of the combinations
@@ -259,6 +339,9 @@ class ThrustAllocator:
             (time.perf_counter() - started) * 1e6,  # solve_time_us
             iterations,
             violation,  # max_violation_n
+            0,  # qp_solves
+            0,  # robust_solves
+            delivered,
         )
 
     def max_violation(self, u: np.ndarray, pieces: tuple[int, ...]) -> float:
@@ -272,8 +355,17 @@ class ThrustAllocator:
         """Allocate tau = [X, Y, N] (N, N, Nm); tau must be finite (the node checks)."""
         started = time.perf_counter()
         tau = np.asarray(tau, dtype=float)
-        h = len(self.vessel.thrusters)
         self._resolved = []
+        if self.rate_limits:
+            return self._within_reach(tau, started)
+        result = self._allocate(tau, started)
+        if self.actual is not None:  # rate-unaware: the plant's response only predicted
+            result.delivered = self.actual.advance(result.u, result.pieces)
+        return result
+
+    def _allocate(self, tau: np.ndarray, started: float) -> AllocationResult:
+        """The paper's allocation of tau (3,), with no regard to actuator dynamics."""
+        h = len(self.vessel.thrusters)
         if self.solver == "pinv":
             u = (self.b_pinv @ tau).reshape(h, 2)
             pieces, clipped, distances = self._nearest(u)
@@ -337,34 +429,25 @@ class ThrustAllocator:
                 result.limit_shortfall = self._limit_shortfall(number, tau, result.tau_achieved)
             result.solve_time_us = (time.perf_counter() - started) * 1e6
         else:
-            reason = "all combinations failed (" + ", ".join(failures) + ")"
-            previous = self._previous
-            if previous is not None and self.max_violation(*previous) <= 1e-9:
-                result = self._result(
-                    previous[0].copy(),
-                    previous[1],
-                    tau,
-                    STATUS_FALLBACK_PREVIOUS,
-                    reason + "; previous setpoints reused",
-                    started,
-                    iterations,
-                )
-            else:
-                pieces, u, _ = self._nearest((self.b_pinv @ tau).reshape(h, 2))
-                result = self._result(
-                    u,
-                    pieces,
-                    tau,
-                    STATUS_FALLBACK_PROJECTED,
-                    reason + "; least-squares solution projected into the regions",
-                    started,
-                    iterations,
-                )
+            u, pieces, status, text = self._fallback_setpoints(
+                tau, "all combinations failed (" + ", ".join(failures) + ")"
+            )
+            result = self._result(u, pieces, tau, status, text, started, iterations)
         result.qp_solves = found.qp_solves
         result.robust_solves = len(self._resolved)
         self._previous = (result.u.copy(), result.pieces)
         self._previous_combination = result.combination
         return result
+
+    def _fallback_setpoints(self, tau: np.ndarray, reason: str) -> tuple[np.ndarray, tuple[int, ...], int, str]:
+        """(setpoints, pieces, status, text) when no QP answered: the previous setpoints if they still
+        lie in their pieces, else the least-squares solution projected into the regions."""
+        previous = self._previous
+        if previous is not None and self.max_violation(*previous) <= 1e-9:
+            return previous[0].copy(), previous[1], STATUS_FALLBACK_PREVIOUS, reason + "; previous setpoints reused"
+        pieces, u, _ = self._nearest((self.b_pinv @ tau).reshape(len(self.vessel.thrusters), 2))
+        text = reason + "; least-squares solution projected into the regions"
+        return u, pieces, STATUS_FALLBACK_PROJECTED, text
 
     def _words(self, failures: list[str], unproven: list[str]) -> tuple[int, str]:
         """(status, status text) of a step that has an answer, from its failed QPs and this step's
@@ -380,6 +463,7 @@ class ThrustAllocator:
         """The previous setpoints again (zero thrust if none), for a rejected input."""
         started = time.perf_counter()
         u, pieces = self._previous if self._previous is not None else self._zero
+        delivered = self.actual.advance(u, pieces) if self.actual is not None else None
         result = self._result(
             u.copy(),
             pieces,
@@ -388,6 +472,133 @@ class ThrustAllocator:
             "input rejected; previous setpoints repeated",
             started,
             0,
+            delivered=delivered if self.rate_limits else None,
         )
+        result.delivered = delivered
         result.limit_shortfall = np.zeros(3)  # the rejected tau was never allocated
         return result
+
+    def take_state(self, other: ThrustAllocator) -> None:
+        """Carry over from the allocator this one replaces (a reconfiguration, new parameters): the
+        previous setpoints where their pieces still hold them, the actual forces and the modes."""
+        if other._previous is not None and [len(t.regions) for t in other.vessel.thrusters] == list(self._piece_counts):
+            u, pieces = other._previous
+            if self.max_violation(u, pieces) <= 1e-9:
+                self._previous = (u.copy(), pieces)
+                self._previous_combination = self._by_pieces[pieces]
+        if self.actual is not None and other.actual is not None:
+            failed = [
+                len(t.regions) == 1
+                and t.regions[0].kind == "segment"
+                and t.regions[0].t_max == 0.0
+                and t.regions[0].t_min == 0.0
+                for t in self.vessel.thrusters
+            ]
+            self.actual.take_over(other.actual, failed)
+
+    def _within_reach(self, tau: np.ndarray, started: float) -> AllocationResult:
+        """Rate-aware allocation (module docstring): the forces delivered over the next step chosen
+        inside what each thruster can reach from its actual force."""
+        actual, reach = self.actual, self._reach
+        rows = reach.step(actual.actual, actual.allowed())
+        ext_lo, ext_hi, m = self._ext_lo, self._ext_hi, self._m_rows
+        ext_lo[:3] = tau
+        ext_hi[:3] = tau
+        ext_lo[3 : 3 + m] = rows.lo
+        ext_hi[3 : 3 + m] = rows.hi
+        closed = [any(rows.empty[i][p] for i, p in enumerate(pieces)) for pieces in self._all_pieces]
+        index = self._index_of
+        dual, sizes, row_index = self._step_dual, self._sizes, self._row_index
+
+        def prepare(k: int, solver) -> None:
+            idx = row_index[k, : sizes[k]]
+            solver.set_bounds(ext_lo[idx], ext_hi[idx])
+            for i, local in self._cone_of[k]:
+                cone = rows.cones[i]
+                if cone is not None:  # else its rows are unbounded: their entries do not matter
+                    values = np.zeros((2, solver.form.n))
+                    values[:, 2 * i : 2 * i + 2] = cone
+                    solver.set_rows(local, values)
+
+        def solve(pieces: tuple[int, ...]):
+            k = index[pieces]
+            solver = self._nodes[pieces]
+            prepare(k, solver)
+            sol = self._solve(solver, tau)
+            if dual is not None:
+                idx = row_index[k, : sizes[k]]
+                dual.keep(k, sol.y, ext_lo[idx], ext_hi[idx])
+            return sol
+
+        h = len(self.vessel.thrusters)
+        k_previous = self._previous_combination - 1
+        if dual is not None:
+            lower_bounds = dual.bounds(ext_lo[row_index], ext_hi[row_index])
+            found = bounded_enumeration(
+                self._all_pieces, solve, lower_bounds, k_previous, self.switching_penalty, h, closed
+            )
+        else:
+            previous = self._pieces_of[self._previous_combination]
+            found = enumerate_all(self._all_pieces, solve, previous, self.switching_penalty, h, closed)
+        failures, unproven = found.failures, found.unproven
+        if found.best is None:
+            reason = (
+                "all combinations failed (" + ", ".join(failures) + ")" if failures else "no combination within reach"
+            )
+            u, pieces, status, text = self._fallback_setpoints(tau, reason)
+            delivered = actual.advance(u, pieces)
+            result = self._result(u, pieces, tau, status, text, started, found.iterations, delivered=delivered)
+        else:
+            _, f, pieces = found.best
+            u = np.array([actual.setpoint(i, p, f[i]) for i, p in enumerate(pieces)])
+            for i, p in enumerate(pieces):
+                region = self.vessel.thrusters[i].regions[p]
+                if region.constraint_violation(u[i]) > PROJECT_TOL_N:  # the inverse lag amplifies tolerances
+                    u[i] = region.project(u[i])
+            k = index[pieces]
+            shortfall = self._reach_shortfall(k, f.reshape(-1), tau, rows)
+            delivered = actual.advance(u, pieces)
+            status, text = self._words(failures, unproven)
+            result = self._result(
+                u, pieces, tau, status, text, started, found.iterations, None, shortfall, delivered=delivered
+            )
+            if shortfall is None:
+                number = k + 1
+                result.limit_shortfall = self._reach_relaxed(number, tau, result.tau_achieved, rows)
+        result.qp_solves = found.qp_solves
+        result.robust_solves = len(self._resolved)
+        result.solve_time_us = (time.perf_counter() - started) * 1e6
+        self._previous = (result.u.copy(), result.pieces)
+        self._previous_combination = result.combination
+        return result
+
+    def _reach_shortfall(self, k: int, f: np.ndarray, tau: np.ndarray, rows) -> np.ndarray | None:
+        """Zero (3,) when no limit side of combination k binds at f (2h,) this step, else None (the
+        relaxed QP is needed). A side is a limit when its bound is tighter than without the limits."""
+        idx = self._row_index[k, 3 : self._sizes[k] - 4 * len(self.vessel.thrusters)]
+        solver = self._nodes[self._all_pieces[k]]
+        matrix = solver.rows_and_bounds()[2]
+        values = matrix[3 : 3 + idx.size, : f.size] @ f
+        lo, hi = self._ext_lo[idx], self._ext_hi[idx]
+        g = idx - 3
+        r_lo, r_hi = rows.relaxed_lo[g], rows.relaxed_hi[g]
+        tol = LIMIT_BINDING_TOL_N
+        binding = ((hi < r_hi) & (values >= hi - tol)) | ((lo > r_lo) & (values <= lo + tol))
+        return None if binding.any() else np.zeros(3)
+
+    def _reach_relaxed(self, number: int, tau: np.ndarray, achieved: np.ndarray, rows) -> np.ndarray:
+        """B f - B f_free with f_free from combination ``number``'s QP without the limits this step."""
+        relaxed = self._relaxed.get(number)
+        form = self.forms[number - 1]
+        if relaxed is None:
+            c = form.combination
+            relaxed_form = QpForm(self.b_matrix, c, self.weights, limits=False, extra_rows=self._extra(c))
+            relaxed = self._relaxed[number] = make_qp_solver(self.solver, relaxed_form, self._settings)
+        idx = self._row_index[number - 1, : self._sizes[number - 1]]
+        lo = np.concatenate([np.zeros(3), rows.relaxed_lo, np.full(4 * len(self.vessel.thrusters), -np.inf), [0.0]])
+        hi = np.concatenate([np.zeros(3), rows.relaxed_hi, np.zeros(4 * len(self.vessel.thrusters)), [0.0]])
+        relaxed.set_bounds(lo[idx], hi[idx])
+        sol = self._solve(relaxed, tau)
+        if not sol.ok:
+            return achieved - tau
+        return achieved - self.b_matrix @ sol.z[: form.n_u]

@@ -100,8 +100,7 @@ SPECS = [
         _D["fault_detection"],
         "Take out, without being told, a thruster whose delivered force (from /applied_wrench) differs "
         "from its command by more than fault_detection_threshold on fault_detection_steps steps in a row. "
-        "Assumes the plant delivers each command within its step: with actuator lag or rate limits a "
-        "lagging thruster reads as failed (leave it off then)",
+        "The command is compared with what the allocator predicts the thruster gives (actuator_dynamics)",
         boolean(),
         True,
     ),
@@ -123,6 +122,21 @@ SPECS = [
         positive(),
         True,
     ),
+    ParamSpec(
+        "actuator_dynamics",
+        _D["actuator_dynamics"],
+        "The thrusters follow their setpoints by the vessel file's dynamics (as the plant's actuator_dynamics): "
+        "their actual forces are predicted",
+        boolean(),
+    ),
+    ParamSpec(
+        "rate_limits",
+        _D["rate_limits"],
+        "With actuator_dynamics: each step, plan forces the thrusters can reach from their actual ones "
+        "(lag, force and turn rates); false: the paper's QP",
+        boolean(),
+    ),
+    ParamSpec("dt", _D["dt"], "One allocation step (s): the plant's step", positive()),
     ParamSpec(
         "thruster_events",
         _D["thruster_events"],
@@ -190,6 +204,7 @@ class AllocatorNode(Node):
         allocator = _allocator(self.capacity.vessel(), p)
         if p["thruster_events"] != self.params["thruster_events"]:
             self.capacity.replace(p["thruster_events"])
+        allocator.take_state(self.allocator)
         self.allocator = allocator
         self.get_logger().info(f"allocator rebuilt: solver {p['solver']}, Q = {p['q_diag']}, beta = {p['beta']}")
 
@@ -212,7 +227,9 @@ class AllocatorNode(Node):
 
     def _reconfigure(self, t_ns: int, why: str) -> None:
         vessel = self.capacity.vessel()
-        self.allocator = _allocator(vessel, self.params.values)
+        allocator = _allocator(vessel, self.params.values)
+        allocator.take_state(self.allocator)
+        self.allocator = allocator
         self._announce_capacity(vessel, t_ns)
         self.health.event("thruster_reconfigurations")
         self.get_logger().warning(
@@ -312,8 +329,8 @@ class AllocatorNode(Node):
             msg_sp.name, msg_sp.type, msg_sp.mode, msg_sp.region = polar.name, polar.type, polar.mode, polar.region
             msg_sp.angle_deg, msg_sp.force_n = polar.angle_deg, polar.force_n
             msg_sp.force_surge_n, msg_sp.force_sway_n = polar.force_surge_n, polar.force_sway_n
-        if self.detector is not None:
-            self._sent[now_ns] = result.u.copy()
+        if self.detector is not None:  # what the thrusters give over the step, as the allocator predicts it
+            self._sent[now_ns] = (result.u if result.delivered is None else result.delivered).copy()
         self._setpoints_pub.publish(sp)
         s = self._status
         set_stamp(s.header.stamp, now_ns)

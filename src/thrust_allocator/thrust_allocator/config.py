@@ -44,10 +44,28 @@ class AllocatorConfig:
     # before it is answered at the current sim time.
     clock_wait: float = 0.1
     thruster_events: str = ""  # announced "T THRUSTER failed|derated FACTOR|ok; ..." (capacity.py); empty: none
+    # true: the thrusters follow their setpoints by the vessel file's dynamics (the plant's
+    # actuator_dynamics); the allocator predicts their actual forces (marine_common.actuator_model)
+    actuator_dynamics: bool = False
+    # with actuator_dynamics: plan, each step, forces the thrusters can reach from their actual forces
+    # (reachable.py); false: the paper's QP, the dynamics only predicted
+    rate_limits: bool = True
+    dt: float = 0.01  # s, one allocation step (the plant's step, one /tau each)
 
 
 def build_allocator(config: AllocatorConfig, vessel: Vessel) -> ThrustAllocator:
     """The allocator of ``config`` (raises ValueError with a reason)."""
     weights = AllocationWeights(np.array(config.p_diag), np.array(config.q_diag), config.beta)
     settings = OsqpSettings(config.osqp_eps_abs, config.osqp_eps_rel, config.osqp_max_iter, config.osqp_polishing)
-    return ThrustAllocator(vessel, weights, config.solver, config.switching_penalty, settings, config.search)
+    dynamics = [t.dynamics for t in vessel.thrusters] if config.actuator_dynamics else None
+    return ThrustAllocator(
+        vessel,
+        weights,
+        config.solver,
+        config.switching_penalty,
+        settings,
+        config.search,
+        dynamics=dynamics,
+        dt=config.dt,
+        rate_limits=config.rate_limits,
+    )

@@ -101,3 +101,54 @@ class DualBounds:
         if len(self._pending) > (skip in self._pending):  # something besides ``skip`` to work out
             self._work_out([k for k in self._pending if k != skip])
         return self._a - self._y_tau @ tau
+
+
+class StepDualBounds:
+    """The same weak-duality bounds for rows whose bounds change every step (``reachable``).
+
+    A combination's multipliers y from its last solve are kept dual-feasible (a multiplier on a side
+    that was infinite, or on a row whose matrix entries change, the turn-rate cone, set to zero; the
+    ubar box multipliers scaled to sum to beta), with their inner term -1/2 w^T H^-1 w, w = g + C^T y,
+    which depends only on the fixed rows. At a step with bounds l, h (tau on the tau rows):
+
+        d(y) = inner - sum_i [max(y_i, 0) h_i + min(y_i, 0) l_i]   (-inf where y_i > 0 meets h_i = inf)
+
+    is a lower bound of that combination's optimum, at one product per combination.
+    """
+
+    def __init__(self, forms: list[QpForm], changing_rows: list[np.ndarray]) -> None:
+        """``changing_rows``: per combination, the rows whose matrix entries change (their y is dropped)."""
+        form = forms[0]
+        k, m = len(forms), max(f.lower.size for f in forms)
+        self._forms = forms
+        self._inv_h = 1.0 / np.diag(form.hessian)[: form.i_ubar]
+        self._beta = form.weights.beta
+        self._changing = changing_rows
+        self._y = np.zeros((k, m))
+        self._inner = np.full(k, -np.inf)  # -inf: no bound (never solved)
+
+    def keep(self, k: int, y: np.ndarray | None, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Combination k's multipliers y (rows,) from a solve at bounds ``lower``, ``upper`` (rows,)."""
+        form = self._forms[k]
+        if y is None or y.shape != form.lower.shape:
+            self._inner[k] = -np.inf
+            return
+        y = np.where(y > 0.0, np.where(np.isfinite(upper), y, 0.0), np.where(np.isfinite(lower), y, 0.0))
+        y[self._changing[k]] = 0.0
+        box = form.constraints[:, form.i_ubar] != 0.0
+        total = float(y[box].sum())
+        if self._beta > 0.0 and total <= 0.0:
+            self._inner[k] = -np.inf  # no scaling gives a zero ubar coefficient: no bound
+            return
+        y[box] *= self._beta / total if self._beta > 0.0 else 0.0
+        w = (form.gradient + form.constraints.T @ y)[: form.i_ubar]
+        self._inner[k] = -0.5 * float((w * w) @ self._inv_h)
+        self._y[k] = 0.0
+        self._y[k, : y.size] = y
+
+    def bounds(self, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+        """(K,) lower bounds at this step's bounds ``lower``, ``upper`` (K, m), padded rows 0."""
+        y = self._y
+        with np.errstate(invalid="ignore"):
+            terms = np.where(y > 0.0, y * upper, np.where(y < 0.0, y * lower, 0.0))
+        return self._inner - terms.sum(axis=1)

@@ -114,9 +114,16 @@ class QpForm:
     """Standard-form matrices of eq. (38) for one combination."""
 
     def __init__(
-        self, b_matrix: np.ndarray, combination: Combination, weights: AllocationWeights, limits: bool = True
+        self,
+        b_matrix: np.ndarray,
+        combination: Combination,
+        weights: AllocationWeights,
+        limits: bool = True,
+        extra_rows: list[np.ndarray] | None = None,
     ) -> None:
-        """``limits`` False: the relaxed form, every limit row unbounded (see the module docstring)."""
+        """``limits`` False: the relaxed form, every limit row unbounded (see the module docstring).
+        ``extra_rows``: per thruster, normals (k, 2) of rows put after its region rows, unbounded here
+        (the rate rows of ``reachable``, bounded step by step)."""
         self.combination = combination
         self.weights = weights
         nu_ = b_matrix.shape[1]
@@ -149,6 +156,14 @@ class QpForm:
             lower.append(lo)
             upper.append(hi)
             self.equality += [bool(a == b) for a, b in zip(lo, hi, strict=True)]
+            extra = extra_rows[i] if extra_rows is not None else np.zeros((0, 2))
+            if extra.shape[0]:
+                block = np.zeros((extra.shape[0], self.n))
+                block[:, 2 * i : 2 * i + 2] = extra
+                rows.append(block)
+                lower.append(np.full(extra.shape[0], -np.inf))
+                upper.append(np.full(extra.shape[0], np.inf))
+                self.equality += [False] * extra.shape[0]
         box = np.zeros((2 * nu_, self.n))
         box[:nu_, :nu_] = np.eye(nu_)
         box[nu_:, :nu_] = -np.eye(nu_)

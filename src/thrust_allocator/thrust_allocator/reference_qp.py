@@ -61,3 +61,25 @@ def solve_reference(vessel, tau, p_diag, q_diag, beta, limits=True, pieces=None,
         if best is None or cost < best[0]:
             best = (cost, pieces, u)
     return best
+
+
+def solve_standard_form(hessian, gradient, constraints, lower, upper, tol=1e-10) -> float:
+    """min 0.5 z'Hz + g'z s.t. lower <= C z <= upper (rows with l = u equalities, infinite sides
+    dropped) by Clarabel; returns the optimal value (for a QP of another module, checked here)."""
+    equal = lower == upper
+    rows = [constraints[equal]]
+    rhs = [upper[equal]]
+    up = ~equal & np.isfinite(upper) & (upper < 1e29)
+    lo = ~equal & np.isfinite(lower) & (lower > -1e29)
+    rows += [constraints[up], -constraints[lo]]
+    rhs += [upper[up], -lower[lo]]
+    a_all, b_all = np.vstack(rows), np.concatenate(rhs)
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = tol
+    cones = [clarabel.ZeroConeT(int(equal.sum())), clarabel.NonnegativeConeT(a_all.shape[0] - int(equal.sum()))]
+    sol = clarabel.DefaultSolver(
+        sparse.triu(sparse.csc_matrix(hessian)).tocsc(), np.asarray(gradient, float), sparse.csc_matrix(a_all), b_all, cones, settings
+    ).solve()
+    assert str(sol.status) == "Solved", sol.status
+    return float(sol.obj_val)

@@ -76,12 +76,19 @@ def _switching(pieces: tuple[int, ...], previous: tuple[int, ...], penalty: floa
 
 
 def enumerate_all(
-    combinations: list[tuple[int, ...]], solve: Solve, previous: tuple[int, ...], penalty: float, h: int
+    combinations: list[tuple[int, ...]],
+    solve: Solve,
+    previous: tuple[int, ...],
+    penalty: float,
+    h: int,
+    closed: list[bool] | None = None,
 ) -> SearchResult:
-    """One QP per combination, in the given order (ties keep the first)."""
+    """One QP per combination, in the given order (ties keep the first); ``closed``: combinations
+    left out (a piece with nothing within reach)."""
     out = SearchResult()
-    for pieces in combinations:
-        out.offer(pieces, solve(pieces), _switching(pieces, previous, penalty), h)
+    for k, pieces in enumerate(combinations):
+        if closed is None or not closed[k]:
+            out.offer(pieces, solve(pieces), _switching(pieces, previous, penalty), h)
     return out
 
 
@@ -92,21 +99,26 @@ def bounded_enumeration(
     k_previous: int,
     penalty: float,
     h: int,
+    closed: list[bool] | None = None,
 ) -> SearchResult:
     """The cheapest combination, solving only those whose lower bound (``dual_bounds``: -inf when
     none is known) could beat the best found: the previous step's combination (index ``k_previous``)
     first, then the others by increasing bound. Exact: a combination is skipped only when its
-    optimum cannot be below the incumbent's (a tie keeps the incumbent)."""
+    optimum cannot be below the incumbent's (a tie keeps the incumbent). ``closed``: combinations
+    left out (a piece with nothing within reach), the previous one too."""
     out = SearchResult()
-    out.offer(combinations[k_previous], solve(combinations[k_previous]), 0.0, h)
-    # Each other combination pays the penalty: its bound plus it (adding one number keeps the order).
     others = lower_bounds.tolist()  # a few values: Python's min is cheaper than numpy's
+    if closed is not None:
+        others = [np.inf if shut else b for b, shut in zip(others, closed, strict=True)]
+    if closed is None or not closed[k_previous]:
+        out.offer(combinations[k_previous], solve(combinations[k_previous]), 0.0, h)
+    # Each other combination pays the penalty: its bound plus it (adding one number keeps the order).
     others[k_previous] = np.inf
     if out.best is not None and min(others) + penalty >= out.best[0]:
         return out  # the usual case in closed loop: no other combination can beat the previous one
     for k in sorted(range(len(others)), key=others.__getitem__):  # stable, as argsort kind="stable"
-        if k == k_previous:
-            continue  # solved first (also when it failed)
+        if k == k_previous or (closed is not None and closed[k]):
+            continue  # solved first (also when it failed), or left out
         if out.best is not None and others[k] + penalty >= out.best[0]:
             break  # the rest have bounds at least as high
         out.offer(combinations[k], solve(combinations[k]), penalty, h, others[k] + penalty)

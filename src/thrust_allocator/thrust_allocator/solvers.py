@@ -72,10 +72,15 @@ class OsqpQp:
         lower, upper = self._lower, self._upper
         self._zero_x, self._zero_y = np.zeros(form.n), np.zeros(lower.size)
         self._rho0 = 0.1  # OSQP's default initial rho
+        constraints = sparse.csc_matrix(form.constraints)
+        self._dense = form.constraints.copy()  # for row updates: the CSC data in its own order
+        coo = constraints.tocoo()
+        order = np.lexsort((coo.row, coo.col))  # CSC: by column, then row
+        self._data_rows, self._data_cols = coo.row[order], coo.col[order]
         self._solver.setup(
             sparse.triu(sparse.csc_matrix(form.hessian), format="csc"),
             form.gradient,
-            sparse.csc_matrix(form.constraints),
+            constraints,
             lower,
             upper,
             verbose=False,
@@ -85,6 +90,19 @@ class OsqpQp:
             polishing=settings.polishing,
             warm_starting=settings.warm_starting,
         )
+
+    def set_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Every row's bounds (m,) for the next solves (the tau rows are set by each solve)."""
+        self._lower[:], self._upper[:] = lower, upper
+
+    def rows_and_bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(lower, upper, constraint matrix) as the next solve takes them (the tau rows aside)."""
+        return self._lower, self._upper, self._dense
+
+    def set_rows(self, rows: np.ndarray, values: np.ndarray) -> None:
+        """Rows ``rows`` of the constraint matrix on U take ``values`` (k, n); the sparsity stays."""
+        self._dense[rows] = values
+        self._solver.update(Ax=self._dense[self._data_rows, self._data_cols])
 
     def solve(self, tau: np.ndarray) -> QpSolution:
         self._tau_rows[:] = tau  # l = h = tau on the tau rows
@@ -127,10 +145,24 @@ class DaqpQp:
         self._matrices = (
             np.ascontiguousarray(form.hessian),
             np.ascontiguousarray(form.gradient),
-            np.ascontiguousarray(form.constraints),
+            np.array(form.constraints, order="C"),  # its own copy: rows may be set (set_rows)
         )
         self._sense = np.where(form.equality, 5, 0).astype(np.int32)
         self._model.setup(*self._matrices, self._upper, self._lower, self._sense)
+
+    def set_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
+        """Every row's bounds (m,) for the next solves (infinite ones as DAQP's 1e30)."""
+        np.clip(lower, -_DAQP_INF, _DAQP_INF, out=self._lower)
+        np.clip(upper, -_DAQP_INF, _DAQP_INF, out=self._upper)
+
+    def rows_and_bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(lower, upper, constraint matrix) as the next solve takes them (the tau rows aside)."""
+        return self._lower, self._upper, self._matrices[2]
+
+    def set_rows(self, rows: np.ndarray, values: np.ndarray) -> None:
+        """Rows ``rows`` of the constraint matrix take ``values`` (k, n)."""
+        self._matrices[2][rows] = values
+        self._model.update(A=self._matrices[2])
 
     def solve(self, tau: np.ndarray) -> QpSolution:
         self._tau_rows[:] = tau  # l = h = tau on the tau rows
@@ -160,6 +192,12 @@ class RobustQp(DaqpQp):
         import daqp
 
         self._solve_cold = daqp.solve
+
+    def load(self, primary) -> None:
+        """Take the bounds and constraint rows a step gave ``primary`` (rate-aware allocation)."""
+        lower, upper, matrix = primary.rows_and_bounds()
+        self.set_bounds(lower, upper)
+        self._matrices[2][:] = matrix
 
     def solve(self, tau: np.ndarray) -> QpSolution:
         self._tau_rows[:] = tau

@@ -21,6 +21,20 @@ rigid_body:
     d32: [-0.1052, -5.0437, -0.13]
     d33: [1.9, -0.08, 0.75]
 
+# Thruster dynamics (marine_common/actuator_model.py), used when a run asks for them (scenario
+# `actuators: vessel`; the paper has none). Full-scale practice Froude-scaled to this 1:70 model
+# (times / sqrt(70) = / 8.37, angular rates x 8.37):
+#  - rudder turn rate: SOLAS Ch. II-1 Reg. 29 asks a main steering gear to put the rudder from
+#    35 deg on one side to 30 deg on the other within 28 s (2.3 deg/s); 5 deg/s full scale is taken
+#    as the fastest usual gear: 41.8 deg/s here;
+#  - shaft response (ASSUMPTION, no published figure for this model): a time constant of 2 s and
+#    10 s from zero to full thrust at full scale: 0.24 s and 1.2 s here, the force rate being the
+#    thruster's largest thrust over 1.2 s (8 N / 1.2 s for a main propeller, 6.76 N / 1.2 s for the
+#    tunnel thruster);
+#  - no min_mode_time_s (the least time between two shaft reversals): on the paper's ellipse with
+#    these dynamics, 1 s of it left 23 reversals after t = 20 s and 5.4 mm RMS (100-200 s); the
+#    allocator's switching penalty (1, in config/scenarios/paper_ellipse_actuators.yaml) left none
+#    and 0.43 mm, with or without it, and 7.0 mm instead of 92 mm over 30-60 s without it.
 # Thrusters: paper Table 2 (positions) and section 4.2 (regions).
 # Angles use the paper's convention: force direction measured from the stern
 # (0 deg), counter-clockwise seen from above: 90 starboard, 180 ahead, 270 port.
@@ -33,6 +47,7 @@ thrusters:
     regions:
       # Fixed at 90 deg, sway force in [-6.62, 6.76] N (paper section 4.2).
       - {mode: fixed, shape: segment, angle_deg: 90.0, t_min: -6.62, t_max: 6.76}
+    dynamics: {time_constant_s: 0.24, force_rate_n_per_s: 5.63}
 # Numbering (Nos. 1-3 as in the paper's Table 2, Table 3 and Figs. 10-13): the
 # paper's Table 2 puts No. 2 at L_y = +0.075 m and No. 3 at L_y = -0.075 m, but
 # its L_y is positive to port, not starboard as in our FRD frame:
@@ -58,7 +73,10 @@ thrusters:
       # ASSUMPTION: reverse mode, the rudder gives no force astern: a segment
       # along the stern direction (0 deg), up to 5.5 N.
       - {mode: reverse, shape: segment, angle_deg: 0.0, t_min: 0.0, t_max: 5.5}
+    dynamics: &main_propeller
+      {time_constant_s: 0.24, force_rate_n_per_s: 6.67, angle_rate_deg_per_s: 41.8}
   - name: main_starboard    # No. 3, propeller with rudder, starboard (paper L_y = -0.075)
     type: propeller_rudder
     position: [-0.54, 0.075]
     regions: *propeller_with_rudder
+    dynamics: *main_propeller

@@ -1,0 +1,94 @@
+"""The thrusters' actual forces as the allocator predicts them, and the modes they have been in.
+
+The allocator sends setpoints; with actuator dynamics the plant's thrusters
+follow them by ``marine_common.actuator_model``. The same model, run here on
+the setpoints the allocator sent, predicts each thruster's actual force
+step by step (the plant's, exactly, while the thrusters are whole and the
+commands arrive). A mode change (a shaft reversal, paper section 4.2's
+reading of Fig. 13) counts when a thruster's thrust is >= ``MODE_THRUST_N``
+in one piece and later in another; a thruster whose ``min_mode_time_s`` has
+not passed since its last change keeps its piece (``allowed``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from marine_common.actuator_model import MODE_THRUST_N, ThrusterDynamics, respond
+
+
+class ActualForces:
+    """Predicted actual forces (h, 2) N of a vessel's thrusters, stepped with the setpoints sent."""
+
+    def __init__(self, vessel, dynamics: Sequence[ThrusterDynamics], dt: float) -> None:
+        self.thrusters = vessel.thrusters
+        self.dynamics = tuple(dynamics)
+        self.dt = float(dt)
+        self.alpha = [d.lag_fraction(dt) for d in self.dynamics]
+        self.actual = np.zeros((len(self.thrusters), 2))
+        self.step = 0
+        self.mode = [None] * len(self.thrusters)  # per thruster: the piece it last had thrust in, or None
+        self.changed_at = [-math.inf] * len(self.thrusters)  # per thruster: the step of its last mode change
+        self.mode_changes = [0] * len(self.thrusters)
+
+    def take_over(self, other: ActualForces, failed: Sequence[bool]) -> None:
+        """Carry the actual forces and mode history of ``other`` across a reconfiguration; a failed
+        thruster gives nothing (its only piece is the origin) and starts its history anew."""
+        self.actual[:] = other.actual
+        self.step = other.step
+        for i, gone in enumerate(failed):
+            if gone or len(self.thrusters[i].regions) != len(other.thrusters[i].regions):
+                self.actual[i] = 0.0
+                continue
+            self.mode[i], self.changed_at[i] = other.mode[i], other.changed_at[i]
+            self.mode_changes[i] = other.mode_changes[i]
+
+    def reset(self) -> None:
+        self.actual[:] = 0.0
+        self.mode = [None] * len(self.thrusters)
+        self.changed_at = [-math.inf] * len(self.thrusters)
+
+    def allowed(self) -> list[set[int]] | None:
+        """Per thruster the pieces it may use this step (None: all, when no mode time holds any)."""
+        out, held = [], False
+        for i, (thruster, dyn) in enumerate(zip(self.thrusters, self.dynamics, strict=True)):
+            pieces = set(range(len(thruster.regions)))
+            if (
+                dyn.min_mode_time_s > 0.0
+                and self.mode[i] is not None
+                and (self.step - self.changed_at[i]) * self.dt < dyn.min_mode_time_s
+            ):
+                pieces = {self.mode[i]}
+                held = True
+            out.append(pieces)
+        return out if held else None
+
+    def setpoint(self, i: int, piece: int, delivered: np.ndarray) -> np.ndarray:
+        """The setpoint (2,) N in ``piece`` under which thruster i delivers ``delivered`` (2,) N over
+        the next step (the lag inverted: s = a + (f - a) / alpha; along a segment's axis only)."""
+        region = self.thrusters[i].regions[piece]
+        a, alpha = self.actual[i], self.alpha[i]
+        if region.kind == "segment":
+            d = region.direction
+            along = (float(d @ delivered) - (1.0 - alpha) * float(d @ a)) / alpha
+            return along * d
+        return a + (delivered - a) / alpha
+
+    def advance(self, setpoints: np.ndarray, pieces: Sequence[int]) -> np.ndarray:
+        """The actual forces (h, 2) N one step after the setpoints (h, 2) N in ``pieces`` are sent
+        (the model, as the plant runs it); they become the actual forces, and mode changes count."""
+        for i, thruster in enumerate(self.thrusters):
+            regions = thruster.regions
+            self.actual[i] = respond(
+                self.actual[i], setpoints[i], regions[pieces[i]], regions, self.dynamics[i], thruster.turnable, self.dt
+            )
+            if math.hypot(*self.actual[i]) >= MODE_THRUST_N:
+                if self.mode[i] is not None and self.mode[i] != pieces[i]:
+                    self.changed_at[i] = self.step
+                    self.mode_changes[i] += 1
+                self.mode[i] = pieces[i]
+        self.step += 1
+        return self.actual.copy()
