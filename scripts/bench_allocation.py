@@ -16,6 +16,13 @@ bounds), ``*_enumerate`` with one QP per combination (the paper),
 ``slsqp``. The ``vessels`` section repeats the QP methods on the
 six-thruster vessel (16 combinations).
 
+The ``rate_limited`` sequence is the smooth one allocated with Cybership
+II's thruster dynamics (the vessel file's: lag, force and turn rates):
+``*_rate_limited`` plans within what the thrusters can reach each step
+(rate-aware, its own QPs: no Clarabel gap of eq. (38)), beside ``daqp``
+without rates on the same tau, taking turns; the ratio to ``daqp`` is
+printed.
+
 ``--resolve`` measures instead which path a failed QP should be taken
 again by: every OSQP failure (iteration limit, inaccurate, polish failed) on
 attainable tau with Q = 1e6 I, where ADMM is ill-conditioned, is solved by
@@ -131,6 +138,7 @@ METHODS = {  # name: (solver, search); the bare solver names use the allocator's
     "daqp_branch_and_bound": ("daqp", "branch_and_bound"),
     "pinv": ("pinv", DEFAULT_SEARCH),
 }
+RATE_METHODS = {"daqp_rate_limited": ("daqp", DEFAULT_SEARCH), "osqp_rate_limited": ("osqp", DEFAULT_SEARCH)}
 
 
 # Each method steps through its sequence in this many slices, the methods taking turns slice by
@@ -143,11 +151,14 @@ class Measurement:
 
     def __init__(self, vessel, weights, method: str, taus: np.ndarray, refs: list[float]) -> None:
         self.vessel, self.weights, self.method, self.taus, self.refs = vessel, weights, method, taus, refs
-        self.alloc = (
-            SlsqpAllocator(vessel)
-            if method == "slsqp"
-            else ThrustAllocator(vessel, weights, *METHODS[method][:1], search=METHODS[method][1])
-        )
+        if method == "slsqp":
+            self.alloc = SlsqpAllocator(vessel)
+        elif method in RATE_METHODS:
+            solver, search = RATE_METHODS[method]
+            dynamics = [t.dynamics for t in vessel.thrusters]
+            self.alloc = ThrustAllocator(vessel, weights, solver, search=search, dynamics=dynamics)
+        else:
+            self.alloc = ThrustAllocator(vessel, weights, *METHODS[method][:1], search=METHODS[method][1])
         self.done = 0
         self.times: list[float] = []
         self.gaps: list[float] = []
@@ -168,7 +179,7 @@ class Measurement:
                 u, pieces, claimed, solves = out.u, out.pieces, out.cost, out.qp_solves
             self.qps.append(solves)
             self.worst = max(self.worst, violation(self.vessel, u, pieces))
-            if self.method != "pinv":
+            if self.method != "pinv" and self.method not in RATE_METHODS:
                 # The gap is of the setpoints themselves: their eq. (38) cost worked out here, not the
                 # cost the method reports (which is checked against it separately).
                 cost = eq38_cost(self.vessel, self.weights, u, tau)
@@ -205,7 +216,7 @@ def print_rows(title: str, rows: dict) -> None:
         f"{'max viol. N':>12} {'x SLSQP':>8}"
     )
     for method, row in rows.items():
-        gap = "n/a (no QP)" if row["max_rel_cost_gap"] is None else f"{row['max_rel_cost_gap']:.1e}"
+        gap = "n/a" if row["max_rel_cost_gap"] is None else f"{row['max_rel_cost_gap']:.1e}"
         speed = row.get("speedup_vs_slsqp")
         print(
             f"{method:22} {row['median_us']:10.1f} {row['p99_us']:10.1f} {row['qps_per_step']:5.2f} {gap:>13} "
@@ -298,6 +309,14 @@ def main() -> int:
             row["speedup_vs_slsqp"] = rows["slsqp"]["median_us"] / row["median_us"]
         report["sequences"][name] = rows
         print_rows(f"{name} tau sequence ({args.steps} steps; SLSQP {args.slsqp_steps}), Cybership II", rows)
+    taus = sequences(args.steps)["smooth"]
+    refs = [solve_reference(vessel, tau, weights.p_diag, weights.q_diag, weights.beta)[0] for tau in taus]
+    rows = measure_all(vessel, weights, {m: args.steps for m in ("daqp", *RATE_METHODS)}, taus, refs)
+    for row in rows.values():
+        row["ratio_to_daqp"] = row["median_us"] / rows["daqp"]["median_us"]
+    report["sequences"]["rate_limited"] = rows
+    print_rows(f"rate_limited: the smooth sequence with thruster dynamics ({args.steps} steps), Cybership II", rows)
+    print("ratio to daqp without rates: " + ", ".join(f"{m} {r['ratio_to_daqp']:.2f}x" for m, r in rows.items()))
     six = load_vessel(vessel_path("six_thrusters"))
     six_weights = paper_weights(len(six.thrusters))
     report["vessels"] = {"six_thrusters": {"combinations": len(combinations(six)), "sequences": {}}}

@@ -61,6 +61,7 @@ TESTS = (
     "src/thrust_allocator/test/test_limit_shortfall.py",
     "src/thrust_allocator/test/test_search.py",
     "src/thrust_allocator/test/test_honest_answers.py",
+    "src/thrust_allocator/test/test_rate_aware.py",
     "src/thrust_allocator/test/solver_stubs.py",  # the stub solvers those tests import
     "src/thrust_allocator/test/test_dual_bounds.py",
     "src/thrust_allocator/test/test_capacity.py",

@@ -214,3 +214,30 @@ def test_visualization_markers_decode_from_the_bag_and_sit_on_the_vessel(lockste
         bow = hull.points[0]
         assert bow.x == pytest.approx(x + 0.5 * HULL_LENGTH_M * math.cos(psi), abs=1e-9)
         assert bow.y == pytest.approx(y + 0.5 * HULL_LENGTH_M * math.sin(psi), abs=1e-9)
+
+
+def test_with_thruster_dynamics_the_plant_applies_what_the_allocator_planned(tmp_path):
+    # paper_ellipse_actuators.yaml for 5 s: the plant's /applied_wrench of each step, read back with
+    # rosbags, equals the tau_achieved the allocator's status planned for that step.
+    actuators = ROOT / "config" / "scenarios" / "paper_ellipse_actuators.yaml"
+    result = run_scenario(RunOptions(actuators, out_dir=tmp_path / "run", duration=5.0, quiet=True, plots=False))
+    assert result.exit_code == 0, result.reason
+    messages = read_with_rosbags(result.out_dir / "bag")
+    planned = {stamp_s(m): m.tau_achieved for _, m in messages["/allocation_status"]}
+    gaps = []
+    for _, m in messages["/applied_wrench"]:
+        p = planned.get(stamp_s(m))
+        if p is not None:
+            gaps.append(
+                max(
+                    abs(m.wrench.force.x - p.force.x),
+                    abs(m.wrench.force.y - p.force.y),
+                    abs(m.wrench.torque.z - p.torque.z),
+                )
+            )
+    assert len(gaps) > 450 and max(gaps[1:]) <= 1e-6
+    # The thrusters lag: the first step's force is at most the force rate's 0.067 N per thruster.
+    first = messages["/applied_wrench"][0][1].wrench
+    assert abs(first.force.x) <= 2 * 6.67 * 0.01 + 1e-9
+    assert result.metrics["applied_minus_planned"]["max"] <= 1e-6
+    assert result.metrics["allocation_statuses"] == {"optimal": len(messages["/allocation_status"])}

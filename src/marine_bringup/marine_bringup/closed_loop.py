@@ -62,7 +62,7 @@ def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver:
         for i, (thruster, piece, u) in enumerate(zip(vessel.thrusters, result.pieces, result.u, strict=True)):
             polar = polar_setpoint(thruster, piece, u)
             forces[i] = polar.force_surge_n, polar.force_sway_n
-        plant.command(forces)
+        plant.command(forces, result.pieces)  # each meant for its piece, as ThrusterSetpoint.region says
         plant.step()
     wall = time.perf_counter() - started
     return LoopResult(steps, wall, steps * plant.dt, errors, heading, zeta, shortfalls, combination, taus)

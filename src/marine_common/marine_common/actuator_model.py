@@ -113,7 +113,10 @@ def respond(
     new = np.array([z0, z1])
     if turnable and piece.kind == "polygon" and dynamics.angle_rate_deg_per_s > 0.0:
         new = limit_turn(np.array([a0, a1]), new, dynamics.max_turn_rad(dt))
-    return nearest_piece(regions, new)[1]  # a point inside its piece is its own nearest point
+    own = piece.project(new)
+    if math.hypot(float(own[0]) - float(new[0]), float(own[1]) - float(new[1])) == 0.0:
+        return own  # in its piece (the usual case): its own nearest point
+    return nearest_piece(regions, new)[1]
 
 
 def limit_turn(current: np.ndarray, new: np.ndarray, max_turn_rad: float) -> np.ndarray:

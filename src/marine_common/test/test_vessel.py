@@ -47,3 +47,35 @@ def test_missing_file(tmp_path):
     (tmp_path / "bad.yaml").write_text("thrusters: [")
     with pytest.raises(VesselError, match="not valid YAML"):
         load_vessel(tmp_path / "bad.yaml")
+
+
+def test_thruster_dynamics_from_the_vessel_file():
+    vessel = load_vessel(default_vessel_path())
+    tunnel, port, starboard = (t.dynamics for t in vessel.thrusters)
+    # Froude-scaled at 1:70 (the file's comment): 2 s and 10 s to full thrust, 5 deg/s of rudder.
+    assert tunnel.time_constant_s == port.time_constant_s == pytest.approx(2.0 / 70**0.5, abs=0.005)
+    assert port.force_rate_n_per_s == pytest.approx(8.0 / (10.0 / 70**0.5), rel=0.01)
+    assert tunnel.force_rate_n_per_s == pytest.approx(6.76 / (10.0 / 70**0.5), rel=0.01)
+    assert port.angle_rate_deg_per_s == pytest.approx(5.0 * 70**0.5, rel=0.01) and tunnel.angle_rate_deg_per_s == 0.0
+    assert port == starboard and not port.min_mode_time_s
+    assert [t.turnable for t in vessel.thrusters] == [False, True, True]
+    data = yaml.safe_load(default_vessel_path().read_text())
+    del data["thrusters"][0]["dynamics"]
+    assert not parse_vessel(data).thrusters[0].dynamics.enabled  # none given: none
+
+
+@pytest.mark.parametrize(
+    "dynamics, message",
+    [
+        ({"time_constant_s": -0.1}, r"thrusters\[0\] \(tunnel\)\.dynamics: actuator dynamics: time_constant_s must"),
+        ({"force_rate": 1.0}, r"unknown key\(s\) \['force_rate'\]"),
+        ({"angle_rate_deg_per_s": True}, "angle_rate_deg_per_s must be finite and >= 0, got True"),
+        ({"min_mode_time_s": float("nan")}, "min_mode_time_s must be finite"),
+        ([0.2, 1.0], "expected a mapping"),
+    ],
+)
+def test_bad_thruster_dynamics_are_refused(dynamics, message):
+    data = yaml.safe_load(default_vessel_path().read_text())
+    data["thrusters"][0]["dynamics"] = dynamics
+    with pytest.raises(VesselError, match=message):
+        parse_vessel(data)

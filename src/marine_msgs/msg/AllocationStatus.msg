@@ -17,7 +17,9 @@ uint8 STATUS_SUBOPTIMAL=5          # the best combination solved; others failed 
                                    # and their bounds do not rule them out (named in status_text)
 
 std_msgs/Header header
-geometry_msgs/Wrench tau_achieved  # B U: what the setpoints produce (paper eq. 30)
+geometry_msgs/Wrench tau_achieved  # B U: what the setpoints produce (paper eq. 30); with actuator
+                                   # dynamics, rate-aware: B f, what the thrusters deliver over the
+                                   # step (what the plant applies), the setpoints being those that give f
 geometry_msgs/Wrench slack         # S = B U - tau (paper eq. 38)
 float64 slack_norm                 # Euclidean norm of S (mixed units: N and Nm)
 geometry_msgs/Wrench limit_shortfall  # B U - B U_free: the part of S the thrust limits cause, zero when

@@ -244,8 +244,8 @@ class SimNode(Node):
 
     # --- commands -------------------------------------------------------------
     def _on_setpoints(self, msg: ThrusterSetpoints) -> None:
-        forces = self._parse(msg)  # with the pieces they are meant for
-        if forces is None:
+        parsed = self._parse(msg)  # the forces and the pieces they are meant for
+        if parsed is None:
             return
         stamp_ns = stamp_to_ns(msg.header.stamp)
         decision = self.gate.on_command(stamp_ns, self.plant.t_ns, self.freshness.command_ns)
@@ -255,7 +255,7 @@ class SimNode(Node):
         if decision.ignored:
             self.health.event("out_of_order", "setpoints older than the command in force ignored")
             return
-        clipped = self.plant.command(*forces)
+        clipped = self.plant.command(*parsed)
         if clipped:
             self.health.event("clipped_commands", f"{clipped} thruster command(s) outside their region clipped")
         if self.freshness.accept(stamp_ns):

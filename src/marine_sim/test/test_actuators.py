@@ -64,3 +64,13 @@ def test_a_command_in_two_pieces_keeps_the_piece_in_use():
     bank.command(np.zeros((3, 2)))
     assert bank.pieces == [0, 0, 1]
     np.testing.assert_array_equal(bank.actual, np.zeros((3, 2)))
+
+
+def test_a_command_keeps_the_piece_it_is_meant_for():
+    # The allocator names each command's piece (ThrusterSetpoint.region): at zero thrust, in two
+    # pieces, the named one is kept; a piece the command does not lie in is not taken on trust.
+    bank = ThrusterBank(VESSEL)
+    bank.command(np.zeros((3, 2)), [0, 1, 0])
+    assert bank.pieces == [0, 1, 0]
+    bank.command(np.array([[0.0, 0.0], [2.0, 0.0], [0.0, 0.0]]), [0, 1, 1])
+    assert bank.pieces == [0, 0, 1] and bank.clipped_commands == 0

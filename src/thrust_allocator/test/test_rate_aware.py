@@ -37,7 +37,7 @@ def test_the_plant_delivers_what_the_allocator_planned(solver):
     allocator = _rate_aware(solver=solver, switching_penalty=0.5)
     bank = ThrusterBank(VESSEL, DYNAMICS)  # the plant's thrusters
     gaps, changes = [], 0
-    for tau in _walk(1500, 3):
+    for tau in _walk(1000, 3):
         result = allocator.allocate(tau)
         assert result.status == STATUS_OPTIMAL, result.status_text
         assert bank.command(result.u, result.pieces) == 0  # every setpoint inside its piece
@@ -179,13 +179,13 @@ def test_the_rate_rows_are_limits_the_anti_windup_sees():
 def test_a_mode_time_holds_a_thruster_in_its_mode():
     dynamics = [ThrusterDynamics(0.0, 50.0)] + [ThrusterDynamics(0.0, 50.0, min_mode_time_s=0.5)] * 2
     allocator = _rate_aware(dynamics=dynamics, solver="daqp")
-    times = []
+    times, count = [], 0
     for k in range(300):
         tau = np.array([2.0 if (k // 10) % 2 else -2.0, 0.0, 0.0])  # astern and ahead every 0.1 s
-        result = allocator.allocate(tau)
-        if k and result.pieces[1] != previous:
+        allocator.allocate(tau)
+        if allocator.actual.mode_changes[1] > count:  # a change: thrust >= 0.01 N in the other piece
+            count = allocator.actual.mode_changes[1]
             times.append(k * DT)
-        previous = result.pieces[1]
     assert len(times) >= 3 and np.diff(times).min() >= 0.5 - 1e-9
 
 

@@ -157,3 +157,14 @@ def test_branch_and_bound_on_a_thruster_of_three_pieces():
     for tau in _taus(60, 13, [10.0, 8.0, 3.0]):
         a, b = enumerate_.allocate(tau), bnb.allocate(tau)
         assert b.cost == pytest.approx(a.cost, rel=1e-9, abs=1e-12) and b.max_violation_n <= 1e-9
+
+
+def test_a_large_switching_penalty_prunes_every_other_combination():
+    # With a penalty of 100 no other combination can beat the previous one on a smooth sequence: the
+    # bounds (each plus the penalty) rule them out, and the bounded search solves one QP per step.
+    search = ThrustAllocator(CYBERSHIP, solver="daqp", switching_penalty=100.0, search="bounded")
+    search.allocate(np.array([1.0, 0.0, 0.0]))
+    for tau in _walk(300, 9)[:300] * 0.05 + [1.0, 0.0, 0.0]:
+        result = search.allocate(tau)
+        # every combination's bound is known after the first steps: then exactly one QP
+        assert result.qp_solves == 1 or not np.isfinite(search._dual.bounds(tau)).all()

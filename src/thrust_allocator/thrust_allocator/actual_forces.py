@@ -70,12 +70,13 @@ class ActualForces:
         """The setpoint (2,) N in ``piece`` under which thruster i delivers ``delivered`` (2,) N over
         the next step (the lag inverted: s = a + (f - a) / alpha; along a segment's axis only)."""
         region = self.thrusters[i].regions[piece]
-        a, alpha = self.actual[i], self.alpha[i]
+        a0, a1 = float(self.actual[i, 0]), float(self.actual[i, 1])
+        f0, f1, alpha = float(delivered[0]), float(delivered[1]), self.alpha[i]
         if region.kind == "segment":
-            d = region.direction
-            along = (float(d @ delivered) - (1.0 - alpha) * float(d @ a)) / alpha
-            return along * d
-        return a + (delivered - a) / alpha
+            d0, d1 = float(region.direction[0]), float(region.direction[1])
+            along = (d0 * f0 + d1 * f1 - (1.0 - alpha) * (d0 * a0 + d1 * a1)) / alpha
+            return np.array([along * d0, along * d1])
+        return np.array([a0 + (f0 - a0) / alpha, a1 + (f1 - a1) / alpha])
 
     def advance(self, setpoints: np.ndarray, pieces: Sequence[int]) -> np.ndarray:
         """The actual forces (h, 2) N one step after the setpoints (h, 2) N in ``pieces`` are sent

@@ -245,6 +245,7 @@ class ThrustAllocator:
             self._cone_rows.append(np.concatenate([r for _, r in cones]) if cones else np.zeros(0, dtype=int))
         self._sizes = [f.lower.size for f in self.forms]
         self._m_rows = m_rows
+        self._cone_values = [np.zeros((2, self.forms[0].n)) for _ in range(h)]  # per thruster: its cone rows
 
     def _node_solver(self, pieces: tuple[int, ...]):
         """The QP solver of a search node (``HULL`` for a relaxed thruster), made once, warm from then on."""
@@ -516,7 +517,7 @@ class ThrustAllocator:
             for i, local in self._cone_of[k]:
                 cone = rows.cones[i]
                 if cone is not None:  # else its rows are unbounded: their entries do not matter
-                    values = np.zeros((2, solver.form.n))
+                    values = self._cone_values[i]
                     values[:, 2 * i : 2 * i + 2] = cone
                     solver.set_rows(local, values)
 
@@ -533,7 +534,7 @@ class ThrustAllocator:
         h = len(self.vessel.thrusters)
         k_previous = self._previous_combination - 1
         if dual is not None:
-            lower_bounds = dual.bounds(ext_lo[row_index], ext_hi[row_index])
+            lower_bounds = dual.bounds(ext_lo[row_index], ext_hi[row_index], skip=k_previous)
             found = bounded_enumeration(
                 self._all_pieces, solve, lower_bounds, k_previous, self.switching_penalty, h, closed
             )
@@ -551,16 +552,20 @@ class ThrustAllocator:
         else:
             _, f, pieces = found.best
             u = np.array([actual.setpoint(i, p, f[i]) for i, p in enumerate(pieces)])
+            violation = 0.0
             for i, p in enumerate(pieces):
                 region = self.vessel.thrusters[i].regions[p]
-                if region.constraint_violation(u[i]) > PROJECT_TOL_N:  # the inverse lag amplifies tolerances
+                outside = region.constraint_violation(u[i])
+                if outside > PROJECT_TOL_N:  # the inverse lag amplifies the solver's tolerance
                     u[i] = region.project(u[i])
+                    outside = region.constraint_violation(u[i])
+                violation = max(violation, outside)
             k = index[pieces]
             shortfall = self._reach_shortfall(k, f.reshape(-1), tau, rows)
             delivered = actual.advance(u, pieces)
             status, text = self._words(failures, unproven)
             result = self._result(
-                u, pieces, tau, status, text, started, found.iterations, None, shortfall, delivered=delivered
+                u, pieces, tau, status, text, started, found.iterations, violation, shortfall, delivered=delivered
             )
             if shortfall is None:
                 number = k + 1

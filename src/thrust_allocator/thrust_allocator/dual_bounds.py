@@ -126,13 +126,19 @@ class StepDualBounds:
         self._changing = changing_rows
         self._y = np.zeros((k, m))
         self._inner = np.full(k, -np.inf)  # -inf: no bound (never solved)
+        self._pending: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
     def keep(self, k: int, y: np.ndarray | None, lower: np.ndarray, upper: np.ndarray) -> None:
-        """Combination k's multipliers y (rows,) from a solve at bounds ``lower``, ``upper`` (rows,)."""
-        form = self._forms[k]
-        if y is None or y.shape != form.lower.shape:
+        """Combination k's multipliers y (rows,) from a solve at bounds ``lower``, ``upper`` (rows,);
+        worked out when a search first needs its bound (the one solved every step seldom is)."""
+        if y is None or y.shape != self._forms[k].lower.shape:
+            self._pending.pop(k, None)
             self._inner[k] = -np.inf
             return
+        self._pending[k] = (y.copy(), lower.copy(), upper.copy())
+
+    def _work_out(self, k: int, y: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> None:
+        form = self._forms[k]
         y = np.where(y > 0.0, np.where(np.isfinite(upper), y, 0.0), np.where(np.isfinite(lower), y, 0.0))
         y[self._changing[k]] = 0.0
         box = form.constraints[:, form.i_ubar] != 0.0
@@ -146,8 +152,11 @@ class StepDualBounds:
         self._y[k] = 0.0
         self._y[k, : y.size] = y
 
-    def bounds(self, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-        """(K,) lower bounds at this step's bounds ``lower``, ``upper`` (K, m), padded rows 0."""
+    def bounds(self, lower: np.ndarray, upper: np.ndarray, skip: int | None = None) -> np.ndarray:
+        """(K,) lower bounds at this step's bounds ``lower``, ``upper`` (K, m), padded rows 0; ``skip``:
+        a combination whose bound is not needed (solved first anyway), left as it was."""
+        for k in [k for k in self._pending if k != skip]:
+            self._work_out(k, *self._pending.pop(k))
         y = self._y
         with np.errstate(invalid="ignore"):
             terms = np.where(y > 0.0, y * upper, np.where(y < 0.0, y * lower, 0.0))

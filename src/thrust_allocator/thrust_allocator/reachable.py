@@ -162,84 +162,97 @@ class ReachableSets:
         ]
         edge = self.kinds == EDGE
         axis = self.kinds == SEG_AXIS
-        self._edge, self._axis, self._disc, self._cone = edge, axis, self.kinds == DISC, self.kinds == CONE
+        self._own = edge | axis
+        self._axis, self._disc = axis, self.kinds == DISC
+        # n.a of every row as one product with the pairs (2h,): each row's normal in its thruster's columns.
+        self._flat = np.zeros((self.kinds.size, 2 * len(thrusters)))
+        self._flat[np.arange(self.kinds.size), 2 * self.owner] = self.normals[:, 0]
+        self._flat[np.arange(self.kinds.size), 2 * self.owner + 1] = self.normals[:, 1]
         # A segment's axis row follows its normal row: n.a of the axis row's own segment.
         self._axis_normal = np.flatnonzero(axis) - 1
-        self._disc_offset = math.cos(math.pi / RATE_SIDES)
+        self._r_axis2 = self.radius[self.owner][axis] ** 2
+        self._disc_reach = (self.radius[self.owner] * math.cos(math.pi / RATE_SIDES))[self._disc]
         # The shape sides (bounds through the origin) of the pieces' own rows; the rest are limits.
-        self._shape_hi = (edge | axis) & (self.hi == 0.0)
+        self._shape_hi = self._own & (self.hi == 0.0)
         self._shape_lo = axis & (self.lo == 0.0)
         self._normal = self.kinds == SEG_NORMAL
+        self._cone_rows = [
+            np.concatenate(
+                [
+                    np.flatnonzero(self.kinds[self.blocks[(i, p)]] == CONE) + self.blocks[(i, p)].start
+                    for p in range(self.pieces[i])
+                ]
+            )
+            for i in range(len(thrusters))
+        ]
+        # Per piece, for the emptiness test: a segment's axis row, or a polygon's edge rows (global).
+        self._tests = []
+        for i in range(len(thrusters)):
+            for p in range(self.pieces[i]):
+                block = self.blocks[(i, p)]
+                kinds = self.kinds[block]
+                if kinds[0] == SEG_NORMAL:
+                    self._tests.append((i, p, block.start + 1, None))
+                else:
+                    self._tests.append((i, p, None, np.flatnonzero(kinds == EDGE) + block.start))
 
     def step(self, actual: np.ndarray, allowed: list[set[int]] | None = None) -> StepRows:
         """The bounds of every row at the actual forces ``actual`` (h, 2) N; ``allowed``: per thruster
         the pieces it may use this step (None: all)."""
-        na = np.einsum("ij,ij->i", self.normals, actual[self.owner])  # n.a per row
-        alpha = self.alpha
-        lo, hi = self.lo.copy(), self.hi.copy()
-        lagged_hi = alpha * self.hi + (1.0 - alpha) * na  # s(f) inside the piece
-        lagged_lo = alpha * self.lo + (1.0 - alpha) * na
-        own = self._edge | self._axis
-        hi[own] = np.minimum(hi[own], lagged_hi[own])
-        lo[self._axis] = np.maximum(lo[self._axis], lagged_lo[self._axis])
+        na = self._flat @ actual.reshape(-1)  # n.a per row
+        alpha, own, axis = self.alpha, self._own, self._axis
+        hi = np.minimum(self.hi, np.where(own, alpha * self.hi + (1.0 - alpha) * na, np.inf))  # s(f) in the piece
+        lo = np.maximum(self.lo, np.where(axis, alpha * self.lo + (1.0 - alpha) * na, -np.inf))
         relaxed_hi = np.where(self._shape_hi, hi, np.inf)
         relaxed_lo = np.where(self._shape_lo, lo, -np.inf)
-        relaxed_hi[self._normal], relaxed_lo[self._normal] = 0.0, 0.0
-        radius = self.radius[self.owner]
-        # The segments' rate: |tau_f - d.a| <= sqrt(r^2 - (n.a)^2) along the axis.
-        across = na[self._axis_normal]
-        r_axis = radius[self._axis]
-        reach = np.sqrt(np.maximum(r_axis * r_axis - across * across, 0.0))
-        reach = np.where(r_axis * r_axis >= across * across, reach, -np.inf)  # -inf: no reach at all
-        hi[self._axis] = np.minimum(hi[self._axis], na[self._axis] + reach)
-        lo[self._axis] = np.maximum(lo[self._axis], na[self._axis] - reach)
-        hi[self._disc] = na[self._disc] + radius[self._disc] * self._disc_offset
+        relaxed_hi[self._normal] = 0.0
+        relaxed_lo[self._normal] = 0.0
+        # The segments' rate: |tau_f - d.a| <= sqrt(r^2 - (n.a)^2) along the axis (-inf: no reach).
+        across2 = na[self._axis_normal] ** 2
+        with np.errstate(invalid="ignore"):
+            reach = np.where(self._r_axis2 >= across2, np.sqrt(self._r_axis2 - across2), -np.inf)
+        along = na[axis]
+        hi[axis] = np.minimum(hi[axis], along + reach)
+        lo[axis] = np.maximum(lo[axis], along - reach)
+        hi[self._disc] = na[self._disc] + self._disc_reach
         cones: list[np.ndarray | None] = [None] * len(self.pieces)
-        for i, has in enumerate(self.has_cone):
-            if not has:
+        for i, rows in enumerate(self._cone_rows):
+            if not rows.size or self.theta[i] >= math.pi:
                 continue
-            norm = math.hypot(float(actual[i, 0]), float(actual[i, 1]))
-            if norm <= TURN_THRESHOLD_N or self.theta[i] >= math.pi:
+            a0, a1 = float(actual[i, 0]), float(actual[i, 1])
+            norm = math.hypot(a0, a1)
+            if norm <= TURN_THRESHOLD_N:
                 continue
-            e = actual[i] / norm
-            perp = np.array([-e[1], e[0]])
+            e0, e1 = a0 / norm, a1 / norm
             theta = min(self.theta[i], 0.5 * math.pi)
+            sin, cos = math.sin(theta), math.cos(theta)
+            # -sin(theta) e +/- cos(theta) e_perp, e_perp = (-e1, e0)
             cones[i] = np.array(
-                [-math.sin(theta) * e + math.cos(theta) * perp, -math.sin(theta) * e - math.cos(theta) * perp]
+                [[-sin * e0 - cos * e1, -sin * e1 + cos * e0], [-sin * e0 + cos * e1, -sin * e1 - cos * e0]]
             )
-        for i, cone in enumerate(cones):
-            if cone is None:
-                continue
-            for p in range(self.pieces[i]):
-                rows = np.flatnonzero(self._cone[self.blocks[(i, p)]]) + self.blocks[(i, p)].start
-                hi[rows] = 0.0
-        empty = self._empty(actual, na, lo, hi, cones, allowed)
+            hi[rows] = 0.0
+        empty = self._empty(na, lo, hi, cones, allowed)
         return StepRows(lo, hi, relaxed_lo, relaxed_hi, empty, cones)
 
-    def _empty(self, actual, na, lo, hi, cones, allowed) -> list[list[bool]]:
-        out = []
-        residual = na - self.hi  # of each piece's own rows at a (N): <= 0 inside
-        for i, count in enumerate(self.pieces):
-            row = []
-            for p in range(count):
-                block = self.blocks[(i, p)]
-                if allowed is not None and p not in allowed[i]:
-                    row.append(True)
-                    continue
-                kinds = self.kinds[block]
-                if kinds[0] == SEG_NORMAL:
-                    row.append(bool(lo[block.start + 1] > hi[block.start + 1] + EMPTY_TOL_N))
-                    continue
-                own = kinds == EDGE
-                worst = float(residual[block][own].max())
+    def _empty(self, na, lo, hi, cones, allowed) -> list[list[bool]]:
+        out = [[False] * n for n in self.pieces]
+        residual = (na - self.hi).tolist()  # of each piece's own rows at a (N): <= 0 inside
+        lo_l, hi_l = lo.tolist(), hi.tolist()
+        for i, p, axis_row, edges in self._tests:
+            if allowed is not None and p not in allowed[i]:
+                out[i][p] = True
+            elif axis_row is not None:
+                out[i][p] = lo_l[axis_row] > hi_l[axis_row] + EMPTY_TOL_N
+            else:
+                worst = max(residual[e] for e in edges.tolist())
                 if worst <= EMPTY_TOL_N:
-                    row.append(False)  # a lies in the piece: f = a is reachable
-                elif worst > self.radius[i]:
-                    row.append(True)  # every point within the rate of a is outside the piece
-                else:
-                    normals = self.normals[block].copy()
-                    if cones[i] is not None:
-                        normals[kinds == CONE] = cones[i]
-                    row.append(polygon_is_empty(normals, hi[block], self._vertices[i][p]))
-            out.append(row)
+                    continue  # a lies in the piece: f = a is reachable
+                if worst > self.radius[i]:
+                    out[i][p] = True  # every point within the rate of a is outside the piece
+                    continue
+                block = self.blocks[(i, p)]
+                normals = self.normals[block].copy()
+                if cones[i] is not None:
+                    normals[self.kinds[block] == CONE] = cones[i]
+                out[i][p] = polygon_is_empty(normals, hi[block], self._vertices[i][p])
         return out

@@ -79,7 +79,12 @@ def solve_standard_form(hessian, gradient, constraints, lower, upper, tol=1e-10)
     settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = tol
     cones = [clarabel.ZeroConeT(int(equal.sum())), clarabel.NonnegativeConeT(a_all.shape[0] - int(equal.sum()))]
     sol = clarabel.DefaultSolver(
-        sparse.triu(sparse.csc_matrix(hessian)).tocsc(), np.asarray(gradient, float), sparse.csc_matrix(a_all), b_all, cones, settings
+        sparse.triu(sparse.csc_matrix(hessian)).tocsc(),
+        np.asarray(gradient, float),
+        sparse.csc_matrix(a_all),
+        b_all,
+        cones,
+        settings,
     ).solve()
     assert str(sol.status) == "Solved", sol.status
     return float(sol.obj_val)

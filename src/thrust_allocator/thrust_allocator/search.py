@@ -16,11 +16,13 @@ contain the previous combination has the penalty in its bound, and a landing
 elsewhere is compared with the previous combination solved on its own.
 
 A combination whose QP failed (after the allocator's robust re-solve) may
-still hold the optimum unless its lower bound cannot beat the answer: such
-a failure is ``unproven``, and the answer is then not known to be optimal.
-Enumeration has no bounds (every failure is unproven); branch and bound
-searches below a failed node, so only a failed leaf (no relaxed thruster)
-is unproven.
+hold the optimum: such a failure is ``unproven``, and the answer is then not
+known to be optimal. Enumeration solves every combination; bounded
+enumeration solves one only while its bound could beat the incumbent, and
+a later incumbent never costs less than that bound (it comes from a
+combination with a bound at least as high), so every failure of either is
+unproven. Branch and bound searches below a failed relaxation, so only a
+failed leaf (no relaxed thruster) is.
 """
 
 from __future__ import annotations
@@ -42,32 +44,25 @@ class SearchResult:
     iterations: int = 0
     qp_solves: int = 0
     failures: list[str] = field(default_factory=list)
-    # each failure's lower bound of the ranked cost (-inf: none known), in the order of ``failures``
-    failure_bounds: list[float] = field(default_factory=list)
+    unproven: list[str] = field(default_factory=list)  # the failures that may hide the optimum
 
-    def offer(self, pieces: tuple[int, ...], sol, extra: float, h: int, bound: float = -np.inf) -> None:
+    def offer(self, pieces: tuple[int, ...], sol, extra: float, h: int) -> None:
         """Count the solve of combination ``pieces`` and keep it if its cost plus ``extra`` (the
-        switching penalty it pays) beats the best so far (a tie keeps the best). ``bound``: a lower
-        bound of that ranked cost, kept for a failed solve."""
+        switching penalty it pays) beats the best so far (a tie keeps the best)."""
         self.iterations += sol.iterations
         self.qp_solves += 1
         if not sol.ok:
-            self.fail(pieces, sol, bound)
+            self.fail(pieces, sol)
             return
         ranked = sol.objective + extra
         if self.best is None or ranked < self.best[0]:
             self.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
 
-    def fail(self, pieces: tuple[int, ...], sol, bound: float = -np.inf) -> None:
+    def fail(self, pieces: tuple[int, ...], sol, hides: bool = True) -> None:
+        """A failed solve of ``pieces``; ``hides``: whether the optimum may lie there."""
         self.failures.append(f"{pieces}: {sol.status}")
-        self.failure_bounds.append(bound)
-
-    @property
-    def unproven(self) -> list[str]:
-        """The failures whose bound does not rule them out against the answer (all, when none)."""
-        if self.best is None:
-            return list(self.failures)
-        return [f for f, b in zip(self.failures, self.failure_bounds, strict=True) if b < self.best[0]]
+        if hides:
+            self.unproven.append(self.failures[-1])
 
 
 def _switching(pieces: tuple[int, ...], previous: tuple[int, ...], penalty: float) -> float:
@@ -107,21 +102,17 @@ def bounded_enumeration(
     optimum cannot be below the incumbent's (a tie keeps the incumbent). ``closed``: combinations
     left out (a piece with nothing within reach), the previous one too."""
     out = SearchResult()
-    others = lower_bounds.tolist()  # a few values: Python's min is cheaper than numpy's
-    if closed is not None:
-        others = [np.inf if shut else b for b, shut in zip(others, closed, strict=True)]
     if closed is None or not closed[k_previous]:
         out.offer(combinations[k_previous], solve(combinations[k_previous]), 0.0, h)
-    # Each other combination pays the penalty: its bound plus it (adding one number keeps the order).
-    others[k_previous] = np.inf
-    if out.best is not None and min(others) + penalty >= out.best[0]:
-        return out  # the usual case in closed loop: no other combination can beat the previous one
-    for k in sorted(range(len(others)), key=others.__getitem__):  # stable, as argsort kind="stable"
-        if k == k_previous or (closed is not None and closed[k]):
-            continue  # solved first (also when it failed), or left out
+    # The others (not the previous one, solved first also when it failed, nor the closed ones) by
+    # increasing bound; each pays the penalty: its bound plus it. In closed loop the first of them
+    # usually cannot beat the previous one, and the search ends there.
+    others = lower_bounds.tolist()  # a few values: Python's sort is cheaper than numpy's
+    rest = [k for k in range(len(others)) if k != k_previous and (closed is None or not closed[k])]
+    for k in sorted(rest, key=others.__getitem__):  # stable, as argsort kind="stable"
         if out.best is not None and others[k] + penalty >= out.best[0]:
             break  # the rest have bounds at least as high
-        out.offer(combinations[k], solve(combinations[k]), penalty, h, others[k] + penalty)
+        out.offer(combinations[k], solve(combinations[k]), penalty, h)
     return out
 
 
@@ -143,7 +134,7 @@ def branch_and_bound(
         relaxed = [i for i, p in enumerate(node) if p == HULL]
         if not sol.ok:
             # A relaxed node is searched below all the same: its failure hides no combination.
-            out.fail(node, sol, np.inf if relaxed else -np.inf)
+            out.fail(node, sol, hides=not relaxed)
             if relaxed:
                 i = relaxed[0]
                 stack.extend((*node[:i], p, *node[i + 1 :]) for p in range(piece_counts[i]))
