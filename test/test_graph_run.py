@@ -123,21 +123,23 @@ def test_composed_and_processes_runs_are_bit_identical(tmp_path, lockstep_run):
 
 
 def test_realtime_mode_keeps_pace_and_converges(tmp_path):
-    # Paced at twice real time: the pacing is what is tested, at half the wall time of 1x.
+    # Paced at real time, 15 s (the cores alone are 0.076 m off at 15 s). At twice real time a slow
+    # hour of this 2-core machine, with the suite's other worker busy, left the loop too little of
+    # each 5 ms step: the pace held (RTF 2.0) but commands came late, 0.52 and 0.78 m off at 20 s.
     result = run_scenario(
         RunOptions(
-            scenario(tmp_path, name="realtime", duration=20.0, mode="realtime"),
+            scenario(tmp_path, name="realtime", duration=15.0, mode="realtime"),
             out_dir=tmp_path / "run",
-            overrides={"marine_sim": {"real_time_factor": 2.0}},
+            overrides={"marine_sim": {"real_time_factor": 1.0}},
             quiet=True,
             plots=False,
         )
     )
     assert result.exit_code == 0, result.reason
     metrics = result.metrics
-    assert metrics["real_time_factor"] == pytest.approx(2.0, abs=0.1)
+    assert metrics["real_time_factor"] == pytest.approx(1.0, abs=0.05)
     windows = metrics["windows"]
-    assert windows[0]["t1"] == pytest.approx(20.0, abs=0.02)
+    assert windows[0]["t1"] == pytest.approx(15.0, abs=0.02)
     messages = read_with_rosbags(result.out_dir / "bag")
     states = messages["/controller_state"]
     err = np.array([np.hypot(m.eta_error[0], m.eta_error[1]) for _, m in states])
