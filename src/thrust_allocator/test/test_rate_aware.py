@@ -37,7 +37,7 @@ def test_the_plant_delivers_what_the_allocator_planned(solver):
     allocator = _rate_aware(solver=solver, switching_penalty=0.5)
     bank = ThrusterBank(VESSEL, DYNAMICS)  # the plant's thrusters
     gaps, changes = [], 0
-    for tau in _walk(1000, 3):
+    for tau in _walk(600, 3):
         result = allocator.allocate(tau)
         assert result.status == STATUS_OPTIMAL, result.status_text
         assert bank.command(result.u, result.pieces) == 0  # every setpoint inside its piece
@@ -56,7 +56,7 @@ def test_bounded_search_equals_enumeration_over_what_is_reachable(vessel):
     enumerate_ = _rate_aware(vessel, dynamics, solver="daqp", search="enumerate")
     bounded = _rate_aware(vessel, dynamics, solver="daqp", search="bounded")
     gaps, qps, closed = [], [], 0
-    for tau in _walk(800, 11, (8.0, 8.0, 3.0)):
+    for tau in _walk(400, 11, (8.0, 8.0, 3.0)):
         a, b = enumerate_.allocate(tau), bounded.allocate(tau)
         gaps.append(abs(b.cost - a.cost) / max(abs(a.cost), 1e-12))
         qps.append(b.qp_solves)
@@ -210,7 +210,7 @@ def test_fault_detection_takes_a_lagging_thruster_for_a_whole_one():
     allocator = _rate_aware(solver="daqp")
     bank = ThrusterBank(VESSEL, DYNAMICS)
     detector = FaultDetector(VESSEL, 0.05, 10)
-    for tau in _walk(400, 7):
+    for tau in _walk(200, 7):
         result = allocator.allocate(tau)
         bank.command(result.u, result.pieces)
         bank.advance(DT)

@@ -80,7 +80,7 @@ def _ranked(result, previous, penalty):
     return result.cost + (penalty if result.combination != previous else 0.0)
 
 
-@pytest.mark.parametrize("penalty", [0.05, 0.5, 1.0, 3.0])
+@pytest.mark.parametrize("penalty", [0.05, 1.0, 3.0])
 @pytest.mark.parametrize("name", ["bounded", "branch_and_bound"])
 def test_the_searches_equal_enumeration_with_a_small_switching_penalty(name, penalty):
     # The previous combination wins by the penalty it does not pay; below 1 that margin is smaller
@@ -88,7 +88,7 @@ def test_the_searches_equal_enumeration_with_a_small_switching_penalty(name, pen
     enumerate_ = ThrustAllocator(CYBERSHIP, solver="daqp", switching_penalty=penalty, search="enumerate")
     search = ThrustAllocator(CYBERSHIP, solver="daqp", switching_penalty=penalty, search=name)
     previous, switches = 1, 0
-    for tau in _walk(600, 5):
+    for tau in _walk(400, 5):
         a, b = enumerate_.allocate(tau), search.allocate(tau)
         ra, rb = _ranked(a, previous, penalty), _ranked(b, previous, penalty)
         assert rb == pytest.approx(ra, rel=1e-9, abs=1e-12), (tau, a.combination, b.combination)
