@@ -8,6 +8,9 @@ latched) at start and on every reconfiguration, stamped with the sim time
 from which it holds. The node follows /clock with a subscription of its own, not
 through rclpy's time source (use_sim_time stays false), which would take
 every /clock a second time; its /diagnostics carry the same sim time.
+With ``actuator_dynamics`` the allocator predicts the thrusters' actual
+forces step by step, one answered /tau a step (lockstep's handshake), and
+fault detection compares /applied_wrench with them.
 """
 
 from __future__ import annotations
