@@ -144,6 +144,8 @@ class PolygonRegion:
         scale = np.linalg.norm(a, axis=1)
         object.__setattr__(self, "_a", a / scale[:, None])
         object.__setattr__(self, "_b", b / scale)
+        # The same rows as Python floats: the containment test of one pair is cheaper on them.
+        object.__setattr__(self, "_rows", tuple(map(tuple, np.column_stack([self._a, self._b]).tolist())))
         object.__setattr__(self, "_edges", nxt - v)  # edge i from vertex i to i + 1, (N, 2)
         object.__setattr__(self, "_edge_len2", np.einsum("ij,ij->i", nxt - v, nxt - v))
 
@@ -156,7 +158,11 @@ class PolygonRegion:
         return self._a.copy(), self._b.copy()
 
     def contains(self, u: np.ndarray, tol_n: float = 1e-9) -> bool:
-        return float((self._a @ u - self._b).max()) <= tol_n
+        x, y = float(u[0]), float(u[1])
+        for a0, a1, b in self._rows:
+            if a0 * x + a1 * y - b > tol_n:
+                return False
+        return True
 
     def project(self, u: np.ndarray) -> np.ndarray:
         """Nearest point of the polygon to u (N), shape (2,)."""

@@ -168,14 +168,20 @@ class ReachableSets:
         self._flat = np.zeros((self.kinds.size, 2 * len(thrusters)))
         self._flat[np.arange(self.kinds.size), 2 * self.owner] = self.normals[:, 0]
         self._flat[np.arange(self.kinds.size), 2 * self.owner + 1] = self.normals[:, 1]
-        # A segment's axis row follows its normal row: n.a of the axis row's own segment.
-        self._axis_normal = np.flatnonzero(axis) - 1
-        self._r_axis2 = self.radius[self.owner][axis] ** 2
         self._disc_reach = (self.radius[self.owner] * math.cos(math.pi / RATE_SIDES))[self._disc]
-        # The shape sides (bounds through the origin) of the pieces' own rows; the rest are limits.
-        self._shape_hi = self._own & (self.hi == 0.0)
-        self._shape_lo = axis & (self.lo == 0.0)
+        # The shape sides (bounds through the origin) of the pieces' own rows, and the segments'
+        # normal rows (0 = 0); the rest are limits.
         self._normal = self.kinds == SEG_NORMAL
+        self._shape_hi = (self._own & (self.hi == 0.0)) | self._normal
+        self._shape_lo = (axis & (self.lo == 0.0)) | self._normal
+        # The lag's bound alpha b + (1 - alpha) n.a of the pieces' own sides (+/-inf elsewhere).
+        self._one_minus_alpha = 1.0 - self.alpha
+        self._lag_hi = np.where(self._own, self.alpha * self.hi, np.inf)
+        self._lag_lo = np.where(axis, self.alpha * self.lo, -np.inf)
+        self._disc_rows = np.flatnonzero(self._disc)
+        # A segment's axis row follows its normal row (n.a of its segment at row - 1); its rate r^2.
+        self._axis_rate = [(int(row), float(self.radius[self.owner[row]]) ** 2) for row in np.flatnonzero(axis)]
+        self._hi_list = self.hi.tolist()
         self._cone_rows = [
             np.concatenate(
                 [
@@ -200,21 +206,23 @@ class ReachableSets:
         """The bounds of every row at the actual forces ``actual`` (h, 2) N; ``allowed``: per thruster
         the pieces it may use this step (None: all)."""
         na = self._flat @ actual.reshape(-1)  # n.a per row
-        alpha, own, axis = self.alpha, self._own, self._axis
-        hi = np.minimum(self.hi, np.where(own, alpha * self.hi + (1.0 - alpha) * na, np.inf))  # s(f) in the piece
-        lo = np.maximum(self.lo, np.where(axis, alpha * self.lo + (1.0 - alpha) * na, -np.inf))
+        lagged = self._one_minus_alpha * na
+        hi = np.minimum(self.hi, self._lag_hi + lagged)  # s(f) inside the piece (inf where no such bound)
+        lo = np.maximum(self.lo, self._lag_lo + lagged)
         relaxed_hi = np.where(self._shape_hi, hi, np.inf)
         relaxed_lo = np.where(self._shape_lo, lo, -np.inf)
-        relaxed_hi[self._normal] = 0.0
-        relaxed_lo[self._normal] = 0.0
-        # The segments' rate: |tau_f - d.a| <= sqrt(r^2 - (n.a)^2) along the axis (-inf: no reach).
-        across2 = na[self._axis_normal] ** 2
-        with np.errstate(invalid="ignore"):
-            reach = np.where(self._r_axis2 >= across2, np.sqrt(self._r_axis2 - across2), -np.inf)
-        along = na[axis]
-        hi[axis] = np.minimum(hi[axis], along + reach)
-        lo[axis] = np.maximum(lo[axis], along - reach)
-        hi[self._disc] = na[self._disc] + self._disc_reach
+        hi[self._disc_rows] = na[self._disc_rows] + self._disc_reach
+        na_list = na.tolist()
+        # The segments' rate: |tau_f - d.a| <= sqrt(r^2 - (n.a)^2) along the axis (empty past r).
+        for row, r2 in self._axis_rate:
+            across = na_list[row - 1]
+            if r2 < across * across:
+                hi[row], lo[row] = -np.inf, np.inf
+            elif r2 < math.inf:
+                reach = math.sqrt(r2 - across * across)
+                along = na_list[row]
+                hi[row] = min(hi[row], along + reach)
+                lo[row] = max(lo[row], along - reach)
         cones: list[np.ndarray | None] = [None] * len(self.pieces)
         for i, rows in enumerate(self._cone_rows):
             if not rows.size or self.theta[i] >= math.pi:
@@ -231,12 +239,13 @@ class ReachableSets:
                 [[-sin * e0 - cos * e1, -sin * e1 + cos * e0], [-sin * e0 + cos * e1, -sin * e1 - cos * e0]]
             )
             hi[rows] = 0.0
-        empty = self._empty(na, lo, hi, cones, allowed)
+        empty = self._empty(na_list, lo, hi, cones, allowed)
         return StepRows(lo, hi, relaxed_lo, relaxed_hi, empty, cones)
 
     def _empty(self, na, lo, hi, cones, allowed) -> list[list[bool]]:
         out = [[False] * n for n in self.pieces]
-        residual = (na - self.hi).tolist()  # of each piece's own rows at a (N): <= 0 inside
+        base = self._hi_list
+        residual = [x - b for x, b in zip(na, base, strict=True)]  # of each piece's own rows at a (N): <= 0 inside
         lo_l, hi_l = lo.tolist(), hi.tolist()
         for i, p, axis_row, edges in self._tests:
             if allowed is not None and p not in allowed[i]:

@@ -152,8 +152,8 @@ class DaqpQp:
 
     def set_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
         """Every row's bounds (m,) for the next solves (infinite ones as DAQP's 1e30)."""
-        np.clip(lower, -_DAQP_INF, _DAQP_INF, out=self._lower)
-        np.clip(upper, -_DAQP_INF, _DAQP_INF, out=self._upper)
+        np.minimum(np.maximum(lower, -_DAQP_INF, out=self._lower), _DAQP_INF, out=self._lower)
+        np.minimum(np.maximum(upper, -_DAQP_INF, out=self._upper), _DAQP_INF, out=self._upper)
 
     def rows_and_bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(lower, upper, constraint matrix) as the next solve takes them (the tau rows aside)."""
