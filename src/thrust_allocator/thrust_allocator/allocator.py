@@ -49,11 +49,12 @@ from marine_common.actuator_model import ThrusterDynamics
 from marine_common.thrust_regions import NearestPieces, convex_hull
 from marine_common.vessel import Vessel
 from thrust_allocator.actual_forces import ActualForces
-from thrust_allocator.dual_bounds import DualBounds, StepDualBounds
+from thrust_allocator.dual_bounds import DualBounds
 from thrust_allocator.qp_problem import AllocationWeights, Combination, QpForm, combinations, paper_weights
-from thrust_allocator.reachable import CONE, ReachableSets
+from thrust_allocator.reachable import ReachableSets
 from thrust_allocator.search import HULL, bounded_enumeration, branch_and_bound, enumerate_all
 from thrust_allocator.solvers import SOLVERS, OsqpSettings, QpSolution, RobustQp, make_qp_solver
+from thrust_allocator.step_rows import StepRowsIndex, extra_rows
 
 # marine_msgs/AllocationStatus STATUS_* (a test checks that they agree)
 STATUS_OPTIMAL = 0
@@ -188,9 +189,7 @@ class ThrustAllocator:
         # Bounded enumeration only: each combination's dual bound, kept from its last solve.
         bounded = search == "bounded" and solver != "pinv"
         self._dual = DualBounds(self.forms) if bounded and not self.rate_limits else None
-        if self.rate_limits:
-            self._index_rows()
-            self._step_dual = StepDualBounds(self.forms, self._cone_rows) if bounded else None
+        self._steps = StepRowsIndex(self._reach, self.combinations, self.forms, bounded) if self.rate_limits else None
         # Per combination, the thrusters whose piece is one point (a failed thruster: the origin), with
         # that point: set exactly, whatever the solver's tolerance left there.
         self._points = [
@@ -206,46 +205,7 @@ class ThrustAllocator:
 
     def _extra(self, combination: Combination) -> list[np.ndarray] | None:
         """The rate rows of each thruster's piece in ``combination`` (``reachable``), or None."""
-        if self._reach is None:
-            return None
-        rows = self._reach.normals
-        return [
-            rows[self._reach.blocks[(i, p)]][
-                len(t.regions[p].inequalities()[1]) if t.regions[p].kind == "polygon" else 2 :
-            ]
-            for i, (t, p) in enumerate(zip(self.vessel.thrusters, combination.pieces, strict=True))
-        ]
-
-    def _index_rows(self) -> None:
-        """Where each combination's rows take their bounds in the step's extended vector
-        [tau (3) | every piece's rows (M) | box rows (4h) | 0], and which rows are the turn-rate cone."""
-        reach, h = self._reach, len(self.vessel.thrusters)
-        m_rows = reach.lo.size
-        m = max(f.lower.size for f in self.forms)
-        self._ext_lo = np.concatenate([np.zeros(3), reach.lo, np.full(4 * h, -np.inf), [0.0]])
-        self._ext_hi = np.concatenate([np.zeros(3), reach.hi, np.zeros(4 * h), [0.0]])
-        pad = self._ext_lo.size - 1
-        self._row_index = np.full((len(self.forms), m), pad)
-        self._cone_rows: list[np.ndarray] = []
-        self._cone_of: list[list[tuple[int, np.ndarray]]] = []  # per combination: (thruster, its cone rows)
-        for k, c in enumerate(self.combinations):
-            idx = [0, 1, 2]
-            cones = []
-            for i, p in enumerate(c.pieces):
-                block = reach.blocks[(i, p)]
-                start = len(idx)
-                idx += [3 + g for g in range(block.start, block.stop)]
-                local = np.flatnonzero(reach.kinds[block] == CONE)
-                if local.size:
-                    cones.append((i, start + local))
-            idx += [3 + m_rows + j for j in range(4 * h)]
-            assert len(idx) == self.forms[k].lower.size
-            self._row_index[k, : len(idx)] = idx
-            self._cone_of.append(cones)
-            self._cone_rows.append(np.concatenate([r for _, r in cones]) if cones else np.zeros(0, dtype=int))
-        self._sizes = [f.lower.size for f in self.forms]
-        self._m_rows = m_rows
-        self._cone_values = [np.zeros((2, self.forms[0].n)) for _ in range(h)]  # per thruster: its cone rows
+        return None if self._reach is None else extra_rows(self._reach, self.vessel.thrusters, combination.pieces)
 
     def _node_solver(self, pieces: tuple[int, ...]):
         """The QP solver of a search node (``HULL`` for a relaxed thruster), made once, warm from then on."""
@@ -500,41 +460,24 @@ class ThrustAllocator:
     def _within_reach(self, tau: np.ndarray, started: float) -> AllocationResult:
         """Rate-aware allocation (module docstring): the forces delivered over the next step chosen
         inside what each thruster can reach from its actual force."""
-        actual, reach = self.actual, self._reach
-        rows = reach.step(actual.actual, actual.allowed())
-        ext_lo, ext_hi, m = self._ext_lo, self._ext_hi, self._m_rows
-        ext_lo[:3] = tau
-        ext_hi[:3] = tau
-        ext_lo[3 : 3 + m] = rows.lo
-        ext_hi[3 : 3 + m] = rows.hi
+        actual, steps = self.actual, self._steps
+        rows = self._reach.step(actual.actual, actual.allowed())
+        steps.begin(tau, rows)
         closed = [any(rows.empty[i][p] for i, p in enumerate(pieces)) for pieces in self._all_pieces]
         index = self._index_of
-        dual, sizes, row_index = self._step_dual, self._sizes, self._row_index
-
-        def prepare(k: int, solver) -> None:
-            idx = row_index[k, : sizes[k]]
-            solver.set_bounds(ext_lo[idx], ext_hi[idx])
-            for i, local in self._cone_of[k]:
-                cone = rows.cones[i]
-                if cone is not None:  # else its rows are unbounded: their entries do not matter
-                    values = self._cone_values[i]
-                    values[:, 2 * i : 2 * i + 2] = cone
-                    solver.set_rows(local, values)
 
         def solve(pieces: tuple[int, ...]):
             k = index[pieces]
             solver = self._nodes[pieces]
-            prepare(k, solver)
+            steps.prepare(k, solver)
             sol = self._solve(solver, tau)
-            if dual is not None:
-                idx = row_index[k, : sizes[k]]
-                dual.keep(k, sol.y, ext_lo[idx], ext_hi[idx])
+            steps.keep(k, sol.y)
             return sol
 
         h = len(self.vessel.thrusters)
         k_previous = self._previous_combination - 1
-        if dual is not None:
-            lower_bounds = dual.bounds(ext_lo[row_index], ext_hi[row_index], skip=k_previous)
+        if steps.dual is not None:
+            lower_bounds = steps.lower_bounds(k_previous)
             found = bounded_enumeration(
                 self._all_pieces, solve, lower_bounds, k_previous, self.switching_penalty, h, closed
             )
@@ -561,15 +504,15 @@ class ThrustAllocator:
                     outside = region.constraint_violation(u[i])
                 violation = max(violation, outside)
             k = index[pieces]
-            shortfall = self._reach_shortfall(k, f.reshape(-1), tau, rows)
+            matrix = self._nodes[pieces].rows_and_bounds()[2]
+            shortfall = None if steps.limits_bind(k, matrix, f.reshape(-1), LIMIT_BINDING_TOL_N) else np.zeros(3)
             delivered = actual.advance(u, pieces)
             status, text = self._words(failures, unproven)
             result = self._result(
                 u, pieces, tau, status, text, started, found.iterations, violation, shortfall, delivered=delivered
             )
             if shortfall is None:
-                number = k + 1
-                result.limit_shortfall = self._reach_relaxed(number, tau, result.tau_achieved, rows)
+                result.limit_shortfall = self._reach_relaxed(k + 1, tau, result.tau_achieved)
         result.qp_solves = found.qp_solves
         result.robust_solves = len(self._resolved)
         result.solve_time_us = (time.perf_counter() - started) * 1e6
@@ -577,21 +520,7 @@ class ThrustAllocator:
         self._previous_combination = result.combination
         return result
 
-    def _reach_shortfall(self, k: int, f: np.ndarray, tau: np.ndarray, rows) -> np.ndarray | None:
-        """Zero (3,) when no limit side of combination k binds at f (2h,) this step, else None (the
-        relaxed QP is needed). A side is a limit when its bound is tighter than without the limits."""
-        idx = self._row_index[k, 3 : self._sizes[k] - 4 * len(self.vessel.thrusters)]
-        solver = self._nodes[self._all_pieces[k]]
-        matrix = solver.rows_and_bounds()[2]
-        values = matrix[3 : 3 + idx.size, : f.size] @ f
-        lo, hi = self._ext_lo[idx], self._ext_hi[idx]
-        g = idx - 3
-        r_lo, r_hi = rows.relaxed_lo[g], rows.relaxed_hi[g]
-        tol = LIMIT_BINDING_TOL_N
-        binding = ((hi < r_hi) & (values >= hi - tol)) | ((lo > r_lo) & (values <= lo + tol))
-        return None if binding.any() else np.zeros(3)
-
-    def _reach_relaxed(self, number: int, tau: np.ndarray, achieved: np.ndarray, rows) -> np.ndarray:
+    def _reach_relaxed(self, number: int, tau: np.ndarray, achieved: np.ndarray) -> np.ndarray:
         """B f - B f_free with f_free from combination ``number``'s QP without the limits this step."""
         relaxed = self._relaxed.get(number)
         form = self.forms[number - 1]
@@ -599,10 +528,7 @@ class ThrustAllocator:
             c = form.combination
             relaxed_form = QpForm(self.b_matrix, c, self.weights, limits=False, extra_rows=self._extra(c))
             relaxed = self._relaxed[number] = make_qp_solver(self.solver, relaxed_form, self._settings)
-        idx = self._row_index[number - 1, : self._sizes[number - 1]]
-        lo = np.concatenate([np.zeros(3), rows.relaxed_lo, np.full(4 * len(self.vessel.thrusters), -np.inf), [0.0]])
-        hi = np.concatenate([np.zeros(3), rows.relaxed_hi, np.zeros(4 * len(self.vessel.thrusters)), [0.0]])
-        relaxed.set_bounds(lo[idx], hi[idx])
+        relaxed.set_bounds(*self._steps.relaxed_bounds(number - 1))
         sol = self._solve(relaxed, tau)
         if not sol.ok:
             return achieved - tau
