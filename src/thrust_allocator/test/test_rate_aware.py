@@ -233,3 +233,49 @@ def test_rate_limits_need_a_search_over_whole_pieces():
     # Without dynamics there is nothing to plan: the paper's QP.
     assert not ThrustAllocator(VESSEL, dynamics=[ThrusterDynamics()] * 3).rate_limits
     assert not _rate_aware(rate_limits=False).rate_limits
+
+
+def test_the_bounds_at_each_steps_rows_never_exceed_the_optimum():
+    # Weak duality at rows that change every step: every combination's bound, at this step's
+    # bounds and cone, is at most its optimum there (DAQP from a cold start on the same rows).
+    from thrust_allocator.solvers import RobustQp
+
+    allocator = _rate_aware(solver="daqp", search="bounded")
+    steps = allocator._steps
+    exact = [RobustQp(form) for form in allocator.forms]
+    checked = tight = 0
+    for step, tau in enumerate(_walk(200, 17)):
+        chosen = allocator.allocate(tau).combination - 1
+        if step % 10:
+            continue
+        bounds = steps.dual.bounds(steps.lo[steps.index], steps.hi[steps.index])
+        assert not np.isnan(bounds).any()  # a bound or none (-inf)
+        for k, solver in enumerate(exact):
+            if not np.isfinite(bounds[k]):
+                continue
+            steps.prepare(k, solver)
+            sol = solver.solve(tau)
+            if sol.ok:  # a closed combination has no point: its QP is infeasible
+                assert bounds[k] <= sol.objective * (1 + 1e-9) + 1e-9, (step, k)
+                checked += 1
+                cone = steps.dual._changing[k]
+                if k == chosen and not np.abs(sol.y[cone]).any():
+                    # its multipliers are this step's and none is dropped: the bound is the optimum
+                    assert bounds[k] == pytest.approx(sol.objective, rel=1e-6, abs=1e-9), (step, k)
+                    tight += 1
+    assert checked > 20 and tight > 5
+
+
+def test_a_lower_side_held_by_the_lag_is_a_limit_too():
+    # The tunnel thruster at +3 N is asked for sway the other way: its force can fall only at the
+    # rate's pace (the axis row's lower side), which the anti-windup must see. Both propellers are
+    # out (their piece the origin: shape, no limit), so that no other row binds.
+    from marine_common.actuator_model import NO_DYNAMICS
+    from marine_common.thruster_health import with_capacity
+
+    tunnel_only = with_capacity(VESSEL, {"main_port": 0.0, "main_starboard": 0.0})
+    allocator = _rate_aware(tunnel_only, [DYNAMICS[0], NO_DYNAMICS, NO_DYNAMICS], solver="daqp")
+    allocator.actual.actual[0] = [0.0, 3.0]
+    result = allocator.allocate(np.array([0.0, -3.0, -3.4]))
+    assert result.delivered[0][1] > 2.5  # still most of its 3 N
+    assert result.limit_shortfall[1] > 2.0
