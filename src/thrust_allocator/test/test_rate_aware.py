@@ -108,6 +108,7 @@ def test_a_reversal_runs_through_the_origin():
     assert steps.max() <= r * (1 + 1e-12)
     assert forces[-1][0] < -0.5  # astern thrust, on the reverse axis
     assert abs(forces[-1][1]) <= 1e-12
+    assert allocator.actual.mode_changes[1:] == [1, 1]  # one reversal each, counted once
 
 
 def test_from_astern_the_forward_sector_holds_only_the_origin():
@@ -279,3 +280,49 @@ def test_a_lower_side_held_by_the_lag_is_a_limit_too():
     result = allocator.allocate(np.array([0.0, -3.0, -3.4]))
     assert result.delivered[0][1] > 2.5  # still most of its 3 N
     assert result.limit_shortfall[1] > 2.0
+
+
+def test_a_reversal_from_a_force_across_the_axis_is_delivered_as_planned():
+    # Ahead with a little rudder (0.02 N across the axis), within the rate of zero: the reverse piece
+    # is in reach, and its setpoint follows along the axis only (no force across a segment's axis);
+    # the plant delivers exactly the reverse force planned.
+    allocator = _rate_aware(solver="daqp")
+    bank = ThrusterBank(VESSEL, DYNAMICS)
+    for thrusters in (allocator.actual.actual, bank.actual):
+        thrusters[1:] = [0.03, 0.02]
+    bank.pieces = [0, 0, 0]
+    result = allocator.allocate(np.array([-3.0, 0.0, 0.0]))
+    assert result.pieces[1:] == (1, 1)
+    assert bank.command(result.u, result.pieces) == 0
+    bank.advance(DT)
+    np.testing.assert_allclose(bank.actual, result.delivered, atol=1e-12)
+    assert result.delivered[1][0] < 0.0 and result.delivered[1][1] == 0.0
+
+
+def test_rate_unaware_the_prediction_is_the_plants_response():
+    # The paper's QP with the dynamics only predicted: the setpoints may ask a rudder to turn faster
+    # than it can; the predicted actual forces are what the plant's thrusters give, turn rate and all.
+    allocator = _rate_aware(solver="daqp", rate_limits=False)
+    bank = ThrusterBank(VESSEL, DYNAMICS)
+    for tau in _walk(300, 23):
+        result = allocator.allocate(tau)
+        bank.command(result.u, result.pieces)
+        bank.advance(DT)
+        np.testing.assert_allclose(bank.actual, result.delivered, atol=1e-12)
+
+
+def test_a_reconfiguration_keeps_the_modes_of_the_thrusters_left():
+    from marine_common.thruster_health import with_capacity
+
+    allocator = _rate_aware(solver="daqp")
+    for tau in _walk(400, 3):
+        allocator.allocate(tau)
+    before = allocator.actual
+    assert sum(before.mode_changes) > 0
+    derated = with_capacity(VESSEL, {"tunnel": 0.0})  # the tunnel thruster fails: the propellers go on
+    again = ThrustAllocator(derated, dynamics=[t.dynamics for t in derated.thrusters], dt=DT, solver="daqp")
+    again.take_state(allocator)
+    for i in (1, 2):
+        assert again.actual.mode[i] == before.mode[i] and again.actual.changed_at[i] == before.changed_at[i]
+        assert again.actual.mode_changes[i] == before.mode_changes[i]
+    assert again.actual.step == before.step
