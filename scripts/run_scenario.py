@@ -21,7 +21,7 @@ process on one executor; ``processes`` gives each its own process.
 scenario's (VALUE is read as YAML: 1.5, true, [1, 2, 3]); repeat for more.
 ``--prefix marine_sim='ip netns exec hostA'`` starts that process with the
 command before it, as a launch file's ``prefix`` (a debugger, a network
-namespace); README, "Across hosts".
+namespace); docs/usage.md, "Across hosts".
 """
 
 from __future__ import annotations

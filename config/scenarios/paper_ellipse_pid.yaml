@@ -2,7 +2,7 @@
 # body-frame nonlinear PID with conditional-integration anti-windup
 # (ship_controller/pid.py) in place of the RBF-NN law, everything else the
 # same (plant, disturbance, allocator, thrusters). Run both and compare the
-# metrics.json windows; the README shows the two side by side.
+# metrics.json windows; docs/results.md shows the two side by side.
 name: paper_ellipse_pid
 description: Baseline - the paper ellipse under Delta(t) with the nonlinear PID instead of the RBF-NN law
 duration: 200.0          # s

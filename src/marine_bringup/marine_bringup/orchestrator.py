@@ -44,7 +44,7 @@ from marine_common.ros.executor import EXECUTORS
 
 # Exit codes; a signal SIG ends the run with 128 + SIG (130 for SIGINT, 143 for SIGTERM).
 EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP = 0, 3, 4, 5
-DEFAULT_RUNTIME = "composed"  # measured: see README, "How fast"
+DEFAULT_RUNTIME = "composed"  # measured: see docs/results.md, "How fast"
 
 
 @dataclass

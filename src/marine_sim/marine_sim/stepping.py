@@ -1,6 +1,6 @@
 """When the plant steps: the lockstep handshake and the staleness watchdog (no ROS here).
 
-Lockstep (DESIGN.md, "Time"): the plant publishes the state of step k and
+Lockstep (docs/design.md, "Time"): the plant publishes the state of step k and
 waits, bounded in wall time, for the thruster command stamped with exactly
 t_k; that command, and only that one, advances the plant. When the wait
 runs out, the plant steps on with the command in force and waits only

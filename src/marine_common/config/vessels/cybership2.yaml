@@ -56,7 +56,7 @@ thrusters:
 #  - its Fig. 10 uses combinations 1 and 2 only, so by Table 3 No. 3 is the
 #    propeller that goes astern, and Fig. 12 keeps No. 2 in forward mode
 #    throughout; run on this model, it is the starboard propeller that goes
-#    astern (combination usage in the README, "What it does").
+#    astern (combination usage in docs/results.md).
 # So No. 2 is the port propeller (FRD y = -0.075 m) and No. 3 the starboard one
 # (FRD y = +0.075 m); read with a starboard-positive L_y, our runs would use
 # combinations 1 and 3 instead, against Fig. 10.
