@@ -151,24 +151,18 @@ class ReachableSets:
         self.kinds = np.array(kinds)
         self.owner = np.array(owner)
         self.pieces = [len(t.regions) for t in thrusters]
-        self.turnable = [t.turnable for t in thrusters]
-        self.dt = dt
         self.alpha = np.array([d.lag_fraction(dt) for d in dynamics])[self.owner]  # per row
         self.radius = np.array([d.max_step_n(dt) for d in dynamics])  # per thruster, N
         self.theta = [d.max_turn_rad(dt) for d in dynamics]
-        self.has_cone = [
-            any(self.kinds[self.blocks[(i, p)]].tolist().count(CONE) for p in range(self.pieces[i]))
-            for i in range(len(thrusters))
-        ]
         edge = self.kinds == EDGE
         axis = self.kinds == SEG_AXIS
         self._own = edge | axis
-        self._axis, self._disc = axis, self.kinds == DISC
+        disc = self.kinds == DISC
         # n.a of every row as one product with the pairs (2h,): each row's normal in its thruster's columns.
         self._flat = np.zeros((self.kinds.size, 2 * len(thrusters)))
         self._flat[np.arange(self.kinds.size), 2 * self.owner] = self.normals[:, 0]
         self._flat[np.arange(self.kinds.size), 2 * self.owner + 1] = self.normals[:, 1]
-        self._disc_reach = (self.radius[self.owner] * math.cos(math.pi / RATE_SIDES))[self._disc]
+        self._disc_reach = (self.radius[self.owner] * math.cos(math.pi / RATE_SIDES))[disc]
         # The shape sides (bounds through the origin) of the pieces' own rows, and the segments'
         # normal rows (0 = 0); the rest are limits.
         self._normal = self.kinds == SEG_NORMAL
@@ -178,7 +172,7 @@ class ReachableSets:
         self._one_minus_alpha = 1.0 - self.alpha
         self._lag_hi = np.where(self._own, self.alpha * self.hi, np.inf)
         self._lag_lo = np.where(axis, self.alpha * self.lo, -np.inf)
-        self._disc_rows = np.flatnonzero(self._disc)
+        self._disc_rows = np.flatnonzero(disc)
         # A segment's axis row follows its normal row (n.a of its segment at row - 1); its rate r^2.
         self._axis_rate = [(int(row), float(self.radius[self.owner[row]]) ** 2) for row in np.flatnonzero(axis)]
         self._hi_list = self.hi.tolist()
