@@ -47,6 +47,7 @@ import numpy as np
 
 from marine_common.actuator_model import ThrusterDynamics
 from marine_common.thrust_regions import NearestPieces, convex_hull
+from marine_common.thruster_health import in_use
 from marine_common.vessel import Vessel
 from thrust_allocator.actual_forces import ActualForces
 from thrust_allocator.dual_bounds import DualBounds
@@ -258,13 +259,17 @@ class ThrustAllocator:
 
     def _limit_shortfall(self, number: int, tau: np.ndarray, achieved: np.ndarray) -> np.ndarray:
         """B U - B U_free (3,) for the optimal U of combination ``number`` (qp_problem docstring), where
-        a thrust limit binds (zero elsewhere), ``achieved`` = B U."""
+        a thrust limit binds (zero elsewhere), ``achieved`` = B U. Rate-aware, U is the delivered f and
+        the relaxed QP takes this step's rows without the limits (``step_rows``)."""
         form = self.forms[number - 1]
         relaxed = self._relaxed.get(number)
         if relaxed is None:
-            relaxed_form = QpForm(self.b_matrix, form.combination, self.weights, limits=False)
+            c = form.combination
+            relaxed_form = QpForm(self.b_matrix, c, self.weights, limits=False, extra_rows=self._extra(c))
             relaxed = make_qp_solver(self.solver, relaxed_form, self._settings)
             self._relaxed[number] = relaxed
+        if self._steps is not None:
+            relaxed.set_bounds(*self._steps.relaxed_bounds(number - 1))
         sol = self._solve(relaxed, tau)
         if not sol.ok:
             return achieved - tau
@@ -394,6 +399,10 @@ class ThrustAllocator:
                 tau, "all combinations failed (" + ", ".join(failures) + ")"
             )
             result = self._result(u, pieces, tau, status, text, started, iterations)
+        return self._record(result, found)
+
+    def _record(self, result: AllocationResult, found) -> AllocationResult:
+        """The step's search counts on its result, which becomes the previous step's."""
         result.qp_solves = found.qp_solves
         result.robust_solves = len(self._resolved)
         self._previous = (result.u.copy(), result.pieces)
@@ -448,14 +457,8 @@ class ThrustAllocator:
                 self._previous = (u.copy(), pieces)
                 self._previous_combination = self._by_pieces[pieces]
         if self.actual is not None and other.actual is not None:
-            failed = [
-                len(t.regions) == 1
-                and t.regions[0].kind == "segment"
-                and t.regions[0].t_max == 0.0
-                and t.regions[0].t_min == 0.0
-                for t in self.vessel.thrusters
-            ]
-            self.actual.take_over(other.actual, failed)
+            working = set(in_use(self.vessel))
+            self.actual.take_over(other.actual, [t.name not in working for t in self.vessel.thrusters])
 
     def _within_reach(self, tau: np.ndarray, started: float) -> AllocationResult:
         """Rate-aware allocation (module docstring): the forces delivered over the next step chosen
@@ -512,24 +515,6 @@ class ThrustAllocator:
                 u, pieces, tau, status, text, started, found.iterations, violation, shortfall, delivered=delivered
             )
             if shortfall is None:
-                result.limit_shortfall = self._reach_relaxed(k + 1, tau, result.tau_achieved)
-        result.qp_solves = found.qp_solves
-        result.robust_solves = len(self._resolved)
+                result.limit_shortfall = self._limit_shortfall(k + 1, tau, result.tau_achieved)
         result.solve_time_us = (time.perf_counter() - started) * 1e6
-        self._previous = (result.u.copy(), result.pieces)
-        self._previous_combination = result.combination
-        return result
-
-    def _reach_relaxed(self, number: int, tau: np.ndarray, achieved: np.ndarray) -> np.ndarray:
-        """B f - B f_free with f_free from combination ``number``'s QP without the limits this step."""
-        relaxed = self._relaxed.get(number)
-        form = self.forms[number - 1]
-        if relaxed is None:
-            c = form.combination
-            relaxed_form = QpForm(self.b_matrix, c, self.weights, limits=False, extra_rows=self._extra(c))
-            relaxed = self._relaxed[number] = make_qp_solver(self.solver, relaxed_form, self._settings)
-        relaxed.set_bounds(*self._steps.relaxed_bounds(number - 1))
-        sol = self._solve(relaxed, tau)
-        if not sol.ok:
-            return achieved - tau
-        return achieved - self.b_matrix @ sol.z[: form.n_u]
+        return self._record(result, found)
