@@ -133,11 +133,11 @@ class OsqpQp:
 class DaqpQp:
     name = "daqp"
 
-    def __init__(self, form: QpForm) -> None:
+    def __init__(self, form: QpForm, workspace: bool = True) -> None:
+        """``workspace`` False: the problem's arrays only, no warm DAQP workspace (``RobustQp``)."""
         import daqp
 
         self.form = form
-        self._model = daqp.Model()
         lower, upper = form.bounds(np.zeros(3))
         self._lower, self._upper, self._tau_rows = _bound_rows(
             np.where(np.isfinite(lower), lower, -_DAQP_INF), np.where(np.isfinite(upper), upper, _DAQP_INF)
@@ -148,7 +148,9 @@ class DaqpQp:
             np.array(form.constraints, order="C"),  # its own copy: rows may be set (set_rows)
         )
         self._sense = np.where(form.equality, 5, 0).astype(np.int32)
-        self._model.setup(*self._matrices, self._upper, self._lower, self._sense)
+        if workspace:
+            self._model = daqp.Model()
+            self._model.setup(*self._matrices, self._upper, self._lower, self._sense)
 
     def set_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
         """Every row's bounds (m,) for the next solves (infinite ones as DAQP's 1e30)."""
@@ -188,10 +190,14 @@ class RobustQp(DaqpQp):
     name = "daqp (cold)"
 
     def __init__(self, form: QpForm) -> None:
-        super().__init__(form)
+        super().__init__(form, workspace=False)  # each solve sets up its own
         import daqp
 
         self._solve_cold = daqp.solve
+
+    def set_rows(self, rows: np.ndarray, values: np.ndarray) -> None:
+        """Rows ``rows`` of the constraint matrix take ``values`` (k, n), for the next solves."""
+        self._matrices[2][rows] = values
 
     def load(self, primary) -> None:
         """Take the bounds and constraint rows a step gave ``primary`` (rate-aware allocation)."""
