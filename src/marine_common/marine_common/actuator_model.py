@@ -27,7 +27,7 @@ inside what one step can reach, the force the plant will deliver
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -56,7 +56,7 @@ class ThrusterDynamics:
     min_mode_time_s: float = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("time_constant_s", "force_rate_n_per_s", "angle_rate_deg_per_s", "min_mode_time_s"):
+        for name in (f.name for f in fields(self)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
                 raise ValueError(f"actuator dynamics: {name} must be finite and >= 0, got {value}")

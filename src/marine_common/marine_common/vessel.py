@@ -8,7 +8,7 @@ unknown to the control system). See ``config/vessels/cybership2.yaml``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -188,7 +188,7 @@ def _parse_thruster(data: Any, index: int) -> Thruster:
     return Thruster(name=name, type=kind, position_m=position, regions=regions, dynamics=_parse_dynamics(data, where))
 
 
-DYNAMICS_KEYS = ("time_constant_s", "force_rate_n_per_s", "angle_rate_deg_per_s", "min_mode_time_s")
+DYNAMICS_KEYS = tuple(f.name for f in fields(ThrusterDynamics))  # a vessel file's keys are its fields
 
 
 def _parse_dynamics(data: dict[str, Any], where: str) -> ThrusterDynamics:
