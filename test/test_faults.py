@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import random
 import signal
 import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -63,27 +65,23 @@ def test_kill_9_of_a_node_mid_run(tmp_path, victim):
     assert lost[output] is None and lost["/odom"] == 0
 
 
-@pytest.mark.parametrize("runtime", ["composed", "processes"])
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig, runtime):
+def started_run(tmp_path, runtime: str) -> tuple[subprocess.Popen, Path]:
+    """A 100 s paper run by the orchestrator's command, once its time has started; its run folder."""
     out = tmp_path / "run"
+    argv = [sys.executable, str(ROOT / "scripts" / "run_scenario.py"), str(scenario(tmp_path, duration=100.0))]
     proc = subprocess.Popen(
-        [
-            sys.executable,
-            str(ROOT / "scripts" / "run_scenario.py"),
-            str(scenario(tmp_path, duration=100.0)),
-            "--out",
-            str(out),
-            "--runtime",
-            runtime,
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
+        [*argv, "--out", str(out), "--runtime", runtime], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
     )
     for line in proc.stdout:
         if "time started" in line:
             break
+    return proc, out
+
+
+@pytest.mark.parametrize("runtime", ["composed", "processes"])
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig, runtime):
+    proc, out = started_run(tmp_path, runtime)
     time.sleep(random.uniform(0.2, 3.0))
     proc.send_signal(sig)
     sent = time.monotonic()
@@ -93,8 +91,9 @@ def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig, runtime):
     # Every child is gone once the orchestrator is (it reaps them before it reports).
     leftover = subprocess.run(["pgrep", "-af", str(out)], capture_output=True, text=True).stdout
     assert not leftover, f"children still running {exited:.1f} s after {sig.name}:\n{leftover}"
-    # A user's stop: within 2 s, said as such, with the bag closed and the metrics of the part that ran.
-    assert exited <= 2.0, f"orchestrator exited {exited:.2f} s after {sig.name}"
+    # A user's stop: said as such, with the bag closed and the metrics of the part that ran. Its 2 s
+    # goal is measured by scripts/bench_stop.py; here only a hang is caught (a loaded suite doubles it).
+    assert exited <= 4.0, f"orchestrator exited {exited:.2f} s after {sig.name}"
     assert "stopped" in output and "FAILED" not in output, output
     assert "killed after the stop budget" not in output, output  # each process stopped on its own
     bag = out / "bag"
@@ -113,6 +112,27 @@ def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig, runtime):
         for key in ("rms_position_error_m", "max_position_error_m", "rms_heading_error_deg"):
             assert got[key] == pytest.approx(want[key], rel=1e-9, abs=1e-12), key
     assert metrics["final_position_error_m"] == pytest.approx(full["final_position_error_m"], rel=1e-9)
+
+
+def test_a_recorder_stalled_at_the_stop_still_records_every_nodes_final_counts(tmp_path):
+    """A recorder that takes nothing for 0.4 s as the nodes stop (a loaded machine): the nodes stay
+    until it has written their final counts, so every loss is known. Without the release a node
+    left 0.3 s after its final counts, and with it the sample: every count was "not known"."""
+    proc, out = started_run(tmp_path, "processes")
+    time.sleep(1.0)
+    recorder = subprocess.run(["pgrep", "-f", f"recorder .*{out}"], capture_output=True, text=True).stdout.split()
+    assert len(recorder) == 1, recorder
+    os.kill(int(recorder[0]), signal.SIGSTOP)
+    proc.send_signal(signal.SIGINT)
+    sent = time.monotonic()
+    time.sleep(0.4)
+    os.kill(int(recorder[0]), signal.SIGCONT)
+    output, _ = proc.communicate(timeout=60)
+    exited = time.monotonic() - sent
+    assert proc.returncode == 128 + signal.SIGINT
+    assert exited <= 4.0, f"orchestrator exited {exited:.2f} s after SIGINT"
+    assert "killed after the stop budget" not in output, output
+    assert_counts_consistent(json.loads((out / "metrics.json").read_text()))
 
 
 class Fuzzer:

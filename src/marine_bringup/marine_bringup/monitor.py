@@ -13,10 +13,12 @@ from typing import IO, Any
 
 @dataclass
 class RecorderEvents:
-    """The recorder's JSON lines (``ready``, ``progress``, ``closed``), read on a thread of their own."""
+    """The recorder's JSON lines (``ready``, ``progress``, ``final``, ``closed``), read on a thread of
+    their own."""
 
     events: list[dict] = field(default_factory=list)
     progress: dict[str, Any] = field(default_factory=dict)
+    finals: set[str] = field(default_factory=set)  # nodes whose final counts the recorder has written
     closed: dict | None = None
     _thread: threading.Thread | None = None
 
@@ -36,6 +38,8 @@ class RecorderEvents:
                 self.events.append(event)
                 if event.get("event") == "progress":
                     self.progress = event
+                elif event.get("event") == "final":
+                    self.finals.add(str(event.get("node")))
                 elif event.get("event") == "closed":
                     self.closed = event
         except (OSError, ValueError):

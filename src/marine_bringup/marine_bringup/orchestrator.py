@@ -167,7 +167,7 @@ class Orchestrator:
             self.recorder.follow(holder.proc.stdout)
             outcome = self._start_and_watch()
         finally:
-            killed = processes.stop_graph(self.children)
+            killed = processes.stop_graph(self.children, lambda: self.recorder.finals)
             self.recorder.join(timeout=1.0)
             for child in self.children.values():
                 child.close()

@@ -15,6 +15,7 @@ import os
 import signal
 import subprocess
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from marine_bringup.run_folder import RunFolder
@@ -152,18 +153,28 @@ def process_names(runtime: str) -> tuple[str, ...]:
     return (RECORDER, *NODES)
 
 
-def stop_graph(children: dict[str, Child], budget_s: float = 1.5) -> list[str]:
-    """SIGTERM the nodes first (time stops), then the recorder (drain, close); SIGKILL what is left
-    when ``budget_s`` runs out. Returns the names of the processes that had to be killed.
+def stop_graph(children: dict[str, Child], finals: Callable[[], set[str]], budget_s: float = 1.5) -> list[str]:
+    """Stop the graph in ``budget_s``; returns the names of the processes that had to be killed.
 
-    SIGTERM rather than SIGINT: OSQP takes SIGINT for itself while it solves."""
-    deadline = time.monotonic() + budget_s
+    SIGTERM the nodes first (time stops; each publishes its final counts and stays); once the
+    recorder has written the final counts of every node still running (``finals()``, from its
+    events), or at 0.4 of the budget, a second SIGTERM releases them (``runtime.released``);
+    then the recorder (drain, close). SIGKILL what is left at its deadline (0.6 of the budget for
+    the nodes, the whole for the recorder). SIGTERM rather than SIGINT: OSQP takes SIGINT for
+    itself while it solves."""
+    start = time.monotonic()
     killed = []
     recorder = children.get(RECORDER)
     nodes = [c for n, c in children.items() if n != RECORDER]
     for child in nodes:
         child.signal(signal.SIGTERM)
-    node_deadline = deadline - (0.6 * budget_s if recorder is not None else 0.0)
+    if recorder is not None:
+        release_at = start + 0.4 * budget_s
+        while time.monotonic() < release_at and any(c.alive() and c.name not in finals() for c in nodes):
+            time.sleep(0.005)
+        for child in nodes:
+            child.signal(signal.SIGTERM)
+    node_deadline = start + (0.6 if recorder is not None else 1.0) * budget_s
     for child in nodes:
         if not child.wait(node_deadline - time.monotonic()):
             child.signal(signal.SIGKILL)
@@ -171,7 +182,7 @@ def stop_graph(children: dict[str, Child], budget_s: float = 1.5) -> list[str]:
             killed.append(child.name)
     if recorder is not None:
         recorder.signal(signal.SIGTERM)
-        if not recorder.wait(deadline - time.monotonic()):
+        if not recorder.wait(start + budget_s - time.monotonic()):
             recorder.signal(signal.SIGKILL)
             recorder.wait(0.3)
             killed.append(recorder.name)

@@ -10,7 +10,8 @@ On SIGINT/SIGTERM it takes what is still queued, then closes the bag
 
 For the orchestrator it prints JSON lines on stdout: ``ready`` once every
 topic has a matched publisher, ``progress`` periodically (sim time, message
-counts, current position error), ``closed`` with the final counts.
+counts, current position error), ``final`` when a node's last /diagnostics
+(its counts at shutdown) is written, ``closed`` with the final counts.
 """
 
 from __future__ import annotations
@@ -28,6 +29,8 @@ from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from marine_common.ros.cdr import decoder, typestore
+from marine_common.ros.conversions import status_values
+from marine_common.ros.health import FINAL_KEY
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
@@ -38,7 +41,7 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit, wall_timer
-from marine_common.ros.topics import BY_NAME, CLOCK, CONTROLLER_STATE, TOPICS
+from marine_common.ros.topics import BY_NAME, CLOCK, CONTROLLER_STATE, DIAGNOSTICS, TOPICS
 from marine_msgs.msg import ControllerState
 
 SPECS = [
@@ -126,6 +129,23 @@ class RecorderNode(Node):
                     self._first_clock = (self._now_ns, self._last_message)
 
             return on_clock
+
+        if topic == DIAGNOSTICS.name:
+            decode_diagnostics = decoder(DIAGNOSTICS)
+
+            def on_diagnostics(data: bytes) -> None:
+                write(conn, self._now_ns, data)
+                counts[topic] += 1
+                self._last_message = time.monotonic()
+                try:
+                    statuses = decode_diagnostics(data).status
+                except ValueError:
+                    return  # recorded as it came; the report's reader says what it makes of it
+                for node, values in map(status_values, statuses):
+                    if values.get(FINAL_KEY) == "true":
+                        emit("final", node=node)
+
+            return on_diagnostics
 
         keep_last = topic == CONTROLLER_STATE.name
 

@@ -17,12 +17,13 @@ from rclpy.node import Node
 
 from marine_common.ros.conversions import set_stamp
 from marine_common.ros.matching import unmatched
-from marine_common.ros.runtime import wall_timer
+from marine_common.ros.runtime import released, wall_timer
 from marine_common.ros.topics import DIAGNOSTICS, Topic
 
 MATCHED_KEY = "endpoints_matched"  # /diagnostics key: every loop topic's graph peers matched (matching.py)
 FINAL_KEY = "final"  # /diagnostics key, "true" on the counts a node publishes at shutdown (its last)
-FINAL_ACK_WAIT_S = 0.3  # wall s a node waits, at most, for its final counts to be acknowledged
+FINAL_HOLD_S = 1.0  # wall s a node waits, at most, for its final counts to be acknowledged or released
+ACK_SLICE_S = 0.01  # wall s of one wait for the acknowledgement, between looks at the release
 MATCH_CHECK_S = 0.05  # wall s between checks of the endpoints' matching, until matched
 MATCH_FAST_S = 30.0  # wall s of those checks after the node starts
 
@@ -90,21 +91,25 @@ class NodeHealth:
         publisher = self._node.create_publisher(topic.msg_class(), topic.name, topic.qos())
         return CountingPublisher(publisher, topic.name, self.published)
 
-    def publish_final(self, ack_wait_s: float = FINAL_ACK_WAIT_S) -> None:
-        """Publish the counters once more, marked final (``FINAL_KEY``), and wait up to ``ack_wait_s``
-        for every reader's acknowledgement.
+    def publish_final(self, hold_s: float = FINAL_HOLD_S) -> None:
+        """Publish the counters once more, marked final (``FINAL_KEY``), and stay until every reader
+        has acknowledged them, a second stop signal releases the node (``runtime.released``), or
+        ``hold_s`` passes.
 
         In one process (composed) the acknowledgement is immediate. Across processes Fast DDS
-        acknowledges at the writer's next periodic heartbeat, seconds away: the wait runs out, and
-        serves as the time the recorder takes to copy the sample before this process, and with it
-        the shared memory the sample is in, is gone (without it, a run lost the allocator's final
-        counts). It must end well inside the orchestrator's stop budget for a node (0.6 s); at 1 s
-        every node of a processes run was killed, leaving its segments in /dev/shm.
+        acknowledges at the writer's next periodic heartbeat, seconds away, and a sample whose
+        writer process is gone is lost to a reader that had not yet taken it (a recorder stalled
+        for 0.5 s lost every node's final counts). The orchestrator therefore releases the nodes
+        once the recorder reports their final counts taken (``processes.stop_graph``); the
+        ``hold_s`` bound is for a node stopped by hand with no one to release it.
         """
         from rclpy.duration import Duration
 
         self.publish(final=True)
-        self._pub.wait_for_all_acked(Duration(seconds=ack_wait_s))
+        end = time.monotonic() + hold_s
+        slice_ = Duration(seconds=ACK_SLICE_S)
+        while not self._pub.wait_for_all_acked(slice_) and not released() and time.monotonic() < end:
+            pass
 
     def finish(self, summary: str = "stopped") -> None:
         """At shutdown: the final /diagnostics and one log line with the counts."""

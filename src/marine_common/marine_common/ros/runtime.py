@@ -5,7 +5,8 @@ one executor (``run_nodes``, the composed graph). In both:
 
 * SIGINT and SIGTERM stop the spin loop; each node's ``drain(executor)`` (if
   any, e.g. the recorder taking what is queued) and ``on_shutdown`` (final
-  /diagnostics) then run, and the process exits 0.
+  /diagnostics) then run, and the process exits 0. A second signal releases
+  a node that still waits for its final counts to be taken (:func:`released`).
 * An invalid configuration exits 2 with the reasons in the log.
 * A :class:`NodeFatalError` raised in a callback (e.g. the plant diverged)
   exits 1 with the reason in the log.
@@ -33,6 +34,14 @@ EXIT_OK, EXIT_FATAL, EXIT_CONFIG = 0, 1, 2
 SPIN_SLICE_S = 0.1
 
 NodeFactory = Callable[[], Node]  # makes the node (after rclpy.init)
+
+_stop_signals: list[int] = []  # the stop signals this process received, in order
+
+
+def released() -> bool:
+    """True once a second stop signal came: the sender says the final counts were taken (the
+    orchestrator, once the recorder has them) or a user is in a hurry."""
+    return len(_stop_signals) > 1
 
 
 def wall_timer(node: Node, period_s: float, callback: Callable[[], None], autostart: bool = True):
@@ -92,7 +101,8 @@ def run_nodes(
     ``executor_kind`` None: the first node's ``executor`` parameter.
     """
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    stop: list[int] = []
+    stop = _stop_signals
+    stop.clear()
     stopped = Future()
     executor: Executor | None = None
 
@@ -130,8 +140,9 @@ def run_nodes(
         makers = [n for n in nodes if n not in keepers]
         for node in makers:
             executor.remove_node(node)
-        for node in keepers:
-            node.drain(executor)
+        if makers:  # alone in its process, a keeper drains once: the others' counts came before the signal
+            for node in keepers:
+                node.drain(executor)
         for node in makers:
             _call(node, "on_shutdown")
         for node in keepers:
