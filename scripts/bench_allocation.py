@@ -224,9 +224,9 @@ def print_rows(title: str, rows: dict) -> None:
         )
 
 
-def attainable_taus(vessel, count: int, seed: int = 7) -> np.ndarray:
+def attainable_taus(vessel, count: int, tau_seed: int = 7) -> np.ndarray:
     """tau = B U for U drawn inside the regions (a random piece per thruster)."""
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(tau_seed)
     unions = [t.regions for t in vessel.thrusters]
     return np.array([vessel.configuration_matrix @ attainable_forces(unions, rng).reshape(-1) for _ in range(count)])
 

@@ -41,12 +41,13 @@ def node(steps: int) -> float:
     from nav_msgs.msg import Odometry
 
     from marine_bringup.inprocess import RosGraph
+    from marine_common.ros.topics import ODOM, THRUSTER_SETPOINTS
     from marine_msgs.msg import ThrusterSetpoint, ThrusterSetpoints
     from marine_sim.sim_node import SimNode
 
     ros = RosGraph()
     try:
-        pub = ros.publisher(ThrusterSetpoints, "/thruster_setpoints")
+        pub = ros.publisher(ThrusterSetpoints, THRUSTER_SETPOINTS.name)
         answer = ThrusterSetpoints()
         answer.thrusters = [
             ThrusterSetpoint(name="tunnel", force_sway_n=1.0),
@@ -60,7 +61,7 @@ def node(steps: int) -> float:
             marks.append(time.perf_counter())
             pub.publish(answer)
 
-        ros.helper.create_subscription(Odometry, "/odom", on_odom, 100)
+        ros.helper.create_subscription(Odometry, ODOM.name, on_odom, 100)
         ros.add(SimNode)
         ros.wait_for(lambda: len(marks) > steps + 100, timeout=600.0, what="steps")
         return steps / (marks[steps + 100] - marks[100])

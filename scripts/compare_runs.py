@@ -33,6 +33,7 @@ def main() -> int:
         from marine_bringup.bag import read_bag, run_arrays
         from marine_bringup.metrics import tracking_errors
         from marine_bringup.plots import fig_compare_position_error
+        from marine_common.ros.topics import CONTROLLER_STATE
     except ImportError as exc:
         print(f"compare_runs: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
         return 2
@@ -60,7 +61,7 @@ def main() -> int:
             }
         )
         if args.out is not None:
-            t, position, _ = tracking_errors(run_arrays(read_bag(run_dir / "bag", ("/controller_state",))))
+            t, position, _ = tracking_errors(run_arrays(read_bag(run_dir / "bag", (CONTROLLER_STATE.name,))))
             series.append((label, t, position))
     print(f"{'run':<28} {'window':>9} {'RMS pos [mm]':>13} {'max pos [mm]':>13} {'RMS heading [deg]':>18}")
     for row in rows:

@@ -35,20 +35,21 @@ def main() -> int:
         import numpy as np
 
         from marine_bringup.bag import read_bag_or_recover
-        from marine_bringup.report import effective_params
+        from marine_bringup.report import effective_config
+        from marine_common.ros.topics import CONTROLLER_STATE
         from marine_common.thruster_health import attainable_box, with_capacity
         from marine_common.vessel import load_vessel_file
         from thrust_allocator.capacity import unattainable_part
     except ImportError as exc:
         print(f"fault_capacity: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
         return 2
-    messages, _, _ = read_bag_or_recover(args.run_dir / "bag", ("/controller_state",))
-    states = [m for _, m in messages.get("/controller_state", []) if m.header.stamp.sec >= args.t_from]
+    messages, _, _ = read_bag_or_recover(args.run_dir / "bag", (CONTROLLER_STATE.name,))
+    states = [m for _, m in messages.get(CONTROLLER_STATE.name, []) if m.header.stamp.sec >= args.t_from]
     if not states:
         print(f"fault_capacity: no /controller_state at t >= {args.t_from} s in {args.run_dir}", file=sys.stderr)
         return 2
     taus = np.array([[m.tau_commanded.force.x, m.tau_commanded.force.y, m.tau_commanded.torque.z] for m in states])
-    vessel = load_vessel_file(effective_params(args.run_dir, "thrust_allocator").get("vessel_file", ""))
+    vessel = load_vessel_file(effective_config(args.run_dir, "thrust_allocator").vessel_file)
     rows = []
     for failed in (None, *vessel.thruster_names):
         degraded = with_capacity(vessel, {failed: 0.0} if failed else {})

@@ -71,10 +71,10 @@ def main() -> int:
     if args.animate:
         if "eta" in arrays and "state_eta_d" in arrays:
             from marine_bringup.animation import write_animation
-            from marine_bringup.report import effective_params
+            from marine_bringup.report import effective_config
             from marine_common.vessel import load_vessel_file
 
-            vessel = load_vessel_file(effective_params(run_dir, "marine_sim").get("vessel_file", ""))
+            vessel = load_vessel_file(effective_config(run_dir, "marine_sim").vessel_file)
             written.append(write_animation(arrays, vessel.positions_m, out / "plots" / "animation.gif"))
         else:
             print("plot_run: no /odom and /controller_state in the bag: no animation", file=sys.stderr)

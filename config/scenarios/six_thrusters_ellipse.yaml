@@ -23,6 +23,5 @@ nodes:
   thrust_allocator:
     params_file: ../../src/thrust_allocator/config/thrust_allocator.yaml
     overrides:
-      p_diag: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]   # P = I12: two per thruster
       search: branch_and_bound
 vessel_file: ../../src/marine_common/config/vessels/six_thrusters.yaml

@@ -100,9 +100,9 @@ def run_arrays(
     ``thruster_names``: the vessel's thrusters; setpoint messages naming others are left out.
     """
     arrays: dict[str, Any] = {}
-    clocks = [m.clock.sec * 1_000_000_000 + m.clock.nanosec for _, m in messages.get("/clock", [])]
+    clocks = [m.clock.sec * 1_000_000_000 + m.clock.nanosec for _, m in messages.get(graph_topics.CLOCK.name, [])]
     end = max(clocks) if clocks else None
-    odom = _series(messages.get("/odom", []), _valid_odometry, end)
+    odom = _series(messages.get(graph_topics.ODOM.name, []), _valid_odometry, end)
     if odom:
         from marine_common.frames import quaternion_to_yaw
 
@@ -125,7 +125,7 @@ def run_arrays(
         arrays["nu"] = _vec(
             [[m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.angular.z] for _, m in odom]
         )
-    state = _series(messages.get("/controller_state", []), lambda m: True, end)
+    state = _series(messages.get(graph_topics.CONTROLLER_STATE.name, []), lambda m: True, end)
     if state:
         arrays["state_t"] = _vec([t for t, _ in state])
         for key in (
@@ -144,7 +144,7 @@ def run_arrays(
             [[m.tau_commanded.force.x, m.tau_commanded.force.y, m.tau_commanded.torque.z] for _, m in state]
         )
         arrays["weight_norm"] = _vec([m.weight_norm for _, m in state])
-    status = _series(messages.get("/allocation_status", []), lambda m: True, end)
+    status = _series(messages.get(graph_topics.ALLOCATION_STATUS.name, []), lambda m: True, end)
     if status:
         arrays["alloc_t"] = _vec([t for t, _ in status])
         wrenches = ("tau_achieved", "slack", "limit_shortfall")
@@ -162,7 +162,7 @@ def run_arrays(
             v for sp in m.thrusters for v in (sp.force_surge_n, sp.force_sway_n, sp.angle_deg, sp.force_n)
         )
 
-    setpoints = _series(messages.get("/thruster_setpoints", []), valid_setpoints, end)
+    setpoints = _series(messages.get(graph_topics.THRUSTER_SETPOINTS.name, []), valid_setpoints, end)
     if setpoints:
         arrays["setpoint_t"] = _vec([t for t, _ in setpoints])
         names = [sp.name for sp in setpoints[0][1].thrusters]
@@ -177,7 +177,7 @@ def run_arrays(
                 "region": _vec([r.region for r in rows]),
                 "type": rows[0].type,
             }
-    applied = _series(messages.get("/applied_wrench", []), lambda m: True, end)
+    applied = _series(messages.get(graph_topics.APPLIED_WRENCH.name, []), lambda m: True, end)
     if applied:
         arrays["applied_t"] = _vec([t for t, _ in applied])
         arrays["applied_tau"] = _vec([[m.wrench.force.x, m.wrench.force.y, m.wrench.torque.z] for _, m in applied])
@@ -208,7 +208,7 @@ def last_diagnostics_from_end(bag_dir: str | Path, nodes: tuple[str, ...]) -> di
 def last_diagnostics(messages: dict[str, list[tuple[int, Any]]]) -> dict[str, dict[str, str]]:
     """{node name: {key: value}} from the last /diagnostics message of each node."""
     last: dict[str, dict[str, str]] = {}
-    for _, msg in messages.get("/diagnostics", []):
+    for _, msg in messages.get(graph_topics.DIAGNOSTICS.name, []):
         for status in msg.status:
             node, values = status_values(status)
             last[node] = values

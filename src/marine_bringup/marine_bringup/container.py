@@ -13,36 +13,23 @@ shutdown order are those of :func:`marine_common.ros.runtime.run_nodes`.
 from __future__ import annotations
 
 import argparse
-import importlib
 from collections.abc import Callable
 
 from marine_common.ros.executor import EXECUTORS
+from marine_common.ros.graph_nodes import NODES
 from marine_common.ros.runtime import exit_now, run_nodes
-
-# Node name -> "module:Class" of the node class (imported only when composed).
-NODE_CLASSES = {
-    "marine_sim": "marine_sim.sim_node:SimNode",
-    "ship_controller": "ship_controller.controller_node:ControllerNode",
-    "thrust_allocator": "thrust_allocator.allocator_node:AllocatorNode",
-    "recorder": "marine_bringup.recorder:RecorderNode",
-}
-
-
-def node_class(name: str) -> type:
-    module, _, cls = NODE_CLASSES[name].partition(":")
-    return getattr(importlib.import_module(module), cls)
 
 
 def node_argument(spec: str) -> tuple[str, list[str]]:
     """'name:file1,file2' -> (name, [file1, file2])."""
     name, _, files = spec.partition(":")
-    if name not in NODE_CLASSES:
-        raise argparse.ArgumentTypeError(f"unknown node {name!r} ({', '.join(NODE_CLASSES)})")
+    if name not in NODES:
+        raise argparse.ArgumentTypeError(f"unknown node {name!r} ({', '.join(NODES)})")
     return name, [f for f in files.split(",") if f]
 
 
 def factory(name: str, params_files: list[str]) -> Callable[[], object]:
-    cls = node_class(name)
+    cls = NODES[name].load_class()
     cli_args = ["--ros-args"] + [a for f in params_files for a in ("--params-file", f)]
     return lambda: cls(cli_args=cli_args)
 

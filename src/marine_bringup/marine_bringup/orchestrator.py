@@ -39,8 +39,9 @@ from marine_bringup.preflight import StartupRefusedError, build_cores
 from marine_bringup.readiness import start_when_ready
 from marine_bringup.report import RunRecord, write_report
 from marine_bringup.run_folder import RunFolder, check_free, prepare
-from marine_bringup.scenario import NODES, Scenario, ScenarioError, check_node_parameters, load_scenario
+from marine_bringup.scenario import Scenario, ScenarioError, check_node_parameters, load_scenario
 from marine_common.ros.executor import EXECUTORS
+from marine_common.ros.graph_nodes import LOOP_NODES
 
 # Exit codes; a signal SIG ends the run with 128 + SIG (130 for SIGINT, 143 for SIGTERM).
 EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP = 0, 3, 4, 5
@@ -89,8 +90,8 @@ class Orchestrator:
             raise ValueError(f"executor must be one of {', '.join(EXECUTORS)}, got {options.executor!r}")
         self.scenario: Scenario = load_scenario(options.scenario)
         for node, values in options.overrides.items():
-            if node not in NODES:
-                raise ScenarioError(f"parameter override for unknown node {node!r} ({', '.join(NODES)})")
+            if node not in LOOP_NODES:
+                raise ScenarioError(f"parameter override for unknown node {node!r} ({', '.join(LOOP_NODES)})")
             check_node_parameters(node, values, "parameter override (--set)")
         if options.mode is not None:
             self.scenario.mode = options.mode

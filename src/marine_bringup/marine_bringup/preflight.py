@@ -14,7 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from marine_bringup.scenario import NODES, Scenario, read_params_file
+from marine_bringup.scenario import Scenario, read_params_file
+from marine_common.ros.graph_nodes import LOOP_NODES, NODES
 
 
 class StartupRefusedError(ValueError):
@@ -42,22 +43,9 @@ def node_values(scenario: Scenario, node: str, overrides: dict[str, dict[str, An
     }
 
 
-def node_specs(node: str) -> dict[str, Any]:
-    """The node's parameter specs by name, as the node declares them (``executor`` included)."""
-    from marine_common.ros.parameters import EXECUTOR_SPEC
-
-    if node == "marine_sim":
-        from marine_sim.sim_node import SPECS
-    elif node == "ship_controller":
-        from ship_controller.controller_node import SPECS
-    else:
-        from thrust_allocator.allocator_node import SPECS
-    return {s.name: s for s in (*SPECS, EXECUTOR_SPEC)}
-
-
 def checked_values(node: str, values: dict[str, Any]) -> dict[str, Any]:
     """``values`` normalized by the node's specs (defaults filled in); StartupRefusedError lists every bad one."""
-    specs, out, errors = node_specs(node), {}, []
+    specs, out, errors = NODES[node].specs(), {}, []
     for name, spec in specs.items():
         try:
             out[name] = spec.check(values.get(name, spec.default))
@@ -74,13 +62,15 @@ def build_cores(
     """The three cores of the run (StartupRefusedError naming the node that would not start)."""
     from marine_common.configs import from_mapping
     from marine_common.vessel import VesselError, load_vessel_file
-    from marine_sim.config import SimConfig, build_plant
+    from marine_sim.config import SimConfig
     from marine_sim.faults import FaultSchedule
+    from marine_sim.plant import build_plant
     from ship_controller.controller import ShipController, build_law, build_network, build_reference
+    from thrust_allocator.allocator import build_allocator
     from thrust_allocator.capacity import CapacitySchedule
-    from thrust_allocator.config import AllocatorConfig, build_allocator
+    from thrust_allocator.config import AllocatorConfig
 
-    values = {node: checked_values(node, node_values(scenario, node, overrides)) for node in NODES}
+    values = {node: checked_values(node, node_values(scenario, node, overrides)) for node in LOOP_NODES}
     if solver is not None:
         values["thrust_allocator"]["solver"] = solver
     node = "marine_sim"

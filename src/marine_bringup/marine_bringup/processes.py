@@ -19,8 +19,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from marine_bringup.run_folder import RunFolder
-from marine_bringup.scenario import EXECUTABLES, NODES
-from marine_common.ros.topics import RECORDER
+from marine_common.ros.graph_nodes import LOOP_NODES, NODES, RECORDER
 
 RUNTIMES = ("composed", "processes")
 COMPOSED = "graph"  # name of the composed container's process
@@ -96,6 +95,11 @@ def _params_args(files: list[Path]) -> list[str]:
     return [a for f in files for a in ("--params-file", str(f))]
 
 
+def _node_argv(name: str, files: list[Path]) -> list[str]:
+    node = NODES[name]
+    return [str(executable(node.package, node.executable)), "--ros-args", *_params_args(files)]
+
+
 def start_graph(
     runtime: str,
     folder: RunFolder,
@@ -121,14 +125,13 @@ def start_graph(
             executor,
             RECORDER + ":" + ",".join(str(f) for f in files[RECORDER]),
         ]
-        argv += [node + ":" + ",".join(str(f) for f in files[node]) for node in NODES]
+        argv += [node + ":" + ",".join(str(f) for f in files[node]) for node in LOOP_NODES]
         return {COMPOSED: start(COMPOSED, argv, True)}
     if runtime != "processes":
         raise ValueError(f"unknown runtime {runtime!r} ({', '.join(RUNTIMES)})")
-    recorder = [str(executable(BRINGUP, RECORDER)), "--ros-args", *_params_args(files[RECORDER])]
-    children = {RECORDER: start(RECORDER, recorder, True)}
-    for node in NODES:
-        argv = [str(executable(node, EXECUTABLES[node])), "--ros-args", *_params_args(files[node])]
+    children = {RECORDER: start(RECORDER, _node_argv(RECORDER, files[RECORDER]), True)}
+    for node in LOOP_NODES:
+        argv = _node_argv(node, files[node])
         argv += ["-p", f"executor:={executor}"]
         children[node] = start(node, argv, False)
     return children
@@ -150,7 +153,7 @@ def process_names(runtime: str) -> tuple[str, ...]:
         return (COMPOSED,)
     if runtime != "processes":
         raise ValueError(f"unknown runtime {runtime!r} ({', '.join(RUNTIMES)})")
-    return (RECORDER, *NODES)
+    return (RECORDER, *LOOP_NODES)
 
 
 def stop_graph(children: dict[str, Child], finals: Callable[[], set[str]], budget_s: float = 1.5) -> list[str]:

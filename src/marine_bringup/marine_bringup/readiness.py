@@ -7,8 +7,9 @@ import time
 from collections.abc import Callable
 
 from marine_common.ros.conversions import status_values
+from marine_common.ros.graph_nodes import LOOP_NODES, RECORDER
 from marine_common.ros.health import MATCHED_KEY
-from marine_common.ros.topics import DIAGNOSTICS, GRAPH_NODES, RECORDER, TOPICS
+from marine_common.ros.topics import DIAGNOSTICS, TOPICS
 
 ORCHESTRATOR_NODE = "run_scenario"
 
@@ -16,7 +17,7 @@ ORCHESTRATOR_NODE = "run_scenario"
 def missing_on_graph(node) -> str | None:
     """What is not yet on the graph (a node, a publisher, a subscriber), or None."""
     names = set(node.get_node_names())
-    for wanted in (*GRAPH_NODES, RECORDER):
+    for wanted in (*LOOP_NODES, RECORDER):
         if wanted not in names:
             return f"node {wanted}"
     for topic in TOPICS:
@@ -69,7 +70,7 @@ def start_when_ready(
                 missing = missing_on_graph(node)
                 if missing is None and not recorder_ready():
                     missing = "the recorder's matches"
-                if missing is None and (waiting := [n for n in GRAPH_NODES if not matched.get(n)]):
+                if missing is None and (waiting := [n for n in LOOP_NODES if not matched.get(n)]):
                     missing = f"the loop topics of {', '.join(waiting)} to match"
                 if missing is None:
                     return _call_start(node, executor, deadline)

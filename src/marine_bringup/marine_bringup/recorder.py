@@ -28,6 +28,8 @@ from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 
+from marine_bringup.recorder_config import RecorderConfig
+from marine_common.configs import as_parameters
 from marine_common.ros.cdr import decoder, typestore
 from marine_common.ros.conversions import status_values
 from marine_common.ros.health import FINAL_KEY
@@ -41,21 +43,18 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit, wall_timer
-from marine_common.ros.topics import BY_NAME, CLOCK, CONTROLLER_STATE, DIAGNOSTICS, TOPICS
+from marine_common.ros.topics import BY_NAME, CLOCK, CONTROLLER_STATE, DIAGNOSTICS
 from marine_msgs.msg import ControllerState
 
+_D = as_parameters(RecorderConfig())  # the defaults, once (lists for vectors)
 SPECS = [
-    ParamSpec("output", "", "Bag directory to create (must not exist)", text(), True),
+    ParamSpec("output", _D["output"], "Bag directory to create (must not exist)", text(), True),
+    ParamSpec("topics", _D["topics"], "topic:type entries to record", vector(None, text()), True),
+    ParamSpec("progress_period", _D["progress_period"], "Wall seconds between progress lines", positive()),
     ParamSpec(
-        "topics",
-        [f"{t.name}:{t.type_name}" for t in TOPICS],
-        "topic:type entries to record",
-        vector(None, text()),
-        True,
+        "drain_time", _D["drain_time"], "Wall seconds without messages that end the drain at shutdown", positive()
     ),
-    ParamSpec("progress_period", 1.0, "Wall seconds between progress lines", positive()),
-    ParamSpec("drain_time", 0.1, "Wall seconds without messages that end the drain at shutdown", positive()),
-    ParamSpec("queue_depth", 10000, "Subscription history depth (messages per topic)", integer(1)),
+    ParamSpec("queue_depth", _D["queue_depth"], "Subscription history depth (messages per topic)", integer(1)),
 ]
 
 

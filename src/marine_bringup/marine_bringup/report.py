@@ -19,13 +19,15 @@ from marine_bringup.bag import (
     run_arrays,
 )
 from marine_bringup.bag_recovery import BagError
-from marine_bringup.scenario import NODES, read_params_file
+from marine_bringup.scenario import read_params_file
 from marine_common.configs import from_mapping
 from marine_common.ros.conversions import stamp_to_ns
+from marine_common.ros.graph_nodes import CONTROLLER, LOOP_NODES, NODES
 from marine_common.ros.health import FINAL_KEY
-from marine_common.ros.topics import CONTROLLER
+from marine_common.ros.topics import ALLOCATION_CAPACITY, CONTROLLER_STATE, DIAGNOSTICS
 from marine_common.tracking_windows import windows_from_values
 from marine_common.vessel import Vessel, load_vessel_file
+from marine_sim.config import SimConfig
 from marine_sim.disturbance import make_disturbance
 from marine_sim.dynamics import HullModel
 
@@ -40,13 +42,19 @@ def effective_params(run_dir: Path, node: str) -> dict[str, Any]:
     return values
 
 
+def effective_config(run_dir: Path, node: str) -> Any:
+    """The node's config dataclass (``graph_nodes``) of the run: :func:`effective_params`, with the
+    config's defaults for what they do not set."""
+    return from_mapping(NODES[node].load_config_class(), effective_params(run_dir, node))
+
+
 def current_series(sim_params: dict[str, Any], steps: int) -> np.ndarray:
     """The plant's current (north, east) m/s over each of its first ``steps`` steps, (steps, 2):
     the seeded processes of ``marine_sim.current`` replayed from the run's parameters."""
-    from marine_sim.config import SimConfig, current_of
+    from marine_sim.plant import current_of
 
-    current = current_of(from_mapping(SimConfig, sim_params))
-    dt = float(sim_params.get("dt", 0.01))
+    config = from_mapping(SimConfig, sim_params)
+    current, dt = current_of(config), config.dt
     out = np.empty((steps, 2))
     for k in range(steps):
         out[k] = current.velocity_ned()
@@ -59,16 +67,15 @@ def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -
     current (as the added disturbance ``HullModel.current_force``)."""
     if "state_t" not in arrays or "odom_t" not in arrays:
         return None
+    config = from_mapping(SimConfig, sim_params)
     hull = HullModel(vessel.rigid_body)
-    disturbance = make_disturbance(
-        sim_params.get("disturbance", "paper"), np.array(sim_params.get("disturbance_constant", [0.0, 0.0, 0.0]))
-    )
+    disturbance = make_disturbance(config.disturbance, np.array(config.disturbance_constant))
     t_odom = np.round(arrays["odom_t"] * 1e9).astype(np.int64)
     t_state = np.round(arrays["state_t"] * 1e9).astype(np.int64)
     common, i_odom, i_state = np.intersect1d(t_odom, t_state, return_indices=True)
-    still = sim_params.get("current", "none") == "none"
+    still = config.current == "none"
     if not still:
-        dt_ns = round(float(sim_params.get("dt", 0.01)) * 1e9)
+        dt_ns = round(config.dt * 1e9)
         step_of = common // dt_ns  # the plant's step that starts at each stamp
         water = current_series(sim_params, int(step_of.max()) + 1 if common.size else 0)
     f = np.empty((common.size, 3))
@@ -82,7 +89,7 @@ def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -
 
 
 # What a quick report (a run stopped by the user) decodes: the tracking windows and the counts.
-QUICK_TOPICS = ("/controller_state", "/diagnostics")
+QUICK_TOPICS = (CONTROLLER_STATE.name, DIAGNOSTICS.name)
 
 
 def plant_faults(sim_params: dict[str, Any], vessel: Vessel) -> list[tuple[float, str]]:
@@ -90,7 +97,7 @@ def plant_faults(sim_params: dict[str, Any], vessel: Vessel) -> list[tuple[float
     from marine_common.timed_events import parse_events
     from marine_sim.faults import FAULT_ACTIONS
 
-    events = parse_events(sim_params.get("fault_events", "") or "", FAULT_ACTIONS, vessel.thruster_names)
+    events = parse_events(from_mapping(SimConfig, sim_params).fault_events, FAULT_ACTIONS, vessel.thruster_names)
     return sorted((e.t_s, e.thruster) for e in events if e.action != "recover")
 
 
@@ -161,7 +168,7 @@ def stopped_run_metrics(bag_dir: Path, recorder_closed: dict | None) -> dict[str
 
     try:
         recorded = message_counts(bag_dir)
-        diagnostics = last_diagnostics_from_end(bag_dir, NODES)
+        diagnostics = last_diagnostics_from_end(bag_dir, LOOP_NODES)
     except (AnyReaderError, FileNotFoundError, McapError, BagError):
         return None
     tracking = windows_from_values(diagnostics.get(CONTROLLER, {}))
@@ -192,7 +199,7 @@ def compute_metrics(
     run_dir = run_dir if run_dir is not None else bag_dir.parent
     messages, recorded, recovery = read_bag_or_recover(bag_dir, QUICK_TOPICS if quick else None)
     sim_params = effective_params(run_dir, "marine_sim")
-    vessel = load_vessel_file(sim_params.get("vessel_file", ""))
+    vessel = load_vessel_file(from_mapping(SimConfig, sim_params).vessel_file)
     arrays = run_arrays(messages, vessel.thruster_names)
     out: dict[str, Any] = {}
     if recovery is not None:
@@ -205,8 +212,8 @@ def compute_metrics(
         out["fault_windows"] = []
         for ft, thruster in faults:
             window = {"thruster": thruster, **m.fault_windows(t, position, heading, ft)}
-            if "/allocation_capacity" in messages:
-                window["taken_out_after_s"] = taken_out_after(messages["/allocation_capacity"], ft, thruster)
+            if ALLOCATION_CAPACITY.name in messages:
+                window["taken_out_after_s"] = taken_out_after(messages[ALLOCATION_CAPACITY.name], ft, thruster)
             out["fault_windows"].append(window)
         out["settling_time_s"] = m.settling_times(t, position)
         out["final_position_error_m"] = float(position[-1]) if position.size else None

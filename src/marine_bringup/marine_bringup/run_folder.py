@@ -7,8 +7,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from marine_bringup.scenario import NODES, Scenario, params_yaml
-from marine_common.ros.topics import RECORDER
+from marine_bringup.scenario import Scenario, params_yaml
+from marine_common.ros.graph_nodes import LOOP_NODES, NODES, RECORDER
 
 
 @dataclass(frozen=True)
@@ -55,7 +55,7 @@ def prepare(
     if scenario.path is not None:
         shutil.copy(scenario.path, out_dir / "scenario.yaml")
     files: dict[str, list[Path]] = {}
-    for node in NODES:
+    for node in LOOP_NODES:
         copied = folder.params / f"{node}.yaml"
         shutil.copy(scenario.params_file(node), copied)
         values = scenario.node_overrides(node)
@@ -63,7 +63,8 @@ def prepare(
         if node == "marine_sim":
             values.update(mode=scenario.mode, duration=scenario.duration, autostart=False)
         files[node] = [copied.resolve(), _write_run_file(folder, node, values, f"applied after {copied.name}")]
-    files[RECORDER] = [_write_run_file(folder, RECORDER, {"output": str(folder.bag.resolve()), **recorder}, "")]
+    run_file = _write_run_file(folder, RECORDER, {"output": str(folder.bag.resolve()), **recorder}, "")
+    files[RECORDER] = [NODES[RECORDER].params_path(), run_file]
     return folder, files
 
 

@@ -17,10 +17,8 @@ from typing import Any
 import yaml
 
 from marine_common.finite import all_finite
+from marine_common.ros.graph_nodes import LOOP_NODES, NODES
 from marine_sim.config import SimConfig
-
-NODES = ("marine_sim", "ship_controller", "thrust_allocator")
-EXECUTABLES = {"marine_sim": "sim_node", "ship_controller": "controller_node", "thrust_allocator": "allocator_node"}
 
 
 class ScenarioError(ValueError):
@@ -72,9 +70,7 @@ def check_names(names: Any, known: Any, what: str) -> None:
 
 def node_parameter_names(node: str) -> set[str]:
     """Every parameter ``node`` declares (its parameter specs, ``executor`` included) and use_sim_time."""
-    from marine_bringup.preflight import node_specs  # preflight imports this module
-
-    return set(node_specs(node)) | {"use_sim_time"}
+    return set(NODES[node].specs()) | {"use_sim_time"}
 
 
 def check_node_parameters(node: str, names: Any, where: str) -> None:
@@ -98,10 +94,8 @@ class Scenario:
     raw: dict[str, Any] = field(default_factory=dict)
 
     def params_file(self, node: str) -> Path:
-        """The node's base parameter file: the scenario's, else the package's ``config/<node>.yaml``."""
-        from ament_index_python.packages import get_package_share_directory
-
-        return self.params_files.get(node) or Path(get_package_share_directory(node)) / "config" / f"{node}.yaml"
+        """The node's base parameter file: the scenario's, else its package's (``graph_nodes``)."""
+        return self.params_files.get(node) or NODES[node].params_path()
 
     def node_overrides(self, node: str) -> dict[str, Any]:
         """Parameters the scenario sets on ``node`` (after its parameter file)."""
@@ -135,25 +129,25 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
     base = path.parent if path is not None else Path.cwd()
     check_names(data, TOP_KEYS, "scenario key")
     name = str(data.get("name") or (path.stem if path else "scenario"))
-    mode = data.get("mode", "lockstep")
+    plant = SimConfig()
+    mode = data.get("mode", plant.mode)
     if mode not in ("lockstep", "realtime"):
         raise ScenarioError(f"'mode' must be lockstep or realtime, got {mode!r}")
     scenario = Scenario(
         name=name,
         path=path,
         duration=_number(data, "duration", None),
-        dt=_number(data, "dt", 0.01),
+        dt=_number(data, "dt", plant.dt),
         mode=mode,
         description=str(data.get("description", "")),
         raw=data,
     )
-    plant = SimConfig()
     sim: dict[str, Any] = {
         "dt": scenario.dt,
         "initial_pose": _triple(data, "initial_pose", list(plant.initial_pose)),
         "initial_velocity": _triple(data, "initial_velocity", list(plant.initial_velocity)),
     }
-    disturbance = data.get("disturbance", "paper")
+    disturbance = data.get("disturbance", plant.disturbance)
     if isinstance(disturbance, list):
         sim["disturbance"], sim["disturbance_constant"] = "constant", _triple(data, "disturbance", [])
     elif disturbance in ("paper", "none"):
@@ -189,9 +183,9 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
     if data.get("events"):
         sim["fault_events"], allocator["thruster_events"] = thruster_events(data["events"])
     nodes = data.get("nodes", {}) or {}
-    if not isinstance(nodes, dict) or set(nodes) - set(NODES):
-        raise ScenarioError(f"'nodes' may only name {', '.join(NODES)}")
-    for node in NODES:
+    if not isinstance(nodes, dict) or set(nodes) - set(LOOP_NODES):
+        raise ScenarioError(f"'nodes' may only name {', '.join(LOOP_NODES)}")
+    for node in LOOP_NODES:
         entry = nodes.get(node, {}) or {}
         if not isinstance(entry, dict):
             raise ScenarioError(f"nodes.{node} must be a mapping")
@@ -298,8 +292,8 @@ def parse_parameter_sets(items: list[str]) -> dict[str, dict[str, Any]]:
     for item in items:
         target, sep, text = item.partition("=")
         node, dot, param = target.partition(".")
-        if not sep or not dot or not param or node not in NODES:
-            raise ScenarioError(f"--set {item!r}: expected NODE.PARAM=VALUE with NODE one of {', '.join(NODES)}")
+        if not sep or not dot or not param or node not in LOOP_NODES:
+            raise ScenarioError(f"--set {item!r}: expected NODE.PARAM=VALUE with NODE one of {', '.join(LOOP_NODES)}")
         try:
             out.setdefault(node, {})[param] = yaml.safe_load(text)
         except yaml.YAMLError as exc:

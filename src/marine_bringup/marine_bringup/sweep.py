@@ -36,10 +36,12 @@ from typing import Any
 import numpy as np
 import yaml
 
-from marine_bringup.scenario import NODES, ScenarioError, check_names, check_node_parameters, load_scenario
+from marine_bringup.scenario import ScenarioError, check_names, check_node_parameters, load_scenario
+from marine_common.ros.graph_nodes import LOOP_NODES
 
 SWEEP_KEYS = ("name", "description", "scenario", "duration", "metric", "grid", "samples")
 SAMPLE_KEYS = ("count", "seed", "params")
+DEFAULT_SAMPLES_SEED = 0  # the random generator's seed of samples that give none
 DEFAULT_METRIC = "windows.100-200.rms_position_error_m"
 
 
@@ -67,8 +69,8 @@ class Sweep:
 
 def _check_param(name: Any, where: str) -> None:
     node, dot, param = str(name).partition(".")
-    if not dot or node not in NODES:
-        raise ScenarioError(f"{where}: {name!r} is not NODE.PARAM with NODE one of {', '.join(NODES)}")
+    if not dot or node not in LOOP_NODES:
+        raise ScenarioError(f"{where}: {name!r} is not NODE.PARAM with NODE one of {', '.join(LOOP_NODES)}")
     check_node_parameters(node, [param], where)
 
 
@@ -131,7 +133,7 @@ def load_sweep(path: str | Path) -> Sweep:
         for name in params:
             _check_param(name, f"{path}: samples")
         sample_names = list(params)
-        rng = np.random.default_rng(int(samples.get("seed", 0)))
+        rng = np.random.default_rng(int(samples.get("seed", DEFAULT_SAMPLES_SEED)))
         drawn = [{k: _draw(rng, spec, f"{path}: samples.{k}") for k, spec in params.items()} for _ in range(count)]
     # A grid and samples together: every sample at every grid point.
     if combos and drawn:

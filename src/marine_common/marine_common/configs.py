@@ -11,6 +11,8 @@ from typing import Any, TypeVar
 
 C = TypeVar("C")
 
+PAPER_STEP_S = 0.01  # s, the fixed step of the plant and the allocator (one /tau per step)
+
 
 def from_mapping(cls: type[C], values: dict[str, Any]) -> C:
     """The config of a parameter mapping (unknown keys ignored, missing ones defaulted)."""

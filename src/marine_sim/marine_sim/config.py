@@ -2,27 +2,25 @@
 
 The node declares its ROS parameters from :class:`SimConfig`'s defaults,
 ``config/marine_sim.yaml`` repeats them for users (a test checks that they
-agree), and :func:`build_plant` makes the plant from a config, in the node
-and in the compute-only loop alike.
+agree), the plant's parts take their defaults from here, and
+``plant.build_plant`` makes the plant from a config, in the node and in the
+compute-only loop alike.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-import numpy as np
+from marine_common.configs import PAPER_STEP_S
 
-from marine_common.vessel import Vessel
-from marine_sim.actuators import vessel_dynamics
-from marine_sim.current import make_current
-from marine_sim.disturbance import make_disturbance
-from marine_sim.plant import PAPER_INITIAL_POSE, Plant
+PAPER_INITIAL_POSE = (0.0, 0.0, math.pi / 3.0)  # eta0 (m, m, rad), paper section 4.1
 
 
 @dataclass(frozen=True)
 class SimConfig:
     vessel_file: str = ""  # vessel description YAML; empty: marine_common's Cybership II
-    dt: float = 0.01  # s, fixed-step RK4
+    dt: float = PAPER_STEP_S  # s, fixed-step RK4
     mode: str = "lockstep"  # lockstep | realtime
     real_time_factor: float = 1.0  # realtime mode: sim s per wall s
     autostart: bool = True  # false: wait for ~/start
@@ -46,29 +44,3 @@ class SimConfig:
     current_seed: int = 0  # gauss_markov: random generator seed
     visualization_period: float = 0.5  # sim s between /visualization markers (hull, thrust); 0: none
     fault_events: str = ""  # "T THRUSTER FAULT [ARGS]; ..." (faults.py); empty: none
-
-
-def build_plant(config: SimConfig, vessel: Vessel) -> Plant:
-    """The plant of ``config`` (raises ValueError with a reason)."""
-    return Plant(
-        vessel,
-        dt=config.dt,
-        eta0=np.array(config.initial_pose),
-        nu0=np.array(config.initial_velocity),
-        disturbance=make_disturbance(config.disturbance, np.array(config.disturbance_constant)),
-        actuator_dynamics=vessel_dynamics(vessel) if config.actuator_dynamics else None,
-        current=current_of(config),
-    )
-
-
-def current_of(config: SimConfig):
-    """The ocean current of ``config`` (a new one, at its start: the same sequence every time)."""
-    return make_current(
-        config.current,
-        config.current_speed,
-        config.current_direction,
-        config.current_speed_sigma,
-        config.current_direction_sigma,
-        config.current_time_constant,
-        config.current_seed,
-    )

@@ -19,6 +19,8 @@ import math
 
 import numpy as np
 
+from marine_sim.config import SimConfig
+
 
 class NoCurrent:
     name = "none"
@@ -86,12 +88,12 @@ CURRENTS = ("none", "constant", "gauss_markov")
 
 def make_current(
     kind: str,
-    speed_m_s: float = 0.0,
-    direction_rad: float = 0.0,
-    speed_sigma_m_s: float = 0.0,
-    direction_sigma_rad: float = 0.0,
-    time_constant_s: float = 300.0,
-    seed: int = 0,
+    speed_m_s: float = SimConfig.current_speed,
+    direction_rad: float = SimConfig.current_direction,
+    speed_sigma_m_s: float = SimConfig.current_speed_sigma,
+    direction_sigma_rad: float = SimConfig.current_direction_sigma,
+    time_constant_s: float = SimConfig.current_time_constant,
+    seed: int = SimConfig.current_seed,
 ) -> NoCurrent:
     """A current of ``kind`` (one of :data:`CURRENTS`); raises ValueError with a reason."""
     if kind == "none":

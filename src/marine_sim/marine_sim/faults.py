@@ -10,8 +10,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -20,9 +20,6 @@ from marine_common.thruster_geometry import paper_angle_to_direction
 from marine_common.thruster_health import scaled_region
 from marine_common.timed_events import EventSchedule, TimedEvent, parse_events
 from marine_common.vessel import Vessel
-
-if TYPE_CHECKING:
-    from marine_sim.actuators import ThrusterBank
 
 # Action -> number of arguments, for marine_common.timed_events.parse_event.
 FAULT_ACTIONS = {"stuck_zero": 0, "stuck_at": 2, "reduced": 1, "recover": 0}
@@ -70,10 +67,11 @@ class FaultSchedule:
             fault_from_event(event, self._vessel.thrusters[self._index[event.thruster]].regions)
         self._schedule = EventSchedule(events)
 
-    def apply_due(self, bank: ThrusterBank, t_s: float) -> list[TimedEvent]:
-        """Apply the events due at ``t_s`` (s) to ``bank``; returns them."""
+    def apply_due(self, set_fault: Callable[[int, ThrusterFault | None], None], t_s: float) -> list[TimedEvent]:
+        """Apply the events due at ``t_s`` (s) with ``set_fault(thruster index, fault or None)`` (the
+        plant's ``ThrusterBank.set_fault``); returns them."""
         due = self._schedule.due(t_s)
         for event in due:
             i = self._index[event.thruster]
-            bank.set_fault(i, fault_from_event(event, self._vessel.thrusters[i].regions))
+            set_fault(i, fault_from_event(event, self._vessel.thrusters[i].regions))
         return due

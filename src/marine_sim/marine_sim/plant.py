@@ -15,13 +15,12 @@ import numpy as np
 from marine_common.actuator_model import ThrusterDynamics
 from marine_common.finite import all_finite
 from marine_common.vessel import Vessel
-from marine_sim.actuators import ThrusterBank
-from marine_sim.current import NoCurrent
-from marine_sim.disturbance import Disturbance, PaperDisturbance
+from marine_sim.actuators import ThrusterBank, vessel_dynamics
+from marine_sim.config import SimConfig
+from marine_sim.current import NoCurrent, make_current
+from marine_sim.disturbance import Disturbance, PaperDisturbance, make_disturbance
 from marine_sim.dynamics import HullModel
 from marine_sim.integrator import rk4_step
-
-PAPER_INITIAL_POSE = (0.0, 0.0, math.pi / 3.0)  # eta0 (m, m, rad), paper section 4.1
 
 # A model ship beyond these is a numerical failure, not a manoeuvre.
 MAX_SPEED_M_S = 50.0
@@ -39,9 +38,9 @@ class Plant:
         self,
         vessel: Vessel,
         *,
-        dt: float = 0.01,
-        eta0: np.ndarray = PAPER_INITIAL_POSE,
-        nu0: np.ndarray = (0.0, 0.0, 0.0),
+        dt: float = SimConfig.dt,
+        eta0: np.ndarray = SimConfig.initial_pose,
+        nu0: np.ndarray = SimConfig.initial_velocity,
         disturbance: Disturbance | None = None,
         actuator_dynamics: ThrusterDynamics | Sequence[ThrusterDynamics] | None = None,
         current: NoCurrent | None = None,
@@ -123,3 +122,29 @@ class Plant:
         self.state = np.array(new)
         self.step_index += 1
         self.current.advance(self.dt)
+
+
+def build_plant(config: SimConfig, vessel: Vessel) -> Plant:
+    """The plant of ``config`` (raises ValueError with a reason)."""
+    return Plant(
+        vessel,
+        dt=config.dt,
+        eta0=np.array(config.initial_pose),
+        nu0=np.array(config.initial_velocity),
+        disturbance=make_disturbance(config.disturbance, np.array(config.disturbance_constant)),
+        actuator_dynamics=vessel_dynamics(vessel) if config.actuator_dynamics else None,
+        current=current_of(config),
+    )
+
+
+def current_of(config: SimConfig):
+    """The ocean current of ``config`` (a new one, at its start: the same sequence every time)."""
+    return make_current(
+        config.current,
+        config.current_speed,
+        config.current_direction,
+        config.current_speed_sigma,
+        config.current_direction_sigma,
+        config.current_time_constant,
+        config.current_seed,
+    )

@@ -50,11 +50,11 @@ from marine_common.ros.runtime import NodeFatalError, main_exit, wall_timer
 from marine_common.ros.topics import APPLIED_WRENCH, CLOCK, ODOM, THRUSTER_SETPOINTS, VISUALIZATION
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import ThrusterSetpoints
-from marine_sim.config import SimConfig, build_plant
+from marine_sim.config import SimConfig
 from marine_sim.current import CURRENTS
 from marine_sim.disturbance import make_disturbance
 from marine_sim.faults import FaultSchedule
-from marine_sim.plant import PlantDivergedError
+from marine_sim.plant import PlantDivergedError, build_plant
 from marine_sim.stepping import CommandFreshness, LockstepGate, RealTimePacer, Wait
 
 _D = as_parameters(SimConfig())  # the defaults, once (lists for vectors)
@@ -300,7 +300,7 @@ class SimNode(Node):
         """Apply the command in force over one step, integrate, publish the new state."""
         if self._wait is not None:  # lockstep: the answer (or the timeout) is in
             self._wait.disarm()
-        for event in self.faults.apply_due(self.plant.thrusters, self.plant.t):
+        for event in self.faults.apply_due(self.plant.thrusters.set_fault, self.plant.t):
             self.health.event("thruster_faults")
             self.get_logger().warning(f"t = {self.plant.t:.3f} s: thruster fault '{event}' applied")
         zero, newly_stale = self.freshness.check(self.plant.t_ns)

@@ -17,17 +17,17 @@ def test_stuck_zero_stuck_at_reduced_and_recover():
     command = np.array([[0.0, 1.5], [2.0, 0.0], [2.0, 0.0]])
     b.command(command)
     faults = FaultSchedule(b.vessel, "1 tunnel stuck_zero; 2 main_port stuck_at 1.0 0; 3 main_starboard reduced 0.125")
-    assert faults.apply_due(b, 0.5) == []
+    assert faults.apply_due(b.set_fault, 0.5) == []
     np.testing.assert_array_equal(b.actual, command)
-    assert [str(e) for e in faults.apply_due(b, 1.0)] == ["1 tunnel stuck_zero"]
+    assert [str(e) for e in faults.apply_due(b.set_fault, 1.0)] == ["1 tunnel stuck_zero"]
     np.testing.assert_array_equal(b.actual[0], [0.0, 0.0])  # at once, on the command in force
     b.command(command)  # a new command does not bring it back
     np.testing.assert_array_equal(b.actual[0], [0.0, 0.0])
     port, starboard = b.vessel.thruster_names.index("main_port"), b.vessel.thruster_names.index("main_starboard")
-    faults.apply_due(b, 2.0)
+    faults.apply_due(b.set_fault, 2.0)
     # Angle 0 in the paper's convention points astern: 1 N along -x (FRD).
     np.testing.assert_allclose(b.actual[port], [-1.0, 0.0], atol=1e-15)
-    faults.apply_due(b, 3.0)
+    faults.apply_due(b.set_fault, 3.0)
     # Forward thrust limit 8 N x 0.125 = 1 N: the 2 N command is clipped to 1 N (less the sector
     # polygon's stated inside error, scaled alike), along the same axis.
     forward = b.vessel.thrusters[starboard].regions[0]
@@ -40,7 +40,7 @@ def test_stuck_zero_stuck_at_reduced_and_recover():
     tau = b.generalized_force()
     np.testing.assert_allclose(tau, b.configuration_matrix @ b.actual.reshape(-1))
     recover = FaultSchedule(b.vessel, "0 tunnel recover; 0 main_port recover; 0 main_starboard recover")
-    recover.apply_due(b, 3.0)
+    recover.apply_due(b.set_fault, 3.0)
     b.command(command)
     np.testing.assert_array_equal(b.actual, command)
 

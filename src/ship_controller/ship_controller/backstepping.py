@@ -25,6 +25,7 @@ import numpy as np
 
 from marine_common.frames import wrap_angle
 from ship_controller.anti_windup import AntiWindupState, box_limit, limit_delta_tau
+from ship_controller.config import ControllerConfig
 from ship_controller.rbf_network import RbfNetwork
 from ship_controller.references import ReferenceSample
 
@@ -46,12 +47,12 @@ class LawOutput:
 
 @dataclass(frozen=True)
 class BacksteppingGains:
-    """Paper Table 1 and section 4.1 defaults."""
+    """The law's gains; defaults: ``ControllerConfig``'s (paper Table 1 and section 4.1)."""
 
-    k_eta: np.ndarray = (0.25, 0.25, 0.25)  # K_eta diagonal (1/s)
-    k_c: np.ndarray = (15.0, 15.0, 15.0)  # K_c diagonal (N s/m, N s/m, Nm s)
-    gamma: float = 1.0  # Gamma = gamma I_n
-    k_omega: float = 0.02  # K_omega = k_omega I_n
+    k_eta: np.ndarray = ControllerConfig.k_eta  # K_eta diagonal (1/s)
+    k_c: np.ndarray = ControllerConfig.k_c  # K_c diagonal (N s/m, N s/m, Nm s)
+    gamma: float = ControllerConfig.gamma  # Gamma = gamma I_n
+    k_omega: float = ControllerConfig.k_omega  # K_omega = k_omega I_n
 
 
 class RbfnnBackstepping:

@@ -44,7 +44,7 @@ from marine_common.ros.runtime import main_exit
 from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU, VISUALIZATION
 from marine_msgs.msg import AllocationStatus, ControllerState
 from ship_controller.allocation_sync import AllocationSync, Measurement
-from ship_controller.controller import DEFAULT_PARAMETERS as DEFAULTS
+from ship_controller.config import DEFAULT_PARAMETERS as DEFAULTS
 from ship_controller.controller import (
     LAWS,
     NETWORK_KEYS,

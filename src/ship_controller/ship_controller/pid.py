@@ -17,6 +17,7 @@ import numpy as np
 from marine_common.frames import body_to_earth, earth_to_body, wrap_angle
 from ship_controller.anti_windup import box_limit, limit_delta_tau
 from ship_controller.backstepping import LawOutput
+from ship_controller.config import ControllerConfig
 from ship_controller.references import ReferenceSample
 
 # A DOF counts as limited when the limits take more than this (N, Nm) of its command.
@@ -31,7 +32,7 @@ class NonlinearPid:
         kp: np.ndarray,
         ki: np.ndarray,
         kd: np.ndarray,
-        anti_windup: bool = True,
+        anti_windup: bool = ControllerConfig.anti_windup,
         force_limits: np.ndarray | None = None,
     ) -> None:
         self.set_gains(kp, ki, kd)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from marine_common.finite import all_finite
+from ship_controller.config import ControllerConfig
 
 
 class RbfNetwork:
@@ -19,11 +20,11 @@ class RbfNetwork:
 
     def __init__(
         self,
-        n_hidden: int = 1000,
-        input_scale: np.ndarray = (1.0,) * 6,
+        n_hidden: int = ControllerConfig.hidden_nodes,
+        input_scale: np.ndarray = ControllerConfig.input_scale,
         n_outputs: int = 3,
-        sigma: float = 5.0,
-        seed: int = 0,
+        sigma: float = ControllerConfig.sigma,
+        seed: int = ControllerConfig.seed,
     ) -> None:
         input_scale = np.asarray(input_scale, dtype=float)
         if n_hidden < 1 or n_outputs < 1:

@@ -15,6 +15,7 @@ import numpy as np
 
 from marine_common.finite import all_finite
 from marine_common.frames import wrap_angle
+from ship_controller.config import ControllerConfig
 
 
 @dataclass(frozen=True)
@@ -37,7 +38,13 @@ class EllipseReference:
 
     needs_start = False
 
-    def __init__(self, a_x: float = 3.0, a_y: float = 2.0, omega: float = 0.1, center: tuple = (0.0, 0.0)) -> None:
+    def __init__(
+        self,
+        a_x: float = ControllerConfig.ellipse_semi_axes[0],
+        a_y: float = ControllerConfig.ellipse_semi_axes[1],
+        omega: float = ControllerConfig.ellipse_rate,
+        center: tuple = ControllerConfig.ellipse_center,
+    ) -> None:
         if not (a_x > 0.0 and a_y > 0.0 and omega > 0.0):
             raise ValueError("ellipse: semi-axes and angular rate must be positive")
         self.a_x, self.a_y, self.omega = float(a_x), float(a_y), float(omega)
@@ -79,7 +86,9 @@ class StationKeepingReference:
     continuous: no step in the reference. The heading turns the short way.
     """
 
-    def __init__(self, target: np.ndarray, omega: float = 0.2, start: np.ndarray | None = None) -> None:
+    def __init__(
+        self, target: np.ndarray, omega: float = ControllerConfig.station_omega, start: np.ndarray | None = None
+    ) -> None:
         target = np.asarray(target, dtype=float)
         if target.shape != (3,) or not all_finite(target):
             raise ValueError("station keeping: target must be 3 finite numbers [x, y, psi]")

@@ -7,7 +7,8 @@ import pytest
 
 from marine_common.vessel import default_vessel_path, load_vessel
 from marine_sim.plant import Plant
-from ship_controller.controller import DEFAULT_PARAMETERS, ShipController, build_law, build_reference
+from ship_controller.config import DEFAULT_PARAMETERS
+from ship_controller.controller import ShipController, build_law, build_reference
 
 VESSEL = load_vessel(default_vessel_path())
 

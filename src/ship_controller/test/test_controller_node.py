@@ -16,7 +16,8 @@ from rosgraph_msgs.msg import Clock
 from marine_common.ros.conversions import fill_odometry, ns_to_stamp, odometry_to_state, stamp_to_ns
 from marine_common.ros.qos import diagnostics_qos
 from marine_msgs.msg import AllocationStatus, ControllerState
-from ship_controller.controller import DEFAULT_PARAMETERS, ShipController, build_law, build_reference
+from ship_controller.config import DEFAULT_PARAMETERS
+from ship_controller.controller import ShipController, build_law, build_reference
 from ship_controller.controller_node import ControllerNode
 
 

@@ -3,7 +3,7 @@
   ros__parameters:
     vessel_file: ""               # empty: marine_common's config/vessels/cybership2.yaml
     solver: osqp                  # osqp | daqp | pinv (unconstrained baseline)
-    p_diag: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]     # P = I6
+    p_diag: [1.0]                 # P = p I sized from the vessel (I6 on Cybership II), or 2h values
     q_diag: [100.0, 100.0, 1000.0]             # Q = diag(100, 100, 1000)
     beta: 1.0
     switching_penalty: 0.0        # the paper has none

@@ -50,6 +50,7 @@ from marine_common.thrust_regions import NearestPieces, convex_hull
 from marine_common.thruster_health import in_use
 from marine_common.vessel import Vessel
 from thrust_allocator.actual_forces import ActualForces
+from thrust_allocator.config import AllocatorConfig
 from thrust_allocator.dual_bounds import DualBounds
 from thrust_allocator.qp_problem import AllocationWeights, Combination, QpForm, combinations, paper_weights
 from thrust_allocator.reachable import ReachableSets
@@ -130,16 +131,17 @@ class ThrustAllocator:
         self,
         vessel: Vessel,
         weights: AllocationWeights | None = None,
-        solver: str = "osqp",
-        switching_penalty: float = 0.0,
+        solver: str = AllocatorConfig.solver,
+        switching_penalty: float = AllocatorConfig.switching_penalty,
         osqp_settings: OsqpSettings | None = None,
-        search: str = "bounded",
+        search: str = AllocatorConfig.search,
         dynamics: list[ThrusterDynamics] | None = None,
-        dt: float = 0.01,
-        rate_limits: bool = True,
+        dt: float = AllocatorConfig.dt,
+        rate_limits: bool = AllocatorConfig.rate_limits,
     ) -> None:
-        """``dynamics``: per thruster (None: ideal thrusters, the paper); ``dt`` (s): one allocation
-        step; ``rate_limits``: plan within what the dynamics can reach (module docstring)."""
+        """``weights``: None, the paper's (``AllocatorConfig``'s); ``dynamics``: per thruster (None:
+        ideal thrusters, the paper); ``dt`` (s): one allocation step; ``rate_limits``: plan within
+        what the dynamics can reach (module docstring)."""
         if solver not in SOLVERS:
             raise ValueError(f"unknown solver {solver!r} ({', '.join(SOLVERS)})")
         if search not in SEARCHES:
@@ -150,7 +152,8 @@ class ThrustAllocator:
         self.vessel = vessel
         self.b_matrix = vessel.configuration_matrix
         self.b_pinv = np.linalg.pinv(self.b_matrix)
-        self.weights = weights or paper_weights(len(vessel.thrusters))
+        h = len(vessel.thrusters)
+        self.weights = weights.sized(h) if weights is not None else paper_weights(h)
         self.solver = solver
         self.switching_penalty = float(switching_penalty)
         self.combinations = combinations(vessel)
@@ -518,3 +521,21 @@ class ThrustAllocator:
                 result.limit_shortfall = self._limit_shortfall(k + 1, tau, result.tau_achieved)
         result.solve_time_us = (time.perf_counter() - started) * 1e6
         return self._record(result, found)
+
+
+def build_allocator(config: AllocatorConfig, vessel: Vessel) -> ThrustAllocator:
+    """The allocator of ``config`` (raises ValueError with a reason)."""
+    weights = AllocationWeights(np.array(config.p_diag), np.array(config.q_diag), config.beta)
+    settings = OsqpSettings(config.osqp_eps_abs, config.osqp_eps_rel, config.osqp_max_iter, config.osqp_polishing)
+    dynamics = [t.dynamics for t in vessel.thrusters] if config.actuator_dynamics else None
+    return ThrustAllocator(
+        vessel,
+        weights,
+        config.solver,
+        config.switching_penalty,
+        settings,
+        config.search,
+        dynamics=dynamics,
+        dt=config.dt,
+        rate_limits=config.rate_limits,
+    )

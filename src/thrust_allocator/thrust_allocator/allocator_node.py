@@ -59,10 +59,11 @@ from thrust_allocator.allocator import (
     STATUS_FALLBACK_PROJECTED,
     STATUS_SUBOPTIMAL,
     ThrustAllocator,
+    build_allocator,
 )
 from thrust_allocator.capacity import CapacitySchedule
 from thrust_allocator.command_stamps import CommandStamps
-from thrust_allocator.config import AllocatorConfig, build_allocator
+from thrust_allocator.config import AllocatorConfig
 from thrust_allocator.fault_detection import FaultDetector
 from thrust_allocator.polar import polar_setpoint
 from thrust_allocator.solvers import SOLVERS
@@ -76,7 +77,7 @@ SPECS = [
     ParamSpec(
         "p_diag",
         _D["p_diag"],
-        "P diagonal, eq. (38): one value per force component (2h)",
+        "P diagonal, eq. (38): one value p (P = p I, sized from the vessel) or one per force component (2h)",
         vector(None, positive()),
     ),
     ParamSpec("q_diag", _D["q_diag"], "Q diagonal, eq. (38): slack weights [X, Y, N]", vector(3, positive())),

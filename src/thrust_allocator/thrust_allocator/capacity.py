@@ -83,14 +83,15 @@ class CapacitySchedule:
 _DISTANCE_P, _DISTANCE_Q = 1e-6, 1e6
 
 
-def unattainable_part(vessel: Vessel, taus: np.ndarray, solver: str = "daqp") -> np.ndarray:
+def unattainable_part(vessel: Vessel, taus: np.ndarray, distance_solver: str = "daqp") -> np.ndarray:
     """For each tau (k, 3) [X, Y, N] (N, N, Nm), the slack norm S left when the allocation QP
     (paper eq. (38)) is weighted to meet tau at almost any thrust: about 0 where the regions can
-    give tau, else how far tau lies outside what they give (k,)."""
+    give tau, else how far tau lies outside what they give (k,). ``distance_solver`` solves those
+    QPs (DAQP: exact)."""
     from thrust_allocator.allocator import ThrustAllocator
     from thrust_allocator.qp_problem import AllocationWeights
 
     h = len(vessel.thrusters)
     weights = AllocationWeights(np.full(2 * h, _DISTANCE_P), np.full(3, _DISTANCE_Q), 0.0)
-    allocator = ThrustAllocator(vessel, weights, solver)
+    allocator = ThrustAllocator(vessel, weights, distance_solver)
     return np.array([float(np.linalg.norm(allocator.allocate(np.asarray(tau, dtype=float)).slack)) for tau in taus])

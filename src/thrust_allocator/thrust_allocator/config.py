@@ -2,27 +2,25 @@
 
 The node declares its ROS parameters from :class:`AllocatorConfig`'s
 defaults (``config/thrust_allocator.yaml`` repeats them; a test checks that
-they agree), and :func:`build_allocator` makes the allocator from a config
-in the node and in the compute-only loop alike.
+they agree), the allocator's parts take their defaults from here, and
+``allocator.build_allocator`` makes the allocator from a config in the node
+and in the compute-only loop alike.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
-from marine_common.vessel import Vessel
-from thrust_allocator.allocator import ThrustAllocator
-from thrust_allocator.qp_problem import AllocationWeights
-from thrust_allocator.solvers import OsqpSettings
+from marine_common.configs import PAPER_STEP_S
 
 
 @dataclass(frozen=True)
 class AllocatorConfig:
     vessel_file: str = ""  # vessel description YAML; empty: marine_common's Cybership II
     solver: str = "osqp"  # osqp | daqp | pinv (unconstrained baseline)
-    p_diag: tuple[float, ...] = (1.0,) * 6  # P diagonal, eq. (38): one per force component (2h); P = I6
+    # P diagonal, eq. (38): one value p (P = p I, sized from the vessel: the paper's P = I6 on Cybership II)
+    # or one per force component (2h)
+    p_diag: tuple[float, ...] = (1.0,)
     q_diag: tuple[float, float, float] = (100.0, 100.0, 1000.0)  # Q diagonal, eq. (38): slack weights [X, Y, N]
     beta: float = 1.0  # beta, eq. (38): weight of the largest force
     switching_penalty: float = 0.0  # cost added to a combination other than the previous one (the paper: 0)
@@ -50,22 +48,4 @@ class AllocatorConfig:
     # with actuator_dynamics: plan, each step, forces the thrusters can reach from their actual forces
     # (reachable.py); false: the paper's QP, the dynamics only predicted
     rate_limits: bool = True
-    dt: float = 0.01  # s, one allocation step (the plant's step, one /tau each)
-
-
-def build_allocator(config: AllocatorConfig, vessel: Vessel) -> ThrustAllocator:
-    """The allocator of ``config`` (raises ValueError with a reason)."""
-    weights = AllocationWeights(np.array(config.p_diag), np.array(config.q_diag), config.beta)
-    settings = OsqpSettings(config.osqp_eps_abs, config.osqp_eps_rel, config.osqp_max_iter, config.osqp_polishing)
-    dynamics = [t.dynamics for t in vessel.thrusters] if config.actuator_dynamics else None
-    return ThrustAllocator(
-        vessel,
-        weights,
-        config.solver,
-        config.switching_penalty,
-        settings,
-        config.search,
-        dynamics=dynamics,
-        dt=config.dt,
-        rate_limits=config.rate_limits,
-    )
+    dt: float = PAPER_STEP_S  # s, one allocation step (the plant's step, one /tau each)

@@ -54,11 +54,15 @@ import numpy as np
 from marine_common.finite import all_finite
 from marine_common.thrust_regions import Region
 from marine_common.vessel import Vessel
+from thrust_allocator.config import AllocatorConfig
+
+DEFAULTS = AllocatorConfig()
 
 
 @dataclass(frozen=True)
 class AllocationWeights:
-    """P (2h,) diagonal, Q (3,) diagonal, beta; paper section 4.2: P = I6, Q = diag(100, 100, 1000), beta = 1."""
+    """P (2h,) or (1,) diagonal (one value: P = p I), Q (3,) diagonal, beta; paper section 4.2:
+    P = I6, Q = diag(100, 100, 1000), beta = 1 (``AllocatorConfig``'s defaults)."""
 
     p_diag: np.ndarray
     q_diag: np.ndarray
@@ -76,9 +80,18 @@ class AllocationWeights:
         object.__setattr__(self, "q_diag", q)
         object.__setattr__(self, "beta", float(self.beta))
 
+    def sized(self, thrusters: int) -> AllocationWeights:
+        """These weights for ``thrusters`` thrusters: a one-value P made p I (2h,)."""
+        if self.p_diag.shape == (1,):
+            return AllocationWeights(np.full(2 * thrusters, self.p_diag[0]), self.q_diag, self.beta)
+        if self.p_diag.shape != (2 * thrusters,):
+            raise ValueError(f"weights: P needs 1 or {2 * thrusters} diagonal values for {thrusters} thrusters")
+        return self
+
 
 def paper_weights(thrusters: int) -> AllocationWeights:
-    return AllocationWeights(np.ones(2 * thrusters), np.array([100.0, 100.0, 1000.0]), 1.0)
+    """The paper's weights (section 4.2), ``AllocatorConfig``'s defaults, for ``thrusters`` thrusters."""
+    return AllocationWeights(np.array(DEFAULTS.p_diag), np.array(DEFAULTS.q_diag), DEFAULTS.beta).sized(thrusters)
 
 
 @dataclass(frozen=True)

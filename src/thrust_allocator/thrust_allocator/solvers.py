@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from marine_common.finite import all_finite
+from thrust_allocator.config import AllocatorConfig
 from thrust_allocator.qp_problem import QpForm
 
 # DAQP reads |bound| >= 1e30 as "no bound".
@@ -42,10 +43,10 @@ class QpSolution:
 
 @dataclass(frozen=True)
 class OsqpSettings:
-    eps_abs: float = 1e-4
-    eps_rel: float = 1e-4
-    max_iter: int = 4000
-    polishing: bool = True
+    eps_abs: float = AllocatorConfig.osqp_eps_abs
+    eps_rel: float = AllocatorConfig.osqp_eps_rel
+    max_iter: int = AllocatorConfig.osqp_max_iter
+    polishing: bool = AllocatorConfig.osqp_polishing
     warm_starting: bool = True
 
 

@@ -14,7 +14,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from marine_common.ros.topics import BY_NAME, RECORDER
+from marine_common.ros.graph_nodes import RECORDER
+from marine_common.ros.topics import BY_NAME
 
 
 def unmatched(node: Any) -> str | None:

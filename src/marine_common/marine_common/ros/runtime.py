@@ -44,12 +44,12 @@ def released() -> bool:
     return len(_stop_signals) > 1
 
 
-def wall_timer(node: Node, period_s: float, callback: Callable[[], None], autostart: bool = True):
+def wall_timer(node: Node, period_s: float, callback: Callable[[], None]):
     """A timer of ``node`` on the steady wall clock, not the node's (sim) clock: the waits, watchdogs
     and reports that must run whatever sim time does (s of wall time)."""
     from rclpy.clock import Clock, ClockType
 
-    return node.create_timer(period_s, callback, clock=Clock(clock_type=ClockType.STEADY_TIME), autostart=autostart)
+    return node.create_timer(period_s, callback, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
 
 class NodeFatalError(RuntimeError):

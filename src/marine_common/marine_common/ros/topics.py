@@ -12,11 +12,8 @@ from dataclasses import dataclass
 
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
+from marine_common.ros.graph_nodes import ALLOCATOR, CONTROLLER, LOOP_NODES, SIM
 from marine_common.ros.qos import control_qos, diagnostics_qos, status_qos
-
-SIM, CONTROLLER, ALLOCATOR = "marine_sim", "ship_controller", "thrust_allocator"
-GRAPH_NODES = (SIM, CONTROLLER, ALLOCATOR)
-RECORDER = "recorder"  # the recorder node takes every topic
 
 
 @dataclass(frozen=True)
@@ -67,9 +64,7 @@ ALLOCATION_CAPACITY = Topic(
 )
 THRUSTER_SETPOINTS = Topic("/thruster_setpoints", "marine_msgs/msg/ThrusterSetpoints", (ALLOCATOR,), (SIM,))
 # Latched: the orchestrator, joining late, reads each node's endpoints_matched (readiness.py).
-DIAGNOSTICS = Topic(
-    "/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", GRAPH_NODES, (), per_step=False, latched=True
-)
+DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", LOOP_NODES, (), per_step=False, latched=True)
 # Hull and thrust arrows (marine_sim), the reference path (ship_controller), every visualization_period.
 VISUALIZATION = Topic("/visualization", "visualization_msgs/msg/MarkerArray", (SIM, CONTROLLER), (), per_step=False)
 

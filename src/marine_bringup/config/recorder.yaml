@@ -1,0 +1,18 @@
+# recorder parameters: every topic of the graph into an MCAP bag.
+/**:
+  ros__parameters:
+    output: ""                    # bag directory to create (must not exist); the orchestrator sets it
+    topics:                       # topic:type entries to record (the topic registry's)
+      - /clock:rosgraph_msgs/msg/Clock
+      - /odom:nav_msgs/msg/Odometry
+      - /applied_wrench:geometry_msgs/msg/WrenchStamped
+      - /tau:geometry_msgs/msg/Wrench
+      - /controller_state:marine_msgs/msg/ControllerState
+      - /allocation_status:marine_msgs/msg/AllocationStatus
+      - /thruster_setpoints:marine_msgs/msg/ThrusterSetpoints
+      - /allocation_capacity:marine_msgs/msg/AllocationCapacity
+      - /diagnostics:diagnostic_msgs/msg/DiagnosticArray
+      - /visualization:visualization_msgs/msg/MarkerArray
+    progress_period: 1.0          # wall s between progress lines on stdout
+    drain_time: 0.1               # wall s without messages that end the drain at shutdown
+    queue_depth: 10000            # subscription history depth (messages per topic)
