@@ -36,12 +36,14 @@ SPIN_SLICE_S = 0.1
 NodeFactory = Callable[[], Node]  # makes the node (after rclpy.init)
 
 _stop_signals: list[int] = []  # the stop signals this process received, in order
+_keeper_here: list[bool] = [False]  # a node of this process keeps data (drain): the recorder, composed
 
 
 def released() -> bool:
-    """True once a second stop signal came: the sender says the final counts were taken (the
-    orchestrator, once the recorder has them) or a user is in a hurry."""
-    return len(_stop_signals) > 1
+    """True when a node need not wait for its final counts to be acknowledged: a second stop signal
+    came (the orchestrator, once the recorder has them, or a user in a hurry), or the recorder runs
+    in this process and takes them after (composed: nothing leaves the process before it has)."""
+    return len(_stop_signals) > 1 or _keeper_here[0]
 
 
 def wall_timer(node: Node, period_s: float, callback: Callable[[], None]):
@@ -103,6 +105,7 @@ def run_nodes(
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     stop = _stop_signals
     stop.clear()
+    _keeper_here[0] = False
     stopped = Future()
     executor: Executor | None = None
 
@@ -138,6 +141,7 @@ def run_nodes(
         # others say their final counts, then the keepers take those and close.
         keepers = [n for n in nodes if getattr(n, "drain", None) is not None]
         makers = [n for n in nodes if n not in keepers]
+        _keeper_here[0] = bool(keepers)
         for node in makers:
             executor.remove_node(node)
         if makers:  # alone in its process, a keeper drains once: the others' counts came before the signal
