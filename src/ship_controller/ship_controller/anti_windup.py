@@ -41,15 +41,19 @@ class AntiWindupState:
     """zeta (3,), earth frame [m/s, m/s, rad/s]."""
 
     def __init__(self, k_c: np.ndarray, inertia: np.ndarray) -> None:
-        self.k_c = np.asarray(k_c, dtype=float)
-        self.inertia = np.asarray(inertia, dtype=float)
-        if self.k_c.shape != (3,) or self.inertia.shape != (3,):
-            raise ValueError("anti-windup: K_c and inertia need 3 values each")
-        if np.any(self.k_c <= 0.0) or np.any(self.inertia <= 0.0):
-            raise ValueError("anti-windup: K_c and inertia must be positive")
-        self._rate = tuple(float(k / m) for k, m in zip(self.k_c, self.inertia, strict=True))
-        self._inv_k = tuple(1.0 / float(k) for k in self.k_c)
         self.zeta = (0.0, 0.0, 0.0)
+        self.retune(k_c, inertia)
+
+    def retune(self, k_c: np.ndarray, inertia: np.ndarray) -> None:
+        """New K_c (the law's, which owns it) and nominal inertia m_hat (3,); zeta carries on."""
+        k_c, inertia = np.asarray(k_c, dtype=float), np.asarray(inertia, dtype=float)
+        if k_c.shape != (3,) or inertia.shape != (3,):
+            raise ValueError("anti-windup: K_c and inertia need 3 values each")
+        if np.any(k_c <= 0.0) or np.any(inertia <= 0.0):
+            raise ValueError("anti-windup: K_c and inertia must be positive")
+        self.inertia = inertia
+        self._rate = tuple(float(k / m) for k, m in zip(k_c, inertia, strict=True))
+        self._inv_k = tuple(1.0 / float(k) for k in k_c)
 
     def reset(self) -> None:
         self.zeta = (0.0, 0.0, 0.0)

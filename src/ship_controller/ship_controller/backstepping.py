@@ -64,22 +64,37 @@ class RbfnnBackstepping:
         self,
         network: RbfNetwork,
         gains: BacksteppingGains = BacksteppingGains(),
-        anti_windup: AntiWindupState | None = None,
+        anti_windup_inertia: np.ndarray | None = None,
         force_limits: np.ndarray | None = None,
     ) -> None:
+        """``anti_windup_inertia``: m_hat (3,) (kg, kg, kg m^2) of the anti-windup state; None: none."""
         self.network = network
+        self.anti_windup: AntiWindupState | None = None
         self.set_gains(gains)
-        self.anti_windup = anti_windup
+        self.set_anti_windup(anti_windup_inertia)
         self.force_limits = None if force_limits is None else np.asarray(force_limits, dtype=float)
         self._last_raw: np.ndarray | None = None
         self._last_psi = 0.0
 
     def set_gains(self, gains: BacksteppingGains) -> None:
+        """New gains; the law owns K_c and hands it to its anti-windup state (zeta kept)."""
         self.k_eta = np.asarray(gains.k_eta, dtype=float)
         self.k_c = np.asarray(gains.k_c, dtype=float)
         self._k_eta = tuple(float(k) for k in self.k_eta)
         self._k_c = tuple(float(k) for k in self.k_c)
         self.gamma, self.k_omega = float(gains.gamma), float(gains.k_omega)
+        if self.anti_windup is not None:
+            self.anti_windup.retune(self.k_c, self.anti_windup.inertia)
+
+    def set_anti_windup(self, inertia: np.ndarray | None) -> None:
+        """Anti-windup on, with nominal inertia m_hat (3,) (kg, kg, kg m^2), or off (None); while it
+        stays on, zeta carries on."""
+        if inertia is None:
+            self.anti_windup = None
+        elif self.anti_windup is None:
+            self.anti_windup = AntiWindupState(self.k_c, inertia)
+        else:
+            self.anti_windup.retune(self.k_c, inertia)
 
     def reset(self) -> None:
         self.network.weights[:] = 0.0

@@ -14,7 +14,6 @@ from typing import Any
 import numpy as np
 
 from marine_common.tracking_windows import TrackingWindows
-from ship_controller.anti_windup import AntiWindupState
 from ship_controller.backstepping import BacksteppingGains, LawOutput, RbfnnBackstepping
 from ship_controller.pid import NonlinearPid
 from ship_controller.rbf_network import RbfNetwork
@@ -70,6 +69,14 @@ def build_network(p: dict[str, Any]) -> RbfNetwork:
     return RbfNetwork(p["hidden_nodes"], np.array(p["input_scale"]), 3, p["sigma"], p["seed"])
 
 
+def gains_of(p: dict[str, Any]) -> BacksteppingGains:
+    return BacksteppingGains(np.array(p["k_eta"]), np.array(p["k_c"]), p["gamma"], p["k_omega"])
+
+
+def anti_windup_inertia(p: dict[str, Any]) -> np.ndarray | None:
+    return np.array(p["anti_windup_inertia"]) if p["anti_windup"] else None
+
+
 def force_limits(p: dict[str, Any]) -> np.ndarray | None:
     return np.array(p["force_limits"]) if p["force_limits_enabled"] else None
 
@@ -87,9 +94,7 @@ def check_parameters(p: dict[str, Any]) -> None:
 def build_law(p: dict[str, Any], network: RbfNetwork | None = None) -> RbfnnBackstepping | NonlinearPid:
     check_parameters(p)
     if p["law"] == "rbfnn":
-        gains = BacksteppingGains(np.array(p["k_eta"]), np.array(p["k_c"]), p["gamma"], p["k_omega"])
-        aw = AntiWindupState(gains.k_c, np.array(p["anti_windup_inertia"])) if p["anti_windup"] else None
-        return RbfnnBackstepping(network or build_network(p), gains, aw, force_limits(p))
+        return RbfnnBackstepping(network or build_network(p), gains_of(p), anti_windup_inertia(p), force_limits(p))
     if p["law"] == "pid":
         return NonlinearPid(
             np.array(p["pid_kp"]), np.array(p["pid_ki"]), np.array(p["pid_kd"]), p["anti_windup"], force_limits(p)
@@ -101,13 +106,8 @@ def update_law(law: RbfnnBackstepping | NonlinearPid, p: dict[str, Any]) -> None
     """Apply gain and limit changes in place (weights and integrator kept)."""
     law.force_limits = force_limits(p)
     if isinstance(law, RbfnnBackstepping):
-        law.set_gains(BacksteppingGains(np.array(p["k_eta"]), np.array(p["k_c"]), p["gamma"], p["k_omega"]))
-        if p["anti_windup"]:
-            zeta = law.anti_windup.zeta if law.anti_windup is not None else (0.0, 0.0, 0.0)
-            law.anti_windup = AntiWindupState(law.k_c, np.array(p["anti_windup_inertia"]))
-            law.anti_windup.zeta = zeta
-        else:
-            law.anti_windup = None
+        law.set_gains(gains_of(p))
+        law.set_anti_windup(anti_windup_inertia(p))
     else:
         law.set_gains(np.array(p["pid_kp"]), np.array(p["pid_ki"]), np.array(p["pid_kd"]))
         law.anti_windup = p["anti_windup"]

@@ -22,7 +22,6 @@ from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from visualization_msgs.msg import Marker, MarkerArray
 
-from marine_common.finite import all_finite
 from marine_common.frames import WORLD_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, odometry_to_state, set_stamp, stamp_to_ns, wrench_to_array
@@ -43,20 +42,10 @@ from marine_common.ros.parameters import (
 from marine_common.ros.runtime import main_exit
 from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU, VISUALIZATION
 from marine_msgs.msg import AllocationStatus, ControllerState
-from ship_controller.allocation_sync import AllocationSync, Measurement
+from ship_controller.allocation_sync import Measurement
 from ship_controller.config import DEFAULT_PARAMETERS as DEFAULTS
-from ship_controller.controller import (
-    LAWS,
-    NETWORK_KEYS,
-    REFERENCE_KEYS,
-    REFERENCES,
-    ShipController,
-    build_law,
-    build_network,
-    build_reference,
-    check_parameters,
-    update_law,
-)
+from ship_controller.control_loop import ControlLoop, LoopStep, RejectedInputError
+from ship_controller.controller import LAWS, REFERENCES, ShipController
 
 _pos = vector(3, positive())
 REFERENCE_RGBA = (0.2, 0.2, 0.2, 0.8)
@@ -136,12 +125,33 @@ SPECS = [
 ]
 
 
+def fill_state(s: ControllerState, m: Measurement, done: LoopStep, law: str, rejected: int) -> None:
+    """The /controller_state of one step."""
+    out, ref = done.step.output, done.step.reference
+    set_stamp(s.header.stamp, m.stamp_ns)
+    s.law = law
+    s.eta = m.eta
+    s.eta_d = ref.eta
+    s.eta_d_dot = ref.eta_dot
+    s.eta_error = out.eta_error
+    s.e_c = out.e_c
+    s.eta_c_dot = out.eta_c_dot
+    s.eta_c_ddot = out.eta_c_ddot
+    s.f_hat = out.f_hat
+    fill_wrench(s.tau_commanded, out.tau)
+    s.limit_shortfall_known = done.shortfall is not None
+    fill_wrench(s.limit_shortfall, done.shortfall if done.shortfall is not None else np.zeros(3))
+    s.anti_windup_state = out.anti_windup_state
+    s.weight_norm = out.weight_norm
+    s.rejected_inputs = rejected
+
+
 class ControllerNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("ship_controller", **kwargs)
         self.params = ParameterSet(self, SPECS)
         try:
-            self._build(self.params.values)
+            self.loop = ControlLoop(self.params.values)
         except ValueError as exc:
             raise ConfigurationError(str(exc)) from None
         self.params.on_change = self._on_params
@@ -157,10 +167,8 @@ class ControllerNode(Node):
         subscribe_decoded(self, ODOM, self._on_odom, lambda why: self.health.reject("odometry", why))
         # The bounded wait for the previous step's allocation status (deadline.py: no timer cancelled or reset).
         self._wait = WallDeadline(self, self.params["allocation_wait_timeout"], self._on_wait_timeout)
-        self.sync = AllocationSync(self.params["anti_windup"])
-        self.health.extra_values = lambda: self.controller.tracking.as_values()
-        self._last_odom_ns: int | None = None
-        self.health.stamp_ns = lambda: self._last_odom_ns or 0
+        self.health.extra_values = lambda: self.loop.controller.tracking.as_values()
+        self.health.stamp_ns = lambda: self.loop.last_odom_ns or 0
         self._state = ControllerState()
         self._state.header.frame_id = WORLD_FRAME
         self._tau = Wrench()
@@ -169,39 +177,23 @@ class ControllerNode(Node):
             f"anti-windup {'on' if self.params['anti_windup'] else 'off'}"
         )
 
-    # --- configuration --------------------------------------------------------
-    def _build(self, p: dict[str, Any]) -> None:
-        self.network = build_network(p) if p["law"] == "rbfnn" else None
-        self.controller = ShipController(build_law(p, self.network), build_reference(p))
+    @property
+    def controller(self) -> ShipController:
+        return self.loop.controller
 
     def _on_params(self, p: dict[str, Any]) -> None:
-        check_parameters(p)  # raises ValueError with a reason: the update is refused
-        old = self.params.values
-        changed = {k for k in p if p[k] != old[k]}
-        if changed & {"law", *NETWORK_KEYS} or changed & set(REFERENCE_KEYS):
-            network = self.network
-            if p["law"] == "rbfnn" and (network is None or changed & {"law", *NETWORK_KEYS}):
-                network = build_network(p)
-                self.get_logger().info(
-                    f"network rebuilt: n = {p['hidden_nodes']}, sigma = {p['sigma']}, seed = {p['seed']}; "
-                    "weights reset to zero"
-                )
-            law = build_law(p, network) if changed & {"law", *NETWORK_KEYS} else self.controller.law
-            reference = build_reference(p) if changed & set(REFERENCE_KEYS) else self.controller.reference
-            self.network = network if p["law"] == "rbfnn" else None
-            self.controller.replace_parts(law, reference)
-        update_law(self.controller.law, p)
-        self.sync.needed = p["anti_windup"]
-        if "allocation_wait_timeout" in changed:
+        change = self.loop.apply(p)  # ValueError with a reason: the update is refused
+        for note in change.notes:
+            self.get_logger().info(note)
+        if "allocation_wait_timeout" in change.changed:
             self._wait.set_shortest_timeout(p["allocation_wait_timeout"])
 
-    # --- inputs ---------------------------------------------------------------
     def _on_status(self, msg: AllocationStatus) -> None:
-        shortfall = wrench_to_array(msg.limit_shortfall)
-        if not all_finite(shortfall):
-            self.health.reject("allocation_status", "non-finite limit_shortfall")
+        try:
+            ready, back = self.loop.take_status(stamp_to_ns(msg.header.stamp), wrench_to_array(msg.limit_shortfall))
+        except RejectedInputError as exc:
+            self.health.reject("allocation_status", str(exc))
             return
-        ready, back = self.sync.on_status(stamp_to_ns(msg.header.stamp), shortfall)
         if back:
             self.get_logger().info("allocation statuses are back")
         if ready is not None:
@@ -209,19 +201,12 @@ class ControllerNode(Node):
             self._process(ready)
 
     def _on_odom(self, msg: Odometry) -> None:
-        stamp = stamp_to_ns(msg.header.stamp)
-        if self._last_odom_ns is not None and stamp <= self._last_odom_ns:
-            self.health.reject(
-                "odometry", f"time not increasing ({stamp / 1e9:.3f} s after {self._last_odom_ns / 1e9:.3f} s)"
-            )
-            return
         try:
             eta, nu = odometry_to_state(msg)
-        except ValueError as exc:
+            ready, superseded = self.loop.take_measurement(stamp_to_ns(msg.header.stamp), eta, nu)
+        except ValueError as exc:  # RejectedInputError, or odometry that does not convert
             self.health.reject("odometry", str(exc))
             return
-        self._last_odom_ns = stamp
-        ready, superseded = self.sync.on_measurement(Measurement(stamp, eta, nu))
         if superseded:
             self._wait.disarm()
             self.health.event("superseded_odometry")
@@ -231,53 +216,29 @@ class ControllerNode(Node):
             self._process(ready)
 
     def _on_wait_timeout(self) -> None:
-        held = self.sync.on_timeout()
+        held = self.loop.sync.on_timeout()
         if held is None:
             return
         self.health.event(
             "missing_allocation_status",
-            f"no allocation status for t = {self.sync.last_command_ns / 1e9:.3f} s within "
+            f"no allocation status for t = {self.loop.sync.last_command_ns / 1e9:.3f} s within "
             f"{self.params['allocation_wait_timeout']} s: using the force box only until statuses return",
         )
         self._process(held)
 
-    # --- the step ---------------------------------------------------------------
     def _process(self, m: Measurement) -> None:
-        stamp, eta = m.stamp_ns, m.eta
-        shortfall = self.sync.shortfall()
-        step = self.controller.step(stamp / 1e9, eta, m.nu, shortfall)
-        out = step.output
-        if not all_finite(out.tau):
-            # Never publish a non-finite command: restart the law from zero weights.
+        done = self.loop.step(m)
+        if done.reset:
             self.health.event("non_finite_command", "law produced a non-finite command: law reset, zero force sent")
-            self.controller.law.reset()
-            out.tau = np.zeros(3)
-        fill_wrench(self._tau, out.tau)
+        fill_wrench(self._tau, done.step.output.tau)
         self._tau_pub.publish(self._tau)
-        self.sync.commanded(stamp)
-        s = self._state
-        set_stamp(s.header.stamp, stamp)
-        s.law = self.controller.law.law
-        s.eta = eta
-        s.eta_d = step.reference.eta
-        s.eta_d_dot = step.reference.eta_dot
-        s.eta_error = out.eta_error
-        s.e_c = out.e_c
-        s.eta_c_dot = out.eta_c_dot
-        s.eta_c_ddot = out.eta_c_ddot
-        s.f_hat = out.f_hat
-        fill_wrench(s.tau_commanded, out.tau)
-        s.limit_shortfall_known = shortfall is not None
-        fill_wrench(s.limit_shortfall, shortfall if shortfall is not None else np.zeros(3))
-        s.anti_windup_state = out.anti_windup_state
-        s.weight_norm = out.weight_norm
-        s.rejected_inputs = self.health.rejected_total
-        self._state_pub.publish(s)
+        fill_state(self._state, m, done, self.loop.controller.law.law, self.health.rejected_total)
+        self._state_pub.publish(self._state)
         period = self.params["visualization_period"]
-        if period > 0.0 and stamp >= self._next_markers_ns:
-            self._next_markers_ns = stamp + round(period * 1e9)
-            path = self.controller.path_ahead(stamp / 1e9, self.params["visualization_horizon"])
-            ref = marker("reference", 0, Marker.LINE_STRIP, path[:, :2], stamp, REFERENCE_RGBA, 0.01)
+        if period > 0.0 and m.stamp_ns >= self._next_markers_ns:
+            self._next_markers_ns = m.stamp_ns + round(period * 1e9)
+            path = self.loop.controller.path_ahead(m.stamp_ns / 1e9, self.params["visualization_horizon"])
+            ref = marker("reference", 0, Marker.LINE_STRIP, path[:, :2], m.stamp_ns, REFERENCE_RGBA, 0.01)
             self._markers_pub.publish(MarkerArray(markers=[ref]))
 
     def on_shutdown(self) -> None:

@@ -101,3 +101,23 @@ def test_a_large_finite_state_is_not_taken_for_a_non_finite_one():
     aw.zeta = (1e308, 1e308, 0.0)  # finite, though their sum is not
     zeta = aw.update(0.1, 0.0, (0.0, 0.0, 0.0))
     assert zeta[0] == zeta[1] == pytest.approx(1e308 * math.exp(-15.0 * 0.1 / 25.0), rel=1e-12)
+
+
+def test_the_law_owns_k_c_and_a_new_one_reaches_zeta_which_carries_on():
+    from ship_controller.backstepping import BacksteppingGains, RbfnnBackstepping
+    from ship_controller.rbf_network import RbfNetwork
+
+    law = RbfnnBackstepping(RbfNetwork(1), BacksteppingGains(), M_HAT)
+    law.anti_windup.zeta = (0.1, -0.2, 0.3)
+    law.set_gains(BacksteppingGains(k_c=np.array([30.0, 30.0, 30.0])))
+    assert law.anti_windup.zeta == (0.1, -0.2, 0.3)
+    # With no drive zeta decays at the new K_c / m_hat.
+    zeta = law.anti_windup.update(0.01, 0.0, (0.0, 0.0, 0.0))
+    decayed = [z * math.exp(-30.0 / m * 0.01) for z, m in zip((0.1, -0.2, 0.3), M_HAT, strict=True)]
+    assert zeta == pytest.approx(decayed, abs=1e-15)
+    law.set_anti_windup(2.0 * M_HAT)  # a new inertia: zeta carries on too
+    assert law.anti_windup.zeta == zeta
+    law.set_anti_windup(None)
+    assert law.anti_windup is None
+    law.set_anti_windup(M_HAT)  # on again: from zero
+    assert law.anti_windup.zeta == (0.0, 0.0, 0.0)

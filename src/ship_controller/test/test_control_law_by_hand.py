@@ -50,12 +50,9 @@ def test_one_step_of_the_law():
 
 def test_the_anti_windup_state_enters_as_e_c_minus_zeta():
     # Same step with zeta = (0.01, 0, 0) held in the state: eq. (16) and (20) then use e = e_c - zeta.
-    from ship_controller.anti_windup import AntiWindupState
-
     net = RbfNetwork(1, sigma=5.0, seed=4)
-    aw = AntiWindupState(np.array([15.0] * 3), np.array([25.0, 25.0, 2.8]))
-    aw.zeta = (0.01, 0.0, 0.0)
-    law = RbfnnBackstepping(net, BacksteppingGains(), aw)
+    law = RbfnnBackstepping(net, BacksteppingGains(), np.array([25.0, 25.0, 2.8]))
+    law.anti_windup.zeta = (0.01, 0.0, 0.0)
     ref = ReferenceSample(np.zeros(3), np.zeros(3), np.zeros(3))
     out = law.step(np.zeros(3), np.zeros(3), ref, 0.01, None)  # first step: zeta not advanced yet
     mu = net.centers[0]
@@ -72,13 +69,9 @@ def test_the_force_box_the_outputs_and_the_shortfall_into_zeta_by_hand():
     #   W1 = dt r e, f_hat = dt r^2 e, tau_raw = (K_c + dt r^2) e, tau = the box of tau_raw = (-1, -1, 1)
     # The next step, with the allocator's limit-caused shortfall s = (0.5, 0, -0.2) for that command:
     #   Delta_tau = (tau - tau_raw) + s, and zeta_i = -(1 - exp(-K_c dt / m_i)) Delta_tau_i / K_c.
-    from ship_controller.anti_windup import AntiWindupState
-
     net = RbfNetwork(1, sigma=5.0, seed=4)
     inertia = np.array([25.0, 25.0, 2.8])
-    law = RbfnnBackstepping(
-        net, BacksteppingGains(), AntiWindupState(np.array([15.0] * 3), inertia), np.array([1.0, 1.0, 1.0])
-    )
+    law = RbfnnBackstepping(net, BacksteppingGains(), inertia, np.array([1.0, 1.0, 1.0]))
     ref = ReferenceSample(np.zeros(3), np.array([0.1, -0.2, 0.3]), np.zeros(3))
     eta, nu = np.zeros(3), np.array([0.4, 0.0, 0.0])
     out = law.step(eta, nu, ref, 0.01, None)

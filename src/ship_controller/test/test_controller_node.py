@@ -145,11 +145,11 @@ def test_parameter_updates(graph):
         result = node.set_parameters(params(**{name: value}))[0]
         assert not result.successful and result.reason, (name, value)
     assert node.get_parameter("k_c").value == [20, 20, 20]
-    old = node.network
+    old = node.loop.network
     assert node.set_parameters(params(hidden_nodes=100))[0].successful
-    assert node.network is not old and node.network.n_hidden == 100
+    assert node.loop.network is not old and node.loop.network.n_hidden == 100
     assert node.set_parameters(params(seed=7))[0].successful
-    assert node.network.seed == 7
+    assert node.loop.network.seed == 7
     pub.publish(odom(10_000_000))
     ros.wait_for(lambda: len(taus) == 1, what="tau after the rebuild")
 
@@ -187,7 +187,7 @@ def test_force_box_without_anti_windup_is_refused(ros):
     node = ros.add(ControllerNode)
     refused = node.set_parameters(params(anti_windup=False))[0]
     assert not refused.successful and "force_limits_enabled" in refused.reason
-    assert node.get_parameter("anti_windup").value is True and node.sync.needed
+    assert node.get_parameter("anti_windup").value is True and node.loop.sync.needed
     # Both off, box first: accepted.
     assert node.set_parameters(params(force_limits_enabled=False))[0].successful
     assert node.set_parameters(params(anti_windup=False))[0].successful

@@ -13,7 +13,6 @@ import pytest
 from marine_common.frames import body_to_earth
 from marine_common.vessel import default_vessel_path, load_vessel
 from marine_sim.plant import Plant
-from ship_controller.anti_windup import AntiWindupState
 from ship_controller.backstepping import BacksteppingGains, RbfnnBackstepping
 from ship_controller.controller import ShipController
 from ship_controller.rbf_network import RbfNetwork
@@ -29,7 +28,7 @@ def run(force_limits=None, anti_windup=False, duration=200.0, dt=0.01):
     law = RbfnnBackstepping(
         RbfNetwork(1000, sigma=5.0, seed=0),
         gains,
-        AntiWindupState(gains.k_c, np.array([25.0, 25.0, 2.8])) if anti_windup else None,
+        np.array([25.0, 25.0, 2.8]) if anti_windup else None,
         force_limits,
     )
     controller = ShipController(law, EllipseReference())
