@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
-"""Mutation score of the core modules under the fast core tests (mutmut; not part of CI).
+"""Mutation score of the pure core modules under the fast core tests (mutmut; not part of CI).
 
     scripts/mutation_score.py [--stage DIR] [--max-children N] [--json FILE] [--module NAME ...]
 
 mutmut names modules by their path under src/, which the colcon layout
 (src/<package>/<package>/) does not fit; so the core packages and the chosen
 tests are staged flat in DIR (default build/mutation/: src/<package>/ and
-tests/) and mutmut runs there. Prints, per module, the mutants killed,
+tests/) and mutmut runs there. By default every pure module of the core
+packages (no rclpy; config modules aside) is mutated. Prints, per module, the mutants killed,
 survived and timed out and the score, then every survivor (``mutmut show
 NAME`` in DIR shows its diff). Needs the workspace environment (source
 scripts/env.sh). Takes tens of minutes on two cores.
@@ -25,25 +26,23 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGES = ("marine_common", "marine_sim", "ship_controller", "thrust_allocator", "marine_bringup")
-CORE = {
-    "marine_sim/dynamics.py": "marine_sim",
-    "marine_sim/actuators.py": "marine_sim",
-    "marine_sim/integrator.py": "marine_sim",
-    "ship_controller/rbf_network.py": "ship_controller",
-    "ship_controller/backstepping.py": "ship_controller",
-    "ship_controller/anti_windup.py": "ship_controller",
-    "thrust_allocator/qp_problem.py": "thrust_allocator",
-    "thrust_allocator/allocator.py": "thrust_allocator",
-    "thrust_allocator/dual_bounds.py": "thrust_allocator",
-    "thrust_allocator/search.py": "thrust_allocator",
-    "thrust_allocator/reachable.py": "thrust_allocator",
-    "thrust_allocator/step_rows.py": "thrust_allocator",
-    "thrust_allocator/actual_forces.py": "thrust_allocator",
-    "marine_common/actuator_model.py": "marine_common",
-    "marine_common/thrust_regions.py": "marine_common",
-    "marine_common/finite.py": "marine_common",
-    "thrust_allocator/polar.py": "thrust_allocator",
-}
+CORE_PACKAGES = ("marine_common", "marine_sim", "ship_controller", "thrust_allocator")
+
+
+def pure_modules(root: Path) -> dict[str, str]:
+    """{"package/module.py": package} of every module of the core packages that does not import rclpy
+    (the nodes and ``marine_common/ros`` aside) and is not a config module (defaults only, which the
+    configuration tests hold against the YAML files)."""
+    out = {}
+    for package in CORE_PACKAGES:
+        for path in sorted((root / "src" / package / package).glob("*.py")):
+            text = path.read_text(encoding="utf-8")
+            if path.name in ("__init__.py", "config.py") or re.search(r"^\s*(from|import) rclpy", text, re.M):
+                continue
+            out[f"{package}/{path.name}"] = package
+    return out
+
+
 # The fast core tests: the paper-scenario runs and the 2000-tau accuracy sweep are left out (tens of
 # seconds per surviving mutant); the hand-computed, reference and property tests stay.
 TESTS = (
@@ -56,10 +55,16 @@ TESTS = (
     "src/marine_sim/test/test_dynamics.py",
     "src/marine_sim/test/test_dynamics_by_hand.py",
     "src/marine_sim/test/test_thruster_faults.py",
+    "src/marine_sim/test/test_current.py",
+    "src/marine_sim/test/test_stepping.py",
+    "src/marine_sim/test/test_sim_loop.py",
     "src/ship_controller/test/test_rbf_network.py",
     "src/ship_controller/test/test_control_law_by_hand.py",
     "src/ship_controller/test/test_anti_windup_by_hand.py",
     "src/ship_controller/test/test_baseline_and_references.py",
+    "src/ship_controller/test/test_references.py",
+    "src/ship_controller/test/test_allocation_sync.py",
+    "src/ship_controller/test/test_control_loop.py",
     "src/thrust_allocator/test/test_allocator_core.py",
     "src/thrust_allocator/test/test_allocator_results.py",
     "src/thrust_allocator/test/test_limit_shortfall.py",
@@ -69,6 +74,11 @@ TESTS = (
     "src/thrust_allocator/test/solver_stubs.py",  # the stub solvers those tests import
     "src/thrust_allocator/test/test_dual_bounds.py",
     "src/thrust_allocator/test/test_capacity.py",
+    "src/thrust_allocator/test/test_fault_detection.py",
+    "src/thrust_allocator/test/test_command_stamps.py",
+    "src/thrust_allocator/test/test_allocation_loop.py",
+    "src/marine_common/test/test_frames.py",
+    "src/marine_bringup/test/test_tracking_windows.py",
     "test/test_properties.py",
 )
 
@@ -123,10 +133,11 @@ def main() -> int:
     parser.add_argument("--report-only", action="store_true", help="print the last run's scores")
     parser.add_argument("--root", type=Path, default=ROOT, help="the source tree to stage (e.g. an older checkout)")
     args = parser.parse_args()
-    modules = args.module or list(CORE)
-    unknown = set(modules) - set(CORE)
+    core = pure_modules(args.root.resolve())
+    modules = args.module or list(core)
+    unknown = set(modules) - set(core)
     if unknown:
-        parser.error(f"not a core module: {', '.join(sorted(unknown))} ({', '.join(CORE)})")
+        parser.error(f"not a pure core module: {', '.join(sorted(unknown))} ({', '.join(core)})")
     if not args.report_only:
         stage(args.stage, modules, args.root.resolve())
         run = subprocess.run(

@@ -24,9 +24,8 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import Marker, MarkerArray
 
-from marine_common.configs import as_parameters, from_mapping
+from marine_common.configs import as_parameters
 from marine_common.drawing import hull_outline, thrust_arrows, to_earth
-from marine_common.finite import all_finite
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_odometry, fill_wrench, set_stamp, stamp_to_ns
@@ -48,19 +47,16 @@ from marine_common.ros.parameters import (
 )
 from marine_common.ros.runtime import NodeFatalError, main_exit, wall_timer
 from marine_common.ros.topics import APPLIED_WRENCH, CLOCK, ODOM, THRUSTER_SETPOINTS, VISUALIZATION
-from marine_common.vessel import VesselError, load_vessel_file
+from marine_common.vessel import VesselError
 from marine_msgs.msg import ThrusterSetpoints
 from marine_sim.config import SimConfig
 from marine_sim.current import CURRENTS
-from marine_sim.disturbance import make_disturbance
-from marine_sim.faults import FaultSchedule
-from marine_sim.plant import PlantDivergedError, build_plant
-from marine_sim.stepping import CommandFreshness, LockstepGate, RealTimePacer, Wait
+from marine_sim.plant import Plant, PlantDivergedError
+from marine_sim.sim_loop import RejectedInputError, SimLoop, shortest_wait_s
 
 _D = as_parameters(SimConfig())  # the defaults, once (lists for vectors)
-# The parameter that bounds each kind of lockstep wait (wall s).
-WAIT_TIMEOUTS = {Wait.NORMAL: "lockstep_timeout", Wait.DEGRADED: "lockstep_degraded_timeout"}
 HULL_RGBA, THRUST_RGBA = (0.1, 0.4, 0.8, 1.0), (0.9, 0.2, 0.1, 1.0)
+HULL = hull_outline()  # (k, 2) body-frame outline (m)
 SPECS = [
     ParamSpec(
         "vessel_file", _D["vessel_file"], "Vessel description YAML; empty: marine_common's Cybership II", text(), True
@@ -145,9 +141,13 @@ SPECS = [
 ]
 
 
-def _shortest_wait_s(p: dict) -> float:
-    """The shorter of the two lockstep waits (wall s): the deadline's checks are spaced by it."""
-    return min(p["lockstep_timeout"], p["lockstep_degraded_timeout"])
+def plant_markers(plant: Plant, positions_m: np.ndarray, t_ns: int) -> MarkerArray:
+    """The hull outline and one arrow per thruster's actual force, in the earth frame."""
+    eta = plant.eta
+    markers = [marker("hull", 0, Marker.LINE_STRIP, to_earth(HULL, eta), t_ns, HULL_RGBA, 0.02)]
+    for i, arrow in enumerate(thrust_arrows(positions_m, plant.thrusters.actual, eta)):
+        markers.append(marker("thrust", i, Marker.ARROW, arrow, t_ns, THRUST_RGBA, 0.02))
+    return MarkerArray(markers=markers)
 
 
 class SimNode(Node):
@@ -155,27 +155,17 @@ class SimNode(Node):
         super().__init__("marine_sim", **kwargs)
         self.params = ParameterSet(self, SPECS)
         p = self.params
-        config = from_mapping(SimConfig, p.values)
         try:
-            self.vessel = load_vessel_file(config.vessel_file)
-            self.plant = build_plant(config, self.vessel)
-            self.faults = FaultSchedule(self.vessel, config.fault_events)
+            self.loop = SimLoop(p.values)
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None
+        self.plant, self.vessel = self.loop.plant, self.loop.vessel
         self.params.on_change = self._on_params
-        self._names = self.vessel.thruster_names
-        self._index = {n: i for i, n in enumerate(self._names)}
-        self._zero = np.zeros((len(self._names), 2))
-        self.gate = LockstepGate(p["mode"] == "lockstep", p["duration"])
-        self.freshness = CommandFreshness(p["command_timeout"])
         self.health = NodeHealth(self)
         self._clock_pub = self.health.publisher(CLOCK)
         self._odom_pub = self.health.publisher(ODOM)
         self._wrench_pub = self.health.publisher(APPLIED_WRENCH)
         self._markers_pub = self.health.publisher(VISUALIZATION)
-        self._marker_every = self._steps_between_markers(self.params.values)
-        self._positions = self.vessel.positions_m
-        self._hull = hull_outline()
         subscribe_decoded(
             self, THRUSTER_SETPOINTS, self._on_setpoints, lambda why: self.health.reject("setpoints", why)
         )
@@ -187,41 +177,22 @@ class SimNode(Node):
         self._wrench.header.frame_id = BODY_FRAME
         # Lockstep: the bounded wait for each step's answer (deadline.py: no timer cancelled or reset);
         # real time: the step timer, made when time starts.
-        self._wait = WallDeadline(self, _shortest_wait_s(p), self._on_timeout) if self.gate.lockstep else None
+        lockstep = self.loop.gate.lockstep
+        self._wait = WallDeadline(self, shortest_wait_s(p.values), self._on_timeout) if lockstep else None
         self._tick_timer = None
-        self.pacer = RealTimePacer(p["dt"], p["real_time_factor"])
-        self.get_logger().info(
-            f"vessel '{self.vessel.name}' with thrusters {', '.join(self._names)}; mode {p['mode']}, "
-            f"dt {p['dt']} s, disturbance {p['disturbance']}, eta0 {p['initial_pose']}"
-        )
+        self.get_logger().info(self.loop.describe())
         if p["autostart"]:
             self._start()
 
-    # --- parameters -----------------------------------------------------------
     def _on_params(self, values: dict) -> None:
-        if values["fault_events"] != self.params["fault_events"]:
-            self.faults.replace(values["fault_events"])  # raises ValueError: the update is refused
-        if (
-            values["disturbance"] != self.params["disturbance"]
-            or values["disturbance_constant"] != self.params["disturbance_constant"]
-        ):
-            self.plant.disturbance = make_disturbance(values["disturbance"], np.array(values["disturbance_constant"]))
-        self.plant.eta0 = np.array(values["initial_pose"])
-        self.plant.nu0 = np.array(values["initial_velocity"])
-        self.gate.duration_s = values["duration"]
-        self.freshness.timeout_s = values["command_timeout"]
-        self._marker_every = self._steps_between_markers(values)
-        if self._wait is not None and _shortest_wait_s(values) != _shortest_wait_s(self.params):
-            self._wait.set_shortest_timeout(_shortest_wait_s(values))
-        if values["real_time_factor"] != self.params["real_time_factor"] and not self.gate.lockstep:
-            if self._tick_timer is not None:
-                self._tick_timer.timer_period_ns = round(values["dt"] / values["real_time_factor"] * 1e9)
-            self.pacer.factor = values["real_time_factor"]
-            self.pacer.start(time.monotonic(), self.plant.step_index)
+        change = self.loop.apply(values, time.monotonic())  # ValueError with a reason: the update is refused
+        if self._wait is not None and change.wait_s is not None:
+            self._wait.set_shortest_timeout(change.wait_s)
+        if self._tick_timer is not None and change.tick_period_s is not None:
+            self._tick_timer.timer_period_ns = round(change.tick_period_s * 1e9)
 
-    # --- services -------------------------------------------------------------
     def _on_start(self, _request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
-        if self.gate.running:
+        if self.loop.gate.running:
             response.success, response.message = False, "already running"
         else:
             self._start()
@@ -229,104 +200,51 @@ class SimNode(Node):
         return response
 
     def _on_reset(self, _request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
-        self.plant.reset()
-        self.freshness.reset()
+        self.loop.reset()
         self.get_logger().info(f"reset to the initial state at t = {self.plant.t:.3f} s")
         response.success, response.message = True, f"reset at t = {self.plant.t:.3f} s"
         return response
 
     def _start(self) -> None:
-        self.gate.start()
+        self.loop.start(time.monotonic())
         self.get_logger().info("time starts")
         self._publish_state()
-        self.pacer.start(time.monotonic(), self.plant.step_index)
         self._arm()
 
-    # --- commands -------------------------------------------------------------
     def _on_setpoints(self, msg: ThrusterSetpoints) -> None:
-        parsed = self._parse(msg)  # the forces and the pieces they are meant for
-        if parsed is None:
+        setpoints = [(sp.name, sp.force_surge_n, sp.force_sway_n, sp.region) for sp in msg.thrusters]
+        try:
+            outcome = self.loop.take_setpoints(stamp_to_ns(msg.header.stamp), setpoints)
+        except RejectedInputError as exc:
+            self.health.reject("setpoints", str(exc))
             return
-        stamp_ns = stamp_to_ns(msg.header.stamp)
-        decision = self.gate.on_command(stamp_ns, self.plant.t_ns, self.freshness.command_ns)
-        if decision.reject is not None:
-            self.health.reject("setpoints", decision.reject)
-            return
-        if decision.ignored:
-            self.health.event("out_of_order", "setpoints older than the command in force ignored")
-            return
-        clipped = self.plant.command(*parsed)
-        if clipped:
-            self.health.event("clipped_commands", f"{clipped} thruster command(s) outside their region clipped")
-        if self.freshness.accept(stamp_ns):
-            self.get_logger().info("fresh thruster command: thrust restored")
-        if decision.answers_back:
-            self.get_logger().info("lockstep answers are back")
-        if decision.advance:
+        self.health.tell(outcome.notices)
+        if outcome.advance:
             self._advance()
 
-    def _parse(self, msg: ThrusterSetpoints) -> tuple[np.ndarray, list[int]] | None:
-        """((h, 2) forces, the piece each is meant for) in vessel order, or None (rejected and counted)."""
-        if len(msg.thrusters) != len(self._names):
-            self.health.reject("setpoints", f"{len(msg.thrusters)} thrusters, expected {len(self._names)}")
-            return None
-        forces = np.empty((len(self._names), 2))
-        pieces = [0] * len(self._names)
-        seen = set()
-        for sp in msg.thrusters:
-            i = self._index.get(sp.name)
-            if i is None or i in seen:
-                self.health.reject("setpoints", f"unknown or repeated thruster name {sp.name!r}")
-                return None
-            seen.add(i)
-            forces[i] = sp.force_surge_n, sp.force_sway_n
-            pieces[i] = sp.region
-        if not all_finite(forces):
-            self.health.reject("setpoints", "non-finite force")
-            return None
-        return forces, pieces
-
-    # --- stepping -------------------------------------------------------------
     def _on_tick(self) -> None:
         """Real time: the steps due by now (more than one when the tick came late)."""
-        if self.gate.finished:
-            return
-        for _ in range(self.pacer.due(time.monotonic(), self.plant.step_index)):
-            if self.gate.finished:
+        for _ in range(self.loop.steps_due(time.monotonic())):
+            if self.loop.gate.finished:
                 return
             self._advance()
 
     def _advance(self) -> None:
-        """Apply the command in force over one step, integrate, publish the new state."""
+        """One step of the loop (``SimLoop.advance``), then the new state out."""
         if self._wait is not None:  # lockstep: the answer (or the timeout) is in
             self._wait.disarm()
-        for event in self.faults.apply_due(self.plant.thrusters.set_fault, self.plant.t):
-            self.health.event("thruster_faults")
-            self.get_logger().warning(f"t = {self.plant.t:.3f} s: thruster fault '{event}' applied")
-        zero, newly_stale = self.freshness.check(self.plant.t_ns)
-        if zero:
-            if newly_stale:
-                self.get_logger().warning(
-                    f"thruster command is {self.freshness.age_s(self.plant.t_ns):.3f} s old "
-                    f"(> command_timeout {self.freshness.timeout_s} s): zero thrust until a fresh command arrives"
-                )
-            if self.freshness.command_ns is not None:
-                self.health.event("stale_steps")
-            self.plant.command(self._zero)
         try:
-            self.plant.step()
+            report = self.loop.advance()
         except PlantDivergedError as exc:
             raise NodeFatalError(str(exc)) from None
-        finished = self.gate.after_step(self.plant.t)
         self._publish_state()
         # After the new state, which the controller waits for: the wrench applied over the step
         # (stamped with its start) goes out while the others compute.
         set_stamp(self._wrench.header.stamp, self.plant.t_ns - self.plant.dt_ns)
         fill_wrench(self._wrench.wrench, self.plant.applied_tau)
         self._wrench_pub.publish(self._wrench)
-        if finished:
-            self.get_logger().info(f"duration reached at t = {self.plant.t:.3f} s; stepping stopped")
-        elif self.gate.lockstep:
+        self.health.tell(report.notices)
+        if not report.finished and self.loop.gate.lockstep:
             self._arm()
 
     def _publish_state(self) -> None:
@@ -335,34 +253,18 @@ class SimNode(Node):
         self._clock_pub.publish(self._clock_msg)
         fill_odometry(self._odom, t_ns, self.plant.eta, self.plant.nu)
         self._odom_pub.publish(self._odom)
-        if self._marker_every > 0 and self.plant.step_index % self._marker_every == 0:
-            self._publish_markers(t_ns)
-
-    def _steps_between_markers(self, values: dict) -> int:
-        """Plant steps between /visualization markers (0: none), once per parameter change, not per step."""
-        return round(values["visualization_period"] / self.plant.dt)
-
-    def _publish_markers(self, t_ns: int) -> None:
-        eta = self.plant.eta
-        markers = [marker("hull", 0, Marker.LINE_STRIP, to_earth(self._hull, eta), t_ns, HULL_RGBA, 0.02)]
-        for i, arrow in enumerate(thrust_arrows(self._positions, self.plant.thrusters.actual, eta)):
-            markers.append(marker("thrust", i, Marker.ARROW, arrow, t_ns, THRUST_RGBA, 0.02))
-        self._markers_pub.publish(MarkerArray(markers=markers))
+        if self.loop.markers_due():
+            self._markers_pub.publish(plant_markers(self.plant, self.vessel.positions_m, t_ns))
 
     def _arm(self) -> None:
         """Lockstep: start the bounded wait for the answer; real time: start the step timer (once)."""
         if self._wait is not None:
-            self._wait.arm(self.params[WAIT_TIMEOUTS[self.gate.wait]])
+            self._wait.arm(self.loop.wait_s)
         elif self._tick_timer is None:
-            self._tick_timer = wall_timer(self, self.params["dt"] / self.params["real_time_factor"], self._on_tick)
+            self._tick_timer = wall_timer(self, self.loop.tick_period_s, self._on_tick)
 
     def _on_timeout(self) -> None:
-        if self.gate.on_timeout():
-            self.get_logger().warning(
-                f"no thruster command answered t = {self.plant.t:.3f} s within "
-                f"{self.params['lockstep_timeout']} s: stepping on with the last command (lockstep degraded)"
-            )
-        self.health.event("lockstep_timeouts")
+        self.health.tell(self.loop.on_timeout())
         self._advance()
 
     def on_shutdown(self) -> None:

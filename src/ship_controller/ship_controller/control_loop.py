@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from marine_common.finite import all_finite
+from marine_common.notices import Notices
 from ship_controller.allocation_sync import AllocationSync, Measurement
 from ship_controller.controller import (
     NETWORK_KEYS,
@@ -50,7 +51,7 @@ class LoopStep:
 @dataclass
 class ConfigChange:
     changed: set[str]  # the parameter names whose values changed
-    notes: list[str] = field(default_factory=list)  # what the change did that a log should say
+    notices: Notices = field(default_factory=Notices)  # what the change did that a log should say
 
 
 class ControlLoop:
@@ -66,12 +67,12 @@ class ControlLoop:
         """The new parameter values ``p`` as one change (ValueError with the reason: nothing changed)."""
         check_parameters(p)
         changed = {k for k in p if p[k] != self.params.get(k)}
-        notes = []
+        notices = Notices()
         rebuild_law = bool(changed & {"law", *NETWORK_KEYS})
         network = self.network if p["law"] == "rbfnn" else None
         if p["law"] == "rbfnn" and (network is None or changed & set(NETWORK_KEYS)):
             network = build_network(p)
-            notes.append(
+            notices.infos.append(
                 f"network rebuilt: n = {p['hidden_nodes']}, sigma = {p['sigma']}, seed = {p['seed']}; "
                 "weights reset to zero"
             )
@@ -82,7 +83,7 @@ class ControlLoop:
         self.controller.replace_parts(law, reference)
         self.sync.needed = p["anti_windup"]
         self.params = dict(p)
-        return ConfigChange(changed, notes)
+        return ConfigChange(changed, notices)
 
     def take_measurement(self, stamp_ns: int, eta: np.ndarray, nu: np.ndarray) -> tuple[Measurement | None, bool]:
         """(the measurement to process now, or None while it waits for a status; a held one was

@@ -183,8 +183,7 @@ class ControllerNode(Node):
 
     def _on_params(self, p: dict[str, Any]) -> None:
         change = self.loop.apply(p)  # ValueError with a reason: the update is refused
-        for note in change.notes:
-            self.get_logger().info(note)
+        self.health.tell(change.notices)
         if "allocation_wait_timeout" in change.changed:
             self._wait.set_shortest_timeout(p["allocation_wait_timeout"])
 

@@ -51,7 +51,7 @@ def test_a_gain_change_is_made_in_place_and_keeps_what_the_law_learned():
     law.anti_windup.zeta = (0.1, 0.2, 0.3)
     weights = network.weights.copy()
     change = c.apply({**c.params, "k_c": [20.0, 20.0, 20.0], "anti_windup_inertia": [30.0, 30.0, 3.0]})
-    assert change.changed == {"k_c", "anti_windup_inertia"} and change.notes == []
+    assert change.changed == {"k_c", "anti_windup_inertia"} and change.notices.infos == []
     assert c.controller.law is law and c.network is network and c.controller.reference is reference
     assert law.k_c.tolist() == [20.0, 20.0, 20.0] and law.anti_windup.inertia.tolist() == [30.0, 30.0, 3.0]
     assert law.anti_windup.zeta == (0.1, 0.2, 0.3) and np.array_equal(network.weights, weights)
@@ -61,7 +61,7 @@ def test_a_network_change_rebuilds_the_network_and_the_law_and_says_so():
     c = loop()
     old_law, old_network = c.controller.law, c.network
     change = c.apply({**c.params, "seed": 7})
-    assert change.changed == {"seed"} and "network rebuilt" in change.notes[0]
+    assert change.changed == {"seed"} and "network rebuilt" in change.notices.infos[0]
     assert c.network is not old_network and c.network.seed == 7
     assert c.controller.law is not old_law and c.controller.law.network is c.network
 

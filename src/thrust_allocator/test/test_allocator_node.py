@@ -79,7 +79,7 @@ def test_topics_types_and_qos(graph):
 def test_wrench_in_setpoints_and_status_out_with_matching_stamps(graph):
     ros, node, tau, clock, setpoints, statuses = graph
     clock.publish(Clock(clock=ns_to_stamp(1_230_000_000)))
-    ros.wait_for(lambda: node.sim_time_ns() == 1_230_000_000, what="sim time")
+    ros.wait_for(lambda: node.loop.sim_time_ns == 1_230_000_000, what="sim time")
     tau.publish(wrench(3.0, 1.0, -0.5))
     ros.wait_for(lambda: setpoints and statuses, what="outputs")
     sp, st = setpoints[0], statuses[0]
@@ -103,7 +103,7 @@ def test_a_tau_ahead_of_its_clock_is_answered_with_the_step_it_belongs_to(graph)
     # being stamped with the previous step, which the plant would take for a late duplicate.
     ros, node, tau, clock, setpoints, statuses = graph
     clock.publish(Clock(clock=ns_to_stamp(0)))
-    ros.wait_for(lambda: node._stamps.clock_seen, what="the first /clock")
+    ros.wait_for(lambda: node.loop._stamps.clock_seen, what="the first /clock")
     tau.publish(wrench(0.5, 0.0, 0.0))
     ros.wait_for(lambda: len(setpoints) == len(statuses) == 1, what="the answer of the step at 0")
     tau.publish(wrench(1.0, 0.0, 0.0))  # the 10 ms step's command, before the first tick

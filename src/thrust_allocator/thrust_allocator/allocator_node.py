@@ -17,12 +17,10 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
 from geometry_msgs.msg import Wrench, WrenchStamped
 from rclpy.node import Node
 
-from marine_common.configs import as_parameters, from_mapping
-from marine_common.finite import all_finite
+from marine_common.configs import as_parameters
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, set_stamp, stamp_to_ns, wrench_to_array
@@ -49,22 +47,12 @@ from marine_common.ros.topics import (
     TAU,
     THRUSTER_SETPOINTS,
 )
-from marine_common.thruster_health import attainable_box, in_use
-from marine_common.vessel import VesselError, load_vessel_file
+from marine_common.vessel import Vessel, VesselError
 from marine_msgs.msg import AllocationCapacity, AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
 from marine_msgs.srv import SetThrusterState
-from thrust_allocator.allocator import (
-    SEARCHES,
-    STATUS_FALLBACK_PREVIOUS,
-    STATUS_FALLBACK_PROJECTED,
-    STATUS_SUBOPTIMAL,
-    ThrustAllocator,
-    build_allocator,
-)
-from thrust_allocator.capacity import CapacitySchedule
-from thrust_allocator.command_stamps import CommandStamps
+from thrust_allocator.allocation_loop import AllocationLoop, Capacity, Command, RejectedInputError, status_notices
+from thrust_allocator.allocator import SEARCHES, AllocationResult, ThrustAllocator
 from thrust_allocator.config import AllocatorConfig
-from thrust_allocator.fault_detection import FaultDetector
 from thrust_allocator.polar import polar_setpoint
 from thrust_allocator.solvers import SOLVERS
 
@@ -152,8 +140,41 @@ SPECS = [
 ]
 
 
-def _allocator(vessel, p: dict[str, Any]) -> ThrustAllocator:
-    return build_allocator(from_mapping(AllocatorConfig, p), vessel)
+def fill_setpoints(msg: ThrusterSetpoints, vessel: Vessel, result: AllocationResult, t_ns: int) -> None:
+    """The /thruster_setpoints of one answer: each thruster's pair as angle and force (polar.py)."""
+    set_stamp(msg.header.stamp, t_ns)
+    for sp, thruster, piece, u in zip(msg.thrusters, vessel.thrusters, result.pieces, result.u, strict=True):
+        polar = polar_setpoint(thruster, piece, u)
+        sp.name, sp.type, sp.mode, sp.region = polar.name, polar.type, polar.mode, polar.region
+        sp.angle_deg, sp.force_n = polar.angle_deg, polar.force_n
+        sp.force_surge_n, sp.force_sway_n = polar.force_surge_n, polar.force_sway_n
+
+
+def fill_status(s: AllocationStatus, result: AllocationResult, solver: str, rejected: int, t_ns: int) -> None:
+    """The /allocation_status of one answer."""
+    set_stamp(s.header.stamp, t_ns)
+    fill_wrench(s.tau_achieved, result.tau_achieved)
+    fill_wrench(s.slack, result.slack)
+    s.slack_norm = result.slack_norm
+    fill_wrench(s.limit_shortfall, result.limit_shortfall)
+    s.combination = result.combination
+    s.cost = result.cost
+    s.solver = solver
+    s.status = result.status
+    s.status_text = result.status_text
+    s.solve_time_us = result.solve_time_us
+    s.iterations = result.iterations
+    s.max_region_violation_n = result.max_violation_n
+    s.rejected_inputs = rejected
+
+
+def capacity_message(capacity: Capacity) -> AllocationCapacity:
+    msg = AllocationCapacity(thrusters_in_use=list(capacity.in_use), degraded=capacity.degraded)
+    msg.header.frame_id = BODY_FRAME
+    set_stamp(msg.header.stamp, capacity.t_ns)
+    fill_wrench(msg.attainable_min, capacity.lower)
+    fill_wrench(msg.attainable_max, capacity.upper)
+    return msg
 
 
 class AllocatorNode(Node):
@@ -161,32 +182,21 @@ class AllocatorNode(Node):
         super().__init__("thrust_allocator", **kwargs)
         self.params = ParameterSet(self, SPECS)
         try:
-            self.vessel = load_vessel_file(self.params["vessel_file"])
-            self.capacity = CapacitySchedule(self.vessel, self.params["thruster_events"])
-            self.allocator = _allocator(self.vessel, self.params.values)
+            self.loop = AllocationLoop(self.params.values)
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None
+        self.vessel = self.loop.vessel
         self.params.on_change = self._on_params
         self.health = NodeHealth(self)
-        self.health.stamp_ns = self.sim_time_ns
+        self.health.stamp_ns = lambda: self.loop.sim_time_ns
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
         self._capacity_pub = self.health.publisher(ALLOCATION_CAPACITY)
         subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
-        self._stamps: CommandStamps[tuple[np.ndarray, bool]] = CommandStamps()  # (tau, finite)
-        # Sim time as the last /clock says, read here rather than through rclpy's time source: its
-        # first message (t = 0, where the clock starts) changes no time, and a command that overtakes
-        # a tick must wait for that tick, the first included (command_stamps.py).
-        self._clock_ns: int | None = None
         subscribe_decoded(self, CLOCK, self._on_clock, lambda why: self.health.reject("clock", why))
         # The bounded wait of a /tau for its /clock tick (deadline.py: no timer cancelled or reset).
         self._clock_wait = WallDeadline(self, self.params["clock_wait"], self._on_clock_wait_over)
-        self.detector: FaultDetector | None = None
-        self._sent: dict[int, np.ndarray] = {}  # stamp (ns) -> pairs U (h, 2) sent, awaiting the applied wrench
-        if self.params["fault_detection"]:
-            self.detector = FaultDetector(
-                self.vessel, self.params["fault_detection_threshold"], self.params["fault_detection_steps"]
-            )
+        if self.loop.detector is not None:
             subscribe_decoded(
                 self, APPLIED_WRENCH, self._on_applied, lambda why: self.health.reject("applied_wrench", why)
             )
@@ -195,50 +205,28 @@ class AllocatorNode(Node):
         self._setpoints.thrusters = [ThrusterSetpoint() for _ in self.vessel.thrusters]
         self._status = AllocationStatus()
         self._status.header.frame_id = BODY_FRAME
-        self._in_use: list[str] = []
-        self._announce_capacity(self.vessel, 0)
+        self._capacity_pub.publish(capacity_message(self.loop.capacity_in_force))
         self.create_service(SetThrusterState, "~/set_thruster_state", self._on_set_state)
         self.get_logger().info(
             f"{len(self.allocator.combinations)} region combinations, solver {self.params['solver']}, "
             f"Q = {self.params['q_diag']}, beta = {self.params['beta']}"
         )
 
+    @property
+    def allocator(self) -> ThrustAllocator:
+        return self.loop.allocator
+
     def _on_params(self, p: dict[str, Any]) -> None:
-        # Each raises ValueError with a reason: the update is refused, with nothing changed.
-        allocator = _allocator(self.capacity.vessel(), p)
-        if p["thruster_events"] != self.params["thruster_events"]:
-            self.capacity.replace(p["thruster_events"])
-        allocator.take_state(self.allocator)
-        self.allocator = allocator
+        self.loop.apply(p)  # ValueError with a reason: the update is refused, with nothing changed
         self.get_logger().info(f"allocator rebuilt: solver {p['solver']}, Q = {p['q_diag']}, beta = {p['beta']}")
 
-    def _announce_capacity(self, vessel, t_ns: int) -> None:
-        """/allocation_capacity: the thrusters in use and the attainable box from sim time ``t_ns`` on."""
-        self._in_use = list(in_use(vessel))
-        msg = AllocationCapacity(thrusters_in_use=self._in_use, degraded=self.capacity.degraded)
-        msg.header.frame_id = BODY_FRAME
-        set_stamp(msg.header.stamp, t_ns)
-        lower, upper = attainable_box(vessel)
-        fill_wrench(msg.attainable_min, lower)
-        fill_wrench(msg.attainable_max, upper)
-        self._capacity_pub.publish(msg)
-
-    def _apply_capacity_events(self, t_ns: int) -> None:
-        """Rebuild the allocator when announced thruster states come due (before this step's QPs)."""
-        due = self.capacity.apply_due(t_ns / 1e9)
-        if due:
-            self._reconfigure(t_ns, "; ".join(str(e) for e in due))
-
-    def _reconfigure(self, t_ns: int, why: str) -> None:
-        vessel = self.capacity.vessel()
-        allocator = _allocator(vessel, self.params.values)
-        allocator.take_state(self.allocator)
-        self.allocator = allocator
-        self._announce_capacity(vessel, t_ns)
+    def _announce(self, capacity: Capacity) -> None:
+        """A reconfiguration: /allocation_capacity, counted and logged."""
+        self._capacity_pub.publish(capacity_message(capacity))
         self.health.event("thruster_reconfigurations")
         self.get_logger().warning(
-            f"t = {t_ns / 1e9:.3f} s: {why}: allocating with {', '.join(self._in_use) or 'no thruster'} "
-            f"({len(self.allocator.combinations)} region combinations)"
+            f"t = {capacity.t_ns / 1e9:.3f} s: {capacity.why}: allocating with "
+            f"{', '.join(capacity.in_use) or 'no thruster'} ({capacity.combinations} region combinations)"
         )
 
     def _on_set_state(
@@ -246,63 +234,44 @@ class AllocatorNode(Node):
     ) -> SetThrusterState.Response:
         """~/set_thruster_state: failed, derated or ok from the next /tau on."""
         try:
-            self.capacity.set_state(request.thruster, request.state, request.factor)
+            capacity = self.loop.set_state(request.thruster, request.state, request.factor)
         except ValueError as exc:
             response.success, response.message = False, str(exc)
             self.get_logger().warning(f"set_thruster_state refused: {exc}")
         else:
-            detail = f" {request.factor:g}" if request.state == "derated" else ""
-            self._reconfigure(self.sim_time_ns(), f"{request.thruster} {request.state}{detail}")
-            response.success, response.message = True, f"{request.thruster} {request.state}{detail}"
-        response.thrusters_in_use = list(self._in_use)
+            self._announce(capacity)
+            response.success, response.message = True, capacity.why
+        response.thrusters_in_use = list(self.loop.capacity_in_force.in_use)
         return response
 
     def _on_applied(self, msg: WrenchStamped) -> None:
-        """Compare what the plant applied over a step with the pairs sent for it (fault detection)."""
-        stamp = stamp_to_ns(msg.header.stamp)
-        u = self._sent.pop(stamp, None)
-        for old in [s for s in self._sent if s < stamp]:  # steps whose wrench will not come
-            del self._sent[old]
-        if u is None:
+        try:
+            capacity = self.loop.take_applied(stamp_to_ns(msg.header.stamp), wrench_to_array(msg.wrench))
+        except RejectedInputError as exc:
+            self.health.reject("applied_wrench", str(exc))
             return
-        applied = wrench_to_array(msg.wrench)
-        if not all_finite(applied):
-            self.health.reject("applied_wrench", "non-finite wrench")
-            return
-        name = self.detector.observe(u, applied)
-        if name is not None and name not in self.capacity.factors:
-            self.capacity.set_state(name, "failed")
+        if capacity is not None:
             self.health.event("detected_faults")
-            self._reconfigure(
-                stamp,
-                f"thruster {name} did not deliver its command on {self.detector.steps} steps in a row: taken out",
-            )
+            self._announce(capacity)
 
     def _on_tau(self, msg: Wrench) -> None:
-        tau = wrench_to_array(msg)
-        finite = all_finite(tau)
-        if not finite:  # counted on arrival, whether or not it waits for its tick
-            self.health.reject("tau", f"non-finite wrench {tau.tolist()}: previous setpoints repeated")
-        stamp = self._stamps.on_command((tau, finite), self.sim_time_ns())
+        command, stamp = self.loop.take_tau(wrench_to_array(msg))
+        if not command[1]:  # counted on arrival, whether or not it waits for its tick
+            self.health.reject("tau", f"non-finite wrench {command[0].tolist()}: previous setpoints repeated")
         if stamp is None:
             self.health.event("commands_ahead_of_clock")
             self._clock_wait.arm(self.params["clock_wait"])
         else:
-            self._answer((tau, finite), stamp)
-
-    def sim_time_ns(self) -> int:
-        """Sim time (ns) of the last /clock; zero before any (where sim time starts)."""
-        return self._clock_ns if self._clock_ns is not None else 0
+            self._answer(command, stamp)
 
     def _on_clock(self, msg: Any) -> None:
-        self._clock_ns = stamp_to_ns(msg.clock)
-        held = self._stamps.on_tick(self._clock_ns)
+        held = self.loop.take_clock(stamp_to_ns(msg.clock))
         if held is not None:
             self._clock_wait.disarm()
             self._answer(*held)
 
     def _on_clock_wait_over(self) -> None:
-        held = self._stamps.release(self.sim_time_ns())
+        held = self.loop.clock_wait_over()
         if held is not None:
             self.health.event(
                 "clock_wait_timeouts",
@@ -311,56 +280,18 @@ class AllocatorNode(Node):
             )
             self._answer(*held)
 
-    def _answer(self, command: tuple[np.ndarray, bool], now_ns: int) -> None:
-        """Allocate the command's tau (3,) [N, N, Nm] and publish the setpoints and status stamped
-        ``now_ns`` (the step answered); a non-finite tau (its flag False, rejected on arrival) repeats
-        the previous setpoints."""
-        tau, finite = command
-        self._apply_capacity_events(now_ns)
-        if finite:
-            result = self.allocator.allocate(tau)
-            self._count(result)
-        else:
-            result = self.allocator.hold(np.zeros(3))
+    def _answer(self, command: Command, now_ns: int) -> None:
+        """Allocate and publish the setpoints and the status stamped ``now_ns`` (the step answered)."""
+        result, capacity = self.loop.answer(command, now_ns)
+        if capacity is not None:
+            self._announce(capacity)
+        self.health.tell(status_notices(result))
         # The setpoints first: the plant waits for them, the status can follow while it steps
         # (in separate processes, the status is built and sent while the plant integrates).
-        sp = self._setpoints
-        set_stamp(sp.header.stamp, now_ns)
-        for msg_sp, thruster, piece, u in zip(
-            sp.thrusters, self.vessel.thrusters, result.pieces, result.u, strict=True
-        ):
-            polar = polar_setpoint(thruster, piece, u)
-            msg_sp.name, msg_sp.type, msg_sp.mode, msg_sp.region = polar.name, polar.type, polar.mode, polar.region
-            msg_sp.angle_deg, msg_sp.force_n = polar.angle_deg, polar.force_n
-            msg_sp.force_surge_n, msg_sp.force_sway_n = polar.force_surge_n, polar.force_sway_n
-        if self.detector is not None:  # what the thrusters give over the step, as the allocator predicts it
-            self._sent[now_ns] = (result.u if result.delivered is None else result.delivered).copy()
-        self._setpoints_pub.publish(sp)
-        s = self._status
-        set_stamp(s.header.stamp, now_ns)
-        fill_wrench(s.tau_achieved, result.tau_achieved)
-        fill_wrench(s.slack, result.slack)
-        s.slack_norm = result.slack_norm
-        fill_wrench(s.limit_shortfall, result.limit_shortfall)
-        s.combination = result.combination
-        s.cost = result.cost
-        s.solver = self.allocator.solver
-        s.status = result.status
-        s.status_text = result.status_text
-        s.solve_time_us = result.solve_time_us
-        s.iterations = result.iterations
-        s.max_region_violation_n = result.max_violation_n
-        s.rejected_inputs = self.health.rejected_total
-        self._status_pub.publish(s)
-
-    def _count(self, result) -> None:
-        """/diagnostics counts of the steps that were not plainly optimal (logged, throttled)."""
-        if result.status in (STATUS_FALLBACK_PREVIOUS, STATUS_FALLBACK_PROJECTED):
-            self.health.event("solver_fallbacks", f"allocation fallback: {result.status_text}")
-        elif result.status == STATUS_SUBOPTIMAL:
-            self.health.event("suboptimal_allocations", f"allocation not proven optimal: {result.status_text}")
-        if result.robust_solves:
-            self.health.event("robust_resolves")
+        fill_setpoints(self._setpoints, self.vessel, result, now_ns)
+        self._setpoints_pub.publish(self._setpoints)
+        fill_status(self._status, result, self.allocator.solver, self.health.rejected_total, now_ns)
+        self._status_pub.publish(self._status)
 
     def on_shutdown(self) -> None:
         self.health.finish()

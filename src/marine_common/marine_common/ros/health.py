@@ -15,6 +15,7 @@ from collections.abc import Callable
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 
+from marine_common.notices import Notices
 from marine_common.ros.conversions import set_stamp
 from marine_common.ros.matching import unmatched
 from marine_common.ros.runtime import released, wall_timer
@@ -85,6 +86,15 @@ class NodeHealth:
         self.events[kind] += 1
         if message is not None and not self._throttled("event:" + kind):
             self._node.get_logger().warning(f"{message} ({self.events[kind]} so far)")
+
+    def tell(self, notices: Notices) -> None:
+        """What a core asked for: its events counted (messages logged, throttled), its lines logged."""
+        for kind, message in notices.events:
+            self.event(kind, message)
+        for line in notices.infos:
+            self._node.get_logger().info(line)
+        for line in notices.warnings:
+            self._node.get_logger().warning(line)
 
     def publisher(self, topic: Topic) -> CountingPublisher:
         """A publisher of ``topic`` (registry type and QoS) whose messages are counted in ``published``."""

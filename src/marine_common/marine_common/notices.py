@@ -1,0 +1,17 @@
+"""What a pure core asks its node to count and log about an input or a step (no ROS here).
+
+A core returns :class:`Notices`; the node hands them to ``NodeHealth.tell``,
+which counts each event on /diagnostics (logging its message, throttled)
+and logs the lines.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class Notices:
+    events: list[tuple[str, str | None]] = field(default_factory=list)  # (kind, message to log throttled, or None)
+    infos: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)

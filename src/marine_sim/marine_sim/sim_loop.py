@@ -1,0 +1,236 @@
+"""What the plant node does with its inputs and its time, without ROS: the order of one step.
+
+It owns the plant, its fault schedule, the lockstep gate, the staleness
+watchdog and the real-time pacer (``stepping.py``), and the node's live
+parameters. The node translates messages and timers into the calls below and
+publishes what they return:
+
+* ``take_setpoints`` checks a command (every thruster named once, finite
+  forces, a stamp not ahead of sim time), applies it, and says whether it
+  answers the lockstep step being waited for;
+* ``advance`` is one step, always in this order: the faults due, the
+  staleness check (zero thrust for a stale command), the integration, the
+  end of the run;
+* ``apply`` takes a new parameter set as one change, or refuses it with the
+  reason and changes nothing;
+* ``wait_s`` is the bound of the lockstep wait in force, ``steps_due`` the
+  real-time steps due at a tick.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from marine_common.configs import from_mapping
+from marine_common.finite import all_finite
+from marine_common.notices import Notices
+from marine_common.timed_events import TimedEvent
+from marine_common.vessel import load_vessel_file
+from marine_sim.config import SimConfig
+from marine_sim.disturbance import make_disturbance
+from marine_sim.faults import FaultSchedule
+from marine_sim.plant import build_plant
+from marine_sim.stepping import CommandFreshness, LockstepGate, RealTimePacer, Wait
+
+# The parameter that bounds each kind of lockstep wait (wall s).
+WAIT_TIMEOUTS = {Wait.NORMAL: "lockstep_timeout", Wait.DEGRADED: "lockstep_degraded_timeout"}
+
+# One thruster's setpoint as a message carries it: (name, surge force N, sway force N, region piece).
+Setpoint = tuple[str, float, float, int]
+
+
+class RejectedInputError(ValueError):
+    """An input the loop does not take; the message says why."""
+
+
+def shortest_wait_s(p: dict[str, Any]) -> float:
+    """The shorter of the two lockstep waits (wall s): the deadline's checks are spaced by it."""
+    return min(p["lockstep_timeout"], p["lockstep_degraded_timeout"])
+
+
+@dataclass(frozen=True)
+class CommandOutcome:
+    ignored: bool = False  # older than the command in force (reordered delivery), not an error
+    clipped: int = 0  # thruster commands outside their region, clipped into it
+    restored: bool = False  # it ends a stale stretch: thrust restored
+    answers_back: bool = False  # the first lockstep answer after a degraded stretch
+    advance: bool = False  # it answers the step being waited for: step now
+
+    @property
+    def notices(self) -> Notices:
+        notices = Notices()
+        if self.ignored:
+            notices.events.append(("out_of_order", "setpoints older than the command in force ignored"))
+        if self.clipped:
+            notices.events.append(
+                ("clipped_commands", f"{self.clipped} thruster command(s) outside their region clipped")
+            )
+        if self.restored:
+            notices.infos.append("fresh thruster command: thrust restored")
+        if self.answers_back:
+            notices.infos.append("lockstep answers are back")
+        return notices
+
+
+@dataclass
+class StepReport:
+    t_s: float  # sim time at the start of the step
+    faults: list[TimedEvent] = field(default_factory=list)  # the fault events applied at this step
+    zero_thrust: bool = False  # the command in force was stale (or none came yet): zero thrust
+    stale_started: bool = False  # a stale stretch starts with this step
+    stale: bool = False  # a command had come, and it is stale
+    command_age_s: float = 0.0  # the age of the command in force at the start of the step
+    notices: Notices = field(default_factory=Notices)
+    finished: bool = False  # the run's duration is reached
+
+
+@dataclass(frozen=True)
+class ConfigChange:
+    changed: set[str]
+    wait_s: float | None = None  # the new shortest lockstep wait (wall s), when it changed
+    tick_period_s: float | None = None  # real time: the new step timer period (wall s), when it changed
+
+
+class SimLoop:
+    def __init__(self, p: dict[str, Any]) -> None:
+        """From the node's parameter values (raises VesselError or ValueError with a reason)."""
+        config = from_mapping(SimConfig, p)
+        self.params = dict(p)
+        self.vessel = load_vessel_file(config.vessel_file)
+        self.plant = build_plant(config, self.vessel)
+        self.faults = FaultSchedule(self.vessel, config.fault_events)
+        self.gate = LockstepGate(p["mode"] == "lockstep", p["duration"])
+        self.freshness = CommandFreshness(p["command_timeout"])
+        self.pacer = RealTimePacer(p["dt"], p["real_time_factor"])
+        self._index = {n: i for i, n in enumerate(self.vessel.thruster_names)}
+        self._zero = np.zeros((len(self._index), 2))
+        self.marker_every = self._steps_between_markers(p)
+
+    @property
+    def tick_period_s(self) -> float:
+        """Real time: wall s between step timer ticks."""
+        return self.params["dt"] / self.params["real_time_factor"]
+
+    @property
+    def wait_s(self) -> float:
+        """Lockstep: the bound of the wait for the answer in force (wall s), normal or degraded."""
+        return self.params[WAIT_TIMEOUTS[self.gate.wait]]
+
+    def describe(self) -> str:
+        """One line for the start-up log."""
+        p = self.params
+        return (
+            f"vessel '{self.vessel.name}' with thrusters {', '.join(self.vessel.thruster_names)}; mode {p['mode']}, "
+            f"dt {p['dt']} s, disturbance {p['disturbance']}, eta0 {p['initial_pose']}"
+        )
+
+    def markers_due(self) -> bool:
+        """Markers go with the state of this step."""
+        return self.marker_every > 0 and self.plant.step_index % self.marker_every == 0
+
+    def start(self, wall_s: float) -> bool:
+        """Time starts (False: it was running); the real-time pace starts at ``wall_s``."""
+        if not self.gate.start():
+            return False
+        self.pacer.start(wall_s, self.plant.step_index)
+        return True
+
+    def reset(self) -> None:
+        self.plant.reset()
+        self.freshness.reset()
+
+    def parse(self, setpoints: Sequence[Setpoint]) -> tuple[np.ndarray, list[int]]:
+        """((h, 2) forces N, the piece each is meant for) in vessel order. Raises RejectedInputError."""
+        if len(setpoints) != len(self._index):
+            raise RejectedInputError(f"{len(setpoints)} thrusters, expected {len(self._index)}")
+        forces, pieces, seen = np.empty((len(self._index), 2)), [0] * len(self._index), set()
+        for name, surge_n, sway_n, region in setpoints:
+            i = self._index.get(name)
+            if i is None or i in seen:
+                raise RejectedInputError(f"unknown or repeated thruster name {name!r}")
+            seen.add(i)
+            forces[i] = surge_n, sway_n
+            pieces[i] = region
+        if not all_finite(forces):
+            raise RejectedInputError("non-finite force")
+        return forces, pieces
+
+    def take_setpoints(self, stamp_ns: int, setpoints: Sequence[Setpoint]) -> CommandOutcome:
+        """A thruster command stamped ``stamp_ns``, applied if valid (RejectedInputError otherwise)."""
+        forces, pieces = self.parse(setpoints)
+        decision = self.gate.on_command(stamp_ns, self.plant.t_ns, self.freshness.command_ns)
+        if decision.reject is not None:
+            raise RejectedInputError(decision.reject)
+        if decision.ignored:
+            return CommandOutcome(ignored=True)
+        clipped = self.plant.command(forces, pieces)
+        restored = self.freshness.accept(stamp_ns)
+        return CommandOutcome(False, clipped, restored, decision.answers_back, decision.advance)
+
+    def advance(self) -> StepReport:
+        """One step (module docstring); raises PlantDivergedError when the integration fails."""
+        t_ns = self.plant.t_ns
+        report = StepReport(self.plant.t, self.faults.apply_due(self.plant.thrusters.set_fault, self.plant.t))
+        report.zero_thrust, report.stale_started = self.freshness.check(t_ns)
+        report.command_age_s = self.freshness.age_s(t_ns)
+        if report.zero_thrust:
+            report.stale = self.freshness.command_ns is not None
+            self.plant.command(self._zero)
+        self.plant.step()
+        report.finished = self.gate.after_step(self.plant.t)
+        notices = report.notices
+        for event in report.faults:
+            notices.events.append(("thruster_faults", None))
+            notices.warnings.append(f"t = {report.t_s:.3f} s: thruster fault '{event}' applied")
+        if report.stale_started:
+            notices.warnings.append(
+                f"thruster command is {report.command_age_s:.3f} s old (> command_timeout "
+                f"{self.freshness.timeout_s} s): zero thrust until a fresh command arrives"
+            )
+        if report.stale:
+            notices.events.append(("stale_steps", None))
+        if report.finished:
+            notices.infos.append(f"duration reached at t = {self.plant.t:.3f} s; stepping stopped")
+        return report
+
+    def on_timeout(self) -> Notices:
+        """Lockstep: the wait for the answer ran out; the step goes on with the command in force."""
+        notices = Notices(events=[("lockstep_timeouts", None)])
+        if self.gate.on_timeout():
+            notices.warnings.append(
+                f"no thruster command answered t = {self.plant.t:.3f} s within {self.params['lockstep_timeout']} s: "
+                "stepping on with the last command (lockstep degraded)"
+            )
+        return notices
+
+    def steps_due(self, wall_s: float) -> int:
+        """Real time: the steps due at a tick at ``wall_s`` (none once finished)."""
+        return 0 if self.gate.finished else self.pacer.due(wall_s, self.plant.step_index)
+
+    def apply(self, p: dict[str, Any], wall_s: float) -> ConfigChange:
+        """The new parameter values ``p`` as one change (ValueError with the reason: nothing changed)."""
+        changed = {k for k in p if p[k] != self.params.get(k)}
+        if "fault_events" in changed:
+            self.faults.replace(p["fault_events"])  # the only check that can refuse: first
+        if changed & {"disturbance", "disturbance_constant"}:
+            self.plant.disturbance = make_disturbance(p["disturbance"], np.array(p["disturbance_constant"]))
+        self.plant.eta0, self.plant.nu0 = np.array(p["initial_pose"]), np.array(p["initial_velocity"])
+        self.gate.duration_s = p["duration"]
+        self.freshness.timeout_s = p["command_timeout"]
+        self.marker_every = self._steps_between_markers(p)
+        wait = shortest_wait_s(p) if shortest_wait_s(p) != shortest_wait_s(self.params) else None
+        tick = None
+        if "real_time_factor" in changed and not self.gate.lockstep:
+            self.pacer.factor = p["real_time_factor"]
+            self.pacer.start(wall_s, self.plant.step_index)
+            tick = p["dt"] / p["real_time_factor"]
+        self.params = dict(p)
+        return ConfigChange(changed, wait, tick)
+
+    def _steps_between_markers(self, p: dict[str, Any]) -> int:
+        """Plant steps between /visualization markers (0: none), once per parameter change."""
+        return round(p["visualization_period"] / self.plant.dt)

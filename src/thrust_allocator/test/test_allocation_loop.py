@@ -1,0 +1,115 @@
+"""The allocator node's policy without ROS (allocation_loop.py): commands and ticks, capacity, faults."""
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from marine_common.configs import as_parameters
+from thrust_allocator.allocation_loop import AllocationLoop, RejectedInputError, status_notices
+from thrust_allocator.allocator import (
+    STATUS_FALLBACK_PREVIOUS,
+    STATUS_FALLBACK_PROJECTED,
+    STATUS_OPTIMAL,
+    STATUS_SUBOPTIMAL,
+)
+from thrust_allocator.config import AllocatorConfig
+
+TAU = np.array([2.0, 0.5, 0.2])
+
+
+def loop(**changes) -> AllocationLoop:
+    return AllocationLoop({**as_parameters(AllocatorConfig()), "solver": "daqp", **changes})
+
+
+def test_before_any_clock_a_command_is_answered_at_once_and_after_one_it_waits_for_its_tick():
+    c = loop()
+    command, stamp = c.take_tau(TAU)
+    assert command[1] and stamp == 0
+    assert c.take_clock(0) is None
+    c.answer(command, 0)
+    command, stamp = c.take_tau(TAU)  # ahead of the next tick: held
+    assert stamp is None
+    held = c.take_clock(10_000_000)
+    assert held is not None and held[1] == 10_000_000 and held[0] is command
+
+
+def test_a_non_finite_tau_repeats_the_previous_setpoints():
+    c = loop()
+    first, _ = c.answer(c.take_tau(TAU)[0], 0)
+    command, _ = c.take_tau(np.array([np.nan, 0.0, 0.0]))
+    assert not command[1]
+    repeated, _ = c.answer(command, 10_000_000)
+    np.testing.assert_array_equal(repeated.u, first.u)
+
+
+def test_an_announced_failure_reconfigures_before_the_step_it_is_due():
+    c = loop(thruster_events="0.02 tunnel failed")
+    c.answer(c.take_tau(TAU)[0], 10_000_000)
+    assert c.capacity_in_force.in_use == ("tunnel", "main_port", "main_starboard")
+    before = c.allocator
+    result, capacity = c.answer(c.take_tau(TAU)[0], 20_000_000)
+    assert capacity is c.capacity_in_force and capacity.t_ns == 20_000_000 and capacity.degraded
+    assert capacity.in_use == ("main_port", "main_starboard") and capacity.why == "0.02 tunnel failed"
+    assert c.allocator is not before and capacity.combinations == len(c.allocator.combinations)
+    assert np.all(result.u[0] == 0.0)
+
+
+def test_a_service_call_is_refused_or_reconfigures():
+    c = loop()
+    with pytest.raises(ValueError):
+        c.set_state("bow", "failed", 0.0)
+    assert not c.capacity_in_force.degraded
+    capacity = c.set_state("main_port", "derated", 0.5)
+    assert capacity.why == "main_port derated 0.5" and capacity.degraded
+    assert capacity.upper[0] < loop().capacity_in_force.upper[0]
+
+
+def test_a_thruster_that_does_not_deliver_is_taken_out():
+    c = loop(fault_detection=True, fault_detection_steps=3)
+    out = []
+    for k in range(4):
+        result, _ = c.answer(c.take_tau(TAU)[0], k * 10_000_000)
+        delivered = result.u.copy()
+        delivered[1] = 0.0  # main_port gives nothing
+        b = c.vessel.configuration_matrix
+        out.append(c.take_applied(k * 10_000_000, b @ delivered.reshape(-1)))
+    assert out[:2] == [None, None] and out[2] is not None
+    assert out[2].why.startswith("thruster main_port did not deliver its command on 3 steps in a row")
+    assert "main_port" not in out[2].in_use
+
+
+def test_the_applied_wrench_is_paired_by_stamp_and_a_non_finite_one_refused():
+    c = loop(fault_detection=True)
+    for k in range(3):
+        c.answer(c.take_tau(TAU)[0], k * 10_000_000)
+    assert c.take_applied(5, np.zeros(3)) is None  # no step at that stamp
+    with pytest.raises(RejectedInputError, match="non-finite wrench"):
+        c.take_applied(20_000_000, np.array([np.inf, 0.0, 0.0]))
+    assert c.take_applied(0, np.zeros(3)) is None  # dropped with the steps before 20 ms
+
+
+def test_a_refused_parameter_change_changes_nothing_and_a_good_one_keeps_the_state():
+    c = loop()
+    c.answer(c.take_tau(TAU)[0], 0)
+    before = c.allocator
+    with pytest.raises(ValueError):
+        c.apply({**c.params, "thruster_events": "1 bow failed", "solver": "osqp"})
+    assert c.allocator is before and c.params["solver"] == "daqp"
+    c.apply({**c.params, "solver": "osqp"})
+    assert c.allocator.solver == "osqp" and c.allocator is not before
+
+
+@pytest.mark.parametrize(
+    ("status", "robust", "kinds"),
+    [
+        (STATUS_OPTIMAL, 0, []),
+        (STATUS_OPTIMAL, 1, ["robust_resolves"]),
+        (STATUS_FALLBACK_PREVIOUS, 0, ["solver_fallbacks"]),
+        (STATUS_FALLBACK_PROJECTED, 0, ["solver_fallbacks"]),
+        (STATUS_SUBOPTIMAL, 2, ["suboptimal_allocations", "robust_resolves"]),
+    ],
+)
+def test_the_steps_that_were_not_plainly_optimal_are_counted(status, robust, kinds):
+    result = SimpleNamespace(status=status, status_text="why", robust_solves=robust)
+    assert [k for k, _ in status_notices(result).events] == kinds
