@@ -1,27 +1,35 @@
 #!/usr/bin/env python3
 """Real-time factor of the lockstep graph per runtime, solver and executor, and the compute-only ceiling.
 
-    scripts/bench_loop.py [--duration S] [--repeat N] [--json FILE]
+    scripts/bench_loop.py [--duration S] [--repeat N] [--json FILE] [--glue]
 
 Runs the paper scenario for S sim seconds through the orchestrator's API,
 with the recorder on, once per configuration (runtime composed | processes
 x solver osqp | daqp with the EventsExecutor, and the same with rclpy's
 SingleThreadedExecutor for comparison), then the same scenario with the
-pure cores and no ROS at all (``marine_bringup.closed_loop``: the
-compute-only ceiling), all in this one invocation. With ``--repeat N`` the
+pure cores and no ROS at all (``marine_bringup.run.closed_loop``: the
+compute-only ceiling), and the framework's floor (``scripts/loop_floor.py``:
+minimal rclpy nodes passing the graph's topics each step, with the recorder,
+composed on the EventsExecutor), all in this one invocation. With ``--repeat N`` the
 configurations are run N times, interleaved, and the median is kept, so
 that the machine's drift hits every configuration alike. Prints the table;
 ``--json FILE`` writes::
 
     {"runs": [{"runtime", "solver", "executor", "real_time_factor", "ms_per_step"}, ...],
-     "compute_only_real_time_factor": ..., "compute_only": {solver: RTF}, ...}
+     "compute_only_real_time_factor": ..., "compute_only": {solver: RTF},
+     "floor_ms_per_step": ..., "cores_ms_per_step": ..., "composed_over_floor_plus_cores": ..., ...}
+
+The last is composed DAQP (EventsExecutor) ms/step over floor + cores (DAQP)
+ms/step: everything above 1 is the project's own glue (goal: 1.25 at most).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -39,7 +47,7 @@ CONFIGS = [
 
 
 def graph_rtf(tmp: Path, runtime: str, solver: str, executor: str, duration: float, index: int) -> float:
-    from marine_bringup.orchestrator import RunOptions, run_scenario
+    from marine_bringup.run.orchestrator import RunOptions, run_scenario
 
     result = run_scenario(
         RunOptions(
@@ -58,21 +66,45 @@ def graph_rtf(tmp: Path, runtime: str, solver: str, executor: str, duration: flo
     return result.metrics["real_time_factor"]
 
 
+def floor_ms(tmp: Path, duration: float, index: int) -> float:
+    """ms/step of ``loop_floor.py`` over ``duration`` sim seconds, on a domain of its own."""
+    from marine_bringup.run.domain import DomainLock
+
+    with DomainLock(None) as lock:
+        env = {**os.environ, "ROS_DOMAIN_ID": str(lock.domain_id), "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+        steps = str(round(duration / 0.01) + 100)
+        out = subprocess.run(
+            [sys.executable, str(ROOT / "scripts" / "loop_floor.py"), steps, str(tmp / f"floor-{index}")],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+    if out.returncode != 0:
+        raise RuntimeError(f"loop_floor.py failed: {out.stderr[-500:]}")
+    return json.loads(out.stdout.strip().splitlines()[-1])["ms_per_step"]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=20.0, help="sim seconds per run")
     parser.add_argument("--repeat", type=int, default=1)
     parser.add_argument("--json", type=Path, default=None)
+    parser.add_argument(
+        "--glue", action="store_true", help="only what the glue ratio needs: composed DAQP, the cores, the floor"
+    )
     args = parser.parse_args()
-    from marine_bringup.closed_loop import run_closed_loop
-    from marine_bringup.scenario import load_scenario
+    from marine_bringup.run.closed_loop import run_closed_loop
+    from marine_bringup.scenarios.scenario import load_scenario
 
-    samples: dict[tuple, list[float]] = {c: [] for c in CONFIGS}
+    configs = CONFIGS[:1] if args.glue else CONFIGS
+    samples: dict[tuple, list[float]] = {c: [] for c in configs}
     ceiling: dict[str, list[float]] = {"daqp": [], "osqp": []}
+    floors: list[float] = []
     scenario = load_scenario(SCENARIO)
     with tempfile.TemporaryDirectory() as tmp:
         for index in range(args.repeat):
-            for config in CONFIGS:
+            for config in configs:
                 try:
                     samples[config].append(graph_rtf(Path(tmp), *config, args.duration, index))
                 except RuntimeError as exc:
@@ -80,6 +112,11 @@ def main() -> int:
                     return 1
             for solver in ceiling:
                 ceiling[solver].append(run_closed_loop(scenario, args.duration, solver).real_time_factor)
+            try:
+                floors.append(floor_ms(Path(tmp), args.duration, index))
+            except RuntimeError as exc:
+                print(exc, file=sys.stderr)
+                return 1
     runs = []
     for (runtime, solver, executor), values in samples.items():
         rtf = statistics.median(values)
@@ -106,11 +143,22 @@ def main() -> int:
         )
     for solver, rtf in compute.items():
         print(f"{'cores only':10} {solver:6} {'(no ROS)':16} {rtf:6.2f} {10.0 / rtf:8.3f}")
+    floor = statistics.median(floors)
+    cores = 10.0 / compute["daqp"]
+    composed = next(r["ms_per_step"] for r in runs if r["runtime"] == "composed" and r["solver"] == "daqp")
+    ratio = composed / (floor + cores)
+    print(f"{'floor':10} {'-':6} {'events':16} {10.0 / floor:6.2f} {floor:8.3f}")
+    print(
+        f"composed DAQP / (floor + cores DAQP) = {composed:.3f} / ({floor:.3f} + {cores:.3f}) = {ratio:.2f} (goal 1.25)"
+    )
     if args.json:
         payload = {
             "runs": runs,
             "compute_only_real_time_factor": compute["daqp"],
             "compute_only": compute,
+            "floor_ms_per_step": floor,
+            "cores_ms_per_step": cores,
+            "composed_over_floor_plus_cores": ratio,
             "duration_s": args.duration,
             "repeat": args.repeat,
         }

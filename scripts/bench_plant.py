@@ -40,7 +40,7 @@ def core(steps: int) -> float:
 def node(steps: int) -> float:
     from nav_msgs.msg import Odometry
 
-    from marine_bringup.inprocess import RosGraph
+    from marine_bringup.harness.inprocess import RosGraph
     from marine_common.ros.topics import ODOM, THRUSTER_SETPOINTS
     from marine_msgs.msg import ThrusterSetpoint, ThrusterSetpoints
     from marine_sim.sim_node import SimNode

@@ -30,9 +30,9 @@ def main() -> int:
     parser.add_argument("--title", default="position error")
     args = parser.parse_args()
     try:
-        from marine_bringup.bag import read_bag, run_arrays
-        from marine_bringup.metrics import tracking_errors
-        from marine_bringup.plots import fig_compare_position_error
+        from marine_bringup.analysis.bag import read_bag, run_arrays
+        from marine_bringup.analysis.metrics import tracking_errors
+        from marine_bringup.analysis.plots import fig_compare_position_error
         from marine_common.ros.topics import CONTROLLER_STATE
     except ImportError as exc:
         print(f"compare_runs: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)

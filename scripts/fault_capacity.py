@@ -34,8 +34,8 @@ def main() -> int:
     try:
         import numpy as np
 
-        from marine_bringup.bag import read_bag_or_recover
-        from marine_bringup.report import effective_config
+        from marine_bringup.analysis.bag import read_bag_or_recover
+        from marine_bringup.analysis.report import effective_config
         from marine_common.ros.topics import CONTROLLER_STATE
         from marine_common.thruster_health import attainable_box, with_capacity
         from marine_common.vessel import load_vessel_file

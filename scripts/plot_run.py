@@ -15,7 +15,7 @@ the output says how much was recovered. ``--reindex NEW_BAG_DIR`` also
 writes what was recovered as a new, closed bag (summary, index,
 metadata.yaml), as ``ros2 bag reindex`` does. ``--animate`` also writes
 DIR/plots/animation.gif: the hull moving along the reference, north up,
-with each thruster's force as an arrow (``marine_bringup/animation.py``).
+with each thruster's force as an arrow (``marine_bringup/analysis/animation.py``).
 """
 
 from __future__ import annotations
@@ -34,9 +34,9 @@ def main() -> int:
     parser.add_argument("--animate", action="store_true", help="also write plots/animation.gif")
     args = parser.parse_args()
     try:
-        from marine_bringup.bag_recovery import BagError, reindex
-        from marine_bringup.plots import write_figures
-        from marine_bringup.report import compute_metrics, summary_table
+        from marine_bringup.analysis.bag_recovery import BagError, reindex
+        from marine_bringup.analysis.plots import write_figures
+        from marine_bringup.analysis.report import compute_metrics, summary_table
     except ImportError as exc:
         print(f"plot_run: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
         return 2
@@ -70,8 +70,8 @@ def main() -> int:
     written = write_figures(arrays, out / "plots", title=run_dir.name)
     if args.animate:
         if "eta" in arrays and "state_eta_d" in arrays:
-            from marine_bringup.animation import write_animation
-            from marine_bringup.report import effective_config
+            from marine_bringup.analysis.animation import write_animation
+            from marine_bringup.analysis.report import effective_config
             from marine_common.vessel import load_vessel_file
 
             vessel = load_vessel_file(effective_config(run_dir, "marine_sim").vessel_file)

@@ -62,9 +62,9 @@ def main() -> int:
             parser.error(f"--prefix {entry!r}: give PROCESS=COMMAND")
         prefixes[process] = argv
     try:
-        from marine_bringup.orchestrator import RunOptions, run_scenario
-        from marine_bringup.report import summary_table
-        from marine_bringup.scenario import ScenarioError, parse_parameter_sets
+        from marine_bringup.analysis.report import summary_table
+        from marine_bringup.run.orchestrator import RunOptions, run_scenario
+        from marine_bringup.scenarios.scenario import ScenarioError, parse_parameter_sets
     except ImportError as exc:
         print(f"run_scenario: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
         return 2

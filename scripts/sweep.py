@@ -3,7 +3,7 @@
 
     scripts/sweep.py SWEEP.yaml [--workers N] [--out DIR] [--scheduler ADDRESS]
 
-The sweep file (``marine_bringup/sweep.py``; examples in ``config/sweeps/``)
+The sweep file (``marine_bringup/scenarios/sweep.py``; examples in ``config/sweeps/``)
 names a base scenario and a grid and/or seeded random samples of node
 parameters. Each run is ``scripts/run_scenario.py`` in a process of its own,
 on a ROS domain of its own, composed (the fastest runtime), without figures.
@@ -62,7 +62,7 @@ def plot_summary(path: Path, sweep, rows: list[dict]) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from marine_bringup.sweep import metric_value
+    from marine_bringup.scenarios.sweep import metric_value
 
     params = sweep.swept or ["run"]
     fig, axes = plt.subplots(1, len(params), figsize=(4.2 * len(params), 3.6), squeeze=False)
@@ -96,8 +96,8 @@ def main() -> int:
     parser.add_argument("--scheduler", default=None, help="Dask scheduler address: run on that cluster")
     args = parser.parse_args()
     try:
-        from marine_bringup.scenario import ScenarioError
-        from marine_bringup.sweep import execute_run, finished, load_sweep, summary_row, write_summary
+        from marine_bringup.scenarios.scenario import ScenarioError
+        from marine_bringup.scenarios.sweep import execute_run, finished, load_sweep, summary_row, write_summary
     except ImportError as exc:
         print(f"sweep: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
         return 2

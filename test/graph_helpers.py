@@ -29,7 +29,7 @@ def scenario(tmp_path: Path, name: str = "short", **changes) -> Path:
 
 
 def read_with_rosbags(bag: Path) -> dict[str, list]:
-    from marine_bringup.bag import read_bag
+    from marine_bringup.analysis.bag import read_bag
 
     return read_bag(bag)
 
@@ -43,7 +43,7 @@ def stamp_s(msg) -> float:
 
 def odom_poses(bag: Path) -> np.ndarray:
     """(stamp s, x m, y m, heading quaternion z) of every /odom of a bag, in bag order; shape (n, 4)."""
-    from marine_bringup.bag import read_bag
+    from marine_bringup.analysis.bag import read_bag
 
     odom = read_bag(bag, ("/odom",))["/odom"]
     return np.array(
@@ -92,7 +92,7 @@ def loop_messages(bag: Path) -> dict[str, list[bytes]]:
     """Every control-loop message of a bag as published (CDR), for byte-for-byte comparison of two
     lockstep runs; /allocation_status with its wall-clock solve time cleared, the one field that
     may differ."""
-    from marine_bringup.bag import LOOP_TOPICS
+    from marine_bringup.analysis.bag import LOOP_TOPICS
     from marine_common.ros.cdr import typestore
 
     store = typestore()

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from marine_bringup.scenario import parse_scenario
+from marine_bringup.scenarios.scenario import parse_scenario
 from marine_common.ros.graph_nodes import LOOP_NODES, NODES
 from marine_sim.config import PAPER_INITIAL_POSE, SimConfig
 
@@ -59,7 +59,7 @@ def test_the_paper_initial_pose_has_one_owner():
 
 @pytest.mark.parametrize("node", LOOP_NODES)
 def test_the_names_a_scenario_may_set_are_the_names_the_node_declares(node):
-    from marine_bringup.scenario import check_node_parameters, node_parameter_names
+    from marine_bringup.scenarios.scenario import check_node_parameters, node_parameter_names
 
     assert node_parameter_names(node) == set(_node_specs(node)) | {"executor", "use_sim_time"}
     check_node_parameters(node, ["executor", "use_sim_time"], "test")  # declared by every node: accepted

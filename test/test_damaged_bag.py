@@ -9,8 +9,8 @@ import sys
 import pytest
 
 from graph_helpers import ROOT, kill_at, mcap_summary, read_with_rosbags, scenario
-from marine_bringup.bag_recovery import recover
-from marine_bringup.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
+from marine_bringup.analysis.bag_recovery import recover
+from marine_bringup.run.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
 
 pytestmark = pytest.mark.graph
 

@@ -17,9 +17,9 @@ import numpy as np
 import pytest
 
 from graph_helpers import ROOT, assert_counts_consistent, kill_at, mcap_summary, read_with_rosbags, scenario, stamp_s
-from marine_bringup.bag import LOOP_TOPICS
-from marine_bringup.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
-from marine_bringup.report import compute_metrics
+from marine_bringup.analysis.bag import LOOP_TOPICS
+from marine_bringup.analysis.report import compute_metrics
+from marine_bringup.run.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
 
 # One worker runs this file and the other one of this group in turn (scripts/run_tests.sh: --dist
 # loadgroup): the kill -9 and stop-time bounds are wall-clock, and the two-host runs load both cores.

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from graph_helpers import ROOT, scenario
-from marine_bringup.domain import DomainLock
+from marine_bringup.run.domain import DomainLock
 
 RUN = [sys.executable, str(ROOT / "scripts" / "run_scenario.py")]
 

@@ -17,8 +17,8 @@ from graph_helpers import (
     scenario,
     stamp_s,
 )
-from marine_bringup.bag import LOOP_TOPICS, TOPICS
-from marine_bringup.orchestrator import RunOptions, run_scenario
+from marine_bringup.analysis.bag import LOOP_TOPICS, TOPICS
+from marine_bringup.run.orchestrator import RunOptions, run_scenario
 
 pytestmark = pytest.mark.graph
 

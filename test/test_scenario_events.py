@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 from graph_helpers import scenario
-from marine_bringup.scenario import ScenarioError, load_scenario
+from marine_bringup.scenarios.scenario import ScenarioError, load_scenario
 
 
 def test_events_go_to_the_plant_and_announced_ones_to_the_allocator(tmp_path):
@@ -53,7 +53,7 @@ def test_bad_events_and_currents_are_refused_with_the_place(tmp_path, change, wh
 
 
 def test_unknown_thruster_in_an_event_is_refused_before_start(tmp_path):
-    from marine_bringup.preflight import StartupRefusedError, build_cores
+    from marine_bringup.run.preflight import StartupRefusedError, build_cores
 
     s = load_scenario(scenario(tmp_path, events=[{"t": 1.0, "thruster": "bow", "fault": "stuck_zero"}]))
     with pytest.raises(StartupRefusedError, match="unknown thruster 'bow'"):

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from marine_bringup.scenario import ScenarioError
-from marine_bringup.sweep import flatten_metrics, load_sweep
+from marine_bringup.scenarios.scenario import ScenarioError
+from marine_bringup.scenarios.sweep import flatten_metrics, load_sweep
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "config" / "scenarios" / "paper_ellipse.yaml"

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from graph_helpers import assert_counts_consistent, read_with_rosbags, scenario, stamp_s
-from marine_bringup.orchestrator import RunOptions, run_scenario
+from marine_bringup.run.orchestrator import RunOptions, run_scenario
 
 FAULT_T = 3.0
 

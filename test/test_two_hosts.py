@@ -24,8 +24,8 @@ import numpy as np
 import pytest
 
 from graph_helpers import ROOT, loop_messages, odom_poses, scenario, stamp_s
-from marine_bringup.bag import LOOP_TOPICS
-from marine_bringup.orchestrator import RunOptions, run_scenario
+from marine_bringup.analysis.bag import LOOP_TOPICS
+from marine_bringup.run.orchestrator import RunOptions, run_scenario
 
 # One worker runs this file and the other one of this group in turn (scripts/run_tests.sh: --dist
 # loadgroup): the kill -9 and stop-time bounds are wall-clock, and the two-host runs load both cores.
@@ -206,7 +206,7 @@ def test_real_time_across_two_hosts_follows_the_same_trajectory(hosts, one_host,
 
 def command_lateness(bag: Path) -> str:
     """When the first thruster command reached the recorder and how late they came (sim s)."""
-    from marine_bringup.bag import read_bag
+    from marine_bringup.analysis.bag import read_bag
 
     setpoints = read_bag(bag, ("/thruster_setpoints",)).get("/thruster_setpoints", [])
     if not setpoints:

@@ -21,8 +21,8 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            "recorder = marine_bringup.recorder:main",
-            "graph_container = marine_bringup.container:console_main",
+            "recorder = marine_bringup.nodes.recorder:main",
+            "graph_container = marine_bringup.nodes.container:console_main",
         ]
     },
 )

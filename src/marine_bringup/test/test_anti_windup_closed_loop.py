@@ -8,8 +8,8 @@ bind for long, anti-windup on beats off. The figures are printed (pytest -s).
 import numpy as np
 import pytest
 
-from marine_bringup.closed_loop import run_closed_loop
-from marine_bringup.scenario import load_scenario
+from marine_bringup.run.closed_loop import run_closed_loop
+from marine_bringup.scenarios.scenario import load_scenario
 
 PAPER = "config/scenarios/paper_ellipse.yaml"
 FAST = "config/scenarios/fast_ellipse.yaml"

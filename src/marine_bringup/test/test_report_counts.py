@@ -2,7 +2,7 @@
 
 from types import SimpleNamespace
 
-from marine_bringup.report import count_metrics, summary_table, taken_out_after
+from marine_bringup.analysis.report import count_metrics, summary_table, taken_out_after
 from marine_common.ros.conversions import ns_to_stamp
 from marine_common.ros.health import FINAL_KEY
 from marine_common.ros.topics import LOOP_TOPICS

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 import yaml
 
-from marine_bringup.metrics import approximation_error, tracking_errors, window_metrics
-from marine_bringup.scenario import ScenarioError, load_scenario, params_yaml, parse_scenario
+from marine_bringup.analysis.metrics import approximation_error, tracking_errors, window_metrics
+from marine_bringup.scenarios.scenario import ScenarioError, load_scenario, params_yaml, parse_scenario
 from marine_common.frames import wrap_angle
 
 PAPER = "config/scenarios/paper_ellipse.yaml"
@@ -75,7 +75,7 @@ def test_approximation_error():
 
 
 def test_parameter_sets_from_the_command_line():
-    from marine_bringup.scenario import parse_parameter_sets
+    from marine_bringup.scenarios.scenario import parse_parameter_sets
 
     sets = parse_parameter_sets(
         ["ship_controller.anti_windup=false", "ship_controller.k_c=[20, 20, 20]", "thrust_allocator.solver=daqp"]
@@ -96,7 +96,7 @@ def test_parameter_sets_from_the_command_line():
 
 
 def test_settling_times():
-    from marine_bringup.metrics import settling_times
+    from marine_bringup.analysis.metrics import settling_times
 
     t = np.arange(0.0, 10.0, 1.0)
     error = np.array([2.0, 0.5, 0.02, 0.005, 0.02, 0.004, 0.0005, 0.0004, 0.002, 0.0001])

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from marine_bringup.metrics import window_metrics
+from marine_bringup.analysis.metrics import window_metrics
 from marine_common.tracking_windows import TrackingWindows, windows_from_values
 
 

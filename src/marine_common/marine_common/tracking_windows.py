@@ -1,6 +1,6 @@
 """Tracking error over fixed windows of sim time, kept as running sums (O(1) per step).
 
-The run report computes the same windows from the bag (``marine_bringup.metrics``);
+The run report computes the same windows from the bag (``marine_bringup.analysis.metrics``);
 the controller keeps these sums while it runs and publishes them with its
 /diagnostics, so that a stopped run's report needs only the last /diagnostics
 of the bag, however long the run was.

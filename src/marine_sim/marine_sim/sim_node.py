@@ -27,7 +27,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from marine_common.configs import as_parameters
 from marine_common.drawing import hull_outline, thrust_arrows, to_earth
 from marine_common.frames import BODY_FRAME
-from marine_common.ros.cdr import subscribe_decoded
+from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_odometry, fill_wrench, set_stamp, stamp_to_ns
 from marine_common.ros.deadline import WallDeadline
 from marine_common.ros.health import NodeHealth
@@ -48,7 +48,6 @@ from marine_common.ros.parameters import (
 from marine_common.ros.runtime import NodeFatalError, main_exit, wall_timer
 from marine_common.ros.topics import APPLIED_WRENCH, CLOCK, ODOM, THRUSTER_SETPOINTS, VISUALIZATION
 from marine_common.vessel import VesselError
-from marine_msgs.msg import ThrusterSetpoints
 from marine_sim.config import SimConfig
 from marine_sim.current import CURRENTS
 from marine_sim.plant import Plant, PlantDivergedError
@@ -211,7 +210,7 @@ class SimNode(Node):
         self._publish_state()
         self._arm()
 
-    def _on_setpoints(self, msg: ThrusterSetpoints) -> None:
+    def _on_setpoints(self, msg: Decoded) -> None:
         setpoints = [(sp.name, sp.force_surge_n, sp.force_sway_n, sp.region) for sp in msg.thrusters]
         try:
             outcome = self.loop.take_setpoints(stamp_to_ns(msg.header.stamp), setpoints)

@@ -117,3 +117,90 @@ def test_the_disturbance_is_rebuilt_only_when_it_changes():
     assert c.plant.disturbance is before
     c.apply({**c.params, "disturbance": "constant", "disturbance_constant": [1.0, 0.0, 0.0]}, 0.0)
     assert c.plant.disturbance is not before
+
+
+def test_time_starts_once_and_the_pace_from_then():
+    c = SimLoop({**as_parameters(SimConfig()), "mode": "realtime"})
+    assert c.start(5.0) is True and c.start(6.0) is False
+    assert c.steps_due(5.05) == 5  # paced from 5.0 s, not from the second call
+
+
+def test_what_a_step_asks_the_node_to_count_and_say():
+    c = loop(command_timeout=0.01, duration=0.03, fault_events="0.01 tunnel stuck_zero")
+    c.take_setpoints(0, setpoints())
+    first = c.advance().notices
+    assert (first.events, first.warnings, first.infos) == ([], [], [])
+    second = c.advance().notices  # the fault at 0.01 s
+    assert second.events == [("thruster_faults", None)]
+    assert second.warnings == ["t = 0.010 s: thruster fault '0.01 tunnel stuck_zero' applied"]
+    third = c.advance().notices  # the command of t = 0 is 0.02 s old: stale; and the duration is reached
+    assert third.events == [("stale_steps", None)]
+    assert third.warnings == [
+        "thruster command is 0.020 s old (> command_timeout 0.01 s): zero thrust until a fresh command arrives"
+    ]
+    assert third.infos == ["duration reached at t = 0.030 s; stepping stopped"]
+
+
+def test_what_a_command_asks_the_node_to_count_and_say():
+    c = loop()
+    outside = c.take_setpoints(0, setpoints(forces=((0.0, 50.0), (1.0, 0.0), (1.0, 0.0))))
+    assert outside.clipped == 1 and not outside.ignored
+    assert outside.notices.events == [("clipped_commands", "1 thruster command(s) outside their region clipped")]
+    c.advance()
+    c.on_timeout()
+    back = c.take_setpoints(STEP_NS, setpoints())
+    assert back.answers_back and back.notices.infos == ["lockstep answers are back"]
+    assert c.take_setpoints(0, setpoints()).notices.events == [
+        ("out_of_order", "setpoints older than the command in force ignored")
+    ]
+
+
+def test_a_lockstep_timeout_is_counted_and_said_once_per_degraded_stretch():
+    c = loop()
+    first, second = c.on_timeout(), c.on_timeout()
+    assert first.events == second.events == [("lockstep_timeouts", None)]
+    assert first.warnings == [
+        "no thruster command answered t = 0.000 s within 2.0 s: stepping on with the last command (lockstep degraded)"
+    ]
+    assert second.warnings == []
+
+
+def test_a_change_reaches_every_part_it_names():
+    c = loop()
+    c.apply(
+        {
+            **c.params,
+            "disturbance": "constant",
+            "disturbance_constant": [1.0, -2.0, 0.5],
+            "initial_pose": [1.0, 2.0, 0.3],
+            "initial_velocity": [0.1, 0.0, 0.0],
+            "duration": 7.0,
+            "visualization_period": 0.1,
+        },
+        0.0,
+    )
+    assert tuple(c.plant.disturbance(0.0)) == (1.0, -2.0, 0.5)
+    assert c.plant.eta0.tolist() == [1.0, 2.0, 0.3] and c.plant.nu0.tolist() == [0.1, 0.0, 0.0]
+    assert c.gate.duration_s == 7.0 and c.marker_every == 10
+    c.apply({**c.params, "disturbance_constant": [0.0, 0.0, 1.0]}, 0.0)
+    assert tuple(c.plant.disturbance(0.0)) == (0.0, 0.0, 1.0)
+    assert c.apply({**c.params, "duration": 8.0}, 0.0).wait_s is None  # the waits did not change
+
+
+def test_markers_go_out_every_visualization_period():
+    c = loop(visualization_period=0.02)
+    due = []
+    for _ in range(5):
+        due.append(c.markers_due())
+        c.advance()
+    assert due == [True, False, True, False, True]
+    none, every = loop(visualization_period=0.0), loop(visualization_period=0.01)
+    assert none.marker_every == 0 and not none.markers_due()
+    assert every.markers_due() and (every.advance() is not None) and every.markers_due()
+
+
+def test_a_new_disturbance_kind_alone_rebuilds_it():
+    c = loop()
+    assert tuple(c.plant.disturbance(10.0)) == (0.0, 0.0, 0.0)
+    c.apply({**c.params, "disturbance": "paper"}, 0.0)
+    assert tuple(c.plant.disturbance(10.0)) != (0.0, 0.0, 0.0)

@@ -200,7 +200,7 @@ def test_reset_service_and_parameter_validation(ros):
 
 
 def test_divergence_stops_the_process_non_zero(tmp_path):
-    from marine_bringup.processes import executable
+    from marine_bringup.run.processes import executable
 
     result = subprocess.run(
         [
@@ -221,7 +221,7 @@ def test_divergence_stops_the_process_non_zero(tmp_path):
 
 
 def test_invalid_parameter_file_refuses_to_start(tmp_path):
-    from marine_bringup.processes import executable
+    from marine_bringup.run.processes import executable
 
     bad = tmp_path / "bad.yaml"
     bad.write_text("/**:\n  ros__parameters:\n    dt: -0.01\n    mode: warp\n")

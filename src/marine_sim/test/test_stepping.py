@@ -126,3 +126,48 @@ def test_the_pace_starts_at_the_first_tick_when_not_started_and_follows_a_new_fa
     pacer.start(5.01, 8)
     assert pacer.due(5.0125, 8) == 1  # 2.5 ms of wall time is one step at 4x
     assert pacer.due(5.02, 9) == 3
+
+
+def test_time_starts_once():
+    gate = LockstepGate(True, 0.0)
+    assert gate.start() is True and gate.running
+    assert gate.start() is False and gate.running
+
+
+def test_a_refused_or_ignored_command_neither_applies_nor_advances():
+    gate = LockstepGate(True, 0.0)
+    gate.start()
+    ahead = gate.on_command(2 * DT, DT, None)
+    assert (ahead.accept, ahead.advance) == (False, False)
+    assert ahead.reject == "stamp 0.020 s is ahead of sim time 0.010 s"
+    older = gate.on_command(0, DT, DT)
+    assert (older.accept, older.advance, older.ignored) == (False, False, True)
+
+
+def test_only_an_answer_to_the_step_ends_a_degraded_stretch():
+    gate = LockstepGate(True, 0.0)
+    gate.start()
+    gate.on_timeout()
+    late = gate.on_command(0, DT, 0)  # accepted, but it answers an earlier step
+    assert late.accept and not late.answers_back and gate.degraded
+    answer = gate.on_command(DT, DT, 0)
+    assert answer.answers_back and not gate.degraded
+    assert not gate.on_command(2 * DT, 2 * DT, DT).answers_back  # back once, not again
+
+
+def test_the_catch_up_limit_is_exactly_max_catch_up_steps_behind():
+    pacer = RealTimePacer(0.01, 1.0)
+    pacer.start(0.0, 0)
+    assert pacer.due(MAX_CATCH_UP_STEPS * 0.01, 0) == MAX_CATCH_UP_STEPS  # at the limit: caught up
+    pacer.start(0.0, 0)
+    assert pacer.due((MAX_CATCH_UP_STEPS + 1) * 0.01, 0) == 1  # past it: one step, the pace restarts
+
+
+def test_after_a_stall_the_pace_restarts_at_the_factor_in_force():
+    # At 2x real time a step is 5 ms of wall time: the restart puts the pace one step (5 ms) back, so
+    # 5 ms later one more step is due and 10 ms later two.
+    pacer = RealTimePacer(0.01, 2.0)
+    pacer.start(0.0, 0)
+    assert pacer.due(10.0, 0) == 1
+    assert pacer.due(10.005, 1) == 1
+    assert pacer.due(10.010, 2) == 1 and pacer.due(10.010, 1) == 2

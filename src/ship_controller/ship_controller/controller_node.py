@@ -18,12 +18,11 @@ from typing import Any
 
 import numpy as np
 from geometry_msgs.msg import Wrench
-from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from visualization_msgs.msg import Marker, MarkerArray
 
 from marine_common.frames import WORLD_FRAME
-from marine_common.ros.cdr import subscribe_decoded
+from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, odometry_to_state, set_stamp, stamp_to_ns, wrench_to_array
 from marine_common.ros.deadline import WallDeadline
 from marine_common.ros.health import NodeHealth
@@ -41,7 +40,7 @@ from marine_common.ros.parameters import (
 )
 from marine_common.ros.runtime import main_exit
 from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU, VISUALIZATION
-from marine_msgs.msg import AllocationStatus, ControllerState
+from marine_msgs.msg import ControllerState
 from ship_controller.allocation_sync import Measurement
 from ship_controller.config import DEFAULT_PARAMETERS as DEFAULTS
 from ship_controller.control_loop import ControlLoop, LoopStep, RejectedInputError
@@ -187,7 +186,7 @@ class ControllerNode(Node):
         if "allocation_wait_timeout" in change.changed:
             self._wait.set_shortest_timeout(p["allocation_wait_timeout"])
 
-    def _on_status(self, msg: AllocationStatus) -> None:
+    def _on_status(self, msg: Decoded) -> None:
         try:
             ready, back = self.loop.take_status(stamp_to_ns(msg.header.stamp), wrench_to_array(msg.limit_shortfall))
         except RejectedInputError as exc:
@@ -199,7 +198,7 @@ class ControllerNode(Node):
             self._wait.disarm()
             self._process(ready)
 
-    def _on_odom(self, msg: Odometry) -> None:
+    def _on_odom(self, msg: Decoded) -> None:
         try:
             eta, nu = odometry_to_state(msg)
             ready, superseded = self.loop.take_measurement(stamp_to_ns(msg.header.stamp), eta, nu)

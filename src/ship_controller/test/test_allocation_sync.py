@@ -65,3 +65,14 @@ def test_without_anti_windup_nothing_waits():
     sync.commanded(0)
     ready, _ = sync.on_measurement(m(1))
     assert _stamp(ready) == 1 * DT
+
+
+def test_a_late_status_for_an_older_command_keeps_the_measurement_held():
+    sync = AllocationSync(True)
+    sync.commanded(DT)
+    held, _ = sync.on_measurement(m(2))
+    assert held is None
+    assert sync.on_status(0, np.zeros(3)) == (None, False)  # it answers the command before
+    assert sync.pending is not None and sync.shortfall() is None
+    ready, _ = sync.on_status(DT, np.ones(3))
+    assert _stamp(ready) == 2 * DT and sync.pending is None

@@ -96,3 +96,36 @@ def test_the_wait_for_statuses_follows_anti_windup():
     assert not c.sync.needed and c.controller.law.anti_windup is None
     c.step(c.take_measurement(10, ETA, NU)[0])
     assert c.take_measurement(20, ETA, NU)[0] is not None  # no status awaited
+
+
+def test_the_law_uses_the_loops_network_and_the_pid_has_none():
+    c = loop()
+    assert c.controller.law.network is c.network
+    assert loop(law="pid").network is None
+
+
+def test_the_messages_say_what_was_refused_and_what_was_rebuilt():
+    c = loop(anti_windup=False, force_limits_enabled=False)
+    c.take_measurement(1_500_000_000, ETA, NU)
+    with pytest.raises(RejectedInputError, match=r"^time not increasing \(1\.250 s after 1\.500 s\)$"):
+        c.take_measurement(1_250_000_000, ETA, NU)
+    with pytest.raises(RejectedInputError, match=r"^non-finite limit_shortfall$"):
+        c.take_status(0, np.array([np.inf, 0.0, 0.0]))
+    change = c.apply({**c.params, "hidden_nodes": 30, "sigma": 4.0})
+    assert change.notices.infos == ["network rebuilt: n = 30, sigma = 4.0, seed = 0; weights reset to zero"]
+    c.apply({**c.params, "anti_windup": True, "k_c": [20.0, 20.0, 20.0]})
+    assert c.sync.needed is True
+
+
+def test_the_step_is_taken_at_the_measurement_time_with_the_status_shortfall():
+    def run(shortfall):
+        c = loop()
+        c.step(c.take_measurement(0, ETA, NU)[0])
+        c.take_measurement(10_000_000, ETA, NU)
+        ready, _ = c.take_status(0, shortfall)
+        return c.step(ready)
+
+    plain, cut = run(np.zeros(3)), run(np.array([5.0, 0.0, 0.0]))
+    # The ellipse at t = 0.01 s: x_d = 3 sin(0.001), y_d = 2 cos(0.001).
+    assert plain.step.reference.eta[:2] == pytest.approx([3 * np.sin(0.001), 2 * np.cos(0.001)], abs=1e-12)
+    assert not np.array_equal(plain.step.output.anti_windup_state, cut.step.output.anti_windup_state)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from marine_common.configs import as_parameters
+from marine_common.thruster_health import attainable_box
 from thrust_allocator.allocation_loop import AllocationLoop, RejectedInputError, status_notices
 from thrust_allocator.allocator import (
     STATUS_FALLBACK_PREVIOUS,
@@ -113,3 +114,44 @@ def test_a_refused_parameter_change_changes_nothing_and_a_good_one_keeps_the_sta
 def test_the_steps_that_were_not_plainly_optimal_are_counted(status, robust, kinds):
     result = SimpleNamespace(status=status, status_text="why", robust_solves=robust)
     assert [k for k, _ in status_notices(result).events] == kinds
+
+
+def test_at_start_the_capacity_is_whole_and_nothing_is_detected_without_detection():
+    c = loop()
+    start = c.capacity_in_force
+    assert (start.t_ns, start.why, start.degraded) == (0, "", False)
+    lower, upper = attainable_box(c.vessel)
+    np.testing.assert_array_equal(start.lower, lower)
+    np.testing.assert_array_equal(start.upper, upper)
+    assert c.detector is None
+    c.answer(c.take_tau(TAU)[0], 0)
+    assert c.take_applied(0, np.zeros(3)) is None  # nothing compared
+
+
+def test_a_clock_tick_sets_sim_time_and_a_step_without_events_changes_no_capacity():
+    c = loop()
+    c.take_clock(1_230_000_000)
+    assert c.sim_time_ns == 1_230_000_000
+    assert c.answer(c.take_tau(TAU)[0], 1_230_000_000)[1] is None
+
+
+def test_events_due_together_are_one_reconfiguration_stamped_with_the_step():
+    c = loop(thruster_events="0.01 tunnel failed; 0.01 main_port derated 0.5")
+    _, capacity = c.answer(c.take_tau(TAU)[0], 10_000_000)
+    assert capacity.t_ns == 10_000_000
+    assert capacity.why == "0.01 tunnel failed; 0.01 main_port derated 0.5"
+    c.take_clock(30_000_000)
+    failed = c.set_state("main_port", "failed", 0.0)
+    assert failed.why == "main_port failed" and failed.t_ns == 30_000_000
+
+
+def test_a_detected_fault_is_stamped_with_the_step_it_was_seen_on():
+    c = loop(fault_detection=True, fault_detection_steps=1)
+    result, _ = c.answer(c.take_tau(TAU)[0], 50_000_000)
+    delivered = result.u.copy()
+    delivered[2] = 0.0
+    capacity = c.take_applied(50_000_000, c.vessel.configuration_matrix @ delivered.reshape(-1))
+    assert capacity.t_ns == 50_000_000 and "main_starboard" not in capacity.in_use
+    with pytest.raises(RejectedInputError, match=r"^non-finite wrench$"):
+        c.answer(c.take_tau(TAU)[0], 60_000_000)
+        c.take_applied(60_000_000, np.array([0.0, np.nan, 0.0]))

@@ -51,3 +51,23 @@ def test_unattainable_part_is_zero_inside_and_the_distance_outside():
     assert gaps[0] < 1e-6
     # Beyond the surge bound by 3 N with sway and yaw free: the gap is the 3 N surge excess.
     assert gaps[1] == pytest.approx(3.0, abs=1e-3)
+
+
+def test_a_service_call_is_checked_and_says_what_is_wrong():
+    schedule = CapacitySchedule(load_vessel_file(""))
+    with pytest.raises(ValueError, match=r"^unknown thruster 'bow' \(tunnel, main_port, main_starboard\)$"):
+        schedule.set_state("bow", "failed")
+    with pytest.raises(ValueError, match=r"^state must be one of failed, derated, ok, got 'broken'$"):
+        schedule.set_state("tunnel", "broken")
+    with pytest.raises(ValueError):
+        schedule.set_state("tunnel", "derated")  # a derating needs its factor in (0, 1]
+    assert not schedule.factors
+    schedule.set_state("tunnel", "ok")  # ok for a whole thruster: nothing to undo
+    assert not schedule.factors and not schedule.degraded
+
+
+def test_unattainable_part_solves_with_the_solver_it_is_given():
+    vessel = load_vessel_file("")
+    outside = np.array([[attainable_box(vessel)[1][0] + 3.0, 0.0, 0.0]])
+    assert unattainable_part(vessel, outside, "daqp")[0] > 1.0
+    assert unattainable_part(vessel, outside, "pinv")[0] < 1e-9  # no regions: every tau is met

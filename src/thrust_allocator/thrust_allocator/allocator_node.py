@@ -17,12 +17,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from geometry_msgs.msg import Wrench, WrenchStamped
 from rclpy.node import Node
 
 from marine_common.configs import as_parameters
 from marine_common.frames import BODY_FRAME
-from marine_common.ros.cdr import subscribe_decoded
+from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, set_stamp, stamp_to_ns, wrench_to_array
 from marine_common.ros.deadline import WallDeadline
 from marine_common.ros.health import NodeHealth
@@ -244,7 +243,7 @@ class AllocatorNode(Node):
         response.thrusters_in_use = list(self.loop.capacity_in_force.in_use)
         return response
 
-    def _on_applied(self, msg: WrenchStamped) -> None:
+    def _on_applied(self, msg: Decoded) -> None:
         try:
             capacity = self.loop.take_applied(stamp_to_ns(msg.header.stamp), wrench_to_array(msg.wrench))
         except RejectedInputError as exc:
@@ -254,7 +253,7 @@ class AllocatorNode(Node):
             self.health.event("detected_faults")
             self._announce(capacity)
 
-    def _on_tau(self, msg: Wrench) -> None:
+    def _on_tau(self, msg: Decoded) -> None:
         command, stamp = self.loop.take_tau(wrench_to_array(msg))
         if not command[1]:  # counted on arrival, whether or not it waits for its tick
             self.health.reject("tau", f"non-finite wrench {command[0].tolist()}: previous setpoints repeated")
@@ -264,7 +263,7 @@ class AllocatorNode(Node):
         else:
             self._answer(command, stamp)
 
-    def _on_clock(self, msg: Any) -> None:
+    def _on_clock(self, msg: Decoded) -> None:
         held = self.loop.take_clock(stamp_to_ns(msg.clock))
         if held is not None:
             self._clock_wait.disarm()

@@ -52,8 +52,16 @@ def decoder(topic: Topic) -> Callable[[bytes], Any]:
     return run
 
 
-def subscribe_decoded(node: Any, topic: Topic, callback: Callable[[Any], None], reject: Callable[[str], None]) -> Any:
-    """A raw subscription to ``topic`` whose messages reach ``callback`` decoded (``reject`` gets errors)."""
+# A message decoded by rosbags' typestore: an object with the fields of the .msg definition (nested the
+# same way), not an instance of the rclpy message class. What ``subscribe_decoded`` callbacks receive.
+Decoded = Any
+
+
+def subscribe_decoded(
+    node: Any, topic: Topic, callback: Callable[[Decoded], None], reject: Callable[[str], None]
+) -> Any:
+    """A raw subscription to ``topic`` whose messages reach ``callback`` decoded by rosbags'
+    typestore (``Decoded``: faster than rclpy's deserialization; ``reject`` gets errors)."""
     decode = decoder(topic)
 
     def on_raw(data: bytes) -> None:

@@ -87,8 +87,8 @@ NODES: dict[str, GraphNode] = {
             RECORDER,
             "marine_bringup",
             "recorder",
-            "marine_bringup.recorder:RecorderNode",
-            "marine_bringup.recorder_config:RecorderConfig",
+            "marine_bringup.nodes.recorder:RecorderNode",
+            "marine_bringup.nodes.recorder_config:RecorderConfig",
             "config/recorder.yaml",
         ),
     )

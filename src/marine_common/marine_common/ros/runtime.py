@@ -18,6 +18,7 @@ import os
 import signal
 import sys
 from collections.abc import Callable, Sequence
+from typing import Protocol, runtime_checkable
 
 import rclpy
 from rclpy.executors import Executor, ExternalShutdownException
@@ -34,6 +35,22 @@ EXIT_OK, EXIT_FATAL, EXIT_CONFIG = 0, 1, 2
 SPIN_SLICE_S = 0.1
 
 NodeFactory = Callable[[], Node]  # makes the node (after rclpy.init)
+
+
+@runtime_checkable
+class StopsCleanly(Protocol):
+    """A node with something to do at shutdown (the graph's nodes: their final /diagnostics)."""
+
+    def on_shutdown(self) -> None: ...
+
+
+@runtime_checkable
+class KeepsData(Protocol):
+    """A node that keeps what the others publish (the recorder): it takes what is still queued
+    before they stop and after their final counts, then closes."""
+
+    def drain(self, executor: Executor) -> None: ...
+
 
 _stop_signals: list[int] = []  # the stop signals this process received, in order
 _keeper_here: list[bool] = [False]  # a node of this process keeps data (drain): the recorder, composed
@@ -136,22 +153,7 @@ def run_nodes(
             code = EXIT_FATAL
         if stop:
             logger.info(f"{signal.Signals(stop[0]).name} received, shutting down")
-        # Nodes that make data stop first: off the executor (a composed loop stops stepping); those
-        # that keep data take what is queued (callbacks already queued may still publish), then the
-        # others say their final counts, then the keepers take those and close.
-        keepers = [n for n in nodes if getattr(n, "drain", None) is not None]
-        makers = [n for n in nodes if n not in keepers]
-        _keeper_here[0] = bool(keepers)
-        for node in makers:
-            executor.remove_node(node)
-        if makers:  # alone in its process, a keeper drains once: the others' counts came before the signal
-            for node in keepers:
-                node.drain(executor)
-        for node in makers:
-            _call(node, "on_shutdown")
-        for node in keepers:
-            node.drain(executor)
-            _call(node, "on_shutdown")
+        shut_down(executor, nodes)
         executor.shutdown(timeout_sec=1.0)
     finally:
         for node in nodes:
@@ -162,10 +164,28 @@ def run_nodes(
     return code
 
 
-def _call(node: Node, method: str) -> None:
-    hook = getattr(node, method, None)
-    if hook is not None:
-        hook()
+def shut_down(executor: Executor, nodes: list[Node]) -> None:
+    """The shutdown order: the nodes that make data stop first, off the executor (a composed loop
+    stops stepping); those that keep data take what is queued (callbacks already queued may still
+    publish); then the makers say their final counts; then the keepers take those and close."""
+    keepers = [n for n in nodes if isinstance(n, KeepsData)]
+    makers = [n for n in nodes if n not in keepers]
+    _keeper_here[0] = bool(keepers)
+    for node in makers:
+        executor.remove_node(node)
+    if makers:  # alone in its process, a keeper drains once: the others' counts came before the signal
+        for node in keepers:
+            node.drain(executor)
+    for node in makers:
+        _stop_cleanly(node)
+    for node in keepers:
+        node.drain(executor)
+        _stop_cleanly(node)
+
+
+def _stop_cleanly(node: Node) -> None:
+    if isinstance(node, StopsCleanly):
+        node.on_shutdown()
 
 
 def run_node(factory: NodeFactory, name: str, args: list[str] | None = None) -> int:

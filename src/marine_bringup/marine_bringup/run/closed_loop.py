@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from marine_bringup.scenario import Scenario
+from marine_bringup.scenarios.scenario import Scenario
 
 
 @dataclass
@@ -37,7 +37,7 @@ class LoopResult:
 
 def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver: str | None = None) -> LoopResult:
     """The scenario's loop on the cores built as the nodes build them (``preflight.build_cores``)."""
-    from marine_bringup.preflight import build_cores
+    from marine_bringup.run.preflight import build_cores
     from thrust_allocator.polar import polar_setpoint
 
     cores = build_cores(scenario, solver=solver)

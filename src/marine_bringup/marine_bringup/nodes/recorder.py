@@ -28,7 +28,7 @@ from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from marine_bringup.recorder_config import RecorderConfig
+from marine_bringup.nodes.recorder_config import RecorderConfig
 from marine_common.configs import as_parameters
 from marine_common.ros.cdr import decoder, typestore
 from marine_common.ros.conversions import status_values

@@ -9,6 +9,7 @@ the bag (Foxglove, PlotJuggler, the mcap ROS 2 decoder) decode it too.
 from __future__ import annotations
 
 from collections import defaultdict
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -47,7 +48,7 @@ def read_bag_or_recover(
     try:
         return read_bag(bag_dir, topics), message_counts(bag_dir), None
     except (AnyReaderError, FileNotFoundError):
-        from marine_bringup.bag_recovery import recover, recovered_messages
+        from marine_bringup.analysis.bag_recovery import recover, recovered_messages
 
         recovery = recover(bag_dir)
         counts: dict[str, int] = defaultdict(int)
@@ -95,66 +96,21 @@ def _valid_odometry(m: Any) -> bool:
 def run_arrays(
     messages: dict[str, list[tuple[int, Any]]], thruster_names: tuple[str, ...] | None = None
 ) -> dict[str, Any]:
-    """The recorded signals as arrays keyed by name, each series sorted by its header stamp (s).
+    """The recorded signals as arrays keyed by name, each series sorted by its header stamp (s) and
+    cut at the last /clock.
 
     ``thruster_names``: the vessel's thrusters; setpoint messages naming others are left out.
     """
-    arrays: dict[str, Any] = {}
     clocks = [m.clock.sec * 1_000_000_000 + m.clock.nanosec for _, m in messages.get(graph_topics.CLOCK.name, [])]
     end = max(clocks) if clocks else None
-    odom = _series(messages.get(graph_topics.ODOM.name, []), _valid_odometry, end)
-    if odom:
-        from marine_common.frames import quaternion_to_yaw
 
-        arrays["odom_t"] = _vec([t for t, _ in odom])
-        arrays["eta"] = _vec(
-            [
-                [
-                    m.pose.pose.position.x,
-                    m.pose.pose.position.y,
-                    quaternion_to_yaw(
-                        m.pose.pose.orientation.x,
-                        m.pose.pose.orientation.y,
-                        m.pose.pose.orientation.z,
-                        m.pose.pose.orientation.w,
-                    ),
-                ]
-                for _, m in odom
-            ]
-        )
-        arrays["nu"] = _vec(
-            [[m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.angular.z] for _, m in odom]
-        )
-    state = _series(messages.get(graph_topics.CONTROLLER_STATE.name, []), lambda m: True, end)
-    if state:
-        arrays["state_t"] = _vec([t for t, _ in state])
-        for key in (
-            "eta",
-            "eta_d",
-            "eta_d_dot",
-            "eta_error",
-            "e_c",
-            "eta_c_dot",
-            "eta_c_ddot",
-            "f_hat",
-            "anti_windup_state",
-        ):
-            arrays[f"state_{key}"] = _vec([getattr(m, key) for _, m in state])
-        arrays["tau_commanded"] = _vec(
-            [[m.tau_commanded.force.x, m.tau_commanded.force.y, m.tau_commanded.torque.z] for _, m in state]
-        )
-        arrays["weight_norm"] = _vec([m.weight_norm for _, m in state])
-    status = _series(messages.get(graph_topics.ALLOCATION_STATUS.name, []), lambda m: True, end)
-    if status:
-        arrays["alloc_t"] = _vec([t for t, _ in status])
-        wrenches = ("tau_achieved", "slack", "limit_shortfall")
-        # limit_shortfall is absent from bags recorded before the field existed.
-        for key in (k for k in wrenches if hasattr(status[0][1], k)):
-            arrays[key] = _vec(
-                [[getattr(m, key).force.x, getattr(m, key).force.y, getattr(m, key).torque.z] for _, m in status]
-            )
-        for key in ("combination", "slack_norm", "solve_time_us", "status", "max_region_violation_n", "cost"):
-            arrays[key] = _vec([getattr(m, key) for _, m in status])
+    def series(topic: graph_topics.Topic, valid: Callable[[Any], bool] = lambda m: True) -> list[tuple[float, Any]]:
+        return _series(messages.get(topic.name, []), valid, end)
+
+    arrays: dict[str, Any] = {}
+    arrays.update(_odometry_arrays(series(graph_topics.ODOM, _valid_odometry)))
+    arrays.update(_state_arrays(series(graph_topics.CONTROLLER_STATE)))
+    arrays.update(_status_arrays(series(graph_topics.ALLOCATION_STATUS)))
 
     def valid_setpoints(m: Any) -> bool:
         names = tuple(sp.name for sp in m.thrusters)
@@ -162,25 +118,90 @@ def run_arrays(
             v for sp in m.thrusters for v in (sp.force_surge_n, sp.force_sway_n, sp.angle_deg, sp.force_n)
         )
 
-    setpoints = _series(messages.get(graph_topics.THRUSTER_SETPOINTS.name, []), valid_setpoints, end)
-    if setpoints:
-        arrays["setpoint_t"] = _vec([t for t, _ in setpoints])
-        names = [sp.name for sp in setpoints[0][1].thrusters]
-        arrays["thruster_names"] = names
-        for i, name in enumerate(names):
-            rows = [m.thrusters[i] for _, m in setpoints]
-            arrays[f"thruster_{name}"] = {
-                "angle_deg": _vec([r.angle_deg for r in rows]),
-                "force_n": _vec([r.force_n for r in rows]),
-                "u": _vec([[r.force_surge_n, r.force_sway_n] for r in rows]),
-                "mode": [r.mode for r in rows],
-                "region": _vec([r.region for r in rows]),
-                "type": rows[0].type,
-            }
-    applied = _series(messages.get(graph_topics.APPLIED_WRENCH.name, []), lambda m: True, end)
+    arrays.update(_setpoint_arrays(series(graph_topics.THRUSTER_SETPOINTS, valid_setpoints)))
+    applied = series(graph_topics.APPLIED_WRENCH)
     if applied:
         arrays["applied_t"] = _vec([t for t, _ in applied])
-        arrays["applied_tau"] = _vec([[m.wrench.force.x, m.wrench.force.y, m.wrench.torque.z] for _, m in applied])
+        arrays["applied_tau"] = _vec([_wrench3(m.wrench) for _, m in applied])
+    return arrays
+
+
+def _wrench3(w: Any) -> list[float]:
+    """[X, Y, N] of a geometry_msgs/Wrench (N, N, Nm)."""
+    return [w.force.x, w.force.y, w.torque.z]
+
+
+def _odometry_arrays(odom: list[tuple[float, Any]]) -> dict[str, Any]:
+    """odom_t, eta [x, y, psi] (m, m, rad) and nu [u, v, r] (m/s, m/s, rad/s) of /odom."""
+    if not odom:
+        return {}
+    from marine_common.frames import quaternion_to_yaw
+
+    def eta(m: Any) -> list[float]:
+        p, q = m.pose.pose.position, m.pose.pose.orientation
+        return [p.x, p.y, quaternion_to_yaw(q.x, q.y, q.z, q.w)]
+
+    return {
+        "odom_t": _vec([t for t, _ in odom]),
+        "eta": _vec([eta(m) for _, m in odom]),
+        "nu": _vec([[m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.angular.z] for _, m in odom]),
+    }
+
+
+STATE_VECTORS = (
+    "eta",
+    "eta_d",
+    "eta_d_dot",
+    "eta_error",
+    "e_c",
+    "eta_c_dot",
+    "eta_c_ddot",
+    "f_hat",
+    "anti_windup_state",
+)
+
+
+def _state_arrays(state: list[tuple[float, Any]]) -> dict[str, Any]:
+    """state_t, state_<field> of /controller_state's vectors, tau_commanded and weight_norm."""
+    if not state:
+        return {}
+    arrays = {"state_t": _vec([t for t, _ in state])}
+    for key in STATE_VECTORS:
+        arrays[f"state_{key}"] = _vec([getattr(m, key) for _, m in state])
+    arrays["tau_commanded"] = _vec([_wrench3(m.tau_commanded) for _, m in state])
+    arrays["weight_norm"] = _vec([m.weight_norm for _, m in state])
+    return arrays
+
+
+def _status_arrays(status: list[tuple[float, Any]]) -> dict[str, Any]:
+    """alloc_t and /allocation_status's wrenches and figures."""
+    if not status:
+        return {}
+    arrays = {"alloc_t": _vec([t for t, _ in status])}
+    # limit_shortfall is absent from bags recorded before the field existed.
+    for key in (k for k in ("tau_achieved", "slack", "limit_shortfall") if hasattr(status[0][1], k)):
+        arrays[key] = _vec([_wrench3(getattr(m, key)) for _, m in status])
+    for key in ("combination", "slack_norm", "solve_time_us", "status", "max_region_violation_n", "cost"):
+        arrays[key] = _vec([getattr(m, key) for _, m in status])
+    return arrays
+
+
+def _setpoint_arrays(setpoints: list[tuple[float, Any]]) -> dict[str, Any]:
+    """setpoint_t, thruster_names and per thruster its angle, force, pair, mode, region and type."""
+    if not setpoints:
+        return {}
+    names = [sp.name for sp in setpoints[0][1].thrusters]
+    arrays: dict[str, Any] = {"setpoint_t": _vec([t for t, _ in setpoints]), "thruster_names": names}
+    for i, name in enumerate(names):
+        rows = [m.thrusters[i] for _, m in setpoints]
+        arrays[f"thruster_{name}"] = {
+            "angle_deg": _vec([r.angle_deg for r in rows]),
+            "force_n": _vec([r.force_n for r in rows]),
+            "u": _vec([[r.force_surge_n, r.force_sway_n] for r in rows]),
+            "mode": [r.mode for r in rows],
+            "region": _vec([r.region for r in rows]),
+            "type": rows[0].type,
+        }
     return arrays
 
 
@@ -190,7 +211,7 @@ def last_diagnostics_from_end(bag_dir: str | Path, nodes: tuple[str, ...]) -> di
     the cost does not grow with the length of the run."""
     from mcap.reader import make_reader
 
-    from marine_bringup.bag_recovery import mcap_file
+    from marine_bringup.analysis.bag_recovery import mcap_file
 
     store = typestore()
     last: dict[str, dict[str, str]] = {}

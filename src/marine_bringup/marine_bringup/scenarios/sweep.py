@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from marine_bringup.scenario import ScenarioError, check_names, check_node_parameters, load_scenario
+from marine_bringup.scenarios.scenario import ScenarioError, check_names, check_node_parameters, load_scenario
 from marine_common.ros.graph_nodes import LOOP_NODES
 
 SWEEP_KEYS = ("name", "description", "scenario", "duration", "metric", "grid", "samples")

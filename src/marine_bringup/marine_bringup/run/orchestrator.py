@@ -32,14 +32,14 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from marine_bringup import processes
-from marine_bringup.domain import DomainLock
-from marine_bringup.monitor import Outcome, ProgressLine, RecorderEvents, watch
-from marine_bringup.preflight import StartupRefusedError, build_cores
-from marine_bringup.readiness import start_when_ready
-from marine_bringup.report import RunRecord, write_report
-from marine_bringup.run_folder import RunFolder, check_free, prepare
-from marine_bringup.scenario import Scenario, ScenarioError, check_node_parameters, load_scenario
+from marine_bringup.analysis.report import RunRecord, write_report
+from marine_bringup.run import processes
+from marine_bringup.run.domain import DomainLock
+from marine_bringup.run.monitor import Outcome, ProgressLine, RecorderEvents, watch
+from marine_bringup.run.preflight import StartupRefusedError, build_cores
+from marine_bringup.run.readiness import start_when_ready
+from marine_bringup.run.run_folder import RunFolder, check_free, prepare
+from marine_bringup.scenarios.scenario import Scenario, ScenarioError, check_node_parameters, load_scenario
 from marine_common.ros.executor import EXECUTORS
 from marine_common.ros.graph_nodes import LOOP_NODES
 

@@ -23,7 +23,7 @@ def _at(times: np.ndarray, t: float) -> int:
 
 
 def write_animation(a: dict[str, Any], positions_m: np.ndarray, path: Path, frames: int = 200, fps: int = 20) -> Path:
-    """An animated GIF of the run's arrays (``marine_bringup.bag.run_arrays``) at ``path``.
+    """An animated GIF of the run's arrays (``marine_bringup.analysis.bag.run_arrays``) at ``path``.
 
     ``positions_m``: the thrusters' (L_x, L_y) in the body frame (h, 2), m. ``frames`` frames
     evenly spread over the run, played at ``fps``.

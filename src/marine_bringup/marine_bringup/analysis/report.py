@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from marine_bringup import metrics as m
-from marine_bringup.bag import (
+from marine_bringup.analysis import metrics as m
+from marine_bringup.analysis.bag import (
     LOOP_TOPICS,
     last_diagnostics,
     last_diagnostics_from_end,
@@ -18,8 +18,8 @@ from marine_bringup.bag import (
     read_bag_or_recover,
     run_arrays,
 )
-from marine_bringup.bag_recovery import BagError
-from marine_bringup.scenario import read_params_file
+from marine_bringup.analysis.bag_recovery import BagError
+from marine_bringup.scenarios.scenario import read_params_file
 from marine_common.configs import from_mapping
 from marine_common.ros.conversions import stamp_to_ns
 from marine_common.ros.graph_nodes import CONTROLLER, LOOP_NODES, NODES
@@ -236,6 +236,7 @@ def compute_metrics(
 
 
 def summary_table(metrics: dict[str, Any]) -> str:
+    """The console summary of a run's metrics: tracking windows, faults, allocation, thrusters, counts."""
     lines = [f"damaged bag: {metrics['bag']['note']}"] if "bag" in metrics else []
     lines.append("window        RMS pos [mm]  max pos [mm]  RMS heading [deg]")
     for w in metrics.get("windows", []):
@@ -243,27 +244,53 @@ def summary_table(metrics: dict[str, Any]) -> str:
             f"{w['t0']:5.0f}-{w['t1']:<6.0f}  {w['rms_position_error_m'] * 1e3:12.3f}  "
             f"{w['max_position_error_m'] * 1e3:12.3f}  {w['rms_heading_error_deg']:17.4f}"
         )
+    lines += [_fault_line(fault) for fault in metrics.get("fault_windows", [])]
     rtf = metrics.get("real_time_factor")
-    for fault in metrics.get("fault_windows", []):
-        parts = []
-        for key, label in (("before", "before"), ("after_20_s", "20 s after"), ("from_40_s", "from 40 s after")):
-            w = fault[key]
-            if w is not None:
-                parts.append(
-                    f"{label} RMS {w['rms_position_error_m'] * 1e3:.1f} / max {w['max_position_error_m'] * 1e3:.1f} mm"
-                )
-        verdict = {True: "holds", False: "does not hold", None: "hold not known"}[fault["holds"]]
-        taken = ""
-        if "taken_out_after_s" in fault:
-            after = fault["taken_out_after_s"]
-            taken = (
-                "; the allocator never stopped using it" if after is None else f"; out of the QPs after {after:.2f} s"
-            )
-        lines.append(
-            f"{fault.get('thruster', 'thruster')} fault at t = {fault['t_fault_s']:g} s: {'; '.join(parts)}; {verdict}"
-            + taken
-        )
     lines.append(f"real-time factor: {rtf:.2f}" if rtf else "real-time factor: n/a")
+    lines += _allocation_lines(metrics)
+    for th in metrics.get("thrusters", []):
+        lines.append(
+            f"{th['name']:>15}: force [{th['force_min_n']:6.2f}, {th['force_max_n']:6.2f}] N, angle "
+            f"[{th['angle_min_deg']:6.1f}, {th['angle_max_deg']:6.1f}] deg, modes {th['mode_counts']}"
+        )
+    violation = metrics.get("setpoint_region_violation_max_n")
+    lines.append(
+        "setpoint region violation (checked against the vessel file): "
+        + (f"{violation:.2e} N" if violation is not None else "not computed (scripts/plot_run.py computes it)")
+    )
+    lines.append("messages lost: " + _losses_text(metrics.get("messages_lost", {})))
+    if metrics.get("nn_approximation"):
+        lines.append(
+            f"NN f_hat vs true f (t >= 30 s): relative RMS error "
+            f"{metrics['nn_approximation']['relative_rms_error']:.3%}"
+        )
+    lines.append(f"rejected inputs: {metrics.get('rejected_inputs')}")
+    return "\n".join(lines)
+
+
+def _fault_line(fault: dict[str, Any]) -> str:
+    """One thruster fault: the tracking before and after it, whether the ship holds, when it was out."""
+    parts = []
+    for key, label in (("before", "before"), ("after_20_s", "20 s after"), ("from_40_s", "from 40 s after")):
+        w = fault[key]
+        if w is not None:
+            parts.append(
+                f"{label} RMS {w['rms_position_error_m'] * 1e3:.1f} / max {w['max_position_error_m'] * 1e3:.1f} mm"
+            )
+    verdict = {True: "holds", False: "does not hold", None: "hold not known"}[fault["holds"]]
+    taken = ""
+    if "taken_out_after_s" in fault:
+        after = fault["taken_out_after_s"]
+        taken = "; the allocator never stopped using it" if after is None else f"; out of the QPs after {after:.2f} s"
+    return (
+        f"{fault.get('thruster', 'thruster')} fault at t = {fault['t_fault_s']:g} s: {'; '.join(parts)}; {verdict}"
+        + taken
+    )
+
+
+def _allocation_lines(metrics: dict[str, Any]) -> list[str]:
+    """Combinations, slack and solve times, thrust limits binding, settling."""
+    lines = []
     if "combination_usage" in metrics:
         lines.append(f"combinations used (Table 3): {metrics['combination_usage']}")
         lines.append(
@@ -279,39 +306,20 @@ def summary_table(metrics: dict[str, Any]) -> str:
         )
     settle = metrics.get("settling_time_s", {})
     if settle:
-        lines.append(
-            "position error settled inside "
-            + ", ".join(
-                f"{band} from t = {t:.1f} s" if t is not None else f"{band}: never" for band, t in settle.items()
-            )
-        )
-    for th in metrics.get("thrusters", []):
-        lines.append(
-            f"{th['name']:>15}: force [{th['force_min_n']:6.2f}, {th['force_max_n']:6.2f}] N, angle "
-            f"[{th['angle_min_deg']:6.1f}, {th['angle_max_deg']:6.1f}] deg, modes {th['mode_counts']}"
-        )
-    violation = metrics.get("setpoint_region_violation_max_n")
-    lines.append(
-        "setpoint region violation (checked against the vessel file): "
-        + (f"{violation:.2e} N" if violation is not None else "not computed (scripts/plot_run.py computes it)")
-    )
-    lost = metrics.get("messages_lost", {})
+        bands = (f"{band} from t = {t:.1f} s" if t is not None else f"{band}: never" for band, t in settle.items())
+        lines.append("position error settled inside " + ", ".join(bands))
+    return lines
+
+
+def _losses_text(lost: dict[str, int | None] | None) -> str:
     if lost is None:
-        lines.append("messages lost: not known (the bag was cut before the nodes' last counts)")
-    else:
-        unknown = [t for t, n in lost.items() if n is None]
-        known = {t: n for t, n in lost.items() if n is not None}
-        text = "none" if known and not any(known.values()) else str(known)
-        if unknown:
-            text += f"; not known for {', '.join(unknown)} (their publisher's final count did not reach the bag)"
-        lines.append("messages lost: " + text)
-    if metrics.get("nn_approximation"):
-        lines.append(
-            f"NN f_hat vs true f (t >= 30 s): relative RMS error "
-            f"{metrics['nn_approximation']['relative_rms_error']:.3%}"
-        )
-    lines.append(f"rejected inputs: {metrics.get('rejected_inputs')}")
-    return "\n".join(lines)
+        return "not known (the bag was cut before the nodes' last counts)"
+    unknown = [t for t, n in lost.items() if n is None]
+    known = {t: n for t, n in lost.items() if n is not None}
+    text = "none" if known and not any(known.values()) else str(known)
+    if unknown:
+        text += f"; not known for {', '.join(unknown)} (their publisher's final count did not reach the bag)"
+    return text
 
 
 @dataclass(frozen=True)
@@ -336,7 +344,7 @@ def write_report(run_dir: Path, record: RunRecord, plots: bool = True, quick: bo
     metrics["run"] = {k: v for k, v in asdict(record).items() if k != "recorder_closed"}
     (run_dir / "metrics.json").write_text(json.dumps(metrics, indent=2), encoding="utf-8")
     if plots:
-        from marine_bringup.plots import write_figures
+        from marine_bringup.analysis.plots import write_figures
 
         write_figures(arrays, run_dir / "plots", title=record.scenario)
     return metrics

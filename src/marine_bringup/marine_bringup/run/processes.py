@@ -18,7 +18,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from marine_bringup.run_folder import RunFolder
+from marine_bringup.run.run_folder import RunFolder
 from marine_common.ros.graph_nodes import LOOP_NODES, NODES, RECORDER
 
 RUNTIMES = ("composed", "processes")

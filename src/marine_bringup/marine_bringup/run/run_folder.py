@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from marine_bringup.scenario import Scenario, params_yaml
+from marine_bringup.scenarios.scenario import Scenario, params_yaml
 from marine_common.ros.graph_nodes import LOOP_NODES, NODES, RECORDER
 
 

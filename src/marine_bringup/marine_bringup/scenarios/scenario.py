@@ -124,17 +124,20 @@ def _triple(data: dict, key: str, default: list[float]) -> list[float]:
 
 
 def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
+    """The scenario of a mapping (a scenario file's YAML); ScenarioError names what is wrong.
+
+    Its top-level keys become each node's overrides (the plant's, the controller's reference, the
+    allocator's), then its ``nodes`` entries (a parameter file, overrides of its own) apply on top."""
     if not isinstance(data, dict):
         raise ScenarioError("a scenario is a mapping")
     base = path.parent if path is not None else Path.cwd()
     check_names(data, TOP_KEYS, "scenario key")
-    name = str(data.get("name") or (path.stem if path else "scenario"))
     plant = SimConfig()
     mode = data.get("mode", plant.mode)
     if mode not in ("lockstep", "realtime"):
         raise ScenarioError(f"'mode' must be lockstep or realtime, got {mode!r}")
     scenario = Scenario(
-        name=name,
+        name=str(data.get("name") or (path.stem if path else "scenario")),
         path=path,
         duration=_number(data, "duration", None),
         dt=_number(data, "dt", plant.dt),
@@ -142,8 +145,27 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
         description=str(data.get("description", "")),
         raw=data,
     )
+    sim = _plant_overrides(data, scenario.dt)
+    allocator: dict[str, Any] = {"actuator_dynamics": sim["actuator_dynamics"], "dt": scenario.dt}
+    if data.get("events"):
+        sim["fault_events"], allocator["thruster_events"] = thruster_events(data["events"])
+    derived = {"marine_sim": sim, "ship_controller": _controller_overrides(data), "thrust_allocator": allocator}
+    _node_entries(scenario, data.get("nodes", {}) or {}, derived, base)
+    vessel = data.get("vessel_file")
+    if vessel is not None:
+        resolved = (base / vessel).resolve()
+        if not resolved.is_file():
+            raise ScenarioError(f"vessel_file: no file {resolved}")
+        scenario.overrides["marine_sim"]["vessel_file"] = str(resolved)
+        scenario.overrides["thrust_allocator"]["vessel_file"] = str(resolved)
+    return scenario
+
+
+def _plant_overrides(data: dict, dt: float) -> dict[str, Any]:
+    """marine_sim's parameters from the scenario's initial state, disturbance, actuators and current."""
+    plant = SimConfig()
     sim: dict[str, Any] = {
-        "dt": scenario.dt,
+        "dt": dt,
         "initial_pose": _triple(data, "initial_pose", list(plant.initial_pose)),
         "initial_velocity": _triple(data, "initial_velocity", list(plant.initial_velocity)),
     }
@@ -160,29 +182,30 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
             f"'actuators' must be none (ideal thrusters) or vessel (the vessel file's dynamics), got {actuators!r}"
         )
     sim["actuator_dynamics"] = actuators == "vessel"
-    controller: dict[str, Any] = {}
-    reference = data.get("reference", {"type": "ellipse"})
-    if isinstance(reference, str):
-        reference = {"type": reference}
-    if not isinstance(reference, dict) or reference.get("type") not in ("ellipse", "station_keeping", "waypoints"):
-        raise ScenarioError("'reference' must name a type: ellipse, station_keeping or waypoints")
-    from ship_controller.controller import REFERENCE_KEYS
-
-    check_names(reference, ["type", *(k for k in REFERENCE_KEYS if k != "reference")], "key in 'reference'")
-    controller["reference"] = reference["type"]
-    for key, value in reference.items():
-        if key != "type":
-            controller[key] = value
     current = data.get("current")
     if current is not None:
         if not isinstance(current, dict) or "type" not in current:
             raise ScenarioError("'current' must be a mapping with a type (none, constant, gauss_markov)")
         check_names(current, CURRENT_KEYS, "key in 'current'")
         sim.update({CURRENT_KEYS[k]: v for k, v in current.items()})
-    allocator: dict[str, Any] = {"actuator_dynamics": sim["actuator_dynamics"], "dt": scenario.dt}
-    if data.get("events"):
-        sim["fault_events"], allocator["thruster_events"] = thruster_events(data["events"])
-    nodes = data.get("nodes", {}) or {}
+    return sim
+
+
+def _controller_overrides(data: dict) -> dict[str, Any]:
+    """ship_controller's parameters from the scenario's reference."""
+    from ship_controller.controller import REFERENCE_KEYS
+
+    reference = data.get("reference", {"type": "ellipse"})
+    if isinstance(reference, str):
+        reference = {"type": reference}
+    if not isinstance(reference, dict) or reference.get("type") not in ("ellipse", "station_keeping", "waypoints"):
+        raise ScenarioError("'reference' must name a type: ellipse, station_keeping or waypoints")
+    check_names(reference, ["type", *(k for k in REFERENCE_KEYS if k != "reference")], "key in 'reference'")
+    return {"reference": reference["type"], **{k: v for k, v in reference.items() if k != "type"}}
+
+
+def _node_entries(scenario: Scenario, nodes: Any, derived: dict[str, dict[str, Any]], base: Path) -> None:
+    """Each node's parameter file and overrides: ``derived`` (from the top-level keys), then its own."""
     if not isinstance(nodes, dict) or set(nodes) - set(LOOP_NODES):
         raise ScenarioError(f"'nodes' may only name {', '.join(LOOP_NODES)}")
     for node in LOOP_NODES:
@@ -190,33 +213,27 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
         if not isinstance(entry, dict):
             raise ScenarioError(f"nodes.{node} must be a mapping")
         check_names(entry, NODE_ENTRY_KEYS, f"key in 'nodes.{node}'")
-        params_file = entry.get("params_file")
-        if params_file is not None:
-            resolved = (base / params_file).resolve()
-            if not resolved.is_file():
-                raise ScenarioError(f"nodes.{node}.params_file: no file {resolved}")
-            try:
-                file_values = read_params_file(resolved)
-            except (OSError, yaml.YAMLError, AttributeError) as exc:
-                raise ScenarioError(f"nodes.{node}.params_file {resolved}: not a ROS parameter file ({exc})") from None
-            check_node_parameters(node, file_values, f"nodes.{node}.params_file {resolved}")
-            scenario.params_files[node] = resolved
-        else:
-            scenario.params_files[node] = None
+        scenario.params_files[node] = _node_params_file(node, entry.get("params_file"), base)
         own = entry.get("overrides", {}) or {}
         if not isinstance(own, dict):
             raise ScenarioError(f"nodes.{node}.overrides must be a mapping")
         check_node_parameters(node, own, f"nodes.{node}.overrides")
-        derived = {"marine_sim": sim, "ship_controller": controller, "thrust_allocator": allocator}[node]
-        scenario.overrides[node] = {**derived, **own}
-    vessel = data.get("vessel_file")
-    if vessel is not None:
-        resolved = (base / vessel).resolve()
-        if not resolved.is_file():
-            raise ScenarioError(f"vessel_file: no file {resolved}")
-        scenario.overrides["marine_sim"]["vessel_file"] = str(resolved)
-        scenario.overrides["thrust_allocator"]["vessel_file"] = str(resolved)
-    return scenario
+        scenario.overrides[node] = {**derived[node], **own}
+
+
+def _node_params_file(node: str, params_file: str | None, base: Path) -> Path | None:
+    """A node entry's parameter file, resolved from ``base`` and checked; None: the package's."""
+    if params_file is None:
+        return None
+    resolved = (base / params_file).resolve()
+    if not resolved.is_file():
+        raise ScenarioError(f"nodes.{node}.params_file: no file {resolved}")
+    try:
+        file_values = read_params_file(resolved)
+    except (OSError, yaml.YAMLError, AttributeError) as exc:
+        raise ScenarioError(f"nodes.{node}.params_file {resolved}: not a ROS parameter file ({exc})") from None
+    check_node_parameters(node, file_values, f"nodes.{node}.params_file {resolved}")
+    return resolved
 
 
 def thruster_events(events: Any) -> tuple[str, str]:

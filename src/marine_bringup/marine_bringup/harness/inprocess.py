@@ -15,9 +15,6 @@ import time
 from collections.abc import Callable
 from typing import Any
 
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-os.environ.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
-
 TEST_DOMAINS = range(201, 231)
 
 
@@ -29,9 +26,13 @@ class RosGraph:
         from rclpy.context import Context
         from rclpy.task import Future
 
-        from marine_bringup.domain import DomainLock
+        from marine_bringup.run.domain import DomainLock
         from marine_common.ros.executor import make_executor
 
+        # Read by rcl when the context starts (discovery) and by the logger when rclpy first starts one:
+        # set here, when a graph is made, not on import.
+        os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        os.environ.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
         self._lock = DomainLock(None, TEST_DOMAINS)
         self.domain_id = self._lock.domain_id
         self.context = Context()

@@ -142,7 +142,7 @@ def fig_thruster(a: dict[str, Any], name: str, number: int, path: Path, title: s
 
 def write_figures(a: dict[str, Any], out: Path, title: str = "") -> list[Path]:
     """Every figure the recorded signals allow; returns the paths written."""
-    from marine_bringup.metrics import tracking_errors
+    from marine_bringup.analysis.metrics import tracking_errors
 
     out.mkdir(parents=True, exist_ok=True)
     written = []

@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from marine_bringup.scenario import Scenario, read_params_file
+from marine_bringup.scenarios.scenario import Scenario, read_params_file
 from marine_common.ros.graph_nodes import LOOP_NODES, NODES
 
 

@@ -1,0 +1,3 @@
+"""A run's bag read back: arrays, metrics, the report, figures and the animation; damaged bags
+recovered.
+"""

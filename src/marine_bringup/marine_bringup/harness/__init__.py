@@ -1,0 +1,1 @@
+"""An isolated in-process ROS graph for node tests and benchmarks."""

@@ -1,0 +1,1 @@
+"""Scenario and sweep files: parsing, checking, and the runs a sweep makes."""
