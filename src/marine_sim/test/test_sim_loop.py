@@ -204,3 +204,10 @@ def test_a_new_disturbance_kind_alone_rebuilds_it():
     assert tuple(c.plant.disturbance(10.0)) == (0.0, 0.0, 0.0)
     c.apply({**c.params, "disturbance": "paper"}, 0.0)
     assert tuple(c.plant.disturbance(10.0)) != (0.0, 0.0, 0.0)
+
+
+def test_the_start_up_line_names_the_vessel_and_the_run():
+    assert loop().describe() == (
+        "vessel 'cybership2' with thrusters tunnel, main_port, main_starboard; mode lockstep, dt 0.01 s, "
+        "disturbance none, eta0 [0.0, 0.0, 1.0471975511965976]"
+    )

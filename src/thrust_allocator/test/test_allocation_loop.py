@@ -155,3 +155,14 @@ def test_a_detected_fault_is_stamped_with_the_step_it_was_seen_on():
     with pytest.raises(RejectedInputError, match=r"^non-finite wrench$"):
         c.answer(c.take_tau(TAU)[0], 60_000_000)
         c.take_applied(60_000_000, np.array([0.0, np.nan, 0.0]))
+
+
+def test_a_command_that_waited_too_long_for_its_tick_is_answered_at_the_current_time():
+    c = loop()
+    c.take_clock(0)
+    c.answer(c.take_tau(TAU)[0], 0)
+    command, stamp = c.take_tau(TAU)
+    assert stamp is None
+    released = c.clock_wait_over()
+    assert released is not None and released[0] is command and released[1] == 0
+    assert c.clock_wait_over() is None
