@@ -66,7 +66,9 @@ def main() -> int:
         metrics["real_time_factor"] = old.get("real_time_factor")
         if "run" in old:
             metrics["run"] = old["run"]
-    (out / "metrics.json").write_text(json.dumps(metrics, indent=2))
+    from marine_common.atomic_file import write_atomically
+
+    write_atomically(out / "metrics.json", json.dumps(metrics, indent=2))
     written = write_figures(arrays, out / "plots", title=run_dir.name)
     if args.animate:
         if "eta" in arrays and "state_eta_d" in arrays:

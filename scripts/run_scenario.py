@@ -63,6 +63,7 @@ def main() -> int:
         prefixes[process] = argv
     try:
         from marine_bringup.analysis.report import summary_table
+        from marine_bringup.run.monitor import to_console
         from marine_bringup.run.orchestrator import RunOptions, run_scenario
         from marine_bringup.scenarios.scenario import ScenarioError, parse_parameter_sets
     except ImportError as exc:
@@ -92,8 +93,8 @@ def main() -> int:
         print(f"run_scenario: {exc}", file=sys.stderr)
         return 2
     if result.metrics:
-        print(summary_table(result.metrics))
-        print(f"run folder: {result.out_dir}  (metrics.json, plots/, bag/, logs/)")
+        to_console(summary_table(result.metrics))
+        to_console(f"run folder: {result.out_dir}  (metrics.json, plots/, bag/, logs/)")
     return result.exit_code
 
 

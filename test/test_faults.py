@@ -65,12 +65,16 @@ def test_kill_9_of_a_node_mid_run(tmp_path, victim):
     assert lost[output] is None and lost["/odom"] == 0
 
 
-def started_run(tmp_path, runtime: str) -> tuple[subprocess.Popen, Path]:
+def started_run(tmp_path, runtime: str, **popen) -> tuple[subprocess.Popen, Path]:
     """A 100 s paper run by the orchestrator's command, once its time has started; its run folder."""
     out = tmp_path / "run"
     argv = [sys.executable, str(ROOT / "scripts" / "run_scenario.py"), str(scenario(tmp_path, duration=100.0))]
     proc = subprocess.Popen(
-        [*argv, "--out", str(out), "--runtime", runtime], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+        [*argv, "--out", str(out), "--runtime", runtime],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        **popen,
     )
     for line in proc.stdout:
         if "time started" in line:
@@ -79,7 +83,7 @@ def started_run(tmp_path, runtime: str) -> tuple[subprocess.Popen, Path]:
 
 
 @pytest.mark.parametrize("runtime", ["composed", "processes"])
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
 def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig, runtime):
     proc, out = started_run(tmp_path, runtime)
     time.sleep(random.uniform(0.2, 3.0))
@@ -112,6 +116,38 @@ def test_signal_to_the_orchestrator_at_a_random_moment(tmp_path, sig, runtime):
         for key in ("rms_position_error_m", "max_position_error_m", "rms_heading_error_deg"):
             assert got[key] == pytest.approx(want[key], rel=1e-9, abs=1e-12), key
     assert metrics["final_position_error_m"] == pytest.approx(full["final_position_error_m"], rel=1e-9)
+
+
+def test_a_hang_up_ignored_at_start_stays_ignored(tmp_path):
+    """Started under nohup (SIGHUP ignored), a closed terminal does not stop the run."""
+    proc, out = started_run(tmp_path, "composed", preexec_fn=lambda: signal.signal(signal.SIGHUP, signal.SIG_IGN))
+    proc.send_signal(signal.SIGHUP)
+    time.sleep(1.5)
+    assert proc.poll() is None, "the run stopped on an ignored SIGHUP"
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGINT
+    assert "SIGINT received" in (out / "logs" / "run_scenario.log").read_text()
+
+
+@pytest.mark.parametrize("runtime", ["composed", "processes"])
+def test_the_bag_is_closed_when_the_orchestrator_is_killed(tmp_path, runtime):
+    """kill -9 of the orchestrator: the graph goes with it (its parent's death signal), and the
+    recorder, whose event pipe is now broken, still closes the bag: both readers read it."""
+    proc, out = started_run(tmp_path, runtime)
+    time.sleep(1.5)
+    proc.kill()
+    proc.wait(timeout=10)
+    deadline = time.monotonic() + 10.0
+    while subprocess.run(["pgrep", "-f", str(out)], capture_output=True).stdout and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not subprocess.run(["pgrep", "-af", str(out)], capture_output=True, text=True).stdout
+    bag = out / "bag"
+    counts = mcap_summary(bag)  # mcap's indexed reader: the summary is written
+    messages = read_with_rosbags(bag)  # rosbags: metadata.yaml is written
+    assert counts["/odom"] == len(messages["/odom"]) > 10
+    recorder_log = (out / "logs" / ("recorder.log" if runtime == "processes" else "graph.log")).read_text()
+    assert "bag closed" in recorder_log and "Traceback" not in recorder_log
 
 
 def test_a_recorder_stalled_at_the_stop_still_records_every_nodes_final_counts(tmp_path):

@@ -20,6 +20,7 @@ from marine_bringup.analysis.bag import (
 )
 from marine_bringup.analysis.bag_recovery import BagError
 from marine_bringup.scenarios.scenario import read_params_file
+from marine_common.atomic_file import write_atomically
 from marine_common.configs import from_mapping
 from marine_common.ros.conversions import stamp_to_ns
 from marine_common.ros.graph_nodes import CONTROLLER, LOOP_NODES, NODES
@@ -342,7 +343,7 @@ def write_report(run_dir: Path, record: RunRecord, plots: bool = True, quick: bo
     :func:`compute_metrics`)."""
     metrics, arrays = compute_metrics(run_dir / "bag", run_dir, record.recorder_closed, quick)
     metrics["run"] = {k: v for k, v in asdict(record).items() if k != "recorder_closed"}
-    (run_dir / "metrics.json").write_text(json.dumps(metrics, indent=2), encoding="utf-8")
+    write_atomically(run_dir / "metrics.json", json.dumps(metrics, indent=2))
     if plots:
         from marine_bringup.analysis.plots import write_figures
 

@@ -66,8 +66,19 @@ def message_class(msgtype: str) -> type:
     return getattr(importlib.import_module(f"{package}.msg"), name)
 
 
+_events_pipe_open = [True]
+
+
 def emit(event: str, **fields: Any) -> None:
-    print(json.dumps({"event": event, **fields}), flush=True)
+    """One JSON event line for the orchestrator on stdout. A pipe whose reader is gone (the
+    orchestrator killed) is not the recorder's end: it stops writing events and records on, and
+    closes the bag when it is stopped (SIGTERM: its parent's death signal)."""
+    if not _events_pipe_open[0]:
+        return
+    try:
+        print(json.dumps({"event": event, **fields}), flush=True)
+    except OSError:  # BrokenPipeError, EIO
+        _events_pipe_open[0] = False
 
 
 class RecorderNode(Node):

@@ -11,6 +11,15 @@ from dataclasses import dataclass, field
 from typing import IO, Any
 
 
+def to_console(text: str, end: str = "\n") -> None:
+    """Print ``text``; a console that is gone (EIO after a hang-up, EPIPE) is not an error: the
+    run goes on and its log file has it all."""
+    try:
+        print(text, end=end, flush=True)
+    except OSError:
+        pass
+
+
 @dataclass
 class RecorderEvents:
     """The recorder's JSON lines (``ready``, ``progress``, ``final``, ``closed``), read on a thread of
@@ -81,9 +90,9 @@ class ProgressLine:
             f"position error {err * 1000 if err is not None else float('nan'):9.2f} mm"
         )
         if self._tty:
-            print("\r" + line, end="\n" if final else "", flush=True)
+            to_console("\r" + line, end="\n" if final else "")
         else:
-            print(f"[run_scenario] {line}", flush=True)
+            to_console(f"[run_scenario] {line}")
 
 
 @dataclass

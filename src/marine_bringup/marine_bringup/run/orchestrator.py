@@ -35,7 +35,7 @@ from typing import Any
 from marine_bringup.analysis.report import RunRecord, write_report
 from marine_bringup.run import processes
 from marine_bringup.run.domain import DomainLock
-from marine_bringup.run.monitor import Outcome, ProgressLine, RecorderEvents, watch
+from marine_bringup.run.monitor import Outcome, ProgressLine, RecorderEvents, to_console, watch
 from marine_bringup.run.preflight import StartupRefusedError, build_cores
 from marine_bringup.run.readiness import start_when_ready
 from marine_bringup.run.run_folder import RunFolder, check_free, prepare
@@ -43,7 +43,7 @@ from marine_bringup.scenarios.scenario import Scenario, ScenarioError, check_nod
 from marine_common.ros.executor import EXECUTORS
 from marine_common.ros.graph_nodes import LOOP_NODES
 
-# Exit codes; a signal SIG ends the run with 128 + SIG (130 for SIGINT, 143 for SIGTERM).
+# Exit codes; a signal SIG ends the run with 128 + SIG (129 for SIGHUP, 130 for SIGINT, 143 for SIGTERM).
 EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP = 0, 3, 4, 5
 DEFAULT_RUNTIME = "composed"  # measured: see docs/results.md, "How fast"
 
@@ -106,14 +106,20 @@ class Orchestrator:
         self.recorder = RecorderEvents()
         self.domain_id: int | None = None
         self._stop_signal: int | None = None
+        self._log: Any = None  # logs/run_scenario.log of the run folder, once it exists
 
     @property
     def progress(self) -> dict[str, Any]:
         return self.recorder.progress
 
     def say(self, text: str) -> None:
+        """A line for the user: on the console (unless quiet) and, once the run folder exists, in
+        its ``logs/run_scenario.log``."""
         if not self.options.quiet:
-            print(f"[run_scenario] {text}", flush=True)
+            to_console(f"[run_scenario] {text}")
+        if self._log is not None:
+            self._log.write(f"{datetime.now().isoformat(timespec='milliseconds')} {text}\n")
+            self._log.flush()
 
     def _env(self) -> dict[str, str]:
         env = dict(os.environ)
@@ -138,7 +144,12 @@ class Orchestrator:
     def run(self) -> RunResult:
         previous = {}
         if threading.current_thread() is threading.main_thread():
-            previous = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+            stops = [signal.SIGINT, signal.SIGTERM]
+            # A closed terminal (SIGHUP) stops the run as SIGTERM does, unless the run was started
+            # with SIGHUP ignored (nohup): then it stays ignored.
+            if signal.getsignal(signal.SIGHUP) is not signal.SIG_IGN:
+                stops.append(signal.SIGHUP)
+            previous = {s: signal.signal(s, self._on_signal) for s in stops}
         try:
             try:
                 build_cores(self.scenario, self.options.overrides)
@@ -154,10 +165,14 @@ class Orchestrator:
         finally:
             for sig, handler in previous.items():
                 signal.signal(sig, handler)
+            if self._log is not None:
+                self._log.close()
+                self._log = None
 
     def _run_graph(self) -> tuple[RunFolder, Outcome]:
         o = self.options
         folder, files = prepare(self.out_dir, self.scenario, o.overrides, {"progress_period": 0.2})
+        self._log = open(folder.log("run_scenario"), "a", encoding="utf-8")
         self.say(
             f"{self.scenario.name}: {self.scenario.duration:.1f} s, {self.scenario.mode}, {o.runtime}, "
             f"output {self.out_dir}"
@@ -231,7 +246,7 @@ class Orchestrator:
             if outcome.failed and where and where.is_file() and not self.options.quiet:
                 tail = where.read_text(encoding="utf-8", errors="replace").strip().splitlines()[-5:]
                 for text in tail:
-                    print(f"[run_scenario]   {text}", flush=True)
+                    to_console(f"[run_scenario]   {text}")
         metrics = None
         if any(folder.bag.glob("*.mcap")):  # closed or not: a damaged bag is read as far as it goes
             record = RunRecord(

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from marine_bringup.scenarios.scenario import Scenario, params_yaml
+from marine_common.atomic_file import write_atomically
 from marine_common.ros.graph_nodes import LOOP_NODES, NODES, RECORDER
 
 
@@ -71,5 +72,5 @@ def prepare(
 def _write_run_file(folder: RunFolder, node: str, values: dict[str, Any], note: str) -> Path:
     path = folder.params / f"{node}.run.yaml"
     header = "# Set by the scenario and the orchestrator" + (f"; {note}" if note else "") + "\n"
-    path.write_text(header + params_yaml(node, values), encoding="utf-8")
+    write_atomically(path, header + params_yaml(node, values))
     return path.resolve()

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import csv
 import hashlib
+import io
 import itertools
 import json
 import math
@@ -37,6 +38,7 @@ import numpy as np
 import yaml
 
 from marine_bringup.scenarios.scenario import ScenarioError, check_names, check_node_parameters, load_scenario
+from marine_common.atomic_file import write_atomically
 from marine_common.ros.graph_nodes import LOOP_NODES
 
 SWEEP_KEYS = ("name", "description", "scenario", "duration", "metric", "grid", "samples")
@@ -185,11 +187,12 @@ def write_summary(path: Path, sweep: Sweep, rows: list[dict[str, Any]]) -> None:
     """summary.csv: one row per run, its parameters first (vectors as JSON), then every metric."""
     first = ["run", "status", "exit_code", "wall_s", "reason"] + [f"param.{p}" for p in sweep.swept]
     rest = sorted({k for r in rows for k in r} - set(first))
-    with path.open("w", newline="", encoding="utf-8") as handle:
-        writer = csv.DictWriter(handle, fieldnames=first + rest)
-        writer.writeheader()
-        for row in rows:
-            writer.writerow({k: json.dumps(v) if isinstance(v, (list, dict)) else v for k, v in row.items()})
+    handle = io.StringIO(newline="")
+    writer = csv.DictWriter(handle, fieldnames=first + rest)
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: json.dumps(v) if isinstance(v, (list, dict)) else v for k, v in row.items()})
+    write_atomically(path, handle.getvalue())
 
 
 def summary_row(spec: RunSpec, outcome: dict[str, Any], metrics: dict[str, Any] | None) -> dict[str, Any]:
@@ -228,9 +231,7 @@ def execute_run(root: str, scenario: str, duration: float | None, out_dir: str, 
     if proc.returncode != 0:
         lines = [ln for ln in (proc.stdout + proc.stderr).splitlines() if ln.strip()]
         outcome["reason"] = " | ".join(lines[-3:])[:500]
-    (Path(out_dir) / f"{spec.run_id}.json").write_text(
-        json.dumps({"params": spec.params, **outcome}, indent=2), encoding="utf-8"
-    )
+    write_atomically(Path(out_dir) / f"{spec.run_id}.json", json.dumps({"params": spec.params, **outcome}, indent=2))
     return outcome
 
 

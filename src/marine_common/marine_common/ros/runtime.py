@@ -130,7 +130,10 @@ def run_nodes(
         stop.append(signum)
         request_stop(executor, stopped)
 
-    previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    stops = [signal.SIGINT, signal.SIGTERM]
+    if signal.getsignal(signal.SIGHUP) is not signal.SIG_IGN:  # a closed terminal, unless under nohup
+        stops.append(signal.SIGHUP)
+    previous = {s: signal.signal(s, on_signal) for s in stops}
     logger = get_logger(name)
     code = EXIT_OK
     nodes: list[Node] = []
@@ -196,8 +199,11 @@ def run_node(factory: NodeFactory, name: str, args: list[str] | None = None) -> 
 def exit_now(code: int) -> None:
     """End the process once the nodes are shut down: flush, then skip the interpreter's teardown
     of numpy, the solvers and rclpy (a few tenths of a second that a stop budget cannot spare)."""
-    sys.stdout.flush()
-    sys.stderr.flush()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except OSError:  # a reader that is gone (the orchestrator killed) or a console hung up
+            pass
     os._exit(code)
 
 
