@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 
@@ -89,3 +90,25 @@ def test_a_domain_in_use_is_refused_before_the_run_folder_exists(tmp_path):
     )
     assert done.returncode == 0, done.stdout + done.stderr
     assert (out / "metrics.json").is_file()
+
+
+@pytest.mark.skipif(shutil.which("unshare") is None, reason="needs unshare (a private mount namespace)")
+def test_a_run_that_cannot_fit_on_its_disk_is_refused_before_anything_starts(tmp_path):
+    # A 2 MiB tmpfs in a mount namespace of its own holds the run folder; 100 s need about 38 MB.
+    small = tmp_path / "small"
+    small.mkdir()
+    path = scenario(tmp_path, duration=100.0)
+    shell = f'mount -t tmpfs -o size=2m tmpfs "{small}" && "$0" "$1" "$2" --out "$3"'
+    command = [sys.executable, str(ROOT / "scripts" / "run_scenario.py"), str(path), str(small / "run")]
+    done = subprocess.run(
+        ["unshare", "-m", "sh", "-c", shell, *command],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    if done.returncode != 5 and "mount" in done.stderr:
+        pytest.skip(f"cannot mount a tmpfs here: {done.stderr.strip()}")
+    text = done.stdout + done.stderr
+    assert done.returncode == 5, text
+    assert "start-up refused: the run needs about 38.8 MB (22.1 MB of bag for 100 s" in text, text
+    assert "MB free" in text and "Traceback" not in text

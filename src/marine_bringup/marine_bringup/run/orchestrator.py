@@ -38,7 +38,7 @@ from marine_bringup.run.domain import DomainLock
 from marine_bringup.run.monitor import Outcome, ProgressLine, RecorderEvents, to_console, watch
 from marine_bringup.run.preflight import StartupRefusedError, build_cores
 from marine_bringup.run.readiness import start_when_ready
-from marine_bringup.run.run_folder import RunFolder, check_free, prepare
+from marine_bringup.run.run_folder import NoRoomError, RunFolder, check_free, check_space, prepare
 from marine_bringup.scenarios.scenario import Scenario, ScenarioError, check_node_parameters, load_scenario
 from marine_common.ros.executor import EXECUTORS
 from marine_common.ros.graph_nodes import LOOP_NODES
@@ -158,6 +158,11 @@ class Orchestrator:
                 self.say(f"FAILED (start-up refused: {exc}); nothing was started")
                 return RunResult(self.out_dir, EXIT_STARTUP, f"start-up refused: {exc}", exc.node, None)
             check_free(self.out_dir)
+            try:
+                check_space(self.out_dir, self.scenario.duration, self.scenario.dt)
+            except NoRoomError as exc:
+                self.say(f"FAILED (start-up refused: {exc}); nothing was started")
+                return RunResult(self.out_dir, EXIT_STARTUP, f"start-up refused: {exc}", None, None)
             with DomainLock(self.options.domain_id) as lock:
                 self.domain_id = lock.domain_id
                 folder, outcome = self._run_graph()

@@ -36,6 +36,31 @@ class RunFolder:
         return self.logs / f"{name}.log"
 
 
+# Bag bytes per lockstep step of the graph, every topic recorded: the 200 s paper run (20000 steps)
+# wrote 44.1 MB (2026-12-17), about 220 kB per sim second at dt = 0.01 s.
+BAG_BYTES_PER_STEP = 2205
+# Room kept beyond the bag: its summary, index and metadata.yaml, the parameter files and logs,
+# metrics.json and the figures.
+RESERVE_BYTES = 16 * 1024 * 1024
+
+
+class NoRoomError(RuntimeError):
+    """The run folder's filesystem cannot hold the run."""
+
+
+def check_space(out_dir: Path, duration_s: float, dt_s: float) -> None:
+    """Refuse a run whose bag and reserve would not fit on the filesystem of ``out_dir``."""
+    bag = BAG_BYTES_PER_STEP * duration_s / dt_s
+    where = next(p for p in (out_dir, *out_dir.absolute().parents) if p.exists())
+    free = shutil.disk_usage(where).free
+    if bag + RESERVE_BYTES > free:
+        raise NoRoomError(
+            f"the run needs about {(bag + RESERVE_BYTES) / 1e6:.1f} MB ({bag / 1e6:.1f} MB of bag for "
+            f"{duration_s:g} s, {RESERVE_BYTES / 1e6:.1f} MB kept for closing it and the report) and {where} "
+            f"has {free / 1e6:.1f} MB free"
+        )
+
+
 def check_free(out_dir: Path) -> None:
     """Refuse a folder that exists and is not empty (before anything of the run is made)."""
     if out_dir.exists() and (not out_dir.is_dir() or any(out_dir.iterdir())):
