@@ -356,3 +356,48 @@ def test_two_runs_at_once_do_not_see_each_other(tmp_path):
         assert recorded["/odom"] == round(8.0 / 0.01) + 1  # its own steps only
         assert all(recorded[t] > 0 for t in LOOP_TOPICS)
     assert results["first"].metrics["run"]["domain_id"] != results["second"].metrics["run"]["domain_id"]
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 24 MiB tmpfs at tmp_path/disk, unmounted after the test (needs root; skipped otherwise)."""
+    disk = tmp_path / "disk"
+    disk.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=24m", "tmpfs", str(disk)], capture_output=True)
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {mounted.stderr.decode().strip()}")
+    yield disk
+    subprocess.run(["umount", "-l", str(disk)], check=False)
+
+
+@pytest.mark.parametrize("runtime", ["composed", "processes"])
+def test_a_disk_that_fills_mid_run_stops_the_recording_and_nothing_else(tmp_path, small_disk, runtime):
+    """The run passes preflight (30 s need 6.6 MB of bag and the 16.8 MB reserve), then something
+    else fills the disk: the recorder closes the bag while the reserve is left, the orchestrator
+    stops the graph cleanly and exits 6, and every file it leaves is whole."""
+    import shutil
+
+    from marine_bringup.nodes.recorder_config import RecorderConfig
+
+    out = small_disk / "run"
+    argv = [sys.executable, str(ROOT / "scripts" / "run_scenario.py"), str(scenario(tmp_path, duration=30.0))]
+    proc = subprocess.Popen(
+        [*argv, "--out", str(out), "--runtime", runtime], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
+    for line in proc.stdout:
+        if "time started" in line:
+            break
+    room = shutil.disk_usage(small_disk).free - RecorderConfig.reserve_bytes - 1_000_000
+    (small_disk / "filler").write_bytes(b"\0" * max(room, 0))  # another program takes the room
+    output, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 6, output
+    assert "FAILED (recording stopped at t = " in output and "killed after the stop budget" not in output, output
+    bag = out / "bag"
+    counts = mcap_summary(bag)
+    messages = read_with_rosbags(bag)
+    assert counts["/odom"] == len(messages["/odom"]) > 10
+    metrics = json.loads((out / "metrics.json").read_text())  # whole, not half written
+    assert metrics["run"]["exit_code"] == 6
+    log = (out / "logs" / ("recorder.log" if runtime == "processes" else "graph.log")).read_text()
+    assert "disk nearly full" in log and "Traceback" not in log
+    assert not list(out.rglob("*.tmp"))

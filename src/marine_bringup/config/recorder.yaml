@@ -16,3 +16,5 @@
     progress_period: 1.0          # wall s between progress lines on stdout
     drain_time: 0.1               # wall s without messages that end the drain at shutdown
     queue_depth: 10000            # subscription history depth (messages per topic)
+    reserve_bytes: 16777216       # bytes kept free on the bag's disk: below them recording stops, the bag closed
+    space_check_period: 0.1       # wall s between checks of the free space

@@ -19,6 +19,7 @@ from __future__ import annotations
 import importlib
 import json
 import math
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -55,6 +56,13 @@ SPECS = [
         "drain_time", _D["drain_time"], "Wall seconds without messages that end the drain at shutdown", positive()
     ),
     ParamSpec("queue_depth", _D["queue_depth"], "Subscription history depth (messages per topic)", integer(1)),
+    ParamSpec(
+        "reserve_bytes",
+        _D["reserve_bytes"],
+        "Bytes kept free on the bag's disk: below them recording stops and the bag is closed",
+        integer(0),
+    ),
+    ParamSpec("space_check_period", _D["space_check_period"], "Wall seconds between free-space checks", positive()),
 ]
 
 
@@ -116,7 +124,9 @@ class RecorderNode(Node):
         self._last_message = time.monotonic()
         self._ready = False
         self._wall0 = time.monotonic()
+        self.recording = True  # false once the disk's reserve is reached: the bag is closed
         wall_timer(self, 0.1, self._check_ready)
+        wall_timer(self, self.params["space_check_period"], self._check_space)
         wall_timer(self, self.params["progress_period"], self._progress)
         self.get_logger().info(f"recording {len(topics)} topics to {self.params['output']}")
 
@@ -130,6 +140,8 @@ class RecorderNode(Node):
             decode = decoder(CLOCK)
 
             def on_clock(data: bytes) -> None:
+                if not self.recording:
+                    return
                 c = decode(data).clock
                 self._now_ns = c.sec * 1_000_000_000 + c.nanosec
                 write(conn, self._now_ns, data)
@@ -144,6 +156,8 @@ class RecorderNode(Node):
             decode_diagnostics = decoder(DIAGNOSTICS)
 
             def on_diagnostics(data: bytes) -> None:
+                if not self.recording:
+                    return
                 write(conn, self._now_ns, data)
                 counts[topic] += 1
                 self._last_message = time.monotonic()
@@ -160,6 +174,8 @@ class RecorderNode(Node):
         keep_last = topic == CONTROLLER_STATE.name
 
         def on_message(data: bytes) -> None:
+            if not self.recording:
+                return
             write(conn, self._now_ns, data)
             counts[topic] += 1
             self._last_message = time.monotonic()
@@ -167,6 +183,24 @@ class RecorderNode(Node):
                 self._last_state = data
 
         return on_message
+
+    def _check_space(self) -> None:
+        """Stop recording, and close the bag, once the disk's free space falls below the reserve:
+        checked as the bag grows, not at ENOSPC, so that closing it and the report still fit."""
+        if not self.recording:
+            return
+        free = shutil.disk_usage(self.params["output"]).free
+        if free >= self.params["reserve_bytes"]:
+            return
+        self.recording = False
+        self.writer.close()
+        t = self._now_ns / 1e9
+        kept = sum(self.counts.values())
+        self.get_logger().error(
+            f"disk nearly full ({free / 1e6:.1f} MB free, {self.params['reserve_bytes'] / 1e6:.1f} MB kept in "
+            f"reserve): recording stopped at t = {t:.2f} s with {kept} messages kept; bag closed"
+        )
+        emit("recording_stopped", t=t, kept=kept, free_bytes=free)
 
     def _check_ready(self) -> None:
         if not self._ready and all(
@@ -191,7 +225,8 @@ class RecorderNode(Node):
             executor.spin_once(timeout_sec=0.05)
 
     def on_shutdown(self) -> None:
-        self.writer.close()
+        if self.recording:
+            self.writer.close()
         span = wall = None
         if self._first_clock is not None:
             span = (self._now_ns - self._first_clock[0]) / 1e9

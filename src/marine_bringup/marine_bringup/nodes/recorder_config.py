@@ -19,3 +19,7 @@ class RecorderConfig:
     progress_period: float = 1.0  # wall s between progress lines on stdout
     drain_time: float = 0.1  # wall s without messages that end the drain at shutdown
     queue_depth: int = 10000  # subscription history depth (messages per topic)
+    # Bytes kept free on the bag's disk: below them recording stops while the bag can still be closed
+    # (summary, index, metadata.yaml) and the run's report written.
+    reserve_bytes: int = 16 * 1024 * 1024
+    space_check_period: float = 0.1  # wall s between checks of the free space

@@ -28,6 +28,7 @@ class RecorderEvents:
     events: list[dict] = field(default_factory=list)
     progress: dict[str, Any] = field(default_factory=dict)
     finals: set[str] = field(default_factory=set)  # nodes whose final counts the recorder has written
+    recording_stopped: dict | None = None  # the disk's reserve was reached: the bag is closed
     closed: dict | None = None
     _thread: threading.Thread | None = None
 
@@ -47,6 +48,8 @@ class RecorderEvents:
                 self.events.append(event)
                 if event.get("event") == "progress":
                     self.progress = event
+                elif event.get("event") == "recording_stopped":
+                    self.recording_stopped = event
                 elif event.get("event") == "final":
                     self.finals.add(str(event.get("node")))
                 elif event.get("event") == "closed":
@@ -97,7 +100,7 @@ class ProgressLine:
 
 @dataclass
 class Outcome:
-    kind: str  # "completed", "signal", "node_failed", "stalled"
+    kind: str  # "completed", "signal", "node_failed", "stalled", "recording_failed"
     reason: str
     failed: str | None = None
 
@@ -119,6 +122,12 @@ def watch(
     while True:
         if (sig := stop_signal()) is not None:
             return Outcome("signal", f"{signal.Signals(sig).name} received")
+        if (stopped := events.recording_stopped) is not None:
+            return Outcome(
+                "recording_failed",
+                f"recording stopped at t = {stopped.get('t', 0.0):.2f} s: the disk came down to its reserve "
+                f"({stopped.get('free_bytes', 0) / 1e6:.1f} MB free); {stopped.get('kept')} messages kept",
+            )
         if (dead := dead_child()) is not None:
             return Outcome("node_failed", f"{dead[0]} exited with code {dead[1]} during the run", dead[0])
         t = events.sim_time

@@ -44,7 +44,7 @@ from marine_common.ros.executor import EXECUTORS
 from marine_common.ros.graph_nodes import LOOP_NODES
 
 # Exit codes; a signal SIG ends the run with 128 + SIG (129 for SIGHUP, 130 for SIGINT, 143 for SIGTERM).
-EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP = 0, 3, 4, 5
+EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP, EXIT_RECORDING = 0, 3, 4, 5, 6
 DEFAULT_RUNTIME = "composed"  # measured: see docs/results.md, "How fast"
 
 
@@ -239,6 +239,7 @@ class Orchestrator:
             "node_failed": EXIT_NODE_FAILED,
             "stalled": EXIT_STALLED,
             "startup": EXIT_STARTUP,
+            "recording_failed": EXIT_RECORDING,
         }.get(outcome.kind)
         if outcome.kind == "signal":
             code = 128 + (self._stop_signal or signal.SIGINT)
@@ -279,4 +280,13 @@ def run_scenario(options: RunOptions) -> RunResult:
     return Orchestrator(options).run()
 
 
-__all__ = ["EXIT_NODE_FAILED", "EXIT_OK", "EXIT_STALLED", "EXIT_STARTUP", "RunOptions", "RunResult", "run_scenario"]
+__all__ = [
+    "EXIT_NODE_FAILED",
+    "EXIT_OK",
+    "EXIT_RECORDING",
+    "EXIT_STALLED",
+    "EXIT_STARTUP",
+    "RunOptions",
+    "RunResult",
+    "run_scenario",
+]

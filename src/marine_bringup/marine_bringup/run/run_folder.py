@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from marine_bringup.nodes.recorder_config import RecorderConfig
 from marine_bringup.scenarios.scenario import Scenario, params_yaml
 from marine_common.atomic_file import write_atomically
 from marine_common.ros.graph_nodes import LOOP_NODES, NODES, RECORDER
@@ -40,8 +41,8 @@ class RunFolder:
 # wrote 44.1 MB (2026-12-17), about 220 kB per sim second at dt = 0.01 s.
 BAG_BYTES_PER_STEP = 2205
 # Room kept beyond the bag: its summary, index and metadata.yaml, the parameter files and logs,
-# metrics.json and the figures.
-RESERVE_BYTES = 16 * 1024 * 1024
+# metrics.json and the figures (the recorder stops recording when the disk comes down to it).
+RESERVE_BYTES = RecorderConfig.reserve_bytes
 
 
 class NoRoomError(RuntimeError):
