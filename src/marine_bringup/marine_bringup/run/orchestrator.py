@@ -42,6 +42,7 @@ from marine_bringup.run.run_folder import NoRoomError, RunFolder, check_free, ch
 from marine_bringup.scenarios.scenario import Scenario, ScenarioError, check_node_parameters, load_scenario
 from marine_common.ros.executor import EXECUTORS
 from marine_common.ros.graph_nodes import LOOP_NODES
+from marine_common.ros.runtime import stop_signals
 
 # Exit codes; a signal SIG ends the run with 128 + SIG (129 for SIGHUP, 130 for SIGINT, 143 for SIGTERM).
 EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP, EXIT_RECORDING = 0, 3, 4, 5, 6
@@ -144,12 +145,7 @@ class Orchestrator:
     def run(self) -> RunResult:
         previous = {}
         if threading.current_thread() is threading.main_thread():
-            stops = [signal.SIGINT, signal.SIGTERM]
-            # A closed terminal (SIGHUP) stops the run as SIGTERM does, unless the run was started
-            # with SIGHUP ignored (nohup): then it stays ignored.
-            if signal.getsignal(signal.SIGHUP) is not signal.SIG_IGN:
-                stops.append(signal.SIGHUP)
-            previous = {s: signal.signal(s, self._on_signal) for s in stops}
+            previous = {s: signal.signal(s, self._on_signal) for s in stop_signals()}
         try:
             try:
                 build_cores(self.scenario, self.options.overrides)

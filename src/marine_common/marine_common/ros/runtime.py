@@ -56,6 +56,15 @@ _stop_signals: list[int] = []  # the stop signals this process received, in orde
 _keeper_here: list[bool] = [False]  # a node of this process keeps data (drain): the recorder, composed
 
 
+def stop_signals() -> list[int]:
+    """The signals that stop a process of the graph: SIGINT, SIGTERM, and SIGHUP (a closed terminal)
+    unless it was ignored at start (``nohup``): then it stays ignored."""
+    stops = [signal.SIGINT, signal.SIGTERM]
+    if signal.getsignal(signal.SIGHUP) is not signal.SIG_IGN:
+        stops.append(signal.SIGHUP)
+    return stops
+
+
 def released() -> bool:
     """True when a node need not wait for its final counts to be acknowledged: a second stop signal
     came (the orchestrator, once the recorder has them, or a user in a hurry), or the recorder runs
@@ -130,10 +139,7 @@ def run_nodes(
         stop.append(signum)
         request_stop(executor, stopped)
 
-    stops = [signal.SIGINT, signal.SIGTERM]
-    if signal.getsignal(signal.SIGHUP) is not signal.SIG_IGN:  # a closed terminal, unless under nohup
-        stops.append(signal.SIGHUP)
-    previous = {s: signal.signal(s, on_signal) for s in stops}
+    previous = {s: signal.signal(s, on_signal) for s in stop_signals()}
     logger = get_logger(name)
     code = EXIT_OK
     nodes: list[Node] = []
