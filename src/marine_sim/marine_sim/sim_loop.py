@@ -27,7 +27,7 @@ import numpy as np
 
 from marine_common.configs import from_mapping
 from marine_common.finite import all_finite
-from marine_common.notices import Notices
+from marine_common.notices import Notices, RejectedInputError
 from marine_common.timed_events import TimedEvent
 from marine_common.vessel import load_vessel_file
 from marine_sim.config import SimConfig
@@ -41,10 +41,6 @@ WAIT_TIMEOUTS = {Wait.NORMAL: "lockstep_timeout", Wait.DEGRADED: "lockstep_degra
 
 # One thruster's setpoint as a message carries it: (name, surge force N, sway force N, region piece).
 Setpoint = tuple[str, float, float, int]
-
-
-class RejectedInputError(ValueError):
-    """An input the loop does not take; the message says why."""
 
 
 def shortest_wait_s(p: dict[str, Any]) -> float:

@@ -27,6 +27,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from marine_common.configs import as_parameters
 from marine_common.drawing import hull_outline, thrust_arrows, to_earth
 from marine_common.frames import BODY_FRAME
+from marine_common.notices import RejectedInputError
 from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_odometry, fill_wrench, set_stamp, stamp_to_ns
 from marine_common.ros.deadline import WallDeadline
@@ -51,7 +52,7 @@ from marine_common.vessel import VesselError
 from marine_sim.config import SimConfig
 from marine_sim.current import CURRENTS
 from marine_sim.plant import Plant, PlantDivergedError
-from marine_sim.sim_loop import RejectedInputError, SimLoop, shortest_wait_s
+from marine_sim.sim_loop import SimLoop, shortest_wait_s
 
 _D = as_parameters(SimConfig())  # the defaults, once (lists for vectors)
 HULL_RGBA, THRUST_RGBA = (0.1, 0.4, 0.8, 1.0), (0.9, 0.2, 0.1, 1.0)

@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 from marine_common.configs import as_parameters
+from marine_common.notices import RejectedInputError
 from marine_sim.config import SimConfig
-from marine_sim.sim_loop import RejectedInputError, SimLoop
+from marine_sim.sim_loop import SimLoop
 
 NAMES = ("tunnel", "main_port", "main_starboard")
 STEP_NS = 10_000_000

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from marine_common.finite import all_finite
-from marine_common.notices import Notices
+from marine_common.notices import Notices, RejectedInputError
 from ship_controller.allocation_sync import AllocationSync, Measurement
 from ship_controller.controller import (
     NETWORK_KEYS,
@@ -35,10 +35,6 @@ from ship_controller.controller import (
     check_parameters,
     update_law,
 )
-
-
-class RejectedInputError(ValueError):
-    """An input the loop does not take; the message says why."""
 
 
 @dataclass

@@ -22,6 +22,7 @@ from rclpy.node import Node
 from visualization_msgs.msg import Marker, MarkerArray
 
 from marine_common.frames import WORLD_FRAME
+from marine_common.notices import RejectedInputError
 from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, odometry_to_state, set_stamp, stamp_to_ns, wrench_to_array
 from marine_common.ros.deadline import WallDeadline
@@ -43,7 +44,7 @@ from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, 
 from marine_msgs.msg import ControllerState
 from ship_controller.allocation_sync import Measurement
 from ship_controller.config import DEFAULT_PARAMETERS as DEFAULTS
-from ship_controller.control_loop import ControlLoop, LoopStep, RejectedInputError
+from ship_controller.control_loop import ControlLoop, LoopStep
 from ship_controller.controller import LAWS, REFERENCES, ShipController
 
 _pos = vector(3, positive())

@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
+from marine_common.notices import RejectedInputError
 from ship_controller.config import DEFAULT_PARAMETERS
-from ship_controller.control_loop import ControlLoop, RejectedInputError
+from ship_controller.control_loop import ControlLoop
 
 ETA, NU = np.array([0.1, 1.9, 0.5]), np.zeros(3)
 

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from marine_common.configs import as_parameters
+from marine_common.notices import RejectedInputError
 from marine_common.thruster_health import attainable_box
-from thrust_allocator.allocation_loop import AllocationLoop, RejectedInputError, status_notices
+from thrust_allocator.allocation_loop import AllocationLoop, status_notices
 from thrust_allocator.allocator import (
     STATUS_FALLBACK_PREVIOUS,
     STATUS_FALLBACK_PROJECTED,

@@ -28,7 +28,7 @@ import numpy as np
 
 from marine_common.configs import from_mapping
 from marine_common.finite import all_finite
-from marine_common.notices import Notices
+from marine_common.notices import Notices, RejectedInputError
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.vessel import Vessel, load_vessel_file
 from thrust_allocator.allocator import (
@@ -45,10 +45,6 @@ from thrust_allocator.config import AllocatorConfig
 from thrust_allocator.fault_detection import FaultDetector
 
 Command = tuple[np.ndarray, bool]  # (tau (3,) [N, N, Nm], finite)
-
-
-class RejectedInputError(ValueError):
-    """An input the loop does not take; the message says why."""
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,7 @@ from rclpy.node import Node
 
 from marine_common.configs import as_parameters
 from marine_common.frames import BODY_FRAME
+from marine_common.notices import RejectedInputError
 from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, set_stamp, stamp_to_ns, wrench_to_array
 from marine_common.ros.deadline import WallDeadline
@@ -49,7 +50,7 @@ from marine_common.ros.topics import (
 from marine_common.vessel import Vessel, VesselError
 from marine_msgs.msg import AllocationCapacity, AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
 from marine_msgs.srv import SetThrusterState
-from thrust_allocator.allocation_loop import AllocationLoop, Capacity, Command, RejectedInputError, status_notices
+from thrust_allocator.allocation_loop import AllocationLoop, Capacity, Command, status_notices
 from thrust_allocator.allocator import SEARCHES, AllocationResult, ThrustAllocator
 from thrust_allocator.config import AllocatorConfig
 from thrust_allocator.polar import polar_setpoint
