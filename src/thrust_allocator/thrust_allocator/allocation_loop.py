@@ -89,7 +89,7 @@ class AllocationLoop:
         # Sim time as the last /clock says: its first message (t = 0) changes no time, and a command
         # that overtakes a tick waits for that tick, the first included (command_stamps.py).
         self.clock_ns: int | None = None
-        self.capacity_in_force = self._capacity(0, "")
+        self.capacity_in_force = self._capacity(self.capacity.vessel(), 0, "")
 
     @staticmethod
     def _build(vessel: Vessel, p: dict[str, Any]) -> ThrustAllocator:
@@ -157,14 +157,15 @@ class AllocationLoop:
         return self._reconfigure(self.sim_time_ns, f"{thruster} {state}{detail}")
 
     def _reconfigure(self, t_ns: int, why: str) -> Capacity:
-        allocator = self._build(self.capacity.vessel(), self.params)
+        vessel = self.capacity.vessel()
+        allocator = self._build(vessel, self.params)
         allocator.take_state(self.allocator)
         self.allocator = allocator
-        self.capacity_in_force = self._capacity(t_ns, why)
+        self.capacity_in_force = self._capacity(vessel, t_ns, why)
         return self.capacity_in_force
 
-    def _capacity(self, t_ns: int, why: str) -> Capacity:
-        vessel = self.capacity.vessel()
+    def _capacity(self, vessel: Vessel, t_ns: int, why: str) -> Capacity:
+        """The capacity of ``vessel`` (the one in force) from ``t_ns`` on."""
         lower, upper = attainable_box(vessel)
         return Capacity(
             t_ns, tuple(in_use(vessel)), self.capacity.degraded, lower, upper, why, len(self.allocator.combinations)

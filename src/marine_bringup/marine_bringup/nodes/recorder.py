@@ -152,25 +152,6 @@ class RecorderNode(Node):
 
             return on_clock
 
-        if topic == DIAGNOSTICS.name:
-            decode_diagnostics = decoder(DIAGNOSTICS)
-
-            def on_diagnostics(data: bytes) -> None:
-                if not self.recording:
-                    return
-                write(conn, self._now_ns, data)
-                counts[topic] += 1
-                self._last_message = time.monotonic()
-                try:
-                    statuses = decode_diagnostics(data).status
-                except ValueError:
-                    return  # recorded as it came; the report's reader says what it makes of it
-                for node, values in map(status_values, statuses):
-                    if values.get(FINAL_KEY) == "true":
-                        emit("final", node=node)
-
-            return on_diagnostics
-
         keep_last = topic == CONTROLLER_STATE.name
 
         def on_message(data: bytes) -> None:
@@ -182,7 +163,24 @@ class RecorderNode(Node):
             if keep_last:
                 self._last_state = data
 
-        return on_message
+        if topic != DIAGNOSTICS.name:
+            return on_message
+        decode_diagnostics = decoder(DIAGNOSTICS)
+
+        def on_diagnostics(data: bytes) -> None:
+            """Recorded as any message; a node's final counts are then told to the orchestrator."""
+            if not self.recording:
+                return
+            on_message(data)
+            try:
+                statuses = decode_diagnostics(data).status
+            except ValueError:
+                return  # recorded as it came; the report's reader says what it makes of it
+            for node, values in map(status_values, statuses):
+                if values.get(FINAL_KEY) == "true":
+                    emit("final", node=node)
+
+        return on_diagnostics
 
     def _check_space(self) -> None:
         """Stop recording, and close the bag, once the disk's free space falls below the reserve:
