@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import inspect
 import math
 from dataclasses import asdict
 from pathlib import Path
@@ -88,9 +89,11 @@ def _field_owners() -> dict[str, set[str]]:
     owners: dict[str, set[str]] = {}
     for _, config in CASES:
         for f in fields(config):
+            # the class that declares the field: a config may inherit fields (ForeignPublisherConfig)
+            owner = next(k for k in type(config).__mro__ if f.name in inspect.get_annotations(k))
             names = [f.name] + [f.name[len(p) :] for p in FIELD_PREFIXES if f.name.startswith(p)]
             for name in names:
-                owners.setdefault(name, set()).add(type(config).__module__)
+                owners.setdefault(name, set()).add(owner.__module__)
     return owners
 
 

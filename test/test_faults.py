@@ -295,7 +295,8 @@ def test_fuzzed_inputs_are_rejected_counted_and_contained(tmp_path):
     # at a real-time factor of 15 (30 s did not at the factor of 9 this machine reaches at times).
     result = run_scenario(
         RunOptions(
-            scenario(tmp_path, duration=90.0),
+            # The fuzzer is a stranger on three loop topics: the run goes on (warn), marked contaminated.
+            scenario(tmp_path, duration=90.0, foreign_publishers={"policy": "warn"}),
             out_dir=tmp_path / "run",
             quiet=True,
             plots=False,
@@ -309,6 +310,13 @@ def test_fuzzed_inputs_are_rejected_counted_and_contained(tmp_path):
     assert sum(sent.values()) == count
     assert result.exit_code == 0, result.reason  # nobody died
     metrics = result.metrics
+    seen = {node: report["publishers"] for node, report in metrics["foreign_publishers"].items()}
+    assert seen == {
+        "ship_controller": "/fuzzer on /odom",
+        "thrust_allocator": "/fuzzer on /tau",
+        "marine_sim": "/fuzzer on /thruster_setpoints",
+    }
+    assert metrics["contaminated_from_s"] >= 2.0
     diagnostics = metrics["rejected_inputs"]
     assert diagnostics["ship_controller"] == sent["/odom"]
     assert diagnostics["thrust_allocator"] == sent["/tau"]

@@ -34,11 +34,25 @@ def test_paper_scenario_maps_onto_the_nodes():
         ({"duration": 5.0, "reference": {"type": "spiral"}}, "reference"),
         ({"duration": 5.0, "nodes": {"autopilot": {}}}, "may only name"),
         ({"duration": 5.0, "nodes": {"marine_sim": {"params_file": "missing.yaml"}}}, "no file"),
+        ({"duration": 5.0, "foreign_publishers": {"policy": "ignore"}}, "stop or warn"),
+        ({"duration": 5.0, "foreign_publishers": {"allow": "joystick"}}, "list of node names"),
+        ({"duration": 5.0, "foreign_publishers": {"alow": ["joystick"]}}, "did you mean 'allow'"),
     ],
 )
 def test_invalid_scenarios_are_refused(data, message):
     with pytest.raises(ScenarioError, match=message):
         parse_scenario(data)
+
+
+def test_the_foreign_publisher_policy_and_allow_list_reach_every_loop_node():
+    s = parse_scenario({"duration": 5.0, "foreign_publishers": {"policy": "warn", "allow": ["joystick"]}})
+    for node in ("marine_sim", "ship_controller", "thrust_allocator"):
+        overrides = s.node_overrides(node)
+        assert overrides["foreign_publisher_policy"] == "warn"
+        assert overrides["foreign_publisher_allow"] == ["joystick"]
+    # an empty list stays out of the parameter files (ROS reads `[]` as not set)
+    s = parse_scenario({"duration": 5.0, "foreign_publishers": {"allow": []}})
+    assert "foreign_publisher_allow" not in s.node_overrides("thrust_allocator")
 
 
 def test_constant_disturbance_and_actuators():

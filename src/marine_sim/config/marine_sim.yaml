@@ -24,3 +24,6 @@
     current_seed: 0               # (gauss_markov)
     visualization_period: 0.5     # sim s between /visualization markers; 0: none
     fault_events: ""              # "T THRUSTER FAULT [ARGS]; ..." (stuck_zero | stuck_at F_N ANGLE_DEG | reduced FACTOR | recover)
+    # A publisher the topic registry does not know on a topic this node takes (docs/usage.md):
+    foreign_publisher_policy: stop  # stop (the orchestrator ends the run) | warn (goes on, marked contaminated)
+    foreign_publisher_allow: []     # node names allowed as a second source, e.g. [joystick]

@@ -13,12 +13,13 @@ import math
 from dataclasses import dataclass
 
 from marine_common.configs import PAPER_STEP_S
+from marine_common.publisher_census import ForeignPublisherConfig
 
 PAPER_INITIAL_POSE = (0.0, 0.0, math.pi / 3.0)  # eta0 (m, m, rad), paper section 4.1
 
 
 @dataclass(frozen=True)
-class SimConfig:
+class SimConfig(ForeignPublisherConfig):
     vessel_file: str = ""  # vessel description YAML; empty: marine_common's Cybership II
     dt: float = PAPER_STEP_S  # s, fixed-step RK4
     mode: str = "lockstep"  # lockstep | realtime

@@ -28,6 +28,7 @@ from marine_common.configs import as_parameters
 from marine_common.drawing import hull_outline, thrust_arrows, to_earth
 from marine_common.frames import BODY_FRAME
 from marine_common.notices import RejectedInputError
+from marine_common.ros import publisher_watch
 from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_odometry, fill_wrench, set_stamp, stamp_to_ns
 from marine_common.ros.deadline import WallDeadline
@@ -138,6 +139,7 @@ SPECS = [
         "replaces the pending events",
         text(),
     ),
+    *publisher_watch.SPECS,
 ]
 
 
@@ -162,6 +164,8 @@ class SimNode(Node):
         self.plant, self.vessel = self.loop.plant, self.loop.vessel
         self.params.on_change = self._on_params
         self.health = NodeHealth(self)
+        self.health.stamp_ns = lambda: self.loop.plant.t_ns  # its reports in the sim time it makes
+        self.health.watch_publishers(self.params.values)
         self._clock_pub = self.health.publisher(CLOCK)
         self._odom_pub = self.health.publisher(ODOM)
         self._wrench_pub = self.health.publisher(APPLIED_WRENCH)

@@ -31,3 +31,6 @@
     allocation_wait_timeout: 0.5  # wall s
     visualization_period: 1.0     # sim s between /visualization reference-path markers; 0: none
     visualization_horizon: 60.0   # sim s of reference path ahead drawn
+    # A publisher the topic registry does not know on a topic this node takes (docs/usage.md):
+    foreign_publisher_policy: stop  # stop (the orchestrator ends the run) | warn (goes on, marked contaminated)
+    foreign_publisher_allow: []     # node names allowed as a second source, e.g. [joystick]

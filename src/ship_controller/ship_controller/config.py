@@ -11,10 +11,11 @@ from dataclasses import dataclass
 from typing import Any
 
 from marine_common.configs import as_parameters
+from marine_common.publisher_census import ForeignPublisherConfig
 
 
 @dataclass(frozen=True)
-class ControllerConfig:
+class ControllerConfig(ForeignPublisherConfig):
     """Every parameter of the controller with its default, written once (paper Table 1 and section 4.1
     where the paper gives one). The node declares these; scripts and tests build controllers from them."""
 

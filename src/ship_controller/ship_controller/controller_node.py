@@ -23,6 +23,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from marine_common.frames import WORLD_FRAME
 from marine_common.notices import RejectedInputError
+from marine_common.ros import publisher_watch
 from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, odometry_to_state, set_stamp, stamp_to_ns, wrench_to_array
 from marine_common.ros.deadline import WallDeadline
@@ -122,6 +123,7 @@ SPECS = [
         "Wall s to hold odometry for the previous step's allocation status",
         positive(),
     ),
+    *publisher_watch.SPECS,
 ]
 
 
@@ -156,6 +158,7 @@ class ControllerNode(Node):
             raise ConfigurationError(str(exc)) from None
         self.params.on_change = self._on_params
         self.health = NodeHealth(self)
+        self.health.watch_publishers(self.params.values)
         self._tau_pub = self.health.publisher(TAU)
         self._state_pub = self.health.publisher(CONTROLLER_STATE)
         self._markers_pub = self.health.publisher(VISUALIZATION)

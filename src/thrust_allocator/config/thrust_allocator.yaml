@@ -20,3 +20,6 @@
     actuator_dynamics: false      # true: the vessel file's thruster dynamics (as the plant's)
     rate_limits: true             # with them: plan forces within reach of the actual ones
     dt: 0.01                      # s, one allocation step (the plant's)
+    # A publisher the topic registry does not know on a topic this node takes (docs/usage.md):
+    foreign_publisher_policy: stop  # stop (the orchestrator ends the run) | warn (goes on, marked contaminated)
+    foreign_publisher_allow: []     # node names allowed as a second source, e.g. [joystick]

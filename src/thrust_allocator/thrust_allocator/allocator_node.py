@@ -22,6 +22,7 @@ from rclpy.node import Node
 from marine_common.configs import as_parameters
 from marine_common.frames import BODY_FRAME
 from marine_common.notices import RejectedInputError
+from marine_common.ros import publisher_watch
 from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, set_stamp, stamp_to_ns, wrench_to_array
 from marine_common.ros.deadline import WallDeadline
@@ -137,6 +138,7 @@ SPECS = [
         "with a derated one's region scaled. Setting it replaces the pending events",
         text(),
     ),
+    *publisher_watch.SPECS,
 ]
 
 
@@ -188,6 +190,7 @@ class AllocatorNode(Node):
         self.vessel = self.loop.vessel
         self.params.on_change = self._on_params
         self.health = NodeHealth(self)
+        self.health.watch_publishers(self.params.values)
         self.health.stamp_ns = lambda: self.loop.sim_time_ns
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)

@@ -12,10 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from marine_common.configs import PAPER_STEP_S
+from marine_common.publisher_census import ForeignPublisherConfig
 
 
 @dataclass(frozen=True)
-class AllocatorConfig:
+class AllocatorConfig(ForeignPublisherConfig):
     vessel_file: str = ""  # vessel description YAML; empty: marine_common's Cybership II
     solver: str = "osqp"  # osqp | daqp | pinv (unconstrained baseline)
     # P diagonal, eq. (38): one value p (P = p I, sized from the vessel: the paper's P = I6 on Cybership II)

@@ -25,6 +25,7 @@ from marine_common.configs import from_mapping
 from marine_common.ros.conversions import stamp_to_ns
 from marine_common.ros.graph_nodes import CONTROLLER, LOOP_NODES, NODES
 from marine_common.ros.health import FINAL_KEY
+from marine_common.ros.publisher_watch import FOREIGN_KEY, foreign_fields, other_sources
 from marine_common.ros.topics import ALLOCATION_CAPACITY, CONTROLLER_STATE, DIAGNOSTICS
 from marine_common.tracking_windows import windows_from_values
 from marine_common.vessel import Vessel, load_vessel_file
@@ -136,7 +137,12 @@ def count_metrics(recorded: dict[str, int], diagnostics: dict[str, dict[str, str
             elif key.startswith("events."):
                 events.setdefault(node, {})[key[len("events.") :]] = int(value)
         rejected[node] = int(values.get("rejected_total", 0))
-    known = set(published) - unfinished
+    foreign = {n: foreign_fields(v) for n, v in diagnostics.items() if n in LOOP_NODES and v.get(FOREIGN_KEY)}
+    # A topic a stranger or an allowed second source published on: its count in the bag holds
+    # their messages too.
+    others = {t for node, values in diagnostics.items() if node in LOOP_NODES for t in other_sources(values)}
+    known = set(published) - unfinished - others
+    since = [f["since_s"] for f in foreign.values() if f["since_s"] is not None]
     return {
         "messages_recorded": {t: recorded.get(t, 0) for t in sorted(set(recorded) | set(LOOP_TOPICS))},
         "messages_published": dict(sorted(published.items())),
@@ -147,6 +153,8 @@ def count_metrics(recorded: dict[str, int], diagnostics: dict[str, dict[str, str
         else {t: published[t] - recorded.get(t, 0) if t in known else None for t in LOOP_TOPICS},
         "rejected_inputs": rejected,
         "node_events": events,
+        "foreign_publishers": foreign,
+        "contaminated_from_s": (min(since) if since else 0.0) if foreign else None,
     }
 
 
@@ -260,6 +268,11 @@ def summary_table(metrics: dict[str, Any]) -> str:
         + (f"{violation:.2e} N" if violation is not None else "not computed (scripts/plot_run.py computes it)")
     )
     lines.append("messages lost: " + _losses_text(metrics.get("messages_lost", {})))
+    if metrics.get("foreign_publishers"):
+        lines.append(
+            f"FOREIGN PUBLISHERS on the loop, results contaminated from t = {metrics['contaminated_from_s']:.2f} s: "
+            + "; ".join(f"{f['publishers']} (seen by {node})" for node, f in metrics["foreign_publishers"].items())
+        )
     if metrics.get("nn_approximation"):
         lines.append(
             f"NN f_hat vs true f (t >= 30 s): relative RMS error "
@@ -319,7 +332,10 @@ def _losses_text(lost: dict[str, int | None] | None) -> str:
     known = {t: n for t, n in lost.items() if n is not None}
     text = "none" if known and not any(known.values()) else str(known)
     if unknown:
-        text += f"; not known for {', '.join(unknown)} (their publisher's final count did not reach the bag)"
+        text += (
+            f"; not known for {', '.join(unknown)} (another publisher on it besides the graph's, or its "
+            "publisher's final count did not reach the bag)"
+        )
     return text
 
 

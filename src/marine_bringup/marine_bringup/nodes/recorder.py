@@ -43,6 +43,7 @@ from marine_common.ros.parameters import (
     text,
     vector,
 )
+from marine_common.ros.publisher_watch import FOREIGN_KEY, foreign_fields, other_sources
 from marine_common.ros.runtime import main_exit, wall_timer
 from marine_common.ros.topics import BY_NAME, CLOCK, CONTROLLER_STATE, DIAGNOSTICS
 from marine_msgs.msg import ControllerState
@@ -105,6 +106,9 @@ class RecorderNode(Node):
         self.writer = Writer(Path(self.params["output"]), version=9, storage_plugin=StoragePlugin.MCAP)
         self.writer.open()
         self.counts: dict[str, int] = {}
+        # Topics a node reported a stranger or an allowed second source on: one that goes on
+        # publishing must not keep the drain at shutdown from ever seeing its quiet time.
+        self.foreign_topics: set[str] = set()
         self._subs = []
         depth = self.params["queue_depth"]
         for topic, msgtype in topics:
@@ -121,7 +125,7 @@ class RecorderNode(Node):
         self._first_clock: tuple[int, float] | None = None  # (sim ns, wall time) of the first /clock
         self._last_clock_wall = 0.0
         self._last_state: bytes | None = None
-        self._last_message = time.monotonic()
+        self._last_message = time.monotonic()  # of a topic no stranger publishes on (the drain's quiet)
         self._ready = False
         self._wall0 = time.monotonic()
         self.recording = True  # false once the disk's reserve is reached: the bag is closed
@@ -135,7 +139,7 @@ class RecorderNode(Node):
 
         The bag time is the last /clock received (what ``use_sim_time`` would make the
         node's clock read, without a Time object per message)."""
-        write, counts = self.writer.write, self.counts
+        write, counts, foreign = self.writer.write, self.counts, self.foreign_topics
         if topic == CLOCK.name:
             decode = decoder(CLOCK)
 
@@ -146,7 +150,9 @@ class RecorderNode(Node):
                 self._now_ns = c.sec * 1_000_000_000 + c.nanosec
                 write(conn, self._now_ns, data)
                 counts[topic] += 1
-                self._last_message = self._last_clock_wall = time.monotonic()
+                self._last_clock_wall = time.monotonic()
+                if topic not in foreign:
+                    self._last_message = self._last_clock_wall
                 if self._first_clock is None:
                     self._first_clock = (self._now_ns, self._last_message)
 
@@ -159,16 +165,19 @@ class RecorderNode(Node):
                 return
             write(conn, self._now_ns, data)
             counts[topic] += 1
-            self._last_message = time.monotonic()
+            if topic not in foreign:
+                self._last_message = time.monotonic()
             if keep_last:
                 self._last_state = data
 
         if topic != DIAGNOSTICS.name:
             return on_message
         decode_diagnostics = decoder(DIAGNOSTICS)
+        told: dict[str, str] = {}  # node -> the strangers it reported, as last told
 
         def on_diagnostics(data: bytes) -> None:
-            """Recorded as any message; a node's final counts are then told to the orchestrator."""
+            """Recorded as any message; a node's final counts and the strangers it saw on its inputs
+            are then told to the orchestrator."""
             if not self.recording:
                 return
             on_message(data)
@@ -179,6 +188,10 @@ class RecorderNode(Node):
             for node, values in map(status_values, statuses):
                 if values.get(FINAL_KEY) == "true":
                     emit("final", node=node)
+                foreign.update(other_sources(values))
+                if (strangers := values.get(FOREIGN_KEY)) and told.get(node) != strangers:
+                    told[node] = strangers
+                    emit("foreign_publishers", node=node, **foreign_fields(values))
 
         return on_diagnostics
 

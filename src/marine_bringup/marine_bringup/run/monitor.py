@@ -29,6 +29,7 @@ class RecorderEvents:
     progress: dict[str, Any] = field(default_factory=dict)
     finals: set[str] = field(default_factory=set)  # nodes whose final counts the recorder has written
     recording_stopped: dict | None = None  # the disk's reserve was reached: the bag is closed
+    foreign: dict[str, dict] = field(default_factory=dict)  # node -> its last report of strangers
     closed: dict | None = None
     _thread: threading.Thread | None = None
 
@@ -50,6 +51,8 @@ class RecorderEvents:
                     self.progress = event
                 elif event.get("event") == "recording_stopped":
                     self.recording_stopped = event
+                elif event.get("event") == "foreign_publishers":
+                    self.foreign[str(event.get("node"))] = event
                 elif event.get("event") == "final":
                     self.finals.add(str(event.get("node")))
                 elif event.get("event") == "closed":
@@ -60,6 +63,13 @@ class RecorderEvents:
     @property
     def ready(self) -> bool:
         return any(e.get("event") == "ready" for e in self.events)
+
+    def foreign_stop(self) -> str | None:
+        """Why the run must end now: a node with the policy ``stop`` saw a stranger on its inputs."""
+        stops = [e for e in self.foreign.values() if e.get("policy") == "stop"]
+        if not stops:
+            return None
+        return "foreign publisher on the loop: " + "; ".join(foreign_text(e) for e in stops)
 
     @property
     def sim_time(self) -> float:
@@ -98,9 +108,16 @@ class ProgressLine:
             to_console(f"[run_scenario] {line}")
 
 
+def foreign_text(event: dict) -> str:
+    """One node's report of strangers, for the user."""
+    since = event.get("since_s")
+    when = f" from t = {since:.2f} s" if isinstance(since, (int, float)) else ""
+    return f"{event.get('publishers')} (seen by {event.get('node')}{when})"
+
+
 @dataclass
 class Outcome:
-    kind: str  # "completed", "signal", "node_failed", "stalled", "recording_failed"
+    kind: str  # "completed", "signal", "node_failed", "stalled", "recording_failed", "foreign_publisher"
     reason: str
     failed: str | None = None
 
@@ -113,15 +130,28 @@ def watch(
     dead_child: Callable[[], tuple[str, int] | None],
     line: ProgressLine,
     on_progress: Callable[[dict], None] | None = None,
+    warn: Callable[[str], None] = to_console,
 ) -> Outcome:
-    """Until the run completes, a child dies, sim time stalls or a signal arrives."""
+    """Until the run completes, a child dies, sim time stalls, a signal arrives or a stranger is
+    seen on the loop by a node whose policy is ``stop`` (one whose policy is ``warn``: ``warn``
+    is told, once per report, and the run goes on)."""
     import signal
 
     started = time.monotonic()
     last_t, last_change = -1.0, started
+    warned: dict[str, str] = {}
     while True:
         if (sig := stop_signal()) is not None:
             return Outcome("signal", f"{signal.Signals(sig).name} received")
+        if (foreign := events.foreign_stop()) is not None:
+            return Outcome("foreign_publisher", foreign)
+        for node, event in list(events.foreign.items()):
+            if warned.get(node) != event.get("publishers"):
+                warned[node] = event.get("publishers")
+                warn(
+                    f"WARNING: foreign publisher on the loop: {foreign_text(event)}; the run goes on "
+                    "(policy warn), its results contaminated"
+                )
         if (stopped := events.recording_stopped) is not None:
             return Outcome(
                 "recording_failed",

@@ -45,8 +45,17 @@ from marine_common.ros.graph_nodes import LOOP_NODES
 from marine_common.ros.runtime import stop_signals
 
 # Exit codes; a signal SIG ends the run with 128 + SIG (129 for SIGHUP, 130 for SIGINT, 143 for SIGTERM).
-EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP, EXIT_RECORDING = 0, 3, 4, 5, 6
+EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP, EXIT_RECORDING, EXIT_FOREIGN = 0, 3, 4, 5, 6, 7
 DEFAULT_RUNTIME = "composed"  # measured: see docs/results.md, "How fast"
+# The run's Fast DDS participant profile: announcements every 0.25 s, so that a stranger on the
+# run's domain is discovered, and found (publisher_watch.py), within a second.
+DDS_PROFILE_VARIABLE = "FASTRTPS_DEFAULT_PROFILES_FILE"
+
+
+def dds_profile() -> Path:
+    from ament_index_python.packages import get_package_share_directory
+
+    return Path(get_package_share_directory("marine_bringup")) / "config" / "fastdds_graph.xml"
 
 
 @dataclass
@@ -127,6 +136,7 @@ class Orchestrator:
         env["ROS_DOMAIN_ID"] = str(self.domain_id)
         if self.options.localhost_only:
             env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        env.setdefault(DDS_PROFILE_VARIABLE, str(dds_profile()))  # a user's own profile rules, if set
         env["PYTHONUNBUFFERED"] = "1"
         env["RCUTILS_COLORIZED_OUTPUT"] = "0"
         return env
@@ -199,6 +209,8 @@ class Orchestrator:
         def problem() -> str | None:
             if self._stop_signal is not None:
                 return "interrupted during start-up"
+            if (foreign := self.recorder.foreign_stop()) is not None:
+                return foreign
             dead = self._dead_child()
             return f"{dead[0]} exited with code {dead[1]} during start-up" if dead else None
 
@@ -208,6 +220,8 @@ class Orchestrator:
         if trouble is not None:
             if self._stop_signal is not None:
                 return Outcome("signal", f"{signal.Signals(self._stop_signal).name} received during start-up")
+            if (foreign := self.recorder.foreign_stop()) is not None:
+                return Outcome("foreign_publisher", foreign + ", during start-up")
             dead = self._dead_child()
             return Outcome("startup", trouble, dead[0] if dead else None)
         self.say(f"time started ({message}); domain {self.domain_id}")
@@ -220,6 +234,7 @@ class Orchestrator:
             self._dead_child,
             ProgressLine(self.scenario.duration, o.quiet),
             on_progress,
+            self.say,
         )
         sim = self.children.get("marine_sim")
         if outcome.kind == "node_failed" and sim is not None and outcome.failed != "marine_sim":
@@ -236,12 +251,14 @@ class Orchestrator:
             "stalled": EXIT_STALLED,
             "startup": EXIT_STARTUP,
             "recording_failed": EXIT_RECORDING,
+            "foreign_publisher": EXIT_FOREIGN,
         }.get(outcome.kind)
         if outcome.kind == "signal":
             code = 128 + (self._stop_signal or signal.SIGINT)
             self.say(f"stopped ({outcome.reason}) at t = {self.recorder.sim_time:.2f} s")
         elif code == EXIT_OK:
-            self.say(f"completed: {self.out_dir}")
+            contaminated = " (contaminated: foreign publishers on the loop)" if self.recorder.foreign else ""
+            self.say(f"completed{contaminated}: {self.out_dir}")
         else:
             where = folder.log(outcome.failed) if outcome.failed else None
             self.say(f"FAILED ({outcome.reason})" + (f"; see {where}" if where else ""))
@@ -277,6 +294,7 @@ def run_scenario(options: RunOptions) -> RunResult:
 
 
 __all__ = [
+    "EXIT_FOREIGN",
     "EXIT_NODE_FAILED",
     "EXIT_OK",
     "EXIT_RECORDING",

@@ -40,6 +40,7 @@ TOP_KEYS = (
     "vessel_file",
     "events",
     "current",
+    "foreign_publishers",
 )
 # scenario current key -> marine_sim parameter
 CURRENT_KEYS = {
@@ -150,6 +151,8 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
     if data.get("events"):
         sim["fault_events"], allocator["thruster_events"] = thruster_events(data["events"])
     derived = {"marine_sim": sim, "ship_controller": _controller_overrides(data), "thrust_allocator": allocator}
+    for node in LOOP_NODES:
+        derived[node].update(_foreign_overrides(data))
     _node_entries(scenario, data.get("nodes", {}) or {}, derived, base)
     vessel = data.get("vessel_file")
     if vessel is not None:
@@ -189,6 +192,30 @@ def _plant_overrides(data: dict, dt: float) -> dict[str, Any]:
         check_names(current, CURRENT_KEYS, "key in 'current'")
         sim.update({CURRENT_KEYS[k]: v for k, v in current.items()})
     return sim
+
+
+def _foreign_overrides(data: dict) -> dict[str, Any]:
+    """Every loop node's foreign-publisher parameters from the scenario's ``foreign_publishers``
+    (``policy``: stop or warn; ``allow``: node names of a second source)."""
+    from marine_common.publisher_census import POLICIES
+
+    foreign = data.get("foreign_publishers")
+    if foreign is None:
+        return {}
+    if not isinstance(foreign, dict):
+        raise ScenarioError("'foreign_publishers' must be a mapping {policy: stop|warn, allow: [node names]}")
+    check_names(foreign, ("policy", "allow"), "key in 'foreign_publishers'")
+    out: dict[str, Any] = {}
+    if "policy" in foreign:
+        if foreign["policy"] not in POLICIES:
+            raise ScenarioError(f"foreign_publishers.policy must be stop or warn, got {foreign['policy']!r}")
+        out["foreign_publisher_policy"] = foreign["policy"]
+    allow = foreign.get("allow") or []
+    if not isinstance(allow, list) or not all(isinstance(n, str) and n.strip("/") for n in allow):
+        raise ScenarioError(f"foreign_publishers.allow must be a list of node names, got {allow!r}")
+    if allow:  # an empty list stays out of the parameter files: ROS reads `[]` as not set
+        out["foreign_publisher_allow"] = allow
+    return out
 
 
 def _controller_overrides(data: dict) -> dict[str, Any]:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import time
 from collections import Counter
 from collections.abc import Callable
+from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
@@ -18,6 +19,7 @@ from rclpy.node import Node
 from marine_common.notices import Notices
 from marine_common.ros.conversions import set_stamp
 from marine_common.ros.matching import unmatched
+from marine_common.ros.publisher_watch import PublisherWatch
 from marine_common.ros.runtime import released, wall_timer
 from marine_common.ros.topics import DIAGNOSTICS, Topic
 
@@ -53,6 +55,28 @@ class NodeHealth:
         self._match_until = time.monotonic() + MATCH_FAST_S
         self._matching_over = False
         self._match_timer = wall_timer(node, MATCH_CHECK_S, self._check_matched)
+        self.watch: PublisherWatch | None = None
+
+    def watch_publishers(self, params: dict[str, Any]) -> None:
+        """Watch who publishes the topics this node takes (``publisher_watch.py``), with the node's
+        ``foreign_publisher_policy`` and ``foreign_publisher_allow``."""
+        self.watch = PublisherWatch(
+            self._node,
+            params["foreign_publisher_policy"],
+            params["foreign_publisher_allow"],
+            self._now_ns,
+            self._on_strangers,
+        )
+
+    def _on_strangers(self, strangers: list) -> None:
+        """New strangers on this node's inputs: logged, counted, and on /diagnostics at once."""
+        for stranger in strangers:
+            self.events["foreign_publishers"] += 1
+            self._node.get_logger().error(
+                f"foreign publisher: {stranger.describe()}, gid {stranger.gid}; not in the topic registry and "
+                f"not allowed (policy {self.watch.policy}): its messages cannot be told from the graph's"
+            )
+        self.publish()
 
     def _check_matched(self) -> None:
         # Once done the timer only returns (deadline.py: the nodes' timers are never cancelled).
@@ -147,13 +171,21 @@ class NodeHealth:
             values.append(KeyValue(key=FINAL_KEY, value="true"))
         if self.extra_values is not None:
             values += [KeyValue(key=k, value=v) for k, v in self.extra_values().items()]
+        if self.watch is not None:
+            values += [KeyValue(key=k, value=v) for k, v in self.watch.values().items()]
+            if self.watch.since_ns is not None:
+                status.level = DiagnosticStatus.ERROR
+                status.message += f"; foreign publishers: {self.watch.census.describe()}"
         status.values = values
         msg = DiagnosticArray(status=[status])
-        if self.stamp_ns is None:
-            msg.header.stamp = self._node.get_clock().now().to_msg()
-        else:
-            set_stamp(msg.header.stamp, self.stamp_ns())
+        set_stamp(msg.header.stamp, self._now_ns())
         self._pub.publish(msg)
+
+    def _now_ns(self) -> int:
+        """The time the node's reports are stamped with (ns): ``stamp_ns`` or the node's clock."""
+        if self.stamp_ns is None:
+            return self._node.get_clock().now().nanoseconds
+        return self.stamp_ns()
 
 
 class CountingPublisher:
