@@ -69,9 +69,12 @@ class NodeHealth:
         )
 
     def _on_strangers(self, strangers: list) -> None:
-        """New strangers on this node's inputs: logged, counted, and on /diagnostics at once."""
+        """New strangers on this node's inputs: logged (throttled per topic), counted, and on
+        /diagnostics at once."""
         for stranger in strangers:
             self.events["foreign_publishers"] += 1
+            if self._throttled("foreign:" + stranger.topic):
+                continue  # counted, and on /diagnostics with the others
             self._node.get_logger().error(
                 f"foreign publisher: {stranger.describe()}, gid {stranger.gid}; not in the topic registry and "
                 f"not allowed (policy {self.watch.policy}): its messages cannot be told from the graph's"
