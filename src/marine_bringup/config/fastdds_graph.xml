@@ -6,7 +6,7 @@
   The participants announce themselves every 0.25 s instead of Fast DDS's 3 s,
   so that a new participant on the run's domain (a stranger on the loop) is
   discovered within about half a second however its own announcements fared:
-  found 0.33-0.56 s after it joined, against 0.25-2.97 s for the match alone
+  found 0.33-0.61 s after it joined, against 0.25-2.97 s for the match alone
   with the default (docs/usage.md, "Strangers on the loop").
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
