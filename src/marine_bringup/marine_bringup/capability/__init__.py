@@ -1,0 +1,1 @@
+"""Capability of a thruster layout: the forces and currents it holds (DNV-ST-0111 in spirit)."""
