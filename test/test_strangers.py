@@ -87,3 +87,20 @@ def test_an_allowed_second_source_is_no_stranger(tmp_path):
     # It was on the graph, seen and matched: its wrenches are in the bag, so /tau's loss is not known.
     assert metrics["messages_recorded"]["/tau"] > metrics["messages_published"]["/tau"]
     assert metrics["messages_lost"]["/tau"] is None
+
+
+def test_a_stranger_already_there_before_the_start_stops_the_run(tmp_path):
+    from marine_bringup.run.domain import DomainLock
+
+    with DomainLock(None) as lock:  # a free domain: the stranger joins it before the run takes it
+        domain = lock.domain_id
+        stranger = Stranger(domain, "intruder", "/tau")
+    try:
+        options = RunOptions(
+            scenario(tmp_path, duration=60.0), out_dir=tmp_path / "run", quiet=True, plots=False, domain_id=domain
+        )
+        result = run_scenario(options)
+    finally:
+        stranger.close()
+    assert result.exit_code == EXIT_FOREIGN, result.reason
+    assert "/intruder on /tau" in result.reason
