@@ -50,6 +50,7 @@ TESTS = (
     "src/marine_common/test/test_finite.py",
     "src/marine_common/test/test_vessel.py",
     "src/marine_common/test/test_thruster_health.py",
+    "src/marine_common/test/test_publisher_census.py",
     "src/marine_sim/test/test_actuators.py",
     "src/marine_sim/test/test_actuators_by_hand.py",
     "src/marine_sim/test/test_dynamics.py",

@@ -70,3 +70,40 @@ def test_an_endpoint_named_within_the_grace_is_counted_by_its_name():
 
 def test_qualified_names():
     assert qualified("a") == "/a" and qualified("a", "/ns") == "/ns/a" and qualified("/x/a", "/ns") == "/x/a"
+
+
+def test_the_descriptions_read_as_the_summary_shows_them():
+    c = census()
+    c.count(TAU, [("/ship_controller", b"a"), ("/ship_controller", b"b"), ("/intruder", b"c")], 0.0)
+    assert c.describe() == (
+        "/ship_controller on /tau (a second publisher under a graph node's name); /intruder on /tau"
+    )
+    assert qualified("a", "/ns/") == "/ns/a" and qualified("a", "/boX") == "/boX/a"
+
+
+def test_the_grace_of_each_unnamed_endpoint_runs_from_when_it_was_first_seen():
+    c = census()
+    start = 100.0
+    assert c.count(TAU, [(UNNAMED, b"u")], start) == []
+    assert c.count(TAU, [(UNNAMED, b"u"), (UNNAMED, b"v")], start + UNNAMED_GRACE_S * 0.8) == []
+    found = c.count(TAU, [(UNNAMED, b"u"), (UNNAMED, b"v")], start + UNNAMED_GRACE_S)
+    assert [s.gid for s in found] == [b"u".hex()]  # v is still within its own grace
+
+
+def test_a_waiting_or_allowed_endpoint_does_not_hide_a_stranger_after_it():
+    c = census(allowed=["joystick"])
+    endpoints = [(UNNAMED, b"u"), ("/joystick", b"j"), ("/ship_controller", b"a"), ("/intruder", b"i")]
+    assert [s.node for s in c.count(TAU, endpoints, 0.0)] == ["/intruder"]
+    assert c.second_sources == [(TAU, "/joystick")]
+
+
+def test_an_allowed_graph_name_is_no_second_source():
+    c = census(allowed=["ship_controller"])
+    assert c.count(TAU, [("/ship_controller", b"a"), ("/ship_controller", b"b")], 0.0) == []
+    assert c.second_sources == []
+
+
+def test_a_name_the_registry_gives_two_publishers_has_two_before_a_stranger():
+    c = PublisherCensus({TAU: ("helm", "helm")})
+    assert c.count(TAU, [("/helm", b"a"), ("/helm", b"b")], 0.0) == []
+    assert [s.gid for s in c.count(TAU, [("/helm", b"a"), ("/helm", b"b"), ("/helm", b"c")], 0.1)] == [b"c".hex()]
