@@ -73,14 +73,19 @@ class ForceCapability:
         self._hulls = [convex_hull(r) for r in self._unions]
         # thrusters with several pieces are branched on, the others are fixed from the start
         self._branch = [i for i, r in enumerate(self._unions) if len(r) > 1]
-        self._models: dict[tuple, highspy.Highs] = {}  # one LP per search node (or hint), kept
+        self._models: dict[tuple[int, ...], highspy.Highs] = {}  # one LP per search node, kept
         self._lam_col = 2 * len(self._unions)
 
-    def _lp(self, pieces: list[Region], d: np.ndarray, key: tuple) -> float:
-        """max lambda s.t. B u = lambda d, u_i in pieces[i] (the model of ``key``, built once)."""
-        model = self._models.get(key)
+    def _bound(self, fixed: tuple[int, ...], d: np.ndarray) -> float:
+        """max lambda s.t. B u = lambda d at the search node ``fixed`` (the pieces of the first
+        branched thrusters; the others' hulls); its LP is built the first time it is asked for."""
+        model = self._models.get(fixed)
         if model is None:
-            model = self._models[key] = _capability_model(self._b, pieces)
+            pieces = [u[0] if len(u) == 1 else h for u, h in zip(self._unions, self._hulls, strict=True)]
+            for k, piece in enumerate(fixed):
+                i = self._branch[k]
+                pieces[i] = self._unions[i][piece]
+            model = self._models[fixed] = _capability_model(self._b, pieces)
         for k in range(3):  # only the lambda column changes with the direction: a warm start
             model.changeCoeff(k, self._lam_col, -float(d[k]))
         model.run()
@@ -95,48 +100,33 @@ class ForceCapability:
         ``hint``: a combination (piece per thruster) solved first, e.g. the best one of a nearby
         direction: a good incumbent from the start lets the search skip more nodes."""
         d = np.asarray(d, dtype=float)
-        best = Capability(-1.0, (), 0, 0)
-        lps = 0
-        if hint is not None:
-            leaf = [u[k] for u, k in zip(self._unions, hint, strict=True)]
-            best = Capability(self._lp(leaf, d, ("leaf", *hint)), hint, 0, 1)
-            lps += 1
+        leaf_depth = len(self._branch)
+        best_lam, best, lps, leaves = -1.0, (), 0, 0
+        if hint is not None and self._branch:
+            best = tuple(hint[i] for i in self._branch)  # the hint as a leaf of the search
+            best_lam, lps, leaves = self._bound(best, d), 1, 1
         root = self._bound((), d)
         lps += 1
         if not self._branch:  # one combination only: the root is it
-            return Capability(max(root, 0.0) + 0.0, self._combination(()), lps, 1)
+            best_lam, leaves = root, 1
         # Best first: the node of the highest bound next; once no bound beats the incumbent, done.
-        heap = [(-root, ())]
-        leaves = 0
-        while heap and -heap[0][0] > best.lam:
+        heap = [(-root, ())] if self._branch else []
+        while heap and -heap[0][0] > best_lam:
             _, fixed = heapq.heappop(heap)
-            i = self._branch[len(fixed)]
-            for piece in range(len(self._unions[i])):
+            for piece in range(len(self._unions[self._branch[len(fixed)]])):
                 child = (*fixed, piece)
                 bound = self._bound(child, d)
                 lps += 1
-                if bound <= best.lam:
+                if bound <= best_lam:
                     continue
-                if len(child) == len(self._branch):  # a leaf: one combination, solved exactly
-                    leaves += 1
-                    best = Capability(bound, self._combination(child), 0, 0)
+                if len(child) == leaf_depth:  # a leaf: one combination, solved exactly
+                    best_lam, best, leaves = bound, child, leaves + 1
                 else:
                     heapq.heappush(heap, (-bound, child))
-        return Capability(max(best.lam, 0.0) + 0.0, best.combination, lps, leaves)  # + 0.0: never -0.0
-
-    def _combination(self, fixed: tuple[int, ...]) -> tuple[int, ...]:
         choice = [0] * len(self._unions)
-        for k, piece in enumerate(fixed):
+        for k, piece in enumerate(best):
             choice[self._branch[k]] = piece
-        return tuple(choice)
-
-    def _bound(self, fixed: tuple[int, ...], d: np.ndarray) -> float:
-        """The LP of the node ``fixed`` (pieces of the first branched thrusters; hulls after)."""
-        pieces = [u[0] if len(u) == 1 else h for u, h in zip(self._unions, self._hulls, strict=True)]
-        for k, piece in enumerate(fixed):
-            i = self._branch[k]
-            pieces[i] = self._unions[i][piece]
-        return self._lp(pieces, d, fixed)
+        return Capability(max(best_lam, 0.0) + 0.0, tuple(choice), lps, leaves)  # + 0.0: never -0.0
 
     def lam(self, d: np.ndarray) -> float:
         return self.capability(d).lam
