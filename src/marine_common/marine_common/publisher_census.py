@@ -27,6 +27,7 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 UNNAMED = "_NODE_NAMESPACE_UNKNOWN_/_NODE_NAME_UNKNOWN_"  # the rmw's name of a node not yet discovered
 UNNAMED_GRACE_S = 0.5  # s an endpoint without a node name waits for it before it counts as a stranger
@@ -39,6 +40,18 @@ class ForeignPublisherConfig:
 
     foreign_publisher_policy: str = "stop"  # one of POLICIES
     foreign_publisher_allow: tuple[str, ...] = ()  # node names allowed as a second source (a joystick)
+
+
+def node_names(value: Any) -> list[str]:
+    """An allow-list as given (ValueError unless a list of non-empty node names); a YAML ``[]``
+    reaches a node as "not set" (None): empty."""
+    if value is None:
+        return []
+    if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)):
+        raise ValueError(f"expected a list of node names, got {value!r}")
+    if not all(isinstance(v, str) and v.strip("/") for v in value):
+        raise ValueError(f"expected non-empty node names, got {value!r}")
+    return list(value)
 
 
 def qualified(name: str, namespace: str = "/") -> str:

@@ -197,7 +197,7 @@ def _plant_overrides(data: dict, dt: float) -> dict[str, Any]:
 def _foreign_overrides(data: dict) -> dict[str, Any]:
     """Every loop node's foreign-publisher parameters from the scenario's ``foreign_publishers``
     (``policy``: stop or warn; ``allow``: node names of a second source)."""
-    from marine_common.publisher_census import POLICIES
+    from marine_common.publisher_census import POLICIES, node_names
 
     foreign = data.get("foreign_publishers")
     if foreign is None:
@@ -210,9 +210,10 @@ def _foreign_overrides(data: dict) -> dict[str, Any]:
         if foreign["policy"] not in POLICIES:
             raise ScenarioError(f"foreign_publishers.policy must be stop or warn, got {foreign['policy']!r}")
         out["foreign_publisher_policy"] = foreign["policy"]
-    allow = foreign.get("allow") or []
-    if not isinstance(allow, list) or not all(isinstance(n, str) and n.strip("/") for n in allow):
-        raise ScenarioError(f"foreign_publishers.allow must be a list of node names, got {allow!r}")
+    try:
+        allow = node_names(foreign.get("allow"))
+    except ValueError as exc:
+        raise ScenarioError(f"foreign_publishers.allow: {exc}") from None
     if allow:  # an empty list stays out of the parameter files: ROS reads `[]` as not set
         out["foreign_publisher_allow"] = allow
     return out

@@ -23,7 +23,14 @@ from typing import Any
 from rclpy.node import Node
 
 from marine_common.configs import as_parameters
-from marine_common.publisher_census import POLICIES, ForeignPublisherConfig, PublisherCensus, Stranger, qualified
+from marine_common.publisher_census import (
+    POLICIES,
+    ForeignPublisherConfig,
+    PublisherCensus,
+    Stranger,
+    node_names,
+    qualified,
+)
 from marine_common.ros.parameters import ParamSpec, one_of
 from marine_common.ros.runtime import wall_timer
 from marine_common.ros.topics import TOPICS
@@ -35,21 +42,6 @@ FOREIGN_POLICY_KEY = "foreign_publisher_policy"
 SECOND_SOURCES_KEY = "second_sources"  # /diagnostics: the allowed second sources seen, comma-separated topics
 FOREIGN_SINCE_KEY = "foreign_since_s"  # sim s of the first stranger: results contaminated from then
 FOREIGN_WALL_KEY = "foreign_detected_wall"  # wall clock (Unix s) of the first detection
-
-
-def node_names() -> Callable[[Any], tuple[str, ...]]:
-    """The check of a list of node names (a YAML ``[]`` reaches the node as "not set": empty)."""
-
-    def check(value: Any) -> list[str]:
-        if value is None:
-            return []
-        if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)):
-            raise ValueError(f"expected a list of node names, got {value!r}")
-        if not all(isinstance(v, str) and v.strip("/") for v in value):
-            raise ValueError(f"expected non-empty node names, got {value!r}")
-        return list(value)
-
-    return check
 
 
 _D = as_parameters(ForeignPublisherConfig())
@@ -67,7 +59,7 @@ SPECS = [
         _D["foreign_publisher_allow"],
         "Node names allowed to publish the topics this node takes besides the graph's (a joystick, "
         "a DP operator station)",
-        node_names(),
+        node_names,
         read_only=True,
     ),
 ]
