@@ -154,7 +154,7 @@ class RecorderNode(Node):
                 if topic not in foreign:
                     self._last_message = self._last_clock_wall
                 if self._first_clock is None:
-                    self._first_clock = (self._now_ns, self._last_message)
+                    self._first_clock = (self._now_ns, self._last_clock_wall)
 
             return on_clock
 
