@@ -80,11 +80,11 @@ def prepare(
     for sub in (folder.logs, folder.params, folder.plots):
         sub.mkdir(parents=True, exist_ok=True)
     if scenario.path is not None:
-        shutil.copy(scenario.path, out_dir / "scenario.yaml")
+        _copy_whole(scenario.path, out_dir / "scenario.yaml")
     files: dict[str, list[Path]] = {}
     for node in LOOP_NODES:
         copied = folder.params / f"{node}.yaml"
-        shutil.copy(scenario.params_file(node), copied)
+        _copy_whole(scenario.params_file(node), copied)
         values = scenario.node_overrides(node)
         values.update(overrides.get(node, {}))
         if node == "marine_sim":
@@ -93,6 +93,11 @@ def prepare(
     run_file = _write_run_file(folder, RECORDER, {"output": str(folder.bag.resolve()), **recorder}, "")
     files[RECORDER] = [NODES[RECORDER].params_path(), run_file]
     return folder, files
+
+
+def _copy_whole(source: Path, target: Path) -> None:
+    """A copy of a text file, written whole or not at all (``atomic_file``), as every file of the run."""
+    write_atomically(target, Path(source).read_text(encoding="utf-8"))
 
 
 def _write_run_file(folder: RunFolder, node: str, values: dict[str, Any], note: str) -> Path:
