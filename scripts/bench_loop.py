@@ -2,6 +2,7 @@
 """Real-time factor of the lockstep graph per runtime, solver and executor, and the compute-only ceiling.
 
     scripts/bench_loop.py [--duration S] [--repeat N] [--json FILE] [--glue]
+    scripts/bench_loop.py --foxglove [--duration S] [--repeat N] [--json FILE]
 
 Runs the paper scenario for S sim seconds through the orchestrator's API,
 with the recorder on, once per configuration (runtime composed | processes
@@ -21,6 +22,13 @@ that the machine's drift hits every configuration alike. Prints the table;
 
 The last is composed DAQP (EventsExecutor) ms/step over floor + cores (DAQP)
 ms/step: everything above 1 is the project's own glue (goal: 1.25 at most).
+
+``--foxglove`` measures the live view instead, interleaved in one invocation:
+composed DAQP lockstep without it, and with ``--foxglove`` and one client of
+its own subscribed to every channel and reading (goal: RTF at least 0.9x of
+the run without); then real time at 1x without it, and with the server and a
+client (goals: RTF within 1 % of 1.0, no step more than two periods late:
+the plant's ``steps_late`` event, its own pacing figure).
 """
 
 from __future__ import annotations
@@ -47,23 +55,95 @@ CONFIGS = [
 
 
 def graph_rtf(tmp: Path, runtime: str, solver: str, executor: str, duration: float, index: int) -> float:
+    return graph_run(tmp, runtime, solver, executor, duration, index)["real_time_factor"]
+
+
+def graph_run(tmp: Path, runtime: str, solver: str, executor: str, duration: float, index: int, **options) -> dict:
+    """The metrics of one run of the paper scenario (``options``: more RunOptions fields)."""
     from marine_bringup.run.orchestrator import RunOptions, run_scenario
 
+    tag = "-".join(str(v) for v in options.values())
     result = run_scenario(
         RunOptions(
             SCENARIO,
-            out_dir=tmp / f"{runtime}-{solver}-{executor}-{index}",
+            out_dir=tmp / f"{runtime}-{solver}-{executor}-{tag}-{index}",
             duration=duration,
             runtime=runtime,
             executor=executor,
             overrides={"thrust_allocator": {"solver": solver}},
             plots=False,
             quiet=True,
+            **options,
         )
     )
     if result.exit_code != 0:
-        raise RuntimeError(f"{runtime}/{solver}/{executor}: run failed ({result.reason})")
-    return result.metrics["real_time_factor"]
+        raise RuntimeError(f"{runtime}/{solver}/{executor} {options}: run failed ({result.reason})")
+    return result.metrics
+
+
+def with_client(tmp: Path, duration: float, index: int, mode: str) -> tuple[dict, int]:
+    """A composed DAQP run with the live view and one client reading every channel; (metrics, messages
+    the client received)."""
+    import socket
+
+    from marine_bringup.harness.foxglove_client import FoxgloveClient
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    client = FoxgloveClient(f"ws://127.0.0.1:{port}", None).start()
+    try:
+        metrics = graph_run(tmp, "composed", "daqp", "events", duration, index, mode=mode, foxglove=str(port))
+    finally:
+        client.close()
+    return metrics, sum(len(v) for v in client.messages.values())
+
+
+def foxglove_bench(args) -> int:
+    rows: dict[str, list] = {
+        "lockstep": [],
+        "lockstep + view + client": [],
+        "realtime": [],
+        "realtime + view + client": [],
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        for index in range(args.repeat):
+            try:
+                rows["lockstep"].append((graph_run(Path(tmp), "composed", "daqp", "events", args.duration, index), 0))
+                rows["lockstep + view + client"].append(with_client(Path(tmp), args.duration, index, "lockstep"))
+                rows["realtime"].append(
+                    (graph_run(Path(tmp), "composed", "daqp", "events", args.duration, index, mode="realtime"), 0)
+                )
+                rows["realtime + view + client"].append(with_client(Path(tmp), args.duration, index, "realtime"))
+            except RuntimeError as exc:
+                print(exc, file=sys.stderr)
+                return 1
+    print(f"paper scenario, composed DAQP, {args.duration:.0f} s of sim time, recorder on, median of {args.repeat}")
+    print(f"{'run':26} {'RTF':>7} {'client got':>10}  steps late, per run")
+    out = {}
+    for name, samples in rows.items():
+        rtfs = [m["real_time_factor"] for m, _ in samples]
+        late = [m["node_events"].get("marine_sim", {}).get("steps_late", 0) for m, _ in samples]
+        got = statistics.median(n for _, n in samples)
+        out[name] = {
+            "real_time_factor": statistics.median(rtfs),
+            "real_time_factors": rtfs,
+            "steps_late": late,
+            "steps_late_max": max(late),
+            "client_messages": got,
+        }
+        print(f"{name:26} {statistics.median(rtfs):7.3f} {got:10.0f}  {late}")
+    ratio = out["lockstep + view + client"]["real_time_factor"] / out["lockstep"]["real_time_factor"]
+    realtime = out["realtime + view + client"]
+    print(f"lockstep RTF with the view / without = {ratio:.3f} (goal >= 0.9)")
+    print(
+        f"real time with the view: RTF {realtime['real_time_factor']:.4f} (goal within 1 % of 1.0), "
+        f"{realtime['steps_late_max']} steps more than two periods late (goal 0; "
+        f"{out['realtime']['steps_late_max']} without the view)"
+    )
+    if args.json:
+        args.json.write_text(json.dumps({"runs": out, "lockstep_ratio": ratio, "duration_s": args.duration}, indent=2))
+    return 0
 
 
 def floor_ms(tmp: Path, duration: float, index: int) -> float:
@@ -93,7 +173,10 @@ def main() -> int:
     parser.add_argument(
         "--glue", action="store_true", help="only what the glue ratio needs: composed DAQP, the cores, the floor"
     )
+    parser.add_argument("--foxglove", action="store_true", help="the live view's cost instead (see above)")
     args = parser.parse_args()
+    if args.foxglove:
+        return foxglove_bench(args)
     from marine_bringup.run.closed_loop import run_closed_loop
     from marine_bringup.scenarios.scenario import load_scenario
 

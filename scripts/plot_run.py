@@ -2,6 +2,7 @@
 """Figures (the paper's Figs. 4-7, 10-13) and metrics.json from a run's bag.
 
     scripts/plot_run.py BAG_DIR [--out DIR] [--reindex NEW_BAG_DIR] [--animate]
+    scripts/plot_run.py BAG_DIR --foxglove [[HOST:]PORT]
 
 BAG_DIR is a rosbag2 directory of the graph's topics. When it lies in a run
 folder of scripts/run_scenario.py, the folder's params/ supplies the
@@ -16,6 +17,9 @@ writes what was recovered as a new, closed bag (summary, index,
 metadata.yaml), as ``ros2 bag reindex`` does. ``--animate`` also writes
 DIR/plots/animation.gif: the hull moving along the reference, north up,
 with each thruster's force as an arrow (``marine_bringup/analysis/animation.py``).
+``--foxglove`` serves the bag to Foxglove instead (WebSocket, 127.0.0.1:8765
+unless given) with playback, pause and seek, until Ctrl-C; docs/usage.md,
+"Live view".
 """
 
 from __future__ import annotations
@@ -32,7 +36,17 @@ def main() -> int:
     parser.add_argument("--out", type=Path, default=None, help="folder for plots/ and metrics.json")
     parser.add_argument("--reindex", type=Path, default=None, help="write the recovered bag here, closed")
     parser.add_argument("--animate", action="store_true", help="also write plots/animation.gif")
+    parser.add_argument(
+        "--foxglove",
+        nargs="?",
+        const="",  # the live view's default address
+        default=None,
+        metavar="[HOST:]PORT",
+        help="serve the bag to Foxglove with playback control (default 127.0.0.1:8765) until Ctrl-C",
+    )
     args = parser.parse_args()
+    if args.foxglove is not None:
+        return serve(args.bag.resolve(), args.foxglove)
     try:
         from marine_bringup.analysis.bag_recovery import BagError, reindex
         from marine_bringup.analysis.plots import write_figures
@@ -82,6 +96,34 @@ def main() -> int:
             print("plot_run: no /odom and /controller_state in the bag: no animation", file=sys.stderr)
     print(summary_table(metrics))
     print(f"{len(written)} figures in {out / 'plots'}; metrics in {out / 'metrics.json'}")
+    return 0
+
+
+def serve(bag: Path, address: str) -> int:
+    """Serve ``bag`` to Foxglove until SIGINT or SIGTERM."""
+    import signal
+    import threading
+
+    try:
+        from marine_bringup.analysis.bag_recovery import BagError
+        from marine_bringup.live_view.playback import serve_bag
+        from marine_bringup.live_view.server import parse_address
+    except ImportError as exc:
+        print(f"plot_run: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
+        return 2
+    try:
+        host, port = parse_address(address)
+    except ValueError as exc:
+        print(f"plot_run: --foxglove {exc}", file=sys.stderr)
+        return 2
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    try:
+        serve_bag(bag, host, port, stop, print)
+    except (BagError, ValueError, OSError, RuntimeError) as exc:
+        print(f"plot_run: {exc}", file=sys.stderr)
+        return 2
     return 0
 
 

@@ -5,6 +5,7 @@
                             [--runtime composed|processes] [--executor events|single_threaded]
                             [--duration S] [--domain-id N] [--no-plots]
                             [--set NODE.PARAM=VALUE ...] [--prefix PROCESS=COMMAND ...]
+                            [--foxglove [HOST:]PORT]
 
 Needs the workspace environment (source scripts/env.sh). The run folder
 (default runs/<scenario>-<timestamp>/) holds bag/ (rosbag2, MCAP),
@@ -22,6 +23,8 @@ scenario's (VALUE is read as YAML: 1.5, true, [1, 2, 3]); repeat for more.
 ``--prefix marine_sim='ip netns exec hostA'`` starts that process with the
 command before it, as a launch file's ``prefix`` (a debugger, a network
 namespace); docs/usage.md, "Across hosts".
+``--foxglove`` serves the run to Foxglove over its WebSocket protocol while it
+runs (127.0.0.1:8765 unless given); docs/usage.md, "Live view".
 """
 
 from __future__ import annotations
@@ -52,6 +55,14 @@ def main() -> int:
         metavar="PROCESS=COMMAND",
         help="start PROCESS (marine_sim, ship_controller, thrust_allocator, recorder; graph when composed) "
         "with COMMAND before it, e.g. 'marine_sim=ip netns exec hostA'",
+    )
+    parser.add_argument(
+        "--foxglove",
+        nargs="?",
+        const="",  # the live view's default address
+        default=None,
+        metavar="[HOST:]PORT",
+        help="serve the run live to Foxglove (WebSocket, default 127.0.0.1:8765); docs/usage.md, 'Live view'",
     )
     args = parser.parse_args()
     prefixes = {}
@@ -87,6 +98,7 @@ def main() -> int:
                 plots=not args.no_plots,
                 overrides=overrides,
                 prefixes=prefixes,
+                foxglove=args.foxglove,
             )
         )
     except (ScenarioError, RuntimeError, ValueError) as exc:

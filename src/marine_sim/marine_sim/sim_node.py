@@ -58,6 +58,7 @@ from marine_sim.sim_loop import SimLoop, shortest_wait_s
 _D = as_parameters(SimConfig())  # the defaults, once (lists for vectors)
 HULL_RGBA, THRUST_RGBA = (0.1, 0.4, 0.8, 1.0), (0.9, 0.2, 0.1, 1.0)
 HULL = hull_outline()  # (k, 2) body-frame outline (m)
+STEPS_LATE = "steps_late"  # event: real-time steps taken more than stepping.LATE_PERIODS periods late
 SPECS = [
     ParamSpec(
         "vessel_file", _D["vessel_file"], "Vessel description YAML; empty: marine_common's Cybership II", text(), True
@@ -228,10 +229,13 @@ class SimNode(Node):
 
     def _on_tick(self) -> None:
         """Real time: the steps due by now (more than one when the tick came late)."""
+        late = self.loop.pacer.late_steps
         for _ in range(self.loop.steps_due(time.monotonic())):
             if self.loop.gate.finished:
-                return
+                break
             self._advance()
+        if self.loop.pacer.late_steps > late:
+            self.health.events[STEPS_LATE] += self.loop.pacer.late_steps - late
 
     def _advance(self) -> None:
         """One step of the loop (``SimLoop.advance``), then the new state out."""

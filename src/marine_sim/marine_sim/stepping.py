@@ -19,6 +19,9 @@ from enum import Enum
 # Real time: a tick this many steps behind gives up catching up and holds the pace from there
 # (a process stopped for a while does not then run a burst of the whole gap).
 MAX_CATCH_UP_STEPS = 50
+# Real time: a step taken more than this many periods after it was due is counted late (the
+# sim's event ``steps_late``, the run's pacing figure).
+LATE_PERIODS = 2
 
 
 class Wait(Enum):
@@ -128,6 +131,7 @@ class RealTimePacer:
         self.dt_s, self.factor = dt_s, factor
         self._wall0: float | None = None  # wall s of the pace's start
         self._step0 = 0  # steps done then
+        self.late_steps = 0  # steps taken more than LATE_PERIODS periods after they were due
 
     def start(self, wall_s: float, steps_done: int) -> None:
         """The pace starts (again) at ``wall_s`` with ``steps_done`` steps taken."""
@@ -140,6 +144,8 @@ class RealTimePacer:
             self.start(wall_s, steps_done)
         target = self._step0 + round((wall_s - self._wall0) * self.factor / self.dt_s)
         behind = target - steps_done
+        # Of the ``behind`` steps due, the i-th oldest was due about behind - i periods ago.
+        self.late_steps += max(0, behind - 1 - LATE_PERIODS)
         if behind > MAX_CATCH_UP_STEPS:
             self.start(wall_s - self.dt_s / self.factor, steps_done)
             return 1

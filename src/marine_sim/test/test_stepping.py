@@ -171,3 +171,23 @@ def test_after_a_stall_the_pace_restarts_at_the_factor_in_force():
     assert pacer.due(10.0, 0) == 1
     assert pacer.due(10.005, 1) == 1
     assert pacer.due(10.010, 2) == 1 and pacer.due(10.010, 1) == 2
+
+
+def test_pacer_counts_the_steps_taken_more_than_two_periods_late():
+    from marine_sim.stepping import LATE_PERIODS, RealTimePacer
+
+    pacer = RealTimePacer(dt_s=0.01, factor=1.0)
+    pacer.start(0.0, 0)
+    done = 0
+    for k in range(1, 11):  # ticks on time: one step each, none late
+        n = pacer.due(k * 0.01, done)
+        assert n == 1
+        done += n
+    assert pacer.late_steps == 0
+    # A tick 2 periods late takes 3 steps, the oldest 2 periods late: not yet counted.
+    n = pacer.due(0.13, done)
+    assert n == 3 and pacer.late_steps == 0
+    done += n
+    # A tick 5 periods late takes 6 steps: those due 5, 4 and 3 periods ago are late.
+    n = pacer.due(0.19, done)
+    assert n == 6 and pacer.late_steps == 6 - 1 - LATE_PERIODS

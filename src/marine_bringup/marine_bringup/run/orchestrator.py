@@ -33,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from marine_bringup.analysis.report import RunRecord, write_report
+from marine_bringup.live_view.server import LOOPBACK, parse_address
 from marine_bringup.run import processes
 from marine_bringup.run.domain import DomainLock
 from marine_bringup.run.monitor import Outcome, ProgressLine, RecorderEvents, to_console, watch
@@ -50,6 +51,7 @@ DEFAULT_RUNTIME = "composed"  # measured: see docs/results.md, "How fast"
 # The run's Fast DDS participant profile: announcements every 0.25 s, so that a stranger on the
 # run's domain is discovered, and found (publisher_watch.py), within a second.
 DDS_PROFILE_VARIABLE = "FASTRTPS_DEFAULT_PROFILES_FILE"
+VIEW_STOP_BUDGET_S = 1.0  # wall s for the live view to stop its server before it is killed
 
 
 def dds_profile() -> Path:
@@ -76,6 +78,7 @@ class RunOptions:
     plots: bool = True
     quiet: bool = False
     on_progress: Callable[[Orchestrator, dict], None] | None = None  # called from the monitor loop
+    foxglove: str | None = None  # "[HOST:]PORT" of a Foxglove live view of the run (live_view node)
 
 
 @dataclass
@@ -117,6 +120,10 @@ class Orchestrator:
         self.domain_id: int | None = None
         self._stop_signal: int | None = None
         self._log: Any = None  # logs/run_scenario.log of the run folder, once it exists
+        self.view: processes.Child | None = None  # the live view's process (--foxglove)
+        self.view_address: tuple[str, int] | None = None
+        if options.foxglove is not None:
+            self.view_address = parse_address(options.foxglove)
 
     @property
     def progress(self) -> dict[str, Any]:
@@ -182,13 +189,16 @@ class Orchestrator:
 
     def _run_graph(self) -> tuple[RunFolder, Outcome]:
         o = self.options
-        folder, files = prepare(self.out_dir, self.scenario, o.overrides, {"progress_period": 0.2})
+        view = None if self.view_address is None else {"host": self.view_address[0], "port": self.view_address[1]}
+        folder, files = prepare(self.out_dir, self.scenario, o.overrides, {"progress_period": 0.2}, view)
         self._log = open(folder.log("run_scenario"), "a", encoding="utf-8")
         self.say(
             f"{self.scenario.name}: {self.scenario.duration:.1f} s, {self.scenario.mode}, {o.runtime}, "
             f"output {self.out_dir}"
         )
         try:
+            if self.view_address is not None:
+                self._start_view(folder, files)
             self.children = processes.start_graph(o.runtime, folder, files, self._env(), o.executor, o.prefixes)
             holder = next(iter(self.children.values()))
             self.recorder.follow(holder.proc.stdout)
@@ -198,10 +208,33 @@ class Orchestrator:
             self.recorder.join(timeout=1.0)
             for child in self.children.values():
                 child.close()
+            killed += self._stop_view()
         self.killed = killed
         if killed:
             self.say(f"killed after the stop budget: {', '.join(killed)} (the bag may be incomplete)")
         return folder, outcome
+
+    def _start_view(self, folder: RunFolder, files: dict) -> None:
+        host, port = self.view_address
+        if host not in LOOPBACK:
+            self.say(f"WARNING: the Foxglove live view listens on {host}: anyone who can reach it sees the run")
+        self.view = processes.start_live_view(folder, files, self._env())
+        self.say(f"Foxglove live view: ws://{host}:{port} (Foxglove: Open connection, Foxglove WebSocket)")
+
+    def _view_failed(self) -> str | None:
+        """Why the live view's process is gone before the run's end, or None."""
+        if self.view is None or self.view.alive():
+            return None
+        return f"the live view exited with code {self.view.proc.returncode}; see {self.view.log_path}"
+
+    def _stop_view(self) -> list[str]:
+        if self.view is None:
+            return []
+        if (failed := self._view_failed()) is not None:
+            self.say(f"WARNING: {failed} (the run went on without it)")
+        killed = processes.stop_child(self.view, VIEW_STOP_BUDGET_S)
+        self.view.close()
+        return [self.view.name] if killed else []
 
     def _start_and_watch(self) -> Outcome:
         o = self.options
@@ -212,6 +245,8 @@ class Orchestrator:
             if (foreign := self.recorder.foreign_stop()) is not None:
                 return foreign
             dead = self._dead_child()
+            if dead is None and (failed := self._view_failed()) is not None:
+                return failed + ", during start-up"
             return f"{dead[0]} exited with code {dead[1]} during start-up" if dead else None
 
         trouble, message = start_when_ready(

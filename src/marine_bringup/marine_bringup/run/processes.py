@@ -19,7 +19,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from marine_bringup.run.run_folder import RunFolder
-from marine_common.ros.graph_nodes import LOOP_NODES, NODES, RECORDER
+from marine_common.ros.graph_nodes import LIVE_VIEW, LOOP_NODES, NODES, RECORDER
 
 RUNTIMES = ("composed", "processes")
 COMPOSED = "graph"  # name of the composed container's process
@@ -53,7 +53,9 @@ def executable(package: str, name: str) -> Path:
 class Child:
     """One process of the graph, with its log file."""
 
-    def __init__(self, name: str, argv: list[str], env: dict[str, str], log_path: Path, pipe_stdout: bool) -> None:
+    def __init__(
+        self, name: str, argv: list[str], env: dict[str, str], log_path: Path, pipe_stdout: bool, idle: bool = False
+    ) -> None:
         self.name = name
         self.log_path = log_path
         self._log = open(log_path, "w", encoding="utf-8")
@@ -63,7 +65,7 @@ class Child:
             stdin=subprocess.DEVNULL,
             stdout=subprocess.PIPE if pipe_stdout else self._log,
             stderr=self._log,
-            preexec_fn=_die_with_parent,
+            preexec_fn=(lambda: (_die_with_parent(), _idle_priority())) if idle else _die_with_parent,
             text=True,
             bufsize=1,
         )
@@ -135,6 +137,32 @@ def start_graph(
         argv += ["-p", f"executor:={executor}"]
         children[node] = start(node, argv, False)
     return children
+
+
+def _idle_priority() -> None:
+    """In the child: Linux's SCHED_IDLE, the lowest CPU priority (any other task preempts it at once);
+    where it is refused, niceness 19."""
+    try:
+        os.sched_setscheduler(0, os.SCHED_IDLE, os.sched_param(0))
+    except (AttributeError, OSError):
+        os.nice(19)
+
+
+def start_live_view(folder: RunFolder, files: dict[str, list[Path]], env: dict[str, str]) -> Child:
+    """The live view (``--foxglove``): a process of its own in either runtime, so that its sending
+    never shares the graph's executor or interpreter, at the idle CPU priority: on a busy machine it
+    gets what the graph leaves (its readers then lose messages to it), never the other way round."""
+    return Child(LIVE_VIEW, _node_argv(LIVE_VIEW, files[LIVE_VIEW]), env, folder.log(LIVE_VIEW), False, idle=True)
+
+
+def stop_child(child: Child, budget_s: float) -> bool:
+    """SIGTERM, then SIGKILL at ``budget_s``; True if it had to be killed."""
+    child.signal(signal.SIGTERM)
+    if child.wait(budget_s):
+        return False
+    child.signal(signal.SIGKILL)
+    child.wait(0.3)
+    return True
 
 
 def check_prefixes(runtime: str, prefixes: dict[str, list[str]]) -> None:

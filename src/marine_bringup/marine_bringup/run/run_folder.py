@@ -7,10 +7,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from marine_bringup.nodes.live_view_config import LiveViewConfig
 from marine_bringup.nodes.recorder_config import RecorderConfig
 from marine_bringup.scenarios.scenario import Scenario, params_yaml
 from marine_common.atomic_file import write_atomically
-from marine_common.ros.graph_nodes import LOOP_NODES, NODES, RECORDER
+from marine_common.ros.graph_nodes import LIVE_VIEW, LOOP_NODES, NODES, RECORDER
 
 
 @dataclass(frozen=True)
@@ -69,11 +70,16 @@ def check_free(out_dir: Path) -> None:
 
 
 def prepare(
-    out_dir: Path, scenario: Scenario, overrides: dict[str, dict[str, Any]], recorder: dict[str, Any]
+    out_dir: Path,
+    scenario: Scenario,
+    overrides: dict[str, dict[str, Any]],
+    recorder: dict[str, Any],
+    live_view: dict[str, Any] | None = None,
 ) -> tuple[RunFolder, dict[str, list[Path]]]:
     """Make the folder and write, per node, its base parameter file and the run's overrides.
 
-    Returns the folder and {node: [parameter files in the order they apply]}, the recorder included.
+    Returns the folder and {node: [parameter files in the order they apply]}, the recorder included,
+    and the live view's when ``live_view`` (its parameters) is given.
     """
     check_free(out_dir)
     folder = RunFolder(out_dir)
@@ -92,6 +98,10 @@ def prepare(
         files[node] = [copied.resolve(), _write_run_file(folder, node, values, f"applied after {copied.name}")]
     run_file = _write_run_file(folder, RECORDER, {"output": str(folder.bag.resolve()), **recorder}, "")
     files[RECORDER] = [NODES[RECORDER].params_path(), run_file]
+    if live_view is not None:
+        vessel = scenario.node_overrides("marine_sim").get("vessel_file", LiveViewConfig.vessel_file)
+        values = {"vessel_file": vessel, **live_view}
+        files[LIVE_VIEW] = [NODES[LIVE_VIEW].params_path(), _write_run_file(folder, LIVE_VIEW, values, "")]
     return folder, files
 
 

@@ -18,6 +18,7 @@ from typing import Any
 
 SIM, CONTROLLER, ALLOCATOR = "marine_sim", "ship_controller", "thrust_allocator"
 RECORDER = "recorder"  # the recorder node takes every topic
+LIVE_VIEW = "live_view"  # the Foxglove server of a run (--foxglove): takes every topic, publishes none
 LOOP_NODES = (SIM, CONTROLLER, ALLOCATOR)  # the nodes of the control loop, in the loop's order
 
 
@@ -90,6 +91,14 @@ NODES: dict[str, GraphNode] = {
             "marine_bringup.nodes.recorder:RecorderNode",
             "marine_bringup.nodes.recorder_config:RecorderConfig",
             "config/recorder.yaml",
+        ),
+        GraphNode(
+            LIVE_VIEW,
+            "marine_bringup",
+            "live_view",
+            "marine_bringup.nodes.live_view:LiveViewNode",
+            "marine_bringup.nodes.live_view_config:LiveViewConfig",
+            "config/live_view.yaml",
         ),
     )
 }

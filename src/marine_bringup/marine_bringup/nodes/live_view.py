@@ -1,0 +1,150 @@
+"""live_view node: a Foxglove WebSocket server of the running graph (``marine_bringup/live_view``).
+
+Subscribes raw to each served topic on a reader node that no executor
+spins: the view's pump takes from those readers in batches, in its own
+thread, and sends (``live_view/feed.py``), so no executor callback does the
+view's work and a fast lockstep run costs no wake-up per message. The
+per-step topics are taken best effort, so the graph's writers never wait
+for this reader; latched topics with their own QoS, so a view that starts
+late still has them. It publishes nothing into the graph.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from typing import Any
+
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import serialize_message
+
+from marine_bringup.live_view.feed import LivePump, ViewFeed
+from marine_bringup.live_view.server import LOOPBACK, ServedTopic, ViewServer, served_topic
+from marine_bringup.live_view.vessel_scene import VesselScene
+from marine_bringup.nodes.live_view_config import LiveViewConfig
+from marine_bringup.nodes.recorder import message_class
+from marine_common.configs import as_parameters
+from marine_common.ros.parameters import ConfigurationError, ParameterSet, ParamSpec, integer, positive, text, vector
+from marine_common.ros.runtime import main_exit, wall_timer
+from marine_common.ros.topics import BY_NAME, CLOCK, ODOM, THRUSTER_SETPOINTS
+from marine_common.vessel import VesselError, load_vessel_file
+
+_D = as_parameters(LiveViewConfig())
+SPECS = [
+    ParamSpec("host", _D["host"], "Address the WebSocket server binds to", text(), True),
+    ParamSpec("port", _D["port"], "TCP port of the server (0: any free port)", integer(0, 65535), True),
+    ParamSpec("topics", _D["topics"], "topic:type entries to serve", vector(None, text()), True),
+    ParamSpec("vessel_file", _D["vessel_file"], "Vessel description drawn ('' the default)", text(), True),
+    ParamSpec(
+        "view_rate_hz", _D["view_rate_hz"], "Wall Hz of the transforms, the scene and the sending", positive(), True
+    ),
+    ParamSpec(
+        "reader_depth",
+        _D["reader_depth"],
+        "Messages a per-step topic's reader holds between two sends",
+        integer(1),
+        True,
+    ),
+    ParamSpec("message_backlog", _D["message_backlog"], "Messages queued per client", integer(1), True),
+]
+REPORT_PERIOD_S = 10.0  # wall s between the log lines of what was sent
+
+
+def served_topics(entries: list[str]) -> list[tuple[ServedTopic, type]]:
+    """'/topic:pkg/msg/Type' entries -> (ServedTopic, message class); ConfigurationError names a bad one."""
+    served = []
+    for entry in entries:
+        topic, _, msgtype = entry.partition(":")
+        if not topic.startswith("/") or msgtype.count("/") != 2:
+            raise ConfigurationError(f"topics: expected '/topic:pkg/msg/Type', got {entry!r}")
+        try:
+            served.append((served_topic(topic, msgtype), message_class(msgtype)))
+        except (AttributeError, ImportError, ValueError) as exc:
+            raise ConfigurationError(f"topics: unknown type {msgtype!r} ({exc})") from None
+    return served
+
+
+class LiveViewNode(Node):
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__("live_view", **kwargs)
+        self.params = p = ParameterSet(self, SPECS)
+        served = served_topics(p["topics"])
+        topics = [topic for topic, _ in served]
+        try:
+            vessel = load_vessel_file(p["vessel_file"])
+        except (OSError, VesselError) as exc:
+            raise ConfigurationError(f"vessel_file: {exc}") from None
+        if p["host"] not in LOOPBACK:
+            self.get_logger().warning(
+                f"the live view listens on {p['host']}: anyone who can reach that address sees the run"
+            )
+        try:
+            self.server = ViewServer(
+                topics,
+                VesselScene(vessel.thruster_names, vessel.positions_m),
+                p["host"],
+                p["port"],
+                p["message_backlog"],
+            )
+        except Exception as exc:  # the SDK raises its own kinds (address in use, bad host)
+            raise ConfigurationError(f"cannot serve on {p['host']}:{p['port']}: {exc}") from None
+        # The readers' node: in this process and context, on no executor (the pump takes from it).
+        self._readers = Node(
+            "live_view_readers", context=self.context, start_parameter_services=False, enable_rosout=False
+        )
+        sources = []
+        for topic, msg_class in served:
+            qos = self._qos(topic.name, p["reader_depth"])
+            sub = self._readers.create_subscription(msg_class, topic.name, lambda _: None, qos, raw=True)
+            sources.append((topic.name, taker(sub)))
+        feed = ViewFeed(self.server)
+        feed.warm_up(
+            {t: serialize_message(BY_NAME[t].msg_class()()) for t in (CLOCK.name, ODOM.name, THRUSTER_SETPOINTS.name)}
+        )
+        self.pump = LivePump(feed, sources, p["view_rate_hz"])
+        self.pump.start()
+        wall_timer(self, REPORT_PERIOD_S, self._report)
+        self.get_logger().info(
+            f"Foxglove live view on ws://{p['host']}:{self.server.port} ({len(topics)} topics); "
+            "open it in Foxglove: Open connection, Foxglove WebSocket"
+        )
+
+    @staticmethod
+    def _qos(topic: str, depth: int) -> QoSProfile:
+        known = BY_NAME.get(topic, CLOCK)
+        if known.latched or not known.per_step:
+            return known.qos()
+        qos = known.qos()
+        qos.reliability = ReliabilityPolicy.BEST_EFFORT
+        qos.depth = depth
+        return qos
+
+    def _report(self) -> None:
+        pump = self.pump
+        self.get_logger().info(f"sent {pump.sent} messages in {pump.ticks} ticks, {pump.feed.undecodable} undecodable")
+
+    def on_shutdown(self) -> None:
+        self.pump.stop()
+        self.server.stop()
+        self._readers.destroy_node()
+        self._report()
+
+
+def taker(sub) -> Callable[[], bytes | None]:
+    """The next message's bytes of a raw subscription, or None when its reader is empty."""
+
+    def take() -> bytes | None:
+        with sub.handle:
+            taken = sub.handle.take_message(sub.msg_type, True)
+        return None if taken is None else taken[0]
+
+    return take
+
+
+def main() -> None:
+    main_exit(LiveViewNode, "live_view")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
