@@ -236,8 +236,9 @@ def _serve(bag: Path, port: int) -> subprocess.Popen:
 
 
 def _seek_and_take(bag: Path, seek_s: float, reference: dict[int, bytes]) -> tuple[dict, bytes]:
-    """Serve ``bag``, seek to ``seek_s`` paused; (serverInfo, the /odom sent for that time)."""
-    from marine_bringup.harness.foxglove_client import PAUSE, FoxgloveClient, playback_request
+    """Serve ``bag``, seek to ``seek_s`` paused, then play at 2x for a moment; (serverInfo, the /odom
+    sent for the seek time)."""
+    from marine_bringup.harness.foxglove_client import PAUSE, PLAY, FoxgloveClient, playback_request
 
     port = free_port()
     server = _serve(bag, port)
@@ -250,12 +251,15 @@ def _seek_and_take(bag: Path, seek_s: float, reference: dict[int, bytes]) -> tup
         assert client.wait_for(lambda: any(ns >= near for ns, _ in client.messages["/odom"]), 10.0)
         time.sleep(0.3)  # paused: nothing more comes
         after_seek = [m for m in client.messages["/odom"] if m[0] >= near]
+        client.send(playback_request(PLAY, 2.0))
+        played = client.wait_for(lambda: client.messages["/odom"][-1][0] >= seek_ns + 200_000_000, 10.0)
         client.close()
     finally:
         server.terminate()
         out, _ = server.communicate(timeout=10.0)
     assert server.returncode == 0, out
     assert len(after_seek) == 1, f"{len(after_seek)} /odom after a paused seek"
+    assert played, "no /odom of the 0.2 s after the seek once playing"
     return client.server_info, after_seek[0]
 
 
