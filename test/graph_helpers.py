@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import socket
 from pathlib import Path
 
 import numpy as np
@@ -137,3 +138,29 @@ def assert_counts_consistent(metrics: dict) -> None:
 def finite_wrenches(messages: dict[str, list], topic: str) -> bool:
     values = [(m.force.x, m.force.y, m.torque.z) for _, m in messages.get(topic, [])]
     return bool(values) and bool(np.all(np.isfinite(values)))
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+def by_stamp(bag: Path, topic: str) -> dict[int, bytes]:
+    """{header stamp ns: CDR} of a stamped topic of the bag (the last of a stamp)."""
+
+    return {ns: kept[-1] for ns, kept in all_by_stamp(bag, topic).items()}
+
+
+def all_by_stamp(bag: Path, topic: str) -> dict[int, list[bytes]]:
+    """{header stamp ns: [CDR, ...]} of a stamped topic of the bag (the allocator may answer one stamp twice)."""
+    from marine_common.ros.cdr import typestore
+    from marine_common.ros.conversions import stamp_to_ns
+    from marine_common.ros.topics import BY_NAME
+
+    kind = BY_NAME[topic].type_name
+    store = typestore()
+    out: dict[int, list[bytes]] = {}
+    for data in raw_messages(bag, [topic])[topic]:
+        out.setdefault(stamp_to_ns(store.deserialize_cdr(data, kind).header.stamp), []).append(data)
+    return out

@@ -1,5 +1,5 @@
-"""The Foxglove live view through the orchestrator: a client of its own against a real run, bad
-clients, and a bag served with seek (docs/usage.md, "Live view").
+"""The Foxglove live view through the orchestrator: a client of its own against a real-time run, and
+bad clients (docs/usage.md, "Live view"; a bag served with seek: test_bag_playback.py).
 
 Each run's bag, read by rosbags, is the reference: what a client decoded (CDR by the mcap ROS 2
 decoder, protobuf by the mcap protobuf decoder, each with the schema the server advertised) must
@@ -9,28 +9,18 @@ be what the bag holds for the same stamp.
 from __future__ import annotations
 
 import os
-import shutil
 import socket
-import subprocess
-import sys
 import threading
-import time
 from pathlib import Path
 
 import pytest
 
-from graph_helpers import ROOT, assert_counts_consistent, raw_messages, scenario
+from graph_helpers import all_by_stamp, assert_counts_consistent, by_stamp, free_port, raw_messages, scenario
 
 pytestmark = [pytest.mark.graph, pytest.mark.xdist_group("wall_clock_graphs")]
 
 CLIENT_TOPICS = ["/odom", "/thruster_setpoints", "/foxglove/transforms", "/foxglove/static_transforms"]
 LATE_TOPICS = ["/foxglove/static_transforms", "/allocation_capacity", "/diagnostics"]
-
-
-def free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
 
 
 def start_live_run(tmp: Path, duration_s: float) -> tuple[int, threading.Thread, dict]:
@@ -50,26 +40,6 @@ def start_live_run(tmp: Path, duration_s: float) -> tuple[int, threading.Thread,
     thread = threading.Thread(target=lambda: result.update(r=run_scenario(options)), daemon=True)
     thread.start()
     return port, thread, result
-
-
-def by_stamp(bag: Path, topic: str) -> dict[int, bytes]:
-    """{header stamp ns: CDR} of a stamped topic of the bag (the last of a stamp)."""
-
-    return {ns: kept[-1] for ns, kept in all_by_stamp(bag, topic).items()}
-
-
-def all_by_stamp(bag: Path, topic: str) -> dict[int, list[bytes]]:
-    """{header stamp ns: [CDR, ...]} of a stamped topic of the bag (the allocator may answer one stamp twice)."""
-    from marine_common.ros.cdr import typestore
-    from marine_common.ros.conversions import stamp_to_ns
-    from marine_common.ros.topics import BY_NAME
-
-    kind = BY_NAME[topic].type_name
-    store = typestore()
-    out: dict[int, list[bytes]] = {}
-    for data in raw_messages(bag, [topic])[topic]:
-        out.setdefault(stamp_to_ns(store.deserialize_cdr(data, kind).header.stamp), []).append(data)
-    return out
 
 
 def stamp_ns(ts) -> int:
@@ -224,87 +194,3 @@ def test_a_bad_client_leaves_the_run_unharmed(tmp_path, kind):
     log = (run.out_dir / "logs" / "live_view.log").read_text()
     assert "Traceback" not in log and "Callback failed" not in log, log[-2000:]
     assert "the live view exited" not in (run.out_dir / "logs" / "run_scenario.log").read_text()
-
-
-def _serve(bag: Path, port: int) -> subprocess.Popen:
-    return subprocess.Popen(
-        [sys.executable, str(ROOT / "scripts" / "plot_run.py"), str(bag), "--foxglove", str(port)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-    )
-
-
-def _seek_and_take(bag: Path, seek_s: float, reference: dict[int, bytes]) -> tuple[dict, bytes]:
-    """Serve ``bag``, seek to ``seek_s`` paused, then play at 2x for a moment; (serverInfo, the /odom
-    sent for the seek time)."""
-    from marine_bringup.harness.foxglove_client import PAUSE, PLAY, FoxgloveClient, playback_request
-
-    port = free_port()
-    server = _serve(bag, port)
-    try:
-        client = FoxgloveClient(f"ws://127.0.0.1:{port}", ["/odom", "/foxglove/transforms"]).start()
-        assert client.wait_for(lambda: len(client._subscriptions) == 2, 30.0), client.error
-        seek_ns = int(seek_s * 1e9)
-        client.send(playback_request(PAUSE, 1.0, seek_ns))
-        near = seek_ns - 1_000_000_000  # the /odom of the seek time is in its last second (100 Hz)
-        assert client.wait_for(lambda: any(ns >= near for ns, _ in client.messages["/odom"]), 10.0)
-        time.sleep(0.3)  # paused: nothing more comes
-        after_seek = [m for m in client.messages["/odom"] if m[0] >= near]
-        client.send(playback_request(PLAY, 2.0))
-        played = client.wait_for(lambda: client.messages["/odom"][-1][0] >= seek_ns + 200_000_000, 10.0)
-        client.close()
-    finally:
-        server.terminate()
-        out, _ = server.communicate(timeout=10.0)
-    assert server.returncode == 0, out
-    assert len(after_seek) == 1, f"{len(after_seek)} /odom after a paused seek"
-    assert played, "no /odom of the 0.2 s after the seek once playing"
-    return client.server_info, after_seek[0]
-
-
-def test_a_bag_is_served_with_seek_also_when_cut(tmp_path):
-    from marine_bringup.run.orchestrator import RunOptions, run_scenario
-
-    port = free_port()
-    run = run_scenario(
-        RunOptions(
-            scenario(tmp_path, duration=105.0), out_dir=tmp_path / "run", foxglove=str(port), plots=False, quiet=True
-        )
-    )
-    assert run.exit_code == 0, run.reason  # lockstep with the live view on and no client
-    bag = run.out_dir / "bag"
-    reference = by_stamp(bag, "/odom")
-    info, (log_ns, payload) = _seek_and_take(bag, 100.0, reference)
-    assert "playbackControl" in info["capabilities"]
-    assert info["dataEndTime"]["sec"] >= 104
-    at = max(ns for ns in reference if ns <= 100_000_000_000)  # the /odom of t = 100 s
-    assert payload == reference[at] and log_ns <= 100_000_000_000
-
-    cut = tmp_path / "cut"
-    shutil.copytree(bag, cut)
-    (cut / "metadata.yaml").unlink()
-    (mcap,) = cut.glob("*.mcap")
-    with open(mcap, "r+b") as f:
-        f.truncate(int(mcap.stat().st_size * 0.6))
-    info, (_, payload) = _seek_and_take(cut, 50.0, reference)
-    assert info["dataEndTime"]["sec"] < 100  # what the cut file still holds
-    assert payload == reference[max(ns for ns in reference if ns <= 50_000_000_000)]
-
-
-def test_a_taken_port_stops_the_run_at_start_up_and_a_bad_address_before(tmp_path):
-    from marine_bringup.run.orchestrator import EXIT_STARTUP, RunOptions, run_scenario
-
-    with pytest.raises(ValueError, match="PORT"):
-        run_scenario(RunOptions(scenario(tmp_path, duration=1.0), out_dir=tmp_path / "bad", foxglove="host:port"))
-    assert not (tmp_path / "bad").exists()  # refused before anything was made
-    with socket.socket() as taken:
-        taken.bind(("127.0.0.1", 0))
-        taken.listen()
-        port = taken.getsockname()[1]
-        run = run_scenario(
-            RunOptions(scenario(tmp_path, duration=5.0), out_dir=tmp_path / "run", foxglove=str(port), quiet=True)
-        )
-    assert run.exit_code == EXIT_STARTUP, run.reason
-    assert "live view exited" in run.reason and "during start-up" in run.reason
-    assert f"cannot serve on 127.0.0.1:{port}" in (run.out_dir / "logs" / "live_view.log").read_text()
