@@ -16,23 +16,9 @@ from collections.abc import Callable
 import numpy as np
 
 from marine_bringup.live_view.server import ViewServer
-from marine_common.ros.cdr import typestore
+from marine_common.ros.cdr import decoder
 from marine_common.ros.conversions import odometry_to_state, stamp_to_ns
-
-CLOCK, ODOM, SETPOINTS = "/clock", "/odom", "/thruster_setpoints"
-_TYPES = {
-    CLOCK: "rosgraph_msgs/msg/Clock",
-    ODOM: "nav_msgs/msg/Odometry",
-    SETPOINTS: "marine_msgs/msg/ThrusterSetpoints",
-}
-
-
-def decode(topic: str, data: bytes):
-    """A message of one of the three topics the view reads; raises ValueError on bytes that do not decode."""
-    try:
-        return typestore().deserialize_cdr(data, _TYPES[topic])
-    except Exception as exc:  # the codec raises several kinds on truncated or garbled bytes
-        raise ValueError(f"undecodable {_TYPES[topic]}: {exc}") from None
+from marine_common.ros.topics import CLOCK, ODOM, THRUSTER_SETPOINTS
 
 
 class ViewFeed:
@@ -41,24 +27,27 @@ class ViewFeed:
     def __init__(self, server: ViewServer) -> None:
         self.server = server
         self._names = server.scene.names
+        # The registry's decoders (ValueError on bytes that do not decode) of the three topics the view reads.
+        self.decode = {t.name: decoder(t) for t in (CLOCK, ODOM, THRUSTER_SETPOINTS)}
         self._odom: bytes | None = None
         self._setpoints: bytes | None = None
         self._forces: np.ndarray | None = None
         self.undecodable = 0  # /odom or /thruster_setpoints bytes that did not decode (not drawn)
 
     def warm_up(self, samples: dict[str, bytes]) -> None:
-        """Decode one message of each topic the view reads (``samples``: topic -> CDR) and build a scene,
+        """Decode one message of each topic the view reads (``samples``: topic -> CDR, for each of
+        ``decode``'s topics) and build a scene,
         before the run's time starts: the codec's first use of a type generates its code, a cost the
         first tick of the run must not pay."""
         for topic, data in samples.items():
-            decode(topic, data)
+            self.decode[topic](data)
         self.server.scene.scene(0, np.zeros((len(self._names), 2)))
 
     def take(self, topic: str, data: bytes, log_ns: int) -> None:
         self.server.forward(topic, data, log_ns)
-        if topic == ODOM:
+        if topic == ODOM.name:
             self._odom = data
-        elif topic == SETPOINTS:
+        elif topic == THRUSTER_SETPOINTS.name:
             self._setpoints = data
 
     def forget(self) -> None:
@@ -70,7 +59,7 @@ class ViewFeed:
         """The transform and scene of the latest /odom since the last call, if any."""
         if self._setpoints is not None:
             try:
-                self._forces = self._thrusts(decode(SETPOINTS, self._setpoints))
+                self._forces = self._thrusts(self.decode[THRUSTER_SETPOINTS.name](self._setpoints))
             except ValueError:
                 self.undecodable += 1
             self._setpoints = None
@@ -78,7 +67,7 @@ class ViewFeed:
             return
         data, self._odom = self._odom, None
         try:
-            msg = decode(ODOM, data)
+            msg = self.decode[ODOM.name](data)
             eta, _ = odometry_to_state(msg)
         except ValueError:
             self.undecodable += 1
@@ -89,11 +78,6 @@ class ViewFeed:
         """(h, 2) [u_x, u_y] (N) in the vessel's thruster order; a thruster not in the message: zero."""
         by_name = {t.name: (t.force_surge_n, t.force_sway_n) for t in msg.thrusters}
         return np.array([by_name.get(name, (0.0, 0.0)) for name in self._names], dtype=float).reshape(-1, 2)
-
-
-def clock_ns(data: bytes) -> int:
-    c = decode(CLOCK, data).clock
-    return c.sec * 1_000_000_000 + c.nanosec
 
 
 class LivePump:
@@ -109,8 +93,8 @@ class LivePump:
     def __init__(self, feed: ViewFeed, sources: list[tuple[str, Callable[[], bytes | None]]], rate_hz: float) -> None:
         self.feed = feed
         self.period_s = 1.0 / rate_hz
-        self._clock = [take for topic, take in sources if topic == CLOCK]
-        self._others = [(topic, take) for topic, take in sources if topic != CLOCK]
+        self._clock = [take for topic, take in sources if topic == CLOCK.name]
+        self._others = [(topic, take) for topic, take in sources if topic != CLOCK.name]
         self.sent = 0
         self.ticks = 0
         self._now_ns = 0  # sim time of the last /clock (ns)
@@ -137,7 +121,7 @@ class LivePump:
             if taken:  # decoded once a tick: the tick's messages are logged at the time of its latest
                 self._now_ns = self._clock_or_now(taken[-1])
             for data in taken:
-                feed.take(CLOCK, data, self._now_ns)
+                feed.take(CLOCK.name, data, self._now_ns)
             self.sent += len(taken)
         for topic, take in self._others:
             while (data := take()) is not None:
@@ -149,7 +133,7 @@ class LivePump:
 
     def _clock_or_now(self, data: bytes) -> int:
         try:
-            return clock_ns(data)
+            return stamp_to_ns(self.feed.decode[CLOCK.name](data).clock)
         except ValueError:
             return self._now_ns
 

@@ -20,9 +20,10 @@ from pathlib import Path
 from foxglove.websocket import PlaybackCommand, PlaybackControlRequest, PlaybackState, PlaybackStatus
 
 from marine_bringup.analysis.bag_recovery import Recovery, recover
-from marine_bringup.live_view.feed import ODOM, SETPOINTS, ViewFeed
+from marine_bringup.live_view.feed import ViewFeed
 from marine_bringup.live_view.server import ViewServer, served_topic
 from marine_bringup.live_view.vessel_scene import VesselScene
+from marine_common.ros.topics import ODOM, THRUSTER_SETPOINTS
 
 
 class BagMessages:
@@ -125,7 +126,7 @@ class BagPlayback:
         self.server.clear_latched()
         self.feed.forget()
         latched = {t.name: t.latched for t in self.bag.topics if t.latched}
-        wanted = dict(latched, **{ODOM: 1, SETPOINTS: 1})
+        wanted = dict(latched, **{ODOM.name: 1, THRUSTER_SETPOINTS.name: 1})
         found: dict[str, list] = {name: [] for name in wanted}
         for log_ns, topic, data in reversed(self.bag.messages[:end]):
             if topic in found and len(found[topic]) < wanted[topic]:

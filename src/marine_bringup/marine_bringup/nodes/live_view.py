@@ -27,7 +27,7 @@ from marine_bringup.nodes.recorder import message_class
 from marine_common.configs import as_parameters
 from marine_common.ros.parameters import ConfigurationError, ParameterSet, ParamSpec, integer, positive, text, vector
 from marine_common.ros.runtime import main_exit, wall_timer
-from marine_common.ros.topics import BY_NAME, CLOCK, ODOM, THRUSTER_SETPOINTS
+from marine_common.ros.topics import BY_NAME, CLOCK
 from marine_common.vessel import VesselError, load_vessel_file
 
 _D = as_parameters(LiveViewConfig())
@@ -99,9 +99,7 @@ class LiveViewNode(Node):
             sub = self._readers.create_subscription(msg_class, topic.name, lambda _: None, qos, raw=True)
             sources.append((topic.name, taker(sub)))
         feed = ViewFeed(self.server)
-        feed.warm_up(
-            {t: serialize_message(BY_NAME[t].msg_class()()) for t in (CLOCK.name, ODOM.name, THRUSTER_SETPOINTS.name)}
-        )
+        feed.warm_up({name: serialize_message(BY_NAME[name].msg_class()()) for name in feed.decode})
         self.pump = LivePump(feed, sources, p["view_rate_hz"])
         self.pump.start()
         wall_timer(self, REPORT_PERIOD_S, self._report)
