@@ -211,10 +211,6 @@ def stop_graph(children: dict[str, Child], finals: Callable[[], set[str]], budge
             child.signal(signal.SIGKILL)
             child.wait(0.3)
             killed.append(child.name)
-    if recorder is not None:
-        recorder.signal(signal.SIGTERM)
-        if not recorder.wait(start + budget_s - time.monotonic()):
-            recorder.signal(signal.SIGKILL)
-            recorder.wait(0.3)
-            killed.append(recorder.name)
+    if recorder is not None and stop_child(recorder, start + budget_s - time.monotonic()):
+        killed.append(recorder.name)
     return killed
