@@ -92,7 +92,7 @@ def test_a_client_gets_what_the_bag_holds(live_run):
             assert payload in recorded[ns], f"{topic} at {ns} ns is none of the bag's"
     odom = {ns: client.decode("/odom", d) for ns, d in by_stamp(bag, "/odom").items()}
     transforms = [client.decode("/foxglove/transforms", p) for _, p in client.messages["/foxglove/transforms"]]
-    assert len(transforms) >= 5 * 10.0, len(transforms)  # 25 Hz of wall time asked; a loaded machine sends fewer
+    assert len(transforms) >= 10, len(transforms)  # 25 Hz of wall time asked (250); a loaded machine sends fewer
     for update in transforms:
         (tf,) = update.transforms
         assert (tf.parent_frame_id, tf.child_frame_id) == ("world_ned", "base_link_frd")

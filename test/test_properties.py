@@ -6,12 +6,12 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from marine_common.polar import polar_setpoint
 from marine_common.thruster_geometry import paper_angle_to_direction
 from marine_common.vessel import default_vessel_path, load_vessel
 from marine_sim.disturbance import NoDisturbance
 from marine_sim.plant import Plant
 from thrust_allocator.allocator import STATUS_OPTIMAL, ThrustAllocator
-from thrust_allocator.polar import polar_setpoint
 from thrust_allocator.qp_problem import paper_weights
 from thrust_allocator.reference_qp import solve_reference
 

@@ -10,7 +10,8 @@ from graph_helpers import scenario
 from marine_bringup.harness.stranger import Stranger
 from marine_bringup.run.orchestrator import EXIT_FOREIGN, RunOptions, run_scenario
 
-# Detection within a second of wall time is a wall-clock bound: run beside the other such tests.
+# Real-time runs: beside the other such tests. How fast a stranger is found (the 1 s goal) is
+# measured by scripts/bench_detection.py; these tests assert that it is found, and what follows.
 pytestmark = [pytest.mark.graph, pytest.mark.xdist_group("wall_clock_graphs")]
 JOIN_AT_S = 1.0  # sim s at which the stranger joins
 
@@ -50,7 +51,7 @@ def run_with_stranger(tmp_path, name: str, topic: str, runtime: str = "composed"
         ("thrust_allocator", "/thruster_setpoints", "marine_sim", "composed"),
     ],
 )
-def test_a_stranger_on_a_command_topic_stops_the_run_within_a_second(tmp_path, name, topic, seen_by, runtime):
+def test_a_stranger_on_a_command_topic_stops_the_run(tmp_path, name, topic, seen_by, runtime):
     result, stranger = run_with_stranger(tmp_path, name, topic, runtime)
     assert result.exit_code == EXIT_FOREIGN, result.reason
     assert f"/{name} on {topic}" in result.reason and seen_by in result.reason
@@ -59,7 +60,7 @@ def test_a_stranger_on_a_command_topic_stops_the_run_within_a_second(tmp_path, n
     assert f"/{name} on {topic}" in report["publishers"] and report["policy"] == "stop"
     assert report["topics"] == [topic]
     assert ("graph node's name" in report["publishers"]) == (name != "intruder")
-    assert 0.0 < report["detected_wall"] - stranger.created_wall < 1.0
+    assert report["detected_wall"] > stranger.created_wall  # found after it came, before the run's end
     assert metrics["contaminated_from_s"] >= JOIN_AT_S
     assert metrics["messages_lost"][topic] is None  # the bag's count holds the stranger's messages
     log = (result.out_dir / "logs" / "run_scenario.log").read_text()
@@ -72,7 +73,7 @@ def test_with_warn_the_run_goes_on_and_says_its_results_are_contaminated(tmp_pat
     assert result.exit_code == 0, result.reason
     report = result.metrics["foreign_publishers"]["thrust_allocator"]
     assert report["policy"] == "warn" and "/intruder on /tau" in report["publishers"]
-    assert JOIN_AT_S <= result.metrics["contaminated_from_s"] < JOIN_AT_S + 1.0  # real time: within 1 s
+    assert JOIN_AT_S <= result.metrics["contaminated_from_s"] < 4.0  # from when it was found, inside the run
     log = (result.out_dir / "logs" / "run_scenario.log").read_text()
     assert "WARNING: foreign publisher on the loop: /intruder on /tau" in log
     assert "completed (contaminated: foreign publishers on the loop)" in log

@@ -69,3 +69,35 @@ def test_an_unannounced_failure_is_detected_from_the_applied_wrench(tmp_path):
     assert window["taken_out_after_s"] is not None and 0.0 < window["taken_out_after_s"] <= (steps + 1) * 0.01 + 1e-9
     assert result.metrics["node_events"]["thrust_allocator"].get("detected_faults") == 1
     assert all(n == 0 for n in result.metrics["messages_lost"].values())
+
+
+def test_an_undetected_failure_is_a_plan_not_delivered_and_the_run_says_so(tmp_path):
+    # Neither told nor detected: the tunnel gives nothing of its plan. The allocator's delivery check
+    # raises an alarm on /diagnostics once the gap has lasted 10 steps; the metrics count it, the
+    # summary and the final line name it. The run still completes (exit 0).
+    path = scenario(
+        tmp_path,
+        name="tunnel_failure_undetected",
+        duration=4.0,
+        events=[{"t": FAULT_T, "thruster": "tunnel", "fault": "stuck_zero", "announce": False}],
+    )
+    result = run_scenario(RunOptions(path, out_dir=tmp_path / "run", quiet=True, plots=False))
+    assert result.exit_code == 0, result.reason
+    undelivered = result.metrics["plan_not_delivered"]
+    assert undelivered["stretches"] == 1 and undelivered["steps"] > 0
+    assert undelivered["at_end"].startswith(f"plan not delivered since t = {FAULT_T:.3f} s")
+    messages = read_with_rosbags(result.out_dir / "bag")
+    errors = [
+        s
+        for _, m in messages["/diagnostics"]
+        for s in m.status
+        if s.hardware_id == "thrust_allocator" and s.level == 2  # DiagnosticStatus.ERROR
+    ]
+    assert errors and "plan not delivered since" in errors[0].message
+    assert stamp_s(next(m for _, m in messages["/diagnostics"] if m.status[0].level == 2)) >= FAULT_T + 0.1 - 1e-9
+    said = (result.out_dir / "logs" / "run_scenario.log").read_text()
+    assert "completed, WITH ALARMS: plan not delivered (thrust_allocator, from t = 3." in said, said
+    assert "ALARM at t = 3." in said
+    from marine_bringup.analysis.report import summary_table
+
+    assert "PLAN NOT DELIVERED: 1 stretch(es)" in summary_table(result.metrics)

@@ -5,15 +5,18 @@ find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(std_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
+find_package(builtin_interfaces REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ThrusterSetpoint.msg"
   "msg/ThrusterSetpoints.msg"
+  "msg/ThrusterState.msg"
+  "msg/ThrusterStates.msg"
   "msg/AllocationStatus.msg"
   "msg/AllocationCapacity.msg"
   "msg/ControllerState.msg"
   "srv/SetThrusterState.srv"
-  DEPENDENCIES std_msgs geometry_msgs
+  DEPENDENCIES builtin_interfaces std_msgs geometry_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

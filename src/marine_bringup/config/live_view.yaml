@@ -11,6 +11,7 @@
       - /controller_state:marine_msgs/msg/ControllerState
       - /allocation_status:marine_msgs/msg/AllocationStatus
       - /thruster_setpoints:marine_msgs/msg/ThrusterSetpoints
+      - /thruster_states:marine_msgs/msg/ThrusterStates
       - /allocation_capacity:marine_msgs/msg/AllocationCapacity
       - /diagnostics:diagnostic_msgs/msg/DiagnosticArray
       - /visualization:visualization_msgs/msg/MarkerArray

@@ -10,6 +10,7 @@
       - /controller_state:marine_msgs/msg/ControllerState
       - /allocation_status:marine_msgs/msg/AllocationStatus
       - /thruster_setpoints:marine_msgs/msg/ThrusterSetpoints
+      - /thruster_states:marine_msgs/msg/ThrusterStates
       - /allocation_capacity:marine_msgs/msg/AllocationCapacity
       - /diagnostics:diagnostic_msgs/msg/DiagnosticArray
       - /visualization:visualization_msgs/msg/MarkerArray
@@ -18,3 +19,4 @@
     queue_depth: 10000            # subscription history depth (messages per topic)
     reserve_bytes: 16777216       # bytes kept free on the bag's disk: below them recording stops, the bag closed
     space_check_period: 0.1       # wall s between checks of the free space
+    ballast_bytes: 4194304        # of the reserve, held in a file beside the bag, let go to close it on a failed write

@@ -16,6 +16,7 @@ class Notices:
     events: list[tuple[str, str | None]] = field(default_factory=list)  # (kind, message to log throttled, or None)
     infos: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    errors: list[str] = field(default_factory=list)  # an alarm: logged as an error
 
 
 class RejectedInputError(ValueError):

@@ -32,6 +32,8 @@ string solver                      # "osqp", "daqp" or "pinv"
 uint8 status                       # one of STATUS_*
 string status_text                 # solver's own status words and any fallback reason
 float64 solve_time_us              # wall time of all combinations' solves this step [us]
+float64 solve_cpu_time_us          # the allocator thread's CPU time for the same [us]: what the step
+                                   # cost, without the time the thread was preempted
 uint32 iterations                  # solver iterations summed over the combinations
 float64 max_region_violation_n     # largest region constraint violation of the setpoints [N]
 uint64 rejected_inputs             # /tau messages rejected since start

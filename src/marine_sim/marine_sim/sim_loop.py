@@ -26,8 +26,8 @@ from typing import Any
 import numpy as np
 
 from marine_common.configs import from_mapping
-from marine_common.finite import all_finite
 from marine_common.notices import Notices, RejectedInputError
+from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
 from marine_common.timed_events import TimedEvent
 from marine_common.vessel import load_vessel_file
 from marine_sim.config import SimConfig
@@ -39,8 +39,7 @@ from marine_sim.stepping import CommandFreshness, LockstepGate, RealTimePacer, W
 # The parameter that bounds each kind of lockstep wait (wall s).
 WAIT_TIMEOUTS = {Wait.NORMAL: "lockstep_timeout", Wait.DEGRADED: "lockstep_degraded_timeout"}
 
-# One thruster's setpoint as a message carries it: (name, surge force N, sway force N, region piece).
-Setpoint = tuple[str, float, float, int]
+Setpoint = Pair  # one thruster's setpoint as a message carries it
 
 
 def shortest_wait_s(p: dict[str, Any]) -> float:
@@ -82,6 +81,8 @@ class StepReport:
     command_age_s: float = 0.0  # the age of the command in force at the start of the step
     notices: Notices = field(default_factory=Notices)
     finished: bool = False  # the run's duration is reached
+    command_ns: int | None = None  # stamp of the command the thrusters followed over the step (None: zero thrust)
+    in_time: bool = False  # that command answered this step (its stamp is the step's start)
 
 
 @dataclass(frozen=True)
@@ -105,6 +106,7 @@ class SimLoop:
         self._index = {n: i for i, n in enumerate(self.vessel.thruster_names)}
         self._zero = np.zeros((len(self._index), 2))
         self.marker_every = self._steps_between_markers(p)
+        self.last_step: StepReport | None = None  # the step that ended at the current state
 
     @property
     def tick_period_s(self) -> float:
@@ -138,22 +140,11 @@ class SimLoop:
     def reset(self) -> None:
         self.plant.reset()
         self.freshness.reset()
+        self.last_step = None
 
     def parse(self, setpoints: Sequence[Setpoint]) -> tuple[np.ndarray, list[int]]:
         """((h, 2) forces N, the piece each is meant for) in vessel order. Raises RejectedInputError."""
-        if len(setpoints) != len(self._index):
-            raise RejectedInputError(f"{len(setpoints)} thrusters, expected {len(self._index)}")
-        forces, pieces, seen = np.empty((len(self._index), 2)), [0] * len(self._index), set()
-        for name, surge_n, sway_n, region in setpoints:
-            i = self._index.get(name)
-            if i is None or i in seen:
-                raise RejectedInputError(f"unknown or repeated thruster name {name!r}")
-            seen.add(i)
-            forces[i] = surge_n, sway_n
-            pieces[i] = region
-        if not all_finite(forces):
-            raise RejectedInputError("non-finite force")
-        return forces, pieces
+        return pairs_in_vessel_order(self._index, setpoints)
 
     def take_setpoints(self, stamp_ns: int, setpoints: Sequence[Setpoint]) -> CommandOutcome:
         """A thruster command stamped ``stamp_ns``, applied if valid (RejectedInputError otherwise)."""
@@ -176,7 +167,11 @@ class SimLoop:
         if report.zero_thrust:
             report.stale = self.freshness.command_ns is not None
             self.plant.command(self._zero)
+        else:
+            report.command_ns = self.freshness.command_ns
+            report.in_time = report.command_ns == t_ns
         self.plant.step()
+        self.last_step = report
         report.finished = self.gate.after_step(self.plant.t)
         notices = report.notices
         for event in report.faults:
@@ -189,6 +184,10 @@ class SimLoop:
             )
         if report.stale:
             notices.events.append(("stale_steps", None))
+        if report.command_ns is not None and not report.in_time:
+            # The thrusters followed an older step's answer: what the allocator planned for this step
+            # (from the state at its start) is not what the hull gets.
+            notices.events.append(("steps_answered_late", None))
         if report.finished:
             notices.infos.append(f"duration reached at t = {self.plant.t:.3f} s; stepping stopped")
         return report

@@ -1,9 +1,12 @@
 """marine_sim node: the plant on the ROS graph. It owns time.
 
 Publishes /clock (rosgraph_msgs/Clock), /odom (nav_msgs/Odometry: pose in
-world_ned, twist in base_link_frd) and /applied_wrench
-(geometry_msgs/WrenchStamped: the generalized force applied to the hull over
-the step that starts at its stamp). Subscribes /thruster_setpoints
+world_ned, twist in base_link_frd), /thruster_states
+(marine_msgs/ThrusterStates: each thruster's actual force at the step's
+start, the feedback a drive gives, with the stamp of the command followed
+over the step before) and /applied_wrench (geometry_msgs/WrenchStamped: the
+generalized force applied to the hull over the step that starts at its
+stamp). Subscribes /thruster_setpoints
 (marine_msgs/ThrusterSetpoints). Services ~/start and ~/reset (std_srvs/Trigger).
 
 Lockstep mode: publish step k, wait (bounded) for the setpoints stamped with
@@ -28,6 +31,7 @@ from marine_common.configs import as_parameters
 from marine_common.drawing import hull_outline, thrust_arrows, to_earth
 from marine_common.frames import BODY_FRAME
 from marine_common.notices import RejectedInputError
+from marine_common.polar import polar_setpoint
 from marine_common.ros import publisher_watch
 from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_odometry, fill_wrench, set_stamp, stamp_to_ns
@@ -48,17 +52,26 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import NodeFatalError, main_exit, wall_timer
-from marine_common.ros.topics import APPLIED_WRENCH, CLOCK, ODOM, THRUSTER_SETPOINTS, VISUALIZATION
+from marine_common.ros.topics import (
+    APPLIED_WRENCH,
+    CLOCK,
+    ODOM,
+    THRUSTER_SETPOINTS,
+    THRUSTER_STATES,
+    VISUALIZATION,
+)
 from marine_common.vessel import VesselError
+from marine_msgs.msg import ThrusterState, ThrusterStates
 from marine_sim.config import SimConfig
 from marine_sim.current import CURRENTS
 from marine_sim.plant import Plant, PlantDivergedError
-from marine_sim.sim_loop import SimLoop, shortest_wait_s
+from marine_sim.sim_loop import SimLoop, StepReport, shortest_wait_s
 
 _D = as_parameters(SimConfig())  # the defaults, once (lists for vectors)
 HULL_RGBA, THRUST_RGBA = (0.1, 0.4, 0.8, 1.0), (0.9, 0.2, 0.1, 1.0)
 HULL = hull_outline()  # (k, 2) body-frame outline (m)
 STEPS_LATE = "steps_late"  # event: real-time steps taken more than stepping.LATE_PERIODS periods late
+STEPS_LATE_ONE = "steps_late_one_period"  # event: real-time steps taken more than one period late
 SPECS = [
     ParamSpec(
         "vessel_file", _D["vessel_file"], "Vessel description YAML; empty: marine_common's Cybership II", text(), True
@@ -144,6 +157,23 @@ SPECS = [
 ]
 
 
+def fill_thruster_states(msg: ThrusterStates, plant: Plant, t_ns: int, last: StepReport | None) -> None:
+    """The /thruster_states of the state at ``t_ns``: each actual force in polar form (the piece the
+    plant holds it in) and the command followed over ``last``, the step that ended there."""
+    set_stamp(msg.header.stamp, t_ns)
+    msg.commanded = last is not None and last.command_ns is not None
+    set_stamp(msg.command_stamp, last.command_ns if msg.commanded else 0)
+    msg.command_in_time = last is not None and last.in_time
+    bank = plant.thrusters
+    for state, thruster, piece, force in zip(
+        msg.thrusters, bank.vessel.thrusters, bank.pieces, bank.actual, strict=True
+    ):
+        polar = polar_setpoint(thruster, piece, force)
+        state.name, state.mode, state.region = polar.name, polar.mode, polar.region
+        state.angle_deg, state.force_n = polar.angle_deg, polar.force_n
+        state.force_surge_n, state.force_sway_n = polar.force_surge_n, polar.force_sway_n
+
+
 def plant_markers(plant: Plant, positions_m: np.ndarray, t_ns: int) -> MarkerArray:
     """The hull outline and one arrow per thruster's actual force, in the earth frame."""
     eta = plant.eta
@@ -170,6 +200,7 @@ class SimNode(Node):
         self._clock_pub = self.health.publisher(CLOCK)
         self._odom_pub = self.health.publisher(ODOM)
         self._wrench_pub = self.health.publisher(APPLIED_WRENCH)
+        self._states_pub = self.health.publisher(THRUSTER_STATES)
         self._markers_pub = self.health.publisher(VISUALIZATION)
         subscribe_decoded(
             self, THRUSTER_SETPOINTS, self._on_setpoints, lambda why: self.health.reject("setpoints", why)
@@ -180,6 +211,8 @@ class SimNode(Node):
         self._clock_msg = ClockMsg()
         self._wrench = WrenchStamped()
         self._wrench.header.frame_id = BODY_FRAME
+        self._states = ThrusterStates(thrusters=[ThrusterState() for _ in self.vessel.thrusters])
+        self._states.header.frame_id = BODY_FRAME
         # Lockstep: the bounded wait for each step's answer (deadline.py: no timer cancelled or reset);
         # real time: the step timer, made when time starts.
         lockstep = self.loop.gate.lockstep
@@ -229,13 +262,16 @@ class SimNode(Node):
 
     def _on_tick(self) -> None:
         """Real time: the steps due by now (more than one when the tick came late)."""
-        late = self.loop.pacer.late_steps
+        pacer = self.loop.pacer
+        late, late_one = pacer.late_steps, pacer.late_steps_one_period
         for _ in range(self.loop.steps_due(time.monotonic())):
             if self.loop.gate.finished:
                 break
             self._advance()
-        if self.loop.pacer.late_steps > late:
-            self.health.events[STEPS_LATE] += self.loop.pacer.late_steps - late
+        if pacer.late_steps > late:
+            self.health.events[STEPS_LATE] += pacer.late_steps - late
+        if pacer.late_steps_one_period > late_one:
+            self.health.events[STEPS_LATE_ONE] += pacer.late_steps_one_period - late_one
 
     def _advance(self) -> None:
         """One step of the loop (``SimLoop.advance``), then the new state out."""
@@ -257,6 +293,10 @@ class SimNode(Node):
 
     def _publish_state(self) -> None:
         t_ns = self.plant.t_ns
+        # The thrusters' state first: the allocator has it before the tick (/clock) and the /tau of
+        # this step, whichever of the two comes first (a /tau ahead of its tick waits for it).
+        fill_thruster_states(self._states, self.plant, t_ns, self.loop.last_step)
+        self._states_pub.publish(self._states)
         set_stamp(self._clock_msg.clock, t_ns)
         self._clock_pub.publish(self._clock_msg)
         fill_odometry(self._odom, t_ns, self.plant.eta, self.plant.nu)

@@ -20,7 +20,8 @@ from enum import Enum
 # (a process stopped for a while does not then run a burst of the whole gap).
 MAX_CATCH_UP_STEPS = 50
 # Real time: a step taken more than this many periods after it was due is counted late (the
-# sim's event ``steps_late``, the run's pacing figure).
+# sim's event ``steps_late``, the run's pacing figure); more than one period late is counted too
+# (``steps_late_one_period``: the step's answer could not have come in time).
 LATE_PERIODS = 2
 
 
@@ -132,6 +133,7 @@ class RealTimePacer:
         self._wall0: float | None = None  # wall s of the pace's start
         self._step0 = 0  # steps done then
         self.late_steps = 0  # steps taken more than LATE_PERIODS periods after they were due
+        self.late_steps_one_period = 0  # steps taken more than one period after they were due
 
     def start(self, wall_s: float, steps_done: int) -> None:
         """The pace starts (again) at ``wall_s`` with ``steps_done`` steps taken."""
@@ -146,6 +148,7 @@ class RealTimePacer:
         behind = target - steps_done
         # Of the ``behind`` steps due, the i-th oldest was due about behind - i periods ago.
         self.late_steps += max(0, behind - 1 - LATE_PERIODS)
+        self.late_steps_one_period += max(0, behind - 2)
         if behind > MAX_CATCH_UP_STEPS:
             self.start(wall_s - self.dt_s / self.factor, steps_done)
             return 1

@@ -131,8 +131,8 @@ def test_what_a_step_asks_the_node_to_count_and_say():
     c.take_setpoints(0, setpoints())
     first = c.advance().notices
     assert (first.events, first.warnings, first.infos) == ([], [], [])
-    second = c.advance().notices  # the fault at 0.01 s
-    assert second.events == [("thruster_faults", None)]
+    second = c.advance().notices  # the fault at 0.01 s, and the command of t = 0 followed again
+    assert second.events == [("thruster_faults", None), ("steps_answered_late", None)]
     assert second.warnings == ["t = 0.010 s: thruster fault '0.01 tunnel stuck_zero' applied"]
     third = c.advance().notices  # the command of t = 0 is 0.02 s old: stale; and the duration is reached
     assert third.events == [("stale_steps", None)]
@@ -140,6 +140,20 @@ def test_what_a_step_asks_the_node_to_count_and_say():
         "thruster command is 0.020 s old (> command_timeout 0.01 s): zero thrust until a fresh command arrives"
     ]
     assert third.infos == ["duration reached at t = 0.030 s; stepping stopped"]
+
+
+def test_each_step_says_which_command_the_thrusters_followed():
+    c = loop()
+    c.advance()  # no command yet: zero thrust, nothing followed
+    assert c.last_step.command_ns is None and not c.last_step.in_time
+    c.take_setpoints(10_000_000, setpoints())
+    c.advance()
+    assert (c.last_step.command_ns, c.last_step.in_time) == (10_000_000, True)
+    report = c.advance()  # the same command a step later: the answer to this step came late
+    assert (report.command_ns, report.in_time) == (10_000_000, False)
+    assert ("steps_answered_late", None) in report.notices.events
+    c.reset()
+    assert c.last_step is None
 
 
 def test_what_a_command_asks_the_node_to_count_and_say():

@@ -187,7 +187,9 @@ def test_pacer_counts_the_steps_taken_more_than_two_periods_late():
     # A tick 2 periods late takes 3 steps, the oldest 2 periods late: not yet counted.
     n = pacer.due(0.13, done)
     assert n == 3 and pacer.late_steps == 0
+    assert pacer.late_steps_one_period == 1  # but more than one period late: the oldest
     done += n
     # A tick 5 periods late takes 6 steps: those due 5, 4 and 3 periods ago are late.
     n = pacer.due(0.19, done)
     assert n == 6 and pacer.late_steps == 6 - 1 - LATE_PERIODS
+    assert pacer.late_steps_one_period == 1 + 4  # due 5, 4, 3 and 2 periods ago

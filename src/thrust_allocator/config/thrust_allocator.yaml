@@ -15,6 +15,9 @@
     fault_detection: false        # take out a thruster that does not deliver, seen in /applied_wrench
     fault_detection_threshold: 0.05  # N: pair error that counts
     fault_detection_steps: 10     # consecutive steps that declare it
+    delivery_gap_threshold: 0.05  # N (Nm): |applied - planned| above it is a step not delivered
+    delivery_gap_time_constants: 3.0  # a gap may last this many of the slowest thruster's time constants
+    delivery_gap_min_steps: 10    # and always this many steps; longer: an alarm on /diagnostics
     clock_wait: 0.1               # wall s a /tau ahead of its step's /clock waits for that tick
     thruster_events: ""           # announced "T THRUSTER failed | derated FACTOR | ok; ..."
     actuator_dynamics: false      # true: the vessel file's thruster dynamics (as the plant's)

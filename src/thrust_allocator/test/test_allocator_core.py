@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 from solver_stubs import FailingQp, fail_combination, fail_everything
 
+from marine_common.polar import polar_setpoint
 from marine_common.vessel import default_vessel_path, load_vessel
 from thrust_allocator.allocator import (
     STATUS_FALLBACK_PREVIOUS,
@@ -11,7 +12,6 @@ from thrust_allocator.allocator import (
     STATUS_UNCONSTRAINED,
     ThrustAllocator,
 )
-from thrust_allocator.polar import polar_setpoint
 from thrust_allocator.qp_problem import AllocationWeights, QpForm, combinations, paper_weights
 
 VESSEL = load_vessel(default_vessel_path())

@@ -2,6 +2,6 @@
 
 Pure core (no rclpy): ``qp_problem`` (eq. (38) per region combination),
 ``solvers`` (OSQP, DAQP, pseudo-inverse behind one interface), ``allocator``
-(all combinations, the cheapest wins, fallbacks), ``polar`` (the paper's
-angle/force output). The node: ``allocator_node``.
+(all combinations, the cheapest wins, fallbacks); the paper's angle/force
+output is ``marine_common.polar``. The node: ``allocator_node``.
 """

@@ -1,13 +1,17 @@
-"""The thrusters' actual forces as the allocator predicts them, and the modes they have been in.
+"""The thrusters' actual forces as the allocator knows them, and the modes they have been in.
 
 The allocator sends setpoints; with actuator dynamics the plant's thrusters
 follow them by ``marine_common.actuator_model``. The same model, run here on
 the setpoints the allocator sent, predicts each thruster's actual force
-step by step (the plant's, exactly, while the thrusters are whole and the
-commands arrive). A mode change (a shaft reversal, paper section 4.2's
-reading of Fig. 13) counts when a thruster's thrust is >= ``MODE_THRUST_N``
-in one piece and later in another; a thruster whose ``min_mode_time_s`` has
-not passed since its last change keeps its piece (``allowed``).
+step by step (the plant's, exactly, while the thrusters are whole and each
+command arrives before its step). Where the plant reports the actual forces
+at the start of the step being planned (/thruster_states), ``observe``
+puts them in place of the prediction: a late or lost command, a repeated
+step or a fault then costs one step's plan, not every plan after it.
+A mode change (a shaft reversal, paper section 4.2's reading of Fig. 13)
+counts when a thruster's thrust is >= ``MODE_THRUST_N`` in one piece and
+later in another; a thruster whose ``min_mode_time_s`` has not passed since
+its last change keeps its piece (``allowed``).
 """
 
 from __future__ import annotations
@@ -45,6 +49,17 @@ class ActualForces:
                 continue
             self.mode[i], self.changed_at[i] = other.mode[i], other.changed_at[i]
             self.mode_changes[i] = other.mode_changes[i]
+
+    def observe(self, measured: np.ndarray, whole: Sequence[bool]) -> int:
+        """The actual forces (h, 2) N measured at the start of the step to plan, in place of the
+        prediction for each thruster in ``whole`` (a thruster taken out keeps its zero); returns how
+        many differed from the prediction."""
+        differed = 0
+        for i, take in enumerate(whole):
+            if take and (self.actual[i, 0] != measured[i, 0] or self.actual[i, 1] != measured[i, 1]):
+                self.actual[i] = measured[i]
+                differed += 1
+        return differed
 
     def reset(self) -> None:
         self.actual[:] = 0.0

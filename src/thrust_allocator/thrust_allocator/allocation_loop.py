@@ -8,15 +8,28 @@ calls below and publishes what they return:
 
 * ``take_tau`` / ``take_clock`` / ``clock_wait_over``: the command to answer
   now and the sim time it answers, or nothing while it waits for its tick;
+* ``take_states``: the thrusters' actual forces the plant measured at the
+  start of a step (/thruster_states, stamped t_k);
 * ``answer``: the capacity events due first (a reconfiguration), then the
-  allocation (a non-finite tau repeats the previous setpoints);
-* ``take_applied``: the plant's applied wrench against the forces sent for
-  that step; a thruster that did not deliver is taken out;
+  allocation (a non-finite tau repeats the previous setpoints), planned from
+  the measured thruster state of the step it answers where one came;
+* ``take_applied``: the plant's applied wrench against the plan for that
+  step: a gap that lasts is an alarm (``delivery.py``); a thruster that did
+  not deliver is taken out (``fault_detection.py``);
 * ``set_state``: a service's failed, derated or ok;
 * ``apply``: a new parameter set as one change, or refused with nothing changed.
 
 A reconfiguration rebuilds the allocator for the capacity in force and
 carries its state (previous solution, actual forces) across.
+
+Pairing the feedback with /tau, which carries no stamp: each /tau is
+answered at a sim time t_k (``command_stamps.py``, by /clock); the
+/thruster_states stamped t_k is the state that answer plans from. The plant
+publishes it before the /odom of t_k, to which the controller's /tau
+answers, so it has come in every step but a lost one. A /tau answered with
+no state of its stamp plans from the model's prediction, counted
+(``thruster_states_missing``); a state that differs from the prediction is
+counted too (``thruster_states_corrected``).
 """
 
 from __future__ import annotations
@@ -30,6 +43,7 @@ from marine_common.configs import from_mapping
 from marine_common.finite import all_finite
 from marine_common.notices import Notices, RejectedInputError
 from marine_common.thruster_health import attainable_box, in_use
+from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
 from marine_common.vessel import Vessel, load_vessel_file
 from thrust_allocator.allocator import (
     STATUS_FALLBACK_PREVIOUS,
@@ -42,6 +56,7 @@ from thrust_allocator.allocator import (
 from thrust_allocator.capacity import CapacitySchedule
 from thrust_allocator.command_stamps import CommandStamps
 from thrust_allocator.config import AllocatorConfig
+from thrust_allocator.delivery import DeliveryMonitor, DeliverySettings, allowed_gap_s
 from thrust_allocator.fault_detection import FaultDetector
 
 Command = tuple[np.ndarray, bool]  # (tau (3,) [N, N, Nm], finite)
@@ -84,12 +99,25 @@ class AllocationLoop:
             if p["fault_detection"]
             else None
         )
-        self._sent: dict[int, np.ndarray] = {}  # stamp (ns) -> pairs U (h, 2) sent, awaiting the applied wrench
+        # stamp (ns) -> (the forces (h, 2) N the thrusters give over the step, B of them [X, Y, N]) as
+        # planned, awaiting the applied wrench
+        self._sent: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        self._index = {n: i for i, n in enumerate(self.vessel.thruster_names)}
+        self._measured: tuple[int, np.ndarray] | None = None  # the latest /thruster_states: (stamp ns, (h, 2) N)
+        self.delivery = self._delivery(p)
         self._stamps: CommandStamps[Command] = CommandStamps()
         # Sim time as the last /clock says: its first message (t = 0) changes no time, and a command
         # that overtakes a tick waits for that tick, the first included (command_stamps.py).
         self.clock_ns: int | None = None
         self.capacity_in_force = self._capacity(self.capacity.vessel(), 0, "")
+
+    def _delivery(self, p: dict[str, Any]) -> DeliveryMonitor:
+        """The delivery check of ``p`` (``delivery.py``): gaps may last as the vessel's thrusters lag."""
+        settings = DeliverySettings(
+            p["delivery_gap_threshold"], p["delivery_gap_time_constants"], p["delivery_gap_min_steps"]
+        )
+        lags = [t.dynamics.time_constant_s for t in self.vessel.thrusters] if p["actuator_dynamics"] else []
+        return DeliveryMonitor(settings.threshold, allowed_gap_s(settings, lags, p["dt"]))
 
     @staticmethod
     def _build(vessel: Vessel, p: dict[str, Any]) -> ThrustAllocator:
@@ -103,10 +131,13 @@ class AllocationLoop:
     def apply(self, p: dict[str, Any]) -> None:
         """The new parameter values ``p`` as one change (ValueError with the reason: nothing changed)."""
         allocator = self._build(self.capacity.vessel(), p)
+        delivery = self._delivery(p)
         if p["thruster_events"] != self.params["thruster_events"]:
             self.capacity.replace(p["thruster_events"])
         allocator.take_state(self.allocator)
         self.allocator, self.params = allocator, dict(p)
+        if (delivery.threshold, delivery.allowed_s) != (self.delivery.threshold, self.delivery.allowed_s):
+            self.delivery = delivery
 
     def take_tau(self, tau: np.ndarray) -> tuple[Command, int | None]:
         """(the command, the sim time it answers now, or None: it waits for its tick)."""
@@ -122,33 +153,55 @@ class AllocationLoop:
         """The wait for a tick ran out: the held command, answered at the current sim time."""
         return self._stamps.release(self.sim_time_ns)
 
-    def answer(self, command: Command, now_ns: int) -> tuple[AllocationResult, Capacity | None]:
+    def take_states(self, stamp_ns: int, states: list[Pair]) -> None:
+        """The thrusters' actual forces measured at ``stamp_ns`` (RejectedInputError: malformed)."""
+        self._measured = (stamp_ns, pairs_in_vessel_order(self._index, states)[0])
+
+    def answer(self, command: Command, now_ns: int) -> tuple[AllocationResult, Capacity | None, Notices]:
         """The allocation answering ``command`` at ``now_ns``, after the capacity events due then
-        (the new capacity when some came due)."""
+        (the new capacity when some came due), planned from the thrusters' state measured then."""
         due = self.capacity.apply_due(now_ns / 1e9)
         changed = self._reconfigure(now_ns, "; ".join(str(e) for e in due)) if due else None
+        notices = self._feedback(now_ns)
         tau, finite = command
         result = self.allocator.allocate(tau) if finite else self.allocator.hold(np.zeros(3))
-        if self.detector is not None:  # what the thrusters give over the step, as the allocator predicts it
-            self._sent[now_ns] = (result.u if result.delivered is None else result.delivered).copy()
-        return result, changed
+        # What the thrusters give over the step, as planned: against the applied wrench.
+        self._sent[now_ns] = ((result.u if result.delivered is None else result.delivered).copy(), result.tau_achieved)
+        return result, changed, notices
 
-    def take_applied(self, stamp_ns: int, applied: np.ndarray) -> Capacity | None:
-        """The wrench the plant applied over the step at ``stamp_ns`` against the forces sent for it;
-        the new capacity when a thruster is taken out. Raises RejectedInputError for a non-finite one."""
-        u = self._sent.pop(stamp_ns, None)
-        for old in [s for s in self._sent if s < stamp_ns]:  # steps whose wrench will not come
-            del self._sent[old]
-        if u is None or self.detector is None:
-            return None
+    def _feedback(self, now_ns: int) -> Notices:
+        """The measured state of the step at ``now_ns`` in place of the model's prediction."""
+        notices = Notices()
+        if self.allocator.actual is None:
+            return notices
+        measured = self._measured
+        if measured is None or measured[0] != now_ns:
+            notices.events.append(("thruster_states_missing", None))
+        elif self.allocator.observe(measured[1]):
+            notices.events.append(("thruster_states_corrected", None))
+        return notices
+
+    def take_applied(self, stamp_ns: int, applied: np.ndarray) -> tuple[Capacity | None, Notices]:
+        """The wrench the plant applied over the step at ``stamp_ns`` against the plan for it: the
+        delivery check's notices, and the new capacity when a thruster is taken out. Raises
+        RejectedInputError for a non-finite one."""
         if not all_finite(applied):
             raise RejectedInputError("non-finite wrench")
-        name = self.detector.observe(u, applied)
+        sent = self._sent.pop(stamp_ns, None)
+        for old in [s for s in self._sent if s < stamp_ns]:  # steps whose wrench will not come
+            del self._sent[old]
+        if sent is None:
+            return None, Notices()
+        delivered, planned = sent
+        notices = self.delivery.observe(stamp_ns / 1e9, planned, applied)
+        if self.detector is None:
+            return None, notices
+        name = self.detector.observe(delivered, applied)
         if name is None or name in self.capacity.factors:
-            return None
+            return None, notices
         self.capacity.set_state(name, "failed")
         why = f"thruster {name} did not deliver its command on {self.detector.steps} steps in a row: taken out"
-        return self._reconfigure(stamp_ns, why)
+        return self._reconfigure(stamp_ns, why), notices
 
     def set_state(self, thruster: str, state: str, factor: float) -> Capacity:
         """A thruster failed, derated (``factor``) or ok from now on (ValueError: refused)."""

@@ -110,6 +110,7 @@ class AllocationResult:
     qp_solves: int = 0  # QPs solved this step
     robust_solves: int = 0  # of them, failed QPs the robust path solved
     delivered: np.ndarray | None = None  # (h, 2) N the thrusters' actual forces over the step (None: u)
+    solve_cpu_us: float = 0.0  # the calling thread's CPU time of the step (us): solve_time_us less preemption
 
     @property
     def slack_norm(self) -> float:
@@ -205,6 +206,8 @@ class ThrustAllocator:
         h = len(vessel.thrusters)
         self._previous: tuple[np.ndarray, tuple[int, ...]] | None = None
         self._previous_combination = 1
+        working = set(in_use(vessel))
+        self._whole = [t.name in working for t in vessel.thrusters]  # the thrusters a measurement may set
         self._zero = (np.zeros((h, 2)), tuple(0 for _ in range(h)))
 
     def _extra(self, combination: Combination) -> list[np.ndarray] | None:
@@ -247,6 +250,13 @@ class ThrustAllocator:
         distances = np.maximum.reduceat(a @ u - b, starts).tolist()  # largest residual per piece (N)
         inside = [k for k, d in enumerate(distances) if d <= LANDED_TOL_N]
         return (inside[0] if inside else None), distances
+
+    def observe(self, measured: np.ndarray) -> int:
+        """The thrusters' actual forces (h, 2) N measured at the start of the step to plan
+        (``actual_forces``); returns how many differed from the prediction (0 without dynamics)."""
+        if self.actual is None:
+            return 0
+        return self.actual.observe(measured, self._whole)
 
     def reset(self) -> None:
         self._previous = None
@@ -322,14 +332,16 @@ class ThrustAllocator:
 
     def allocate(self, tau: np.ndarray) -> AllocationResult:
         """Allocate tau = [X, Y, N] (N, N, Nm); tau must be finite (the node checks)."""
-        started = time.perf_counter()
+        started, cpu_started = time.perf_counter(), time.thread_time_ns()
         tau = np.asarray(tau, dtype=float)
         self._resolved = []
         if self.rate_limits:
-            return self._within_reach(tau, started)
-        result = self._allocate(tau, started)
-        if self.actual is not None:  # rate-unaware: the plant's response only predicted
-            result.delivered = self.actual.advance(result.u, result.pieces)
+            result = self._within_reach(tau, started)
+        else:
+            result = self._allocate(tau, started)
+            if self.actual is not None:  # rate-unaware: the plant's response only predicted
+                result.delivered = self.actual.advance(result.u, result.pieces)
+        result.solve_cpu_us = (time.thread_time_ns() - cpu_started) / 1e3
         return result
 
     def _allocate(self, tau: np.ndarray, started: float) -> AllocationResult:

@@ -8,9 +8,12 @@ latched) at start and on every reconfiguration, stamped with the sim time
 from which it holds. The node follows /clock with a subscription of its own, not
 through rclpy's time source (use_sim_time stays false), which would take
 every /clock a second time; its /diagnostics carry the same sim time.
-With ``actuator_dynamics`` the allocator predicts the thrusters' actual
-forces step by step, one answered /tau a step (lockstep's handshake), and
-fault detection compares /applied_wrench with them.
+With ``actuator_dynamics`` the allocator plans each step from the
+thrusters' actual forces the plant reports (/thruster_states of the step it
+answers), or where none came from its prediction; /applied_wrench is
+checked against each step's plan (an alarm on /diagnostics when a gap
+lasts, ``delivery.py``) and, with ``fault_detection``, against each
+thruster's share of it.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from rclpy.node import Node
 from marine_common.configs import as_parameters
 from marine_common.frames import BODY_FRAME
 from marine_common.notices import RejectedInputError
+from marine_common.polar import polar_setpoint
 from marine_common.ros import publisher_watch
 from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import fill_wrench, set_stamp, stamp_to_ns, wrench_to_array
@@ -47,6 +51,7 @@ from marine_common.ros.topics import (
     CLOCK,
     TAU,
     THRUSTER_SETPOINTS,
+    THRUSTER_STATES,
 )
 from marine_common.vessel import Vessel, VesselError
 from marine_msgs.msg import AllocationCapacity, AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
@@ -54,7 +59,7 @@ from marine_msgs.srv import SetThrusterState
 from thrust_allocator.allocation_loop import AllocationLoop, Capacity, Command, status_notices
 from thrust_allocator.allocator import SEARCHES, AllocationResult, ThrustAllocator
 from thrust_allocator.config import AllocatorConfig
-from thrust_allocator.polar import polar_setpoint
+from thrust_allocator.delivery import PLAN_NOT_DELIVERED
 from thrust_allocator.solvers import SOLVERS
 
 _D = as_parameters(AllocatorConfig())  # the defaults, once (lists for vectors)
@@ -106,6 +111,24 @@ SPECS = [
     ),
     ParamSpec(
         "fault_detection_steps", _D["fault_detection_steps"], "Consecutive steps that declare a fault", integer(1), True
+    ),
+    ParamSpec(
+        "delivery_gap_threshold",
+        _D["delivery_gap_threshold"],
+        "Largest component (N, Nm) of |applied - planned| wrench above which a step counts as not delivered",
+        positive(),
+    ),
+    ParamSpec(
+        "delivery_gap_time_constants",
+        _D["delivery_gap_time_constants"],
+        "How many of the slowest thruster's time constants a gap may last before it is an alarm",
+        non_negative(),
+    ),
+    ParamSpec(
+        "delivery_gap_min_steps",
+        _D["delivery_gap_min_steps"],
+        "Steps a gap may always last before it is an alarm",
+        integer(1),
     ),
     ParamSpec(
         "clock_wait",
@@ -165,6 +188,7 @@ def fill_status(s: AllocationStatus, result: AllocationResult, solver: str, reje
     s.status = result.status
     s.status_text = result.status_text
     s.solve_time_us = result.solve_time_us
+    s.solve_cpu_time_us = result.solve_cpu_us
     s.iterations = result.iterations
     s.max_region_violation_n = result.max_violation_n
     s.rejected_inputs = rejected
@@ -199,10 +223,10 @@ class AllocatorNode(Node):
         subscribe_decoded(self, CLOCK, self._on_clock, lambda why: self.health.reject("clock", why))
         # The bounded wait of a /tau for its /clock tick (deadline.py: no timer cancelled or reset).
         self._clock_wait = WallDeadline(self, self.params["clock_wait"], self._on_clock_wait_over)
-        if self.loop.detector is not None:
-            subscribe_decoded(
-                self, APPLIED_WRENCH, self._on_applied, lambda why: self.health.reject("applied_wrench", why)
-            )
+        subscribe_decoded(self, APPLIED_WRENCH, self._on_applied, lambda why: self.health.reject("applied_wrench", why))
+        subscribe_decoded(
+            self, THRUSTER_STATES, self._on_states, lambda why: self.health.reject("thruster_states", why)
+        )
         self._setpoints = ThrusterSetpoints()
         self._setpoints.header.frame_id = BODY_FRAME
         self._setpoints.thrusters = [ThrusterSetpoint() for _ in self.vessel.thrusters]
@@ -247,12 +271,21 @@ class AllocatorNode(Node):
         response.thrusters_in_use = list(self.loop.capacity_in_force.in_use)
         return response
 
+    def _on_states(self, msg: Decoded) -> None:
+        states = [(s.name, s.force_surge_n, s.force_sway_n, s.region) for s in msg.thrusters]
+        try:
+            self.loop.take_states(stamp_to_ns(msg.header.stamp), states)
+        except RejectedInputError as exc:
+            self.health.reject("thruster_states", str(exc))
+
     def _on_applied(self, msg: Decoded) -> None:
         try:
-            capacity = self.loop.take_applied(stamp_to_ns(msg.header.stamp), wrench_to_array(msg.wrench))
+            capacity, notices = self.loop.take_applied(stamp_to_ns(msg.header.stamp), wrench_to_array(msg.wrench))
         except RejectedInputError as exc:
             self.health.reject("applied_wrench", str(exc))
             return
+        self.health.tell(notices)
+        self.health.set_alarm(PLAN_NOT_DELIVERED, self.loop.delivery.alarm)
         if capacity is not None:
             self.health.event("detected_faults")
             self._announce(capacity)
@@ -285,9 +318,10 @@ class AllocatorNode(Node):
 
     def _answer(self, command: Command, now_ns: int) -> None:
         """Allocate and publish the setpoints and the status stamped ``now_ns`` (the step answered)."""
-        result, capacity = self.loop.answer(command, now_ns)
+        result, capacity, notices = self.loop.answer(command, now_ns)
         if capacity is not None:
             self._announce(capacity)
+        self.health.tell(notices)
         self.health.tell(status_notices(result))
         # The setpoints first: the plant waits for them, the status can follow while it steps
         # (in separate processes, the status is built and sent while the plant integrates).

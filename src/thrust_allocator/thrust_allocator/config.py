@@ -39,6 +39,12 @@ class AllocatorConfig(ForeignPublisherConfig):
     fault_detection: bool = False
     fault_detection_threshold: float = 0.05  # N, pair error
     fault_detection_steps: int = 10
+    # The delivery check (delivery.py): a gap between the planned and the applied wrench above the
+    # threshold (N, Nm) that lasts longer than that many of the slowest thruster's time constants,
+    # and at least that many steps, is an alarm on /diagnostics: the plan is not delivered.
+    delivery_gap_threshold: float = 0.05
+    delivery_gap_time_constants: float = 3.0
+    delivery_gap_min_steps: int = 10  # 0.1 s at the paper's step: a detected fault (10 steps) is out by then
     # Wall seconds a /tau that arrived before its step's /clock waits for that tick (command_stamps.py)
     # before it is answered at the current sim time.
     clock_wait: float = 0.1

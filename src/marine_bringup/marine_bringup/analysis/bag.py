@@ -119,6 +119,12 @@ def run_arrays(
         )
 
     arrays.update(_setpoint_arrays(series(graph_topics.THRUSTER_SETPOINTS, valid_setpoints)))
+    states = series(graph_topics.THRUSTER_STATES)
+    if states:
+        arrays["states_t"] = _vec([t for t, _ in states])
+        arrays["states_command_ns"] = np.array([stamp_to_ns(m.command_stamp) for _, m in states], dtype=np.int64)
+        arrays["states_in_time"] = np.array([m.command_in_time for _, m in states], dtype=bool)
+        arrays["states_commanded"] = np.array([m.commanded for _, m in states], dtype=bool)
     applied = series(graph_topics.APPLIED_WRENCH)
     if applied:
         arrays["applied_t"] = _vec([t for t, _ in applied])
@@ -181,7 +187,15 @@ def _status_arrays(status: list[tuple[float, Any]]) -> dict[str, Any]:
     # limit_shortfall is absent from bags recorded before the field existed.
     for key in (k for k in ("tau_achieved", "slack", "limit_shortfall") if hasattr(status[0][1], k)):
         arrays[key] = _vec([_wrench3(getattr(m, key)) for _, m in status])
-    for key in ("combination", "slack_norm", "solve_time_us", "status", "max_region_violation_n", "cost"):
+    for key in (
+        "combination",
+        "slack_norm",
+        "solve_time_us",
+        "solve_cpu_time_us",
+        "status",
+        "max_region_violation_n",
+        "cost",
+    ):
         arrays[key] = _vec([getattr(m, key) for _, m in status])
     return arrays
 

@@ -100,23 +100,36 @@ def settling_times(t: np.ndarray, position: np.ndarray) -> dict[str, float | Non
 MODE_CHANGES_AFTER_S = 20.0  # s: mode changes are also counted past the start's transient
 
 
+# A step whose applied wrench is within this (N, Nm) of its plan delivered it (solver precision).
+DELIVERED_TOL = 1e-6
+
+
 def applied_against_planned(arrays: dict[str, Any]) -> dict[str, Any]:
     """RMS and largest |applied - planned| (N, Nm) over the steps after the first: /applied_wrench
-    against /allocation_status tau_achieved of the same step (stamp)."""
+    against /allocation_status tau_achieved of the same step (stamp). With /thruster_states: the
+    steps answered in time (the command the thrusters followed answered the step) and late, and of
+    the in-time ones, how many were delivered to ``DELIVERED_TOL`` and the largest gap."""
     if "applied_t" not in arrays or "alloc_t" not in arrays:
         return {}
     planned = {round(float(t) * 1e9): row for t, row in zip(arrays["alloc_t"], arrays["tau_achieved"], strict=True)}
-    gaps = [
-        np.abs(row - planned[key]).max()
+    stamped = [
+        (key, np.abs(row - planned[key]).max())
         for t, row in zip(arrays["applied_t"], arrays["applied_tau"], strict=True)
         if (key := round(float(t) * 1e9)) in planned
     ][1:]
-    if not gaps:
+    if not stamped:
         return {}
-    gaps = np.array(gaps)
-    return {
-        "applied_minus_planned": {"rms": float(np.sqrt(np.mean(gaps**2))), "max": float(gaps.max()), "steps": gaps.size}
-    }
+    gaps = np.array([g for _, g in stamped])
+    out = {"rms": float(np.sqrt(np.mean(gaps**2))), "max": float(gaps.max()), "steps": gaps.size}
+    if "states_t" in arrays:
+        flags, commands = arrays["states_in_time"], arrays["states_command_ns"]
+        in_time = {int(c) for c, ok in zip(commands, flags, strict=True) if ok}
+        timely = np.array([g for key, g in stamped if key in in_time])
+        out["answered_in_time"] = int(timely.size)
+        out["answered_late"] = int(np.count_nonzero(~flags & arrays["states_commanded"]))
+        out["in_time_delivered"] = int(np.count_nonzero(timely <= DELIVERED_TOL))
+        out["in_time_max"] = float(timely.max()) if timely.size else None
+    return {"applied_minus_planned": out}
 
 
 def thruster_metrics(arrays: dict[str, Any]) -> list[dict[str, Any]]:
@@ -198,6 +211,27 @@ def approximation_error(t: np.ndarray, f_hat: np.ndarray, f_true: np.ndarray, af
     }
 
 
+START_S = 2.0  # s: the start's steps, timed apart (first solves, the transient's large errors)
+
+
+def _distribution(us: np.ndarray) -> dict[str, float] | None:
+    """p50, p99, p99.9 and max (us) of per-step times."""
+    if us.size == 0:
+        return None
+    p50, p99, p999 = np.percentile(us, [50, 99, 99.9])
+    return {"p50": float(p50), "p99": float(p99), "p99.9": float(p999), "max": float(us.max())}
+
+
+def solve_timing(arrays: dict[str, Any]) -> dict[str, Any]:
+    """The allocator's per-step wall and thread CPU time (us), over the first ``START_S`` and the rest."""
+    t, out = arrays["alloc_t"], {}
+    for name, part in (("first_2_s", t < START_S), ("rest", t >= START_S)):
+        out[name] = {"steps": int(np.count_nonzero(part)), "wall_us": _distribution(arrays["solve_time_us"][part])}
+        if "solve_cpu_time_us" in arrays:
+            out[name]["cpu_us"] = _distribution(arrays["solve_cpu_time_us"][part])
+    return out
+
+
 def allocation_metrics(arrays: dict[str, Any]) -> dict[str, Any]:
     if "alloc_t" not in arrays:
         return {}
@@ -208,6 +242,7 @@ def allocation_metrics(arrays: dict[str, Any]) -> dict[str, Any]:
         "max_slack": float(arrays["slack_norm"].max()),
         "max_abs_slack": [float(x) for x in np.abs(arrays["slack"]).max(axis=0)],
         "allocation_solve_time_us": {"median": float(np.median(times)), "p99": float(np.percentile(times, 99))},
+        "allocation_timing": solve_timing(arrays),
         "allocator_max_region_violation_n": float(arrays["max_region_violation_n"].max()),
         "allocation_status_counts": {str(int(k)): int(v) for k, v in Counter(arrays["status"]).items()},
         # the same by name (thrust_allocator.allocator.STATUS_NAMES): "suboptimal" = not proven optimal

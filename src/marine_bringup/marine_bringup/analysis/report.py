@@ -23,8 +23,8 @@ from marine_bringup.scenarios.scenario import read_params_file
 from marine_common.atomic_file import write_atomically
 from marine_common.configs import from_mapping
 from marine_common.ros.conversions import stamp_to_ns
-from marine_common.ros.graph_nodes import CONTROLLER, LOOP_NODES, NODES
-from marine_common.ros.health import FINAL_KEY
+from marine_common.ros.graph_nodes import ALLOCATOR, CONTROLLER, LOOP_NODES, NODES
+from marine_common.ros.health import FINAL_KEY, alarms_in
 from marine_common.ros.publisher_watch import FOREIGN_KEY, foreign_fields, other_sources
 from marine_common.ros.topics import ALLOCATION_CAPACITY, CONTROLLER_STATE, DIAGNOSTICS
 from marine_common.tracking_windows import windows_from_values
@@ -32,6 +32,7 @@ from marine_common.vessel import Vessel, load_vessel_file
 from marine_sim.config import SimConfig
 from marine_sim.disturbance import make_disturbance
 from marine_sim.dynamics import HullModel
+from thrust_allocator.delivery import PLAN_NOT_DELIVERED, UNDELIVERED_STEPS
 
 
 def effective_params(run_dir: Path, node: str) -> dict[str, Any]:
@@ -155,6 +156,17 @@ def count_metrics(recorded: dict[str, int], diagnostics: dict[str, dict[str, str
         "node_events": events,
         "foreign_publishers": foreign,
         "contaminated_from_s": (min(since) if since else 0.0) if foreign else None,
+        "plan_not_delivered": undelivered(events.get(ALLOCATOR, {}), diagnostics.get(ALLOCATOR, {})),
+    }
+
+
+def undelivered(events: dict[str, int], values: dict[str, str]) -> dict[str, Any]:
+    """The allocator's delivery check over the run (thrust_allocator/delivery.py): the stretches whose
+    plan was not delivered, their steps, and the alarm still in force at the end (None: none)."""
+    return {
+        "stretches": events.get(PLAN_NOT_DELIVERED, 0),
+        "steps": events.get(UNDELIVERED_STEPS, 0),
+        "at_end": alarms_in(values).get(PLAN_NOT_DELIVERED),
     }
 
 
@@ -272,6 +284,13 @@ def summary_table(metrics: dict[str, Any]) -> str:
         lines.append(
             f"FOREIGN PUBLISHERS on the loop, results contaminated from t = {metrics['contaminated_from_s']:.2f} s: "
             + "; ".join(f"{f['publishers']} (seen by {node})" for node, f in metrics["foreign_publishers"].items())
+        )
+    undelivered_plan = metrics.get("plan_not_delivered") or {}
+    if undelivered_plan.get("stretches"):
+        lines.append(
+            f"PLAN NOT DELIVERED: {undelivered_plan['stretches']} stretch(es), {undelivered_plan['steps']} steps "
+            "(/applied_wrench against the plan, thrust_allocator)"
+            + (f"; at the end: {undelivered_plan['at_end']}" if undelivered_plan.get("at_end") else "")
         )
     if metrics.get("nn_approximation"):
         lines.append(

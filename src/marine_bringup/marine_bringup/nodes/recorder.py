@@ -27,13 +27,13 @@ from typing import Any
 
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
-from rosbags.rosbag2 import StoragePlugin, Writer
 
+from marine_bringup.nodes.bag_disk import BagOnDisk
 from marine_bringup.nodes.recorder_config import RecorderConfig
 from marine_common.configs import as_parameters
 from marine_common.ros.cdr import decoder, typestore
 from marine_common.ros.conversions import status_values
-from marine_common.ros.health import FINAL_KEY
+from marine_common.ros.health import FINAL_KEY, alarms_in
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
@@ -64,6 +64,12 @@ SPECS = [
         integer(0),
     ),
     ParamSpec("space_check_period", _D["space_check_period"], "Wall seconds between free-space checks", positive()),
+    ParamSpec(
+        "ballast_bytes",
+        _D["ballast_bytes"],
+        "Bytes of the reserve held in a file beside the bag, let go to close it when a write fails (bag_disk.py)",
+        integer(0),
+    ),
 ]
 
 
@@ -103,8 +109,7 @@ class RecorderNode(Node):
                 raise ConfigurationError(f"topics: expected '/topic:pkg/msg/Type', got {entry!r}")
             topics.append((topic, msgtype))
         store = typestore()
-        self.writer = Writer(Path(self.params["output"]), version=9, storage_plugin=StoragePlugin.MCAP)
-        self.writer.open()
+        self.bag = BagOnDisk(Path(self.params["output"]), self.params["ballast_bytes"])
         self.counts: dict[str, int] = {}
         # Topics a node reported a stranger or an allowed second source on: one that goes on
         # publishing must not keep the drain at shutdown from ever seeing its quiet time.
@@ -116,7 +121,7 @@ class RecorderNode(Node):
                 msg_class = message_class(msgtype)
             except (AttributeError, ImportError, ValueError) as exc:
                 raise ConfigurationError(f"topics: unknown type {msgtype!r} ({exc})") from None
-            conn = self.writer.add_connection(topic, msgtype, typestore=store)
+            conn = self.bag.add_connection(topic, msgtype, store)
             self.counts[topic] = 0
             known = BY_NAME.get(topic)
             qos = (known or CLOCK).qos(depth)
@@ -127,8 +132,8 @@ class RecorderNode(Node):
         self._last_state: bytes | None = None
         self._last_message = time.monotonic()  # of a topic no stranger publishes on (the drain's quiet)
         self._ready = False
+        self._told_stop = False  # the recording's stop was told
         self._wall0 = time.monotonic()
-        self.recording = True  # false once the disk's reserve is reached: the bag is closed
         wall_timer(self, 0.1, self._check_ready)
         wall_timer(self, self.params["space_check_period"], self._check_space)
         wall_timer(self, self.params["progress_period"], self._progress)
@@ -139,16 +144,23 @@ class RecorderNode(Node):
 
         The bag time is the last /clock received (what ``use_sim_time`` would make the
         node's clock read, without a Time object per message)."""
-        write, counts, foreign = self.writer.write, self.counts, self.foreign_topics
+        counts, foreign = self.counts, self.foreign_topics
+
+        def write(t_ns: int, data: bytes) -> bool:
+            if self.bag.write(conn, t_ns, data):
+                return True
+            if self.bag.stopped is not None and not self._told_stop:  # this write failed
+                self._stopped_recording()
+            return False
+
         if topic == CLOCK.name:
             decode = decoder(CLOCK)
 
             def on_clock(data: bytes) -> None:
-                if not self.recording:
-                    return
                 c = decode(data).clock
                 self._now_ns = c.sec * 1_000_000_000 + c.nanosec
-                write(conn, self._now_ns, data)
+                if not write(self._now_ns, data):
+                    return
                 counts[topic] += 1
                 self._last_clock_wall = time.monotonic()
                 if topic not in foreign:
@@ -161,9 +173,8 @@ class RecorderNode(Node):
         keep_last = topic == CONTROLLER_STATE.name
 
         def on_message(data: bytes) -> None:
-            if not self.recording:
+            if not write(self._now_ns, data):
                 return
-            write(conn, self._now_ns, data)
             counts[topic] += 1
             if topic not in foreign:
                 self._last_message = time.monotonic()
@@ -174,11 +185,12 @@ class RecorderNode(Node):
             return on_message
         decode_diagnostics = decoder(DIAGNOSTICS)
         told: dict[str, str] = {}  # node -> the strangers it reported, as last told
+        alarms_told: dict[str, dict[str, str]] = {}  # node -> its alarms in force, as last told
 
         def on_diagnostics(data: bytes) -> None:
             """Recorded as any message; a node's final counts and the strangers it saw on its inputs
             are then told to the orchestrator."""
-            if not self.recording:
+            if not self.bag.recording:
                 return
             on_message(data)
             try:
@@ -192,26 +204,45 @@ class RecorderNode(Node):
                 if (strangers := values.get(FOREIGN_KEY)) and told.get(node) != strangers:
                     told[node] = strangers
                     emit("foreign_publishers", node=node, **foreign_fields(values))
+                alarms = alarms_in(values)
+                if alarms != alarms_told.get(node, {}):
+                    alarms_told[node] = alarms
+                    emit("alarms", node=node, t=self._now_ns / 1e9, alarms=alarms)
 
         return on_diagnostics
 
     def _check_space(self) -> None:
-        """Stop recording, and close the bag, once the disk's free space falls below the reserve:
-        checked as the bag grows, not at ENOSPC, so that closing it and the report still fit."""
-        if not self.recording:
+        """Stop recording, and close the bag, once the disk's free space (the ballast's included) falls
+        below the reserve: checked as the bag grows, so that closing it and the report still fit. A
+        disk filled faster than this is caught at the write that fails (``bag_disk.py``)."""
+        if not self.bag.recording:
             return
-        free = shutil.disk_usage(self.params["output"]).free
+        free = self.bag.free_bytes()
         if free >= self.params["reserve_bytes"]:
             return
-        self.recording = False
-        self.writer.close()
-        t = self._now_ns / 1e9
-        kept = sum(self.counts.values())
+        reserve = self.params["reserve_bytes"] / 1e6
+        self.bag.stop(f"disk nearly full ({free / 1e6:.1f} MB free, {reserve:.1f} MB kept in reserve)")
+        self._stopped_recording()
+
+    def _stopped_recording(self) -> None:
+        """The bag stopped recording (its reserve reached, or a write failed): said once, logged and
+        told to the orchestrator, with whether the bag needs recovering."""
+        self._told_stop = True
+        stopped, t, kept = self.bag.stopped, self._now_ns / 1e9, sum(self.counts.values())
+        free = shutil.disk_usage(self.params["output"]).free if Path(self.params["output"]).exists() else 0
+        closed = "bag closed" if stopped.closed else "the bag could not be closed: recover it with --reindex"
         self.get_logger().error(
-            f"disk nearly full ({free / 1e6:.1f} MB free, {self.params['reserve_bytes'] / 1e6:.1f} MB kept in "
-            f"reserve): recording stopped at t = {t:.2f} s with {kept} messages kept; bag closed"
+            f"{stopped.reason}: recording stopped at t = {t:.2f} s with {kept} messages kept; {closed}"
         )
-        emit("recording_stopped", t=t, kept=kept, free_bytes=free)
+        emit(
+            "recording_stopped",
+            t=t,
+            kept=kept,
+            free_bytes=free,
+            reason=stopped.reason,
+            closed=stopped.closed,
+            errno=stopped.errno_name,
+        )
 
     def _check_ready(self) -> None:
         if not self._ready and all(
@@ -236,8 +267,10 @@ class RecorderNode(Node):
             executor.spin_once(timeout_sec=0.05)
 
     def on_shutdown(self) -> None:
-        if self.recording:
-            self.writer.close()
+        if self.bag.recording:
+            stopped = self.bag.close()
+            if not stopped.closed:
+                self.get_logger().error("the bag could not be closed: recover it with --reindex")
         span = wall = None
         if self._first_clock is not None:
             span = (self._now_ns - self._first_clock[0]) / 1e9

@@ -23,3 +23,6 @@ class RecorderConfig:
     # (summary, index, metadata.yaml) and the run's report written.
     reserve_bytes: int = 16 * 1024 * 1024
     space_check_period: float = 0.1  # wall s between checks of the free space
+    # Of the reserve, bytes held in a file beside the bag from its start, let go to close the bag when
+    # a write fails (a disk filled faster than the checks); 0: none (bag_disk.py).
+    ballast_bytes: int = 4 * 1024 * 1024

@@ -3,9 +3,10 @@
 Same cores, same parameters (the nodes' parameter files and the scenario's
 overrides) and the same data flow as the graph in lockstep: the plant's
 state goes to the controller with the allocator's answer to the previous
-command, the command to the allocator, its setpoints (in polar form, as
-published) to the plant. What this loop costs per step is the mathematics;
-what the graph costs beyond it is messaging.
+command, the command to the allocator with the thrusters' actual forces
+(/thruster_states), its setpoints (in polar form, as published) to the
+plant. What this loop costs per step is the mathematics; what the graph
+costs beyond it is messaging.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ class LoopResult:
 def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver: str | None = None) -> LoopResult:
     """The scenario's loop on the cores built as the nodes build them (``preflight.build_cores``)."""
     from marine_bringup.run.preflight import build_cores
-    from thrust_allocator.polar import polar_setpoint
+    from marine_common.polar import polar_setpoint
 
     cores = build_cores(scenario, solver=solver)
     plant, controller, allocator, vessel = cores.plant, cores.controller, cores.allocator, cores.vessel
@@ -56,6 +57,7 @@ def run_closed_loop(scenario: Scenario, duration_s: float | None = None, solver:
         errors[k] = float(np.hypot(out.eta_error[0], out.eta_error[1]))
         heading[k], zeta[k] = out.eta_error[2], out.anti_windup_state
         taus[k] = out.tau
+        allocator.observe(plant.thrusters.actual)  # /thruster_states: the state the plan starts from
         result = allocator.allocate(out.tau)
         shortfall = shortfalls[k] = result.limit_shortfall
         combination[k] = result.combination

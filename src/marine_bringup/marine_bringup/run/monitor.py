@@ -30,6 +30,8 @@ class RecorderEvents:
     finals: set[str] = field(default_factory=set)  # nodes whose final counts the recorder has written
     recording_stopped: dict | None = None  # the disk's reserve was reached: the bag is closed
     foreign: dict[str, dict] = field(default_factory=dict)  # node -> its last report of strangers
+    alarms: dict[str, dict[str, str]] = field(default_factory=dict)  # node -> its alarms in force
+    alarms_raised: list[tuple[str, str, float, str]] = field(default_factory=list)  # (node, kind, sim s, text)
     closed: dict | None = None
     _thread: threading.Thread | None = None
 
@@ -53,12 +55,30 @@ class RecorderEvents:
                     self.recording_stopped = event
                 elif event.get("event") == "foreign_publishers":
                     self.foreign[str(event.get("node"))] = event
+                elif event.get("event") == "alarms":
+                    self._take_alarms(event)
                 elif event.get("event") == "final":
                     self.finals.add(str(event.get("node")))
                 elif event.get("event") == "closed":
                     self.closed = event
         except (OSError, ValueError):
             pass  # the stream was closed under us
+
+    def _take_alarms(self, event: dict) -> None:
+        node, alarms = str(event.get("node")), event.get("alarms") or {}
+        before = self.alarms.get(node, {})
+        for kind, text in alarms.items():
+            if kind not in before:
+                self.alarms_raised.append((node, kind, float(event.get("t") or 0.0), str(text)))
+        self.alarms[node] = dict(alarms)
+
+    def alarms_text(self) -> str | None:
+        """The alarms raised during the run, one phrase each (None: none was)."""
+        if not self.alarms_raised:
+            return None
+        return "; ".join(
+            f"{kind.replace('_', ' ')} ({node}, from t = {t:.2f} s)" for node, kind, t, _ in self.alarms_raised
+        )
 
     @property
     def ready(self) -> bool:
@@ -108,6 +128,16 @@ class ProgressLine:
             to_console(f"[run_scenario] {line}")
 
 
+def stopped_text(event: dict) -> str:
+    """The recorder's ``recording_stopped`` event in words: when, why, what was kept, the bag's state."""
+    reason = event.get("reason") or "the disk came down to its reserve"
+    bag = "" if event.get("closed", True) else "; the bag was not closed: recover it with plot_run.py --reindex"
+    return (
+        f"recording stopped at t = {event.get('t', 0.0):.2f} s: {reason} "
+        f"({event.get('free_bytes', 0) / 1e6:.1f} MB free); {event.get('kept')} messages kept{bag}"
+    )
+
+
 def foreign_text(event: dict) -> str:
     """One node's report of strangers, for the user."""
     since = event.get("since_s")
@@ -120,6 +150,26 @@ class Outcome:
     kind: str  # "completed", "signal", "node_failed", "stalled", "recording_failed", "foreign_publisher"
     reason: str
     failed: str | None = None
+
+
+@dataclass
+class Told:
+    """What the console was told during a run: strangers (policy warn) and alarms, each once."""
+
+    foreign: dict[str, str] = field(default_factory=dict)  # node -> the strangers told
+    alarms: int = 0  # alarms raised and told
+
+    def tell(self, events: RecorderEvents, warn: Callable[[str], None]) -> None:
+        for node, event in list(events.foreign.items()):
+            if self.foreign.get(node) != event.get("publishers"):
+                self.foreign[node] = event.get("publishers")
+                warn(
+                    f"WARNING: foreign publisher on the loop: {foreign_text(event)}; the run goes on "
+                    "(policy warn), its results contaminated"
+                )
+        for node, _kind, t, text in events.alarms_raised[self.alarms :]:
+            warn(f"ALARM at t = {t:.2f} s from {node}: {text}")
+        self.alarms = len(events.alarms_raised)
 
 
 def watch(
@@ -139,25 +189,15 @@ def watch(
 
     started = time.monotonic()
     last_t, last_change = -1.0, started
-    warned: dict[str, str] = {}
+    told = Told()
     while True:
         if (sig := stop_signal()) is not None:
             return Outcome("signal", f"{signal.Signals(sig).name} received")
         if (foreign := events.foreign_stop()) is not None:
             return Outcome("foreign_publisher", foreign)
-        for node, event in list(events.foreign.items()):
-            if warned.get(node) != event.get("publishers"):
-                warned[node] = event.get("publishers")
-                warn(
-                    f"WARNING: foreign publisher on the loop: {foreign_text(event)}; the run goes on "
-                    "(policy warn), its results contaminated"
-                )
+        told.tell(events, warn)
         if (stopped := events.recording_stopped) is not None:
-            return Outcome(
-                "recording_failed",
-                f"recording stopped at t = {stopped.get('t', 0.0):.2f} s: the disk came down to its reserve "
-                f"({stopped.get('free_bytes', 0) / 1e6:.1f} MB free); {stopped.get('kept')} messages kept",
-            )
+            return Outcome("recording_failed", stopped_text(stopped))
         if (dead := dead_child()) is not None:
             return Outcome("node_failed", f"{dead[0]} exited with code {dead[1]} during the run", dead[0])
         t = events.sim_time

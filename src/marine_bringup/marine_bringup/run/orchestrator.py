@@ -40,9 +40,15 @@ from marine_bringup.run.monitor import Outcome, ProgressLine, RecorderEvents, to
 from marine_bringup.run.preflight import StartupRefusedError, build_cores
 from marine_bringup.run.readiness import start_when_ready
 from marine_bringup.run.run_folder import NoRoomError, RunFolder, check_free, check_space, prepare
-from marine_bringup.scenarios.scenario import Scenario, ScenarioError, check_node_parameters, load_scenario
+from marine_bringup.scenarios.scenario import (
+    SETTABLE_NODES,
+    Scenario,
+    ScenarioError,
+    check_node_parameters,
+    load_scenario,
+)
 from marine_common.ros.executor import EXECUTORS
-from marine_common.ros.graph_nodes import LOOP_NODES
+from marine_common.ros.graph_nodes import RECORDER
 from marine_common.ros.runtime import stop_signals
 
 # Exit codes; a signal SIG ends the run with 128 + SIG (129 for SIGHUP, 130 for SIGINT, 143 for SIGTERM).
@@ -103,8 +109,8 @@ class Orchestrator:
             raise ValueError(f"executor must be one of {', '.join(EXECUTORS)}, got {options.executor!r}")
         self.scenario: Scenario = load_scenario(options.scenario)
         for node, values in options.overrides.items():
-            if node not in LOOP_NODES:
-                raise ScenarioError(f"parameter override for unknown node {node!r} ({', '.join(LOOP_NODES)})")
+            if node not in SETTABLE_NODES:
+                raise ScenarioError(f"parameter override for unknown node {node!r} ({', '.join(SETTABLE_NODES)})")
             check_node_parameters(node, values, "parameter override (--set)")
         if options.mode is not None:
             self.scenario.mode = options.mode
@@ -190,7 +196,8 @@ class Orchestrator:
     def _run_graph(self) -> tuple[RunFolder, Outcome]:
         o = self.options
         view = None if self.view_address is None else {"host": self.view_address[0], "port": self.view_address[1]}
-        folder, files = prepare(self.out_dir, self.scenario, o.overrides, {"progress_period": 0.2}, view)
+        recorder = {"progress_period": 0.2, **o.overrides.get(RECORDER, {})}
+        folder, files = prepare(self.out_dir, self.scenario, o.overrides, recorder, view)
         self._log = open(folder.log("run_scenario"), "a", encoding="utf-8")
         self.say(
             f"{self.scenario.name}: {self.scenario.duration:.1f} s, {self.scenario.mode}, {o.runtime}, "
@@ -293,7 +300,9 @@ class Orchestrator:
             self.say(f"stopped ({outcome.reason}) at t = {self.recorder.sim_time:.2f} s")
         elif code == EXIT_OK:
             contaminated = " (contaminated: foreign publishers on the loop)" if self.recorder.foreign else ""
-            self.say(f"completed{contaminated}: {self.out_dir}")
+            alarms = self.recorder.alarms_text()
+            alarmed = f", WITH ALARMS: {alarms}" if alarms else ""
+            self.say(f"completed{contaminated}{alarmed}: {self.out_dir}")
         else:
             where = folder.log(outcome.failed) if outcome.failed else None
             self.say(f"FAILED ({outcome.reason})" + (f"; see {where}" if where else ""))

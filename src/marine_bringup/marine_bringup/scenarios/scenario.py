@@ -17,8 +17,10 @@ from typing import Any
 import yaml
 
 from marine_common.finite import all_finite
-from marine_common.ros.graph_nodes import LOOP_NODES, NODES
+from marine_common.ros.graph_nodes import LOOP_NODES, NODES, RECORDER
 from marine_sim.config import SimConfig
+
+SETTABLE_NODES = (*LOOP_NODES, RECORDER)  # the nodes whose parameters a run may set (--set)
 
 
 class ScenarioError(ValueError):
@@ -337,8 +339,10 @@ def parse_parameter_sets(items: list[str]) -> dict[str, dict[str, Any]]:
     for item in items:
         target, sep, text = item.partition("=")
         node, dot, param = target.partition(".")
-        if not sep or not dot or not param or node not in LOOP_NODES:
-            raise ScenarioError(f"--set {item!r}: expected NODE.PARAM=VALUE with NODE one of {', '.join(LOOP_NODES)}")
+        if not sep or not dot or not param or node not in SETTABLE_NODES:
+            raise ScenarioError(
+                f"--set {item!r}: expected NODE.PARAM=VALUE with NODE one of {', '.join(SETTABLE_NODES)}"
+            )
         try:
             out.setdefault(node, {})[param] = yaml.safe_load(text)
         except yaml.YAMLError as exc:

@@ -47,6 +47,11 @@ class WallDeadline:
         self._timer.timer_period_ns = round(self._check_period_s(shortest_timeout_s) * 1e9)
 
     @property
+    def check_period_s(self) -> float:
+        """Wall s between the checks (the timer's period)."""
+        return self._timer.timer_period_ns / 1e9
+
+    @property
     def armed(self) -> bool:
         return self._due is not None
 

@@ -24,11 +24,17 @@ from marine_common.ros.runtime import released, wall_timer
 from marine_common.ros.topics import DIAGNOSTICS, Topic
 
 MATCHED_KEY = "endpoints_matched"  # /diagnostics key: every loop topic's graph peers matched (matching.py)
+ALARM_PREFIX = "alarm."  # /diagnostics keys of the alarms in force, each with what is wrong
 FINAL_KEY = "final"  # /diagnostics key, "true" on the counts a node publishes at shutdown (its last)
 FINAL_HOLD_S = 1.0  # wall s a node waits, at most, for its final counts to be acknowledged or released
 ACK_SLICE_S = 0.01  # wall s of one wait for the acknowledgement, between looks at the release
 MATCH_CHECK_S = 0.05  # wall s between checks of the endpoints' matching, until matched
 MATCH_FAST_S = 30.0  # wall s of those checks after the node starts
+
+
+def alarms_in(values: dict[str, str]) -> dict[str, str]:
+    """The alarms in force in a node's /diagnostics key-values: kind -> what is wrong."""
+    return {k[len(ALARM_PREFIX) :]: v for k, v in values.items() if k.startswith(ALARM_PREFIX)}
 
 
 class NodeHealth:
@@ -56,6 +62,7 @@ class NodeHealth:
         self._matching_over = False
         self._match_timer = wall_timer(node, MATCH_CHECK_S, self._check_matched)
         self.watch: PublisherWatch | None = None
+        self.alarms: dict[str, str] = {}  # kind -> what is wrong now: the status is an ERROR while any holds
 
     def watch_publishers(self, params: dict[str, Any]) -> None:
         """Watch who publishes the topics this node takes (``publisher_watch.py``), with the node's
@@ -122,6 +129,18 @@ class NodeHealth:
             self._node.get_logger().info(line)
         for line in notices.warnings:
             self._node.get_logger().warning(line)
+        for line in notices.errors:
+            self._node.get_logger().error(line)
+
+    def set_alarm(self, kind: str, text: str | None) -> None:
+        """An alarm of ``kind`` in force (``text``) or over (None); a change is on /diagnostics at once."""
+        if self.alarms.get(kind) == text:
+            return
+        if text is None:
+            del self.alarms[kind]
+        else:
+            self.alarms[kind] = text
+        self.publish()
 
     def publisher(self, topic: Topic) -> CountingPublisher:
         """A publisher of ``topic`` (registry type and QoS) whose messages are counted in ``published``."""
@@ -174,6 +193,10 @@ class NodeHealth:
             values.append(KeyValue(key=FINAL_KEY, value="true"))
         if self.extra_values is not None:
             values += [KeyValue(key=k, value=v) for k, v in self.extra_values().items()]
+        if self.alarms:
+            status.level = DiagnosticStatus.ERROR
+            status.message += "; " + "; ".join(self.alarms.values())
+            values += [KeyValue(key=f"{ALARM_PREFIX}{k}", value=v) for k, v in sorted(self.alarms.items())]
         if self.watch is not None:
             values += [KeyValue(key=k, value=v) for k, v in self.watch.values().items()]
             if self.watch.since_ns is not None:

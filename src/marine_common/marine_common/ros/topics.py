@@ -63,6 +63,8 @@ ALLOCATION_CAPACITY = Topic(
     recorded_latched=True,  # the capacity of the start is in the bag, whenever the recorder joined
 )
 THRUSTER_SETPOINTS = Topic("/thruster_setpoints", "marine_msgs/msg/ThrusterSetpoints", (ALLOCATOR,), (SIM,))
+# The thrusters' actual forces at each step's start, with /odom: the allocator plans from them.
+THRUSTER_STATES = Topic("/thruster_states", "marine_msgs/msg/ThrusterStates", (SIM,), (ALLOCATOR,))
 # Latched: the orchestrator, joining late, reads each node's endpoints_matched (readiness.py).
 DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", LOOP_NODES, (), per_step=False, latched=True)
 # Hull and thrust arrows (marine_sim), the reference path (ship_controller), every visualization_period.
@@ -76,6 +78,7 @@ TOPICS: tuple[Topic, ...] = (
     CONTROLLER_STATE,
     ALLOCATION_STATUS,
     THRUSTER_SETPOINTS,
+    THRUSTER_STATES,
     ALLOCATION_CAPACITY,
     DIAGNOSTICS,
     VISUALIZATION,

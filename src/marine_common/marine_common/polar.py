@@ -1,4 +1,7 @@
-"""Polar form of the allocated thrust pairs (paper section 3.3, last step; section 4.2 angles)."""
+"""Polar form of a thruster's force pair (paper section 3.3, last step; section 4.2 angles).
+
+The allocator publishes its setpoints in this form, the plant its thrusters' actual forces.
+"""
 
 from __future__ import annotations
 
