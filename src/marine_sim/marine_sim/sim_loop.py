@@ -107,6 +107,7 @@ class SimLoop:
         self._zero = np.zeros((len(self._index), 2))
         self.marker_every = self._steps_between_markers(p)
         self.last_step: StepReport | None = None  # the step that ended at the current state
+        self._first_answer_by: float | None = None  # real time: wall s until which the pace waits to start
 
     @property
     def tick_period_s(self) -> float:
@@ -131,10 +132,11 @@ class SimLoop:
         return self.marker_every > 0 and self.plant.step_index % self.marker_every == 0
 
     def start(self, wall_s: float) -> bool:
-        """Time starts (False: it was running); the real-time pace starts at ``wall_s``."""
+        """Time starts (False: it was running) at ``wall_s``. In real time the pace starts at the
+        first tick after the answer to the first state has come (``steps_due``)."""
         if not self.gate.start():
             return False
-        self.pacer.start(wall_s, self.plant.step_index)
+        self._first_answer_by = wall_s + self.params["lockstep_timeout"]
         return True
 
     def reset(self) -> None:
@@ -203,8 +205,18 @@ class SimLoop:
         return notices
 
     def steps_due(self, wall_s: float) -> int:
-        """Real time: the steps due at a tick at ``wall_s`` (none once finished)."""
-        return 0 if self.gate.finished else self.pacer.due(wall_s, self.plant.step_index)
+        """Real time: the steps due at a tick at ``wall_s`` (none once finished).
+
+        The pace starts at the first tick that has the answer to the first state, or once
+        ``lockstep_timeout`` has passed without one: the graph's first answer (cold solvers, the
+        first messages of each topic) costs tens of ms, which a pace already running would owe as a
+        burst of late steps."""
+        if self.gate.finished:
+            return 0
+        if not self.pacer.running and self.freshness.command_ns is None:
+            if self._first_answer_by is not None and wall_s < self._first_answer_by:
+                return 0
+        return self.pacer.due(wall_s, self.plant.step_index)
 
     def apply(self, p: dict[str, Any], wall_s: float) -> ConfigChange:
         """The new parameter values ``p`` as one change (ValueError with the reason: nothing changed)."""

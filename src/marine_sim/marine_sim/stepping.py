@@ -135,6 +135,11 @@ class RealTimePacer:
         self.late_steps = 0  # steps taken more than LATE_PERIODS periods after they were due
         self.late_steps_one_period = 0  # steps taken more than one period after they were due
 
+    @property
+    def running(self) -> bool:
+        """Whether the pace has started."""
+        return self._wall0 is not None
+
     def start(self, wall_s: float, steps_done: int) -> None:
         """The pace starts (again) at ``wall_s`` with ``steps_done`` steps taken."""
         self._wall0, self._step0 = wall_s, steps_done

@@ -120,10 +120,21 @@ def test_the_disturbance_is_rebuilt_only_when_it_changes():
     assert c.plant.disturbance is not before
 
 
-def test_time_starts_once_and_the_pace_from_then():
+def test_time_starts_once_and_the_pace_from_the_first_answer():
     c = SimLoop({**as_parameters(SimConfig()), "mode": "realtime"})
     assert c.start(5.0) is True and c.start(6.0) is False
-    assert c.steps_due(5.05) == 5  # paced from 5.0 s, not from the second call
+    assert c.steps_due(5.05) == 0  # the answer to the first state is not in: no pace yet
+    c.take_setpoints(0, setpoints())
+    assert c.steps_due(5.06) == 0  # the pace starts at this tick, not at start()
+    assert c.steps_due(5.11) == 5
+
+
+def test_without_an_answer_the_pace_starts_once_the_wait_runs_out():
+    c = SimLoop({**as_parameters(SimConfig()), "mode": "realtime", "lockstep_timeout": 2.0})
+    c.start(5.0)
+    assert c.steps_due(6.99) == 0
+    assert c.steps_due(7.0) == 0  # the wait ran out: the pace starts here
+    assert c.steps_due(7.05) == 5
 
 
 def test_what_a_step_asks_the_node_to_count_and_say():

@@ -223,7 +223,7 @@ def test_a_thruster_taken_out_keeps_its_zero_whatever_the_plant_measures():
     "states, why",
     [
         (lambda c: states_of(c, np.zeros((3, 2)))[:2], "2 thrusters, expected 3"),
-        (lambda c: [("bow", 0.0, 0.0, 0)] + states_of(c, np.zeros((3, 2)))[1:], "unknown or repeated"),
+        (lambda c: [("bow", 0.0, 0.0, 0), *states_of(c, np.zeros((3, 2)))[1:]], "unknown or repeated"),
         (lambda c: states_of(c, [[0.0, np.nan], [0.0, 0.0], [0.0, 0.0]]), "non-finite force"),
     ],
 )
@@ -240,7 +240,7 @@ def test_the_delivery_check_sees_every_step_and_alarms_on_a_gap_that_lasts():
     notices = []
     for k in range(6):
         result, _, _ = c.answer(c.take_tau(TAU)[0], k * 10_000_000)
-        notices.append(c.take_applied(k * 10_000_000, result.tau_achieved + [0.0, 0.2, 0.0])[1])
+        notices.append(c.take_applied(k * 10_000_000, result.tau_achieved + np.array([0.0, 0.2, 0.0]))[1])
     assert [n.errors != [] for n in notices] == [False, False, False, True, False, False]
     assert c.delivery.alarm.startswith("plan not delivered since t = 0.000 s")
     result, _, _ = c.answer(c.take_tau(TAU)[0], 60_000_000)

@@ -24,7 +24,7 @@ def test_the_allowed_time_is_the_thrusters_lag_or_a_floor_of_steps():
 
 def test_a_gap_shorter_than_allowed_is_no_alarm_and_a_longer_one_is_until_it_closes():
     monitor = DeliveryMonitor(0.05, 0.05)
-    off = PLANNED + [0.0, 0.06, 0.0]  # 0.06 N off in sway: above the threshold
+    off = PLANNED + np.array([0.0, 0.06, 0.0])  # 0.06 N off in sway: above the threshold
     for k in range(5):  # 0.00-0.04 s: within the 0.05 s allowed
         assert monitor.observe(k * DT, PLANNED, off).events == []
     assert monitor.alarm is None

@@ -169,7 +169,6 @@ class ThrustAllocator:
         self.forms = [QpForm(self.b_matrix, c, self.weights, extra_rows=self._extra(c)) for c in self.combinations]
         settings = osqp_settings or OsqpSettings()
         self._settings = settings
-        self._relaxed: dict[int, object] = {}  # combination number -> solver of its relaxed form, made when needed
         self._robust: dict[object, RobustQp] = {}  # a primary solver -> its robust path, made on its first failure
         self._resolved: list[str] = []  # this step's QPs that the robust path solved after the primary failed
         self._piece_counts = tuple(len(t.regions) for t in vessel.thrusters)
@@ -187,6 +186,20 @@ class ThrustAllocator:
             else {
                 c.pieces: make_qp_solver(solver, f, settings)
                 for c, f in zip(self.combinations, self.forms, strict=True)
+            }
+        )
+        # Combination number -> the solver of its relaxed form (the limit-caused shortfall), made here and
+        # not at its first use: an OSQP setup (about 4 ms) inside a step made the run's first steps late.
+        self._relaxed = (
+            {}
+            if solver == "pinv"
+            else {
+                c.number: make_qp_solver(
+                    solver,
+                    QpForm(self.b_matrix, c, self.weights, limits=False, extra_rows=self._extra(c)),
+                    settings,
+                )
+                for c in self.combinations
             }
         )
         self._all_pieces = [c.pieces for c in self.combinations]
@@ -275,12 +288,7 @@ class ThrustAllocator:
         a thrust limit binds (zero elsewhere), ``achieved`` = B U. Rate-aware, U is the delivered f and
         the relaxed QP takes this step's rows without the limits (``step_rows``)."""
         form = self.forms[number - 1]
-        relaxed = self._relaxed.get(number)
-        if relaxed is None:
-            c = form.combination
-            relaxed_form = QpForm(self.b_matrix, c, self.weights, limits=False, extra_rows=self._extra(c))
-            relaxed = make_qp_solver(self.solver, relaxed_form, self._settings)
-            self._relaxed[number] = relaxed
+        relaxed = self._relaxed[number]
         if self._steps is not None:
             relaxed.set_bounds(*self._steps.relaxed_bounds(number - 1))
         sol = self._solve(relaxed, tau)

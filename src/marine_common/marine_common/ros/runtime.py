@@ -14,6 +14,7 @@ one executor (``run_nodes``, the composed graph). In both:
 
 from __future__ import annotations
 
+import gc
 import os
 import signal
 import sys
@@ -155,6 +156,10 @@ def run_nodes(
         executor = make_executor(kind)
         for node in nodes:
             executor.add_node(node)
+        # What start-up made (modules, vessels, solvers) stays: out of the collector's sight, so that a
+        # full collection inside a step walks only what the run makes.
+        gc.collect()
+        gc.freeze()
         try:
             spin_until_stopped(executor, lambda: bool(stop), stopped)
         except NodeFatalError as exc:
