@@ -21,7 +21,11 @@ II's thruster dynamics (the vessel file's: lag, force and turn rates):
 ``*_rate_limited`` plans within what the thrusters can reach each step
 (rate-aware, its own QPs: no Clarabel gap of eq. (38)), beside ``daqp``
 without rates on the same tau, taking turns; the ratio to ``daqp`` is
-printed.
+printed (goal: 1.3x). Then rate-aware bounded search against rate-aware
+enumeration (``daqp_rate_limited_enumerate``) on Cybership II and on the
+six-thruster vessel with its dynamics (16 combinations): the largest
+relative cost gap of a step (goal: 1e-9) and how much faster bounded is
+(goal on six thrusters: 3x).
 
 ``--resolve`` measures instead which path a failed QP should be taken
 again by: every OSQP failure (iteration limit, inaccurate, polish failed) on
@@ -138,7 +142,11 @@ METHODS = {  # name: (solver, search); the bare solver names use the allocator's
     "daqp_branch_and_bound": ("daqp", "branch_and_bound"),
     "pinv": ("pinv", DEFAULT_SEARCH),
 }
-RATE_METHODS = {"daqp_rate_limited": ("daqp", DEFAULT_SEARCH), "osqp_rate_limited": ("osqp", DEFAULT_SEARCH)}
+RATE_METHODS = {
+    "daqp_rate_limited": ("daqp", DEFAULT_SEARCH),
+    "osqp_rate_limited": ("osqp", DEFAULT_SEARCH),
+    "daqp_rate_limited_enumerate": ("daqp", "enumerate"),
+}
 
 
 # Each method steps through its sequence in this many slices, the methods taking turns slice by
@@ -164,6 +172,7 @@ class Measurement:
         self.gaps: list[float] = []
         self.reported: list[float] = []
         self.qps: list[int] = []
+        self.costs: list[float] = []  # the cost each step reports (rate-aware: compared between searches)
         self.worst = 0.0
 
     def run_slice(self, k: int) -> None:
@@ -178,6 +187,7 @@ class Measurement:
             else:
                 u, pieces, claimed, solves = out.u, out.pieces, out.cost, out.qp_solves
             self.qps.append(solves)
+            self.costs.append(claimed)
             self.worst = max(self.worst, violation(self.vessel, u, pieces))
             if self.method != "pinv" and self.method not in RATE_METHODS:
                 # The gap is of the setpoints themselves: their eq. (38) cost worked out here, not the
@@ -202,11 +212,33 @@ class Measurement:
 
 def measure_all(vessel, weights, methods: dict[str, int], taus: np.ndarray, refs: list[float]) -> dict:
     """{method: row} for methods {name: steps} (each on the first ``steps`` tau), taking turns."""
+    rows, _ = measure_runs(vessel, weights, methods, taus, refs)
+    return rows
+
+
+def measure_runs(vessel, weights, methods: dict[str, int], taus: np.ndarray, refs: list[float]):
+    """({method: row}, {method: Measurement}) for methods {name: steps}, taking turns."""
     runs = {m: Measurement(vessel, weights, m, taus[:n], refs[:n]) for m, n in methods.items()}
     for k in range(SLICES):
         for run in runs.values():
             run.run_slice(k)
-    return {m: run.row() for m, run in runs.items()}
+    return {m: run.row() for m, run in runs.items()}, runs
+
+
+def rate_aware_searches(vessel, weights, taus: np.ndarray, title: str) -> dict:
+    """Rate-aware bounded search against rate-aware enumeration on the same sequence, taking turns:
+    the largest relative cost gap of a step (goal <= 1e-9) and the speed ratio."""
+    methods = ("daqp_rate_limited", "daqp_rate_limited_enumerate")
+    rows, runs = measure_runs(vessel, weights, {m: len(taus) for m in methods}, taus, [0.0] * len(taus))
+    bounded, enumerated = (np.array(runs[m].costs) for m in methods)
+    gap = float(np.max(np.abs(bounded - enumerated) / np.maximum(np.abs(enumerated), 1e-9)))
+    speedup = rows[methods[1]]["median_us"] / rows[methods[0]]["median_us"]
+    print_rows(title, rows)
+    print(
+        f"bounded against enumeration, with rates: max relative cost gap {gap:.1e} (goal <= 1e-9), "
+        f"{speedup:.2f}x faster"
+    )
+    return {"rows": rows, "max_rel_cost_gap": gap, "bounded_speedup": speedup}
 
 
 def print_rows(title: str, rows: dict) -> None:
@@ -311,14 +343,26 @@ def main() -> int:
         print_rows(f"{name} tau sequence ({args.steps} steps; SLSQP {args.slsqp_steps}), Cybership II", rows)
     taus = sequences(args.steps)["smooth"]
     refs = [solve_reference(vessel, tau, weights.p_diag, weights.q_diag, weights.beta)[0] for tau in taus]
-    rows = measure_all(vessel, weights, {m: args.steps for m in ("daqp", *RATE_METHODS)}, taus, refs)
+    rate_methods = ("daqp", "daqp_rate_limited", "osqp_rate_limited")
+    rows = measure_all(vessel, weights, {m: args.steps for m in rate_methods}, taus, refs)
     for row in rows.values():
         row["ratio_to_daqp"] = row["median_us"] / rows["daqp"]["median_us"]
     report["sequences"]["rate_limited"] = rows
     print_rows(f"rate_limited: the smooth sequence with thruster dynamics ({args.steps} steps), Cybership II", rows)
     print("ratio to daqp without rates: " + ", ".join(f"{m} {r['ratio_to_daqp']:.2f}x" for m, r in rows.items()))
+    report["rate_aware_searches"] = {
+        "cybership2": rate_aware_searches(
+            vessel, weights, taus, f"rate-aware searches, the smooth sequence ({args.steps} steps), Cybership II"
+        )
+    }
     six = load_vessel(vessel_path("six_thrusters"))
     six_weights = paper_weights(len(six.thrusters))
+    report["rate_aware_searches"]["six_thrusters"] = rate_aware_searches(
+        six,
+        six_weights,
+        taus[: args.steps // 2],
+        f"rate-aware searches, the smooth sequence ({args.steps // 2} steps), six-thruster vessel (16 combinations)",
+    )
     report["vessels"] = {"six_thrusters": {"combinations": len(combinations(six)), "sequences": {}}}
     for name, taus in sequences(args.steps).items():
         taus = taus[: args.steps // 2]

@@ -13,8 +13,9 @@ publishes what they return:
   end of the run;
 * ``apply`` takes a new parameter set as one change, or refuses it with the
   reason and changes nothing;
-* ``wait_s`` is the bound of the lockstep wait in force, ``steps_due`` the
-  real-time steps due at a tick.
+* ``wait_s`` is the bound of the lockstep wait in force; in real time
+  ``tick_steps`` says whether a tick steps, ``overdue`` whether an answer
+  does (its step due), ``paced`` counts a step's lateness.
 """
 
 from __future__ import annotations
@@ -217,6 +218,29 @@ class SimLoop:
             if self._first_answer_by is not None and wall_s < self._first_answer_by:
                 return 0
         return self.pacer.due(wall_s, self.plant.step_index)
+
+    def tick_steps(self, wall_s: float) -> bool:
+        """Real time, at a tick: whether to step now. A due step waits for its answer (which then
+        steps it, ``overdue``) until a whole period past its time; then it goes with the command in
+        force (the thrusters hold it: the step is answered late)."""
+        if self.steps_due(wall_s) == 0:
+            return False
+        answered = self.freshness.command_ns == self.plant.t_ns
+        return answered or self.pacer.lateness(wall_s, self.plant.step_index) >= 1.0
+
+    def overdue(self, wall_s: float) -> bool:
+        """Real time: whether to step now, on an answer: the plant is behind its pace (a late tick)
+        and the command in force answers the current step."""
+        return (
+            not self.gate.lockstep
+            and not self.gate.finished
+            and self.freshness.command_ns == self.plant.t_ns
+            and self.pacer.overdue(wall_s, self.plant.step_index)
+        )
+
+    def paced(self, wall_s: float) -> None:
+        """Real time: the next step is taken at ``wall_s`` (its lateness counted)."""
+        self.pacer.taken(wall_s, self.plant.step_index)
 
     def apply(self, p: dict[str, Any], wall_s: float) -> ConfigChange:
         """The new parameter values ``p`` as one change (ValueError with the reason: nothing changed)."""

@@ -11,7 +11,9 @@ stamp). Subscribes /thruster_setpoints
 
 Lockstep mode: publish step k, wait (bounded) for the setpoints stamped with
 step k, integrate, publish step k+1. Real-time mode: integrate on a wall timer
-with the latest valid command (zero-order hold). In both, a command older than
+with the latest valid command (zero-order hold): a due step goes once its
+answer is in (at the tick, or when the answer comes), or a period late
+without it; behind its pace, each next step as soon as its answer is in. In both, a command older than
 ``command_timeout`` sim seconds gives zero thrust until a fresh one arrives.
 """
 
@@ -259,19 +261,25 @@ class SimNode(Node):
         self.health.tell(outcome.notices)
         if outcome.advance:
             self._advance()
+        elif self.loop.overdue(now := time.monotonic()):  # real time: its step is due, the answer in
+            self._paced_step(now)
 
     def _on_tick(self) -> None:
-        """Real time: the steps due by now (more than one when the tick came late)."""
+        """Real time: one step when one is due and answered, or a period overdue (``tick_steps``)."""
+        now = time.monotonic()
+        if self.loop.tick_steps(now):
+            self._paced_step(now)
+
+    def _paced_step(self, wall_s: float) -> None:
+        """Real time: one step at ``wall_s``, its lateness counted."""
         pacer = self.loop.pacer
         late, late_one = pacer.late_steps, pacer.late_steps_one_period
-        for _ in range(self.loop.steps_due(time.monotonic())):
-            if self.loop.gate.finished:
-                break
-            self._advance()
+        self.loop.paced(wall_s)
         if pacer.late_steps > late:
-            self.health.events[STEPS_LATE] += pacer.late_steps - late
+            self.health.events[STEPS_LATE] += 1
         if pacer.late_steps_one_period > late_one:
-            self.health.events[STEPS_LATE_ONE] += pacer.late_steps_one_period - late_one
+            self.health.events[STEPS_LATE_ONE] += 1
+        self._advance()
 
     def _advance(self) -> None:
         """One step of the loop (``SimLoop.advance``), then the new state out."""

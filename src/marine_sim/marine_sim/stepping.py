@@ -13,6 +13,7 @@ thrust until a fresh one arrives, in both modes.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from enum import Enum
 
@@ -121,11 +122,16 @@ class CommandFreshness:
 
 
 class RealTimePacer:
-    """Real time: the steps due at each tick, so that sim time keeps to wall time x ``factor``.
+    """Real time: which steps are due, so that sim time keeps to wall time x ``factor``.
 
-    A wall timer that fires late skips the periods it missed; counting the steps due from the
-    start instead keeps the pace (a late tick steps more than once). Beyond
-    ``MAX_CATCH_UP_STEPS`` behind, the pace starts again from that tick.
+    Counting the steps due from the start keeps the pace whatever the timer does (a tick that fires
+    late owes the periods it missed). The plant takes a due step once the answer to its state is
+    in: at the tick, or when the answer comes after it; without an answer, a tick a whole period
+    past the step's time takes it with the command in force (``SimLoop.tick_steps``). Behind its
+    pace it takes each next step as soon as its answer is in: a late tick is caught up at the speed
+    of the loop, each step with its own answer, not by a burst of steps in one tick, whose first
+    states no answer could have reached. Beyond ``MAX_CATCH_UP_STEPS`` behind, the pace starts again
+    from that tick.
     """
 
     def __init__(self, dt_s: float, factor: float) -> None:
@@ -144,17 +150,37 @@ class RealTimePacer:
         """The pace starts (again) at ``wall_s`` with ``steps_done`` steps taken."""
         self._wall0, self._step0 = wall_s, steps_done
 
+    def _periods(self, wall_s: float) -> float:
+        """Periods of wall time since the pace's start, at ``wall_s``."""
+        return (wall_s - self._wall0) * self.factor / self.dt_s
+
     def due(self, wall_s: float, steps_done: int) -> int:
-        """Steps to take at a tick at ``wall_s`` (rounded to the nearest step: a tick a little early
-        or late at its period boundary takes one)."""
+        """Steps due at a tick at ``wall_s`` (rounded to the nearest step: a tick a little early or
+        late at its period boundary takes one); the first call starts the pace."""
         if self._wall0 is None:
             self.start(wall_s, steps_done)
-        target = self._step0 + round((wall_s - self._wall0) * self.factor / self.dt_s)
-        behind = target - steps_done
-        # Of the ``behind`` steps due, the i-th oldest was due about behind - i periods ago.
-        self.late_steps += max(0, behind - 1 - LATE_PERIODS)
-        self.late_steps_one_period += max(0, behind - 2)
+        behind = self._step0 + round(self._periods(wall_s)) - steps_done
         if behind > MAX_CATCH_UP_STEPS:
             self.start(wall_s - self.dt_s / self.factor, steps_done)
             return 1
         return max(behind, 0)
+
+    def lateness(self, wall_s: float, steps_done: int) -> float:
+        """Periods since the step after ``steps_done`` was due, at ``wall_s`` (< 0: not due yet)."""
+        if self._wall0 is None:
+            return -math.inf
+        return self._periods(wall_s) - (steps_done - self._step0 + 1)
+
+    def overdue(self, wall_s: float, steps_done: int) -> bool:
+        """Whether the next step's time has passed at ``wall_s`` (not rounded: the plant is behind)."""
+        return self.lateness(wall_s, steps_done) >= 0.0
+
+    def taken(self, wall_s: float, steps_done: int) -> None:
+        """The step after ``steps_done`` is taken at ``wall_s``: counted when it is late."""
+        if self._wall0 is None:
+            return
+        late = self._step0 + round(self._periods(wall_s)) - steps_done - 1  # periods after it was due
+        if late > LATE_PERIODS:
+            self.late_steps += 1
+        if late > 1:
+            self.late_steps_one_period += 1

@@ -129,6 +129,47 @@ def test_time_starts_once_and_the_pace_from_the_first_answer():
     assert c.steps_due(5.11) == 5
 
 
+def test_behind_its_pace_the_plant_steps_on_each_answer_and_never_before_it():
+    c = SimLoop({**as_parameters(SimConfig()), "mode": "realtime"})
+    c.start(0.0)
+    c.take_setpoints(0, setpoints())
+    assert c.steps_due(0.0) == 0  # the pace starts here
+    assert c.steps_due(0.035) == 4  # a tick 2.5 periods late: one step is taken
+    c.paced(0.035)
+    c.advance()
+    assert not c.overdue(0.036)  # behind, but the answer to t = 0.01 s is not in
+    c.take_setpoints(STEP_NS, setpoints())
+    assert c.overdue(0.036)  # it is: the next step now
+    c.paced(0.036)
+    c.advance()
+    # due at 0.01 and 0.02 s, taken at 0.035 and 0.036 s: 2.5 and 1.6 periods late
+    assert (c.pacer.late_steps, c.pacer.late_steps_one_period) == (1, 2)
+    c.take_setpoints(2 * STEP_NS, setpoints())
+    assert c.overdue(0.037) and not c.overdue(0.029)  # due at 0.03 s: not before
+    assert not loop().overdue(1.0)  # lockstep: answers step by the handshake
+
+
+def test_a_due_step_waits_for_its_answer_until_a_period_past_its_time():
+    c = SimLoop({**as_parameters(SimConfig()), "mode": "realtime"})
+    c.start(0.0)
+    c.take_setpoints(0, setpoints())
+    c.steps_due(0.0)  # the pace starts
+    assert c.tick_steps(0.01)  # due and answered
+    c.paced(0.01)
+    c.advance()
+    assert not c.tick_steps(0.02)  # due, its answer not in: the tick waits
+    assert not c.overdue(0.02)
+    c.take_setpoints(STEP_NS, setpoints())
+    assert c.overdue(0.023)  # the answer steps it, 0.3 periods late
+    c.paced(0.023)
+    c.advance()
+    assert not c.tick_steps(0.03)  # no answer to t = 0.02 s ...
+    assert c.tick_steps(0.0401)  # ... a period past its time: it goes with the command in force
+    c.paced(0.0401)
+    assert not c.advance().in_time
+    assert c.pacer.late_steps_one_period == 0
+
+
 def test_without_an_answer_the_pace_starts_once_the_wait_runs_out():
     c = SimLoop({**as_parameters(SimConfig()), "mode": "realtime", "lockstep_timeout": 2.0})
     c.start(5.0)

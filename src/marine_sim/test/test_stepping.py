@@ -173,23 +173,37 @@ def test_after_a_stall_the_pace_restarts_at_the_factor_in_force():
     assert pacer.due(10.010, 2) == 1 and pacer.due(10.010, 1) == 2
 
 
-def test_pacer_counts_the_steps_taken_more_than_two_periods_late():
-    from marine_sim.stepping import LATE_PERIODS, RealTimePacer
+def test_pacer_counts_the_steps_taken_late():
+    from marine_sim.stepping import RealTimePacer
 
     pacer = RealTimePacer(dt_s=0.01, factor=1.0)
     pacer.start(0.0, 0)
     done = 0
     for k in range(1, 11):  # ticks on time: one step each, none late
-        n = pacer.due(k * 0.01, done)
-        assert n == 1
-        done += n
-    assert pacer.late_steps == 0
-    # A tick 2 periods late takes 3 steps, the oldest 2 periods late: not yet counted.
-    n = pacer.due(0.13, done)
-    assert n == 3 and pacer.late_steps == 0
-    assert pacer.late_steps_one_period == 1  # but more than one period late: the oldest
-    done += n
-    # A tick 5 periods late takes 6 steps: those due 5, 4 and 3 periods ago are late.
-    n = pacer.due(0.19, done)
-    assert n == 6 and pacer.late_steps == 6 - 1 - LATE_PERIODS
-    assert pacer.late_steps_one_period == 1 + 4  # due 5, 4, 3 and 2 periods ago
+        assert pacer.due(k * 0.01, done) == 1
+        pacer.taken(k * 0.01, done)
+        done += 1
+    assert pacer.late_steps == pacer.late_steps_one_period == 0
+    # A tick 2 periods late: 3 steps due; the one taken now was due 2 periods ago.
+    assert pacer.due(0.13, done) == 3
+    pacer.taken(0.13, done)
+    assert (pacer.late_steps, pacer.late_steps_one_period) == (0, 1)
+    done += 1
+    # The next one, taken as soon as its answer is in (0.133 s): due 1.3 periods ago, not counted.
+    assert pacer.overdue(0.133, done)
+    pacer.taken(0.133, done)
+    done += 1
+    assert (pacer.late_steps, pacer.late_steps_one_period) == (0, 1)
+    # A step taken 5 periods after it was due counts both ways.
+    pacer.taken(done * 0.01 + 0.06, done)
+    assert (pacer.late_steps, pacer.late_steps_one_period) == (1, 2)
+
+
+def test_a_step_is_overdue_only_once_its_time_has_passed():
+    from marine_sim.stepping import RealTimePacer
+
+    pacer = RealTimePacer(dt_s=0.01, factor=1.0)
+    assert not pacer.overdue(0.0, 0)  # no pace yet
+    pacer.start(0.0, 0)
+    assert not pacer.overdue(0.009, 0) and pacer.due(0.009, 0) == 1  # a tick rounds, an answer does not
+    assert pacer.overdue(0.0101, 0) and not pacer.overdue(0.0101, 1)
