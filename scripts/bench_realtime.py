@@ -14,11 +14,11 @@ to 1e-6 N (Nm) (goal: all), the steps answered late, and the plant's late
 steps.
 
 ``late``: ``paper_ellipse.yaml`` and ``paper_ellipse_actuators.yaml``
-(DAQP), alternated, N runs of S s each in real time. Per run: plant steps
-taken more than one period late (goal: none) and more than two; over all
-runs, the allocator's per-step wall time (p50, p99, p99.9, max; goal p99.9
-<= 2 ms) and its thread CPU time (goal: max <= 5 ms), for the first 2 s
-and the rest.
+(their own solver, OSQP, unless ``--solver``), alternated, N runs of S s
+each in real time. Per run: plant steps taken more than one period late
+(goal: none) and more than two; over all runs, the allocator's per-step
+wall time (p50, p99, p99.9, max; goal p99.9 <= 2 ms) and its thread CPU
+time (goal: max <= 5 ms), for the first 2 s and the rest.
 """
 
 from __future__ import annotations
@@ -39,8 +39,8 @@ SOLVERS = ("daqp", "osqp")
 FROM_S = 30.0  # s: the tracking window starts here (the transient is over)
 
 
-def run(out: Path, scenario: Path, mode: str, solver: str, duration: float) -> tuple[dict, Path]:
-    """(metrics, bag folder) of one composed run."""
+def run(out: Path, scenario: Path, mode: str, solver: str | None, duration: float) -> tuple[dict, Path]:
+    """(metrics, bag folder) of one composed run (``solver`` None: the scenario's)."""
     from marine_bringup.run.orchestrator import RunOptions, run_scenario
 
     result = run_scenario(
@@ -50,7 +50,7 @@ def run(out: Path, scenario: Path, mode: str, solver: str, duration: float) -> t
             mode=mode,
             duration=duration,
             runtime="composed",
-            overrides={"thrust_allocator": {"solver": solver}},
+            overrides={"thrust_allocator": {"solver": solver}} if solver else {},
             plots=False,
             quiet=True,
         )
@@ -112,7 +112,7 @@ def late(args) -> dict:
     with tempfile.TemporaryDirectory(prefix="bench_realtime_") as tmp:
         for i in range(args.repeat):
             for scenario in (PAPER, ACTUATORS):
-                metrics, bag = run(Path(tmp) / f"{scenario.stem}-{i}", scenario, "realtime", "daqp", args.duration)
+                metrics, bag = run(Path(tmp) / f"{scenario.stem}-{i}", scenario, "realtime", args.solver, args.duration)
                 sim = metrics["node_events"].get("marine_sim", {})
                 arrays = run_arrays(read_bag(bag, ("/clock", "/allocation_status")))
                 start = arrays["alloc_t"] < 2.0
@@ -158,6 +158,7 @@ def main() -> int:
     parser.add_argument("what", choices=("kept", "late"))
     parser.add_argument("--repeat", type=int, default=10, help="real-time runs (kept: alternating solvers)")
     parser.add_argument("--duration", type=float, default=60.0, help="sim s per run")
+    parser.add_argument("--solver", default=None, help="late: the allocator's solver (default: the scenario's)")
     parser.add_argument("--json", type=Path, help="write the figures to this file")
     args = parser.parse_args()
     try:

@@ -72,6 +72,9 @@ TESTS = (
     "src/thrust_allocator/test/test_search.py",
     "src/thrust_allocator/test/test_honest_answers.py",
     "src/thrust_allocator/test/test_rate_aware.py",
+    "src/thrust_allocator/test/test_reachable_rows.py",
+    "src/thrust_allocator/test/test_delivery.py",
+    "src/marine_common/test/test_actuator_model.py",
     "src/thrust_allocator/test/solver_stubs.py",  # the stub solvers those tests import
     "src/thrust_allocator/test/test_dual_bounds.py",
     "src/thrust_allocator/test/test_capacity.py",
