@@ -65,12 +65,15 @@ def test_kill_9_of_a_node_mid_run(tmp_path, victim):
     assert lost[output] is None and lost["/odom"] == 0
 
 
-def started_run(tmp_path, runtime: str, **popen) -> tuple[subprocess.Popen, Path]:
-    """A 100 s paper run by the orchestrator's command, once its time has started; its run folder."""
-    out = tmp_path / "run"
-    argv = [sys.executable, str(ROOT / "scripts" / "run_scenario.py"), str(scenario(tmp_path, duration=100.0))]
+def started_run(
+    tmp_path, runtime: str, *options: str, out: Path | None = None, duration: float = 100.0, **popen
+) -> tuple[subprocess.Popen, Path]:
+    """A paper run (``duration`` s, more command-line ``options``) by the orchestrator's command into
+    ``out`` (default tmp_path/run), once its time has started; its run folder."""
+    out = out or tmp_path / "run"
+    argv = [sys.executable, str(ROOT / "scripts" / "run_scenario.py"), str(scenario(tmp_path, duration=duration))]
     proc = subprocess.Popen(
-        [*argv, "--out", str(out), "--runtime", runtime],
+        [*argv, "--out", str(out), "--runtime", runtime, *options],
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,
@@ -387,14 +390,7 @@ def test_a_disk_that_fills_mid_run_stops_the_recording_and_nothing_else(tmp_path
 
     from marine_bringup.nodes.recorder_config import RecorderConfig
 
-    out = small_disk / "run"
-    argv = [sys.executable, str(ROOT / "scripts" / "run_scenario.py"), str(scenario(tmp_path, duration=30.0))]
-    proc = subprocess.Popen(
-        [*argv, "--out", str(out), "--runtime", runtime], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
-    )
-    for line in proc.stdout:
-        if "time started" in line:
-            break
+    proc, out = started_run(tmp_path, runtime, out=small_disk / "run", duration=30.0)
     room = shutil.disk_usage(small_disk).free - RecorderConfig.reserve_bytes - 1_000_000
     (small_disk / "filler").write_bytes(b"\0" * max(room, 0))  # another program takes the room
     output, _ = proc.communicate(timeout=120)
@@ -434,17 +430,8 @@ def test_a_disk_filled_at_once_stops_the_recording_at_the_write_that_fails(tmp_p
     """Another program fills the disk to its last byte between two of the recorder's free-space checks
     (here never: once every 1000 s). The recorder's next write fails with ENOSPC; it lets go of its
     ballast, closes the bag and tells the orchestrator, which stops the graph cleanly and exits 6."""
-    out = small_disk / "run"
-    argv = [sys.executable, str(ROOT / "scripts" / "run_scenario.py"), str(scenario(tmp_path, duration=30.0))]
-    proc = subprocess.Popen(
-        [*argv, "--out", str(out), "--runtime", runtime, "--set", "recorder.space_check_period=1000"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-    )
-    for line in proc.stdout:
-        if "time started" in line:
-            break
+    options = ("--set", "recorder.space_check_period=1000")
+    proc, out = started_run(tmp_path, runtime, *options, out=small_disk / "run", duration=30.0)
     assert (out / "bag.ballast").stat().st_size == 4 * 1024 * 1024  # the reserve's ballast, held
     fill_up(small_disk / "filler")
     output, _ = proc.communicate(timeout=120)
