@@ -383,7 +383,7 @@ def small_disk(tmp_path):
 
 @pytest.mark.parametrize("runtime", ["composed", "processes"])
 def test_a_disk_that_fills_mid_run_stops_the_recording_and_nothing_else(tmp_path, small_disk, runtime):
-    """The run passes preflight (30 s need 6.6 MB of bag and the 16.8 MB reserve), then something
+    """The run passes preflight (30 s need 7.5 MB of bag and the 16.8 MB reserve), then something
     else fills the disk: the recorder closes the bag while the reserve is left, the orchestrator
     stops the graph cleanly and exits 6, and every file it leaves is whole."""
     import shutil

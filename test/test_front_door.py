@@ -110,5 +110,5 @@ def test_a_run_that_cannot_fit_on_its_disk_is_refused_before_anything_starts(tmp
         pytest.skip(f"cannot mount a tmpfs here: {done.stderr.strip()}")
     text = done.stdout + done.stderr
     assert done.returncode == 5, text
-    assert "start-up refused: the run needs about 38.8 MB (22.1 MB of bag for 100 s" in text, text
+    assert "start-up refused: the run needs about 41.8 MB (25.0 MB of bag for 100 s" in text, text
     assert "MB free" in text and "Traceback" not in text

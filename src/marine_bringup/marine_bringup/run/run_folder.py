@@ -39,8 +39,9 @@ class RunFolder:
 
 
 # Bag bytes per lockstep step of the graph, every topic recorded: the 200 s paper run (20000 steps)
-# wrote 44.1 MB (2026-12-17), about 220 kB per sim second at dt = 0.01 s.
-BAG_BYTES_PER_STEP = 2205
+# wrote 50.1 MB with /thruster_states (2026-12-22; 44.1 MB before it), about 250 kB per sim second at
+# dt = 0.01 s.
+BAG_BYTES_PER_STEP = 2504
 # Room kept beyond the bag: its summary, index and metadata.yaml, the parameter files and logs,
 # metrics.json and the figures (the recorder stops recording when the disk comes down to it).
 RESERVE_BYTES = RecorderConfig.reserve_bytes
