@@ -91,8 +91,8 @@ def raw_messages(bag: Path, topics) -> dict[str, list[bytes]]:
 
 def loop_messages(bag: Path) -> dict[str, list[bytes]]:
     """Every control-loop message of a bag as published (CDR), for byte-for-byte comparison of two
-    lockstep runs; /allocation_status with its wall-clock solve time cleared, the one field that
-    may differ."""
+    lockstep runs; /allocation_status with its solve times (wall and thread CPU) cleared, the
+    fields that may differ."""
     from marine_bringup.analysis.bag import LOOP_TOPICS
     from marine_common.ros.cdr import typestore
 
@@ -101,7 +101,7 @@ def loop_messages(bag: Path) -> dict[str, list[bytes]]:
 
     def without_wall_time(data: bytes) -> bytes:
         msg = store.deserialize_cdr(data, kind)
-        msg.solve_time_us = 0.0
+        msg.solve_time_us = msg.solve_cpu_time_us = 0.0
         return bytes(store.serialize_cdr(msg, kind))
 
     raw = raw_messages(bag, LOOP_TOPICS)

@@ -33,7 +33,14 @@ def run_sweep(path: Path, out: Path, *extra: str) -> subprocess.CompletedProcess
 
 # What may differ between two sweeps of the same runs: wall times, what comes once a wall second
 # (/diagnostics), and a failure's reason (it names the run folder).
-WALL = ("wall_s", "reason", "real_time_factor", "allocation_solve_time_us.", "messages_recorded./diagnostics")
+WALL = (
+    "wall_s",
+    "reason",
+    "real_time_factor",
+    "allocation_solve_time_us.",
+    "allocation_timing.",
+    "messages_recorded./diagnostics",
+)
 
 
 def rows(out: Path) -> list[dict]:
