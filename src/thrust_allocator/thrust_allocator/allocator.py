@@ -480,8 +480,7 @@ class ThrustAllocator:
                 self._previous = (u.copy(), pieces)
                 self._previous_combination = self._by_pieces[pieces]
         if self.actual is not None and other.actual is not None:
-            working = set(in_use(self.vessel))
-            self.actual.take_over(other.actual, [t.name not in working for t in self.vessel.thrusters])
+            self.actual.take_over(other.actual, [not whole for whole in self._whole])
 
     def _within_reach(self, tau: np.ndarray, started: float) -> AllocationResult:
         """Rate-aware allocation (module docstring): the forces delivered over the next step chosen
