@@ -97,6 +97,7 @@ def respond(
     (module docstring, steps 1-4)."""
     if not dynamics.enabled:
         return np.array(setpoint, dtype=float)
+    # Python floats throughout: called per thruster per step by the plant and the allocator.
     a0, a1 = float(actual[0]), float(actual[1])
     alpha = dynamics.lag_fraction(dt)
     if piece.kind == "segment":
@@ -110,28 +111,38 @@ def respond(
     step = math.hypot(z0 - a0, z1 - a1)
     if step > limit:
         z0, z1 = a0 + (z0 - a0) * limit / step, a1 + (z1 - a1) * limit / step
+    if piece.kind == "polygon":
+        if turnable and dynamics.angle_rate_deg_per_s > 0.0:
+            z0, z1 = _turned(a0, a1, z0, z1, dynamics.max_turn_rad(dt))
+        new = np.array([z0, z1])
+        if piece.contains(new):
+            return new  # in its piece (the usual case): its own nearest point
+        return nearest_piece(regions, new)[1]
     new = np.array([z0, z1])
-    if turnable and piece.kind == "polygon" and dynamics.angle_rate_deg_per_s > 0.0:
-        new = limit_turn(np.array([a0, a1]), new, dynamics.max_turn_rad(dt))
     own = piece.project(new)
-    if math.hypot(float(own[0]) - float(new[0]), float(own[1]) - float(new[1])) == 0.0:
-        return own  # in its piece (the usual case): its own nearest point
+    if math.hypot(float(own[0]) - z0, float(own[1]) - z1) == 0.0:
+        return own
     return nearest_piece(regions, new)[1]
 
 
 def limit_turn(current: np.ndarray, new: np.ndarray, max_turn_rad: float) -> np.ndarray:
     """``new`` (2,) N turned back toward ``current`` so that the angle between them is at most
     ``max_turn_rad``, its magnitude kept; unchanged when either is below ``TURN_THRESHOLD_N``."""
-    if math.hypot(*current) < TURN_THRESHOLD_N or math.hypot(*new) < TURN_THRESHOLD_N:
-        return new
-    a0 = math.atan2(current[1], current[0])
-    a1 = math.atan2(new[1], new[0])
-    turn = math.remainder(a1 - a0, 2.0 * math.pi)
+    turned = _turned(float(current[0]), float(current[1]), float(new[0]), float(new[1]), max_turn_rad)
+    return new if turned == (float(new[0]), float(new[1])) else np.array(turned)
+
+
+def _turned(c0: float, c1: float, n0: float, n1: float, max_turn_rad: float) -> tuple[float, float]:
+    """``limit_turn`` on Python floats: the force (n0, n1) N turned toward (c0, c1) N."""
+    if math.hypot(c0, c1) < TURN_THRESHOLD_N or math.hypot(n0, n1) < TURN_THRESHOLD_N:
+        return n0, n1
+    a0 = math.atan2(c1, c0)
+    turn = math.remainder(math.atan2(n1, n0) - a0, 2.0 * math.pi)
     if abs(turn) <= max_turn_rad:
-        return new
+        return n0, n1
     angle = a0 + math.copysign(max_turn_rad, turn)
-    magnitude = math.hypot(*new)
-    return magnitude * np.array([math.cos(angle), math.sin(angle)])
+    magnitude = math.hypot(n0, n1)
+    return magnitude * math.cos(angle), magnitude * math.sin(angle)
 
 
 def mode_changes(t: np.ndarray, thrust_n: np.ndarray, pieces: np.ndarray) -> np.ndarray:

@@ -249,7 +249,7 @@ def test_the_bounds_at_each_steps_rows_never_exceed_the_optimum():
         chosen = allocator.allocate(tau).combination - 1
         if step % 10:
             continue
-        bounds = steps.dual.bounds(steps.lo[steps.index], steps.hi[steps.index])
+        bounds = steps.lower_bounds(list(range(len(allocator.forms))))
         assert not np.isnan(bounds).any()  # a bound or none (-inf)
         for k, solver in enumerate(exact):
             if not np.isfinite(bounds[k]):

@@ -37,6 +37,7 @@ class ActualForces:
         self.mode = [None] * len(self.thrusters)  # per thruster: the piece it last had thrust in, or None
         self.changed_at = [-math.inf] * len(self.thrusters)  # per thruster: the step of its last mode change
         self.mode_changes = [0] * len(self.thrusters)
+        self._mode_times = any(d.min_mode_time_s > 0.0 for d in self.dynamics)  # else no piece is ever held
 
     def take_over(self, other: ActualForces, failed: Sequence[bool]) -> None:
         """Carry the actual forces and mode history of ``other`` across a reconfiguration; a failed
@@ -68,6 +69,8 @@ class ActualForces:
 
     def allowed(self) -> list[set[int]] | None:
         """Per thruster the pieces it may use this step (None: all, when no mode time holds any)."""
+        if not self._mode_times:
+            return None
         out, held = [], False
         for i, (thruster, dyn) in enumerate(zip(self.thrusters, self.dynamics, strict=True)):
             pieces = set(range(len(thruster.regions)))
@@ -81,27 +84,32 @@ class ActualForces:
             out.append(pieces)
         return out if held else None
 
-    def setpoint(self, i: int, piece: int, delivered: np.ndarray) -> np.ndarray:
-        """The setpoint (2,) N in ``piece`` under which thruster i delivers ``delivered`` (2,) N over
-        the next step (the lag inverted: s = a + (f - a) / alpha; along a segment's axis only)."""
-        region = self.thrusters[i].regions[piece]
-        a0, a1 = float(self.actual[i, 0]), float(self.actual[i, 1])
-        f0, f1, alpha = float(delivered[0]), float(delivered[1]), self.alpha[i]
-        if region.kind == "segment":
-            d0, d1 = float(region.direction[0]), float(region.direction[1])
-            along = (d0 * f0 + d1 * f1 - (1.0 - alpha) * (d0 * a0 + d1 * a1)) / alpha
-            return np.array([along * d0, along * d1])
-        return np.array([a0 + (f0 - a0) / alpha, a1 + (f1 - a1) / alpha])
+    def setpoints(self, delivered: np.ndarray, pieces: Sequence[int]) -> np.ndarray:
+        """The setpoints (h, 2) N in ``pieces`` under which the thrusters deliver ``delivered`` (h, 2) N
+        over the next step (the lag inverted: s = a + (f - a) / alpha; along a segment's axis only)."""
+        out = []
+        for (a0, a1), (f0, f1), thruster, piece, alpha in zip(
+            self.actual.tolist(), delivered.tolist(), self.thrusters, pieces, self.alpha, strict=True
+        ):
+            region = thruster.regions[piece]
+            if region.kind == "segment":
+                d0, d1 = float(region.direction[0]), float(region.direction[1])
+                along = (d0 * f0 + d1 * f1 - (1.0 - alpha) * (d0 * a0 + d1 * a1)) / alpha
+                out.append((along * d0, along * d1))
+            else:
+                out.append((a0 + (f0 - a0) / alpha, a1 + (f1 - a1) / alpha))
+        return np.array(out)
 
     def advance(self, setpoints: np.ndarray, pieces: Sequence[int]) -> np.ndarray:
         """The actual forces (h, 2) N one step after the setpoints (h, 2) N in ``pieces`` are sent
         (the model, as the plant runs it); they become the actual forces, and mode changes count."""
         for i, thruster in enumerate(self.thrusters):
             regions = thruster.regions
-            self.actual[i] = respond(
+            force = respond(
                 self.actual[i], setpoints[i], regions[pieces[i]], regions, self.dynamics[i], thruster.turnable, self.dt
             )
-            if math.hypot(*self.actual[i]) >= MODE_THRUST_N:
+            self.actual[i] = force
+            if math.hypot(float(force[0]), float(force[1])) >= MODE_THRUST_N:
                 if self.mode[i] is not None and self.mode[i] != pieces[i]:
                     self.changed_at[i] = self.step
                     self.mode_changes[i] += 1

@@ -502,7 +502,9 @@ class ThrustAllocator:
         h = len(self.vessel.thrusters)
         k_previous = self._previous_combination - 1
         if steps.dual is not None:
-            lower_bounds = steps.lower_bounds(k_previous)
+            # Bounds only of the combinations the search may solve after the previous one: with rates,
+            # reach usually closes all but one or two.
+            lower_bounds = steps.lower_bounds([k for k, shut in enumerate(closed) if not shut and k != k_previous])
             found = bounded_enumeration(
                 self._all_pieces, solve, lower_bounds, k_previous, self.switching_penalty, h, closed
             )
@@ -519,7 +521,7 @@ class ThrustAllocator:
             result = self._result(u, pieces, tau, status, text, started, found.iterations, delivered=delivered)
         else:
             _, f, pieces = found.best
-            u = np.array([actual.setpoint(i, p, f[i]) for i, p in enumerate(pieces)])
+            u = actual.setpoints(f, pieces)
             violation = 0.0
             for i, p in enumerate(pieces):
                 region = self.vessel.thrusters[i].regions[p]

@@ -129,13 +129,14 @@ class StepDualBounds:
         self._pending: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
     def keep(self, k: int, y: np.ndarray | None, lower: np.ndarray, upper: np.ndarray) -> None:
-        """Combination k's multipliers y (rows,) from a solve at bounds ``lower``, ``upper`` (rows,);
-        worked out when a search first needs its bound (the one solved every step seldom is)."""
+        """Combination k's multipliers y (rows,) from a solve at bounds ``lower``, ``upper`` (rows,),
+        kept as given (the caller's own arrays, not changed later); worked out when a search first
+        needs its bound (the one solved every step seldom is)."""
         if y is None or y.shape != self._forms[k].lower.shape:
             self._pending.pop(k, None)
             self._inner[k] = -np.inf
             return
-        self._pending[k] = (y.copy(), lower.copy(), upper.copy())
+        self._pending[k] = (y.copy(), lower, upper)
 
     def _work_out(self, k: int, y: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> None:
         form = self._forms[k]
@@ -152,12 +153,13 @@ class StepDualBounds:
         self._y[k] = 0.0
         self._y[k, : y.size] = y
 
-    def bounds(self, lower: np.ndarray, upper: np.ndarray, skip: int | None = None) -> np.ndarray:
-        """(K,) lower bounds at this step's bounds ``lower``, ``upper`` (K, m), padded rows 0; ``skip``:
-        a combination whose bound is not needed (solved first anyway), left as it was."""
-        for k in [k for k in self._pending if k != skip]:
-            self._work_out(k, *self._pending.pop(k))
-        y = self._y
+    def bounds(self, lower: np.ndarray, upper: np.ndarray, wanted: list[int]) -> np.ndarray:
+        """(len(wanted),) lower bounds of the combinations ``wanted`` at this step's bounds ``lower``,
+        ``upper`` (len(wanted), m) of theirs, padded rows 0."""
+        for k in wanted:
+            if k in self._pending:
+                self._work_out(k, *self._pending.pop(k))
+        y = self._y[wanted]
         with np.errstate(invalid="ignore"):
             terms = np.where(y > 0.0, y * upper, np.where(y < 0.0, y * lower, 0.0))
-        return self._inner - terms.sum(axis=1)
+        return self._inner[wanted] - terms.sum(axis=1)

@@ -175,7 +175,6 @@ class ReachableSets:
         self._disc_rows = np.flatnonzero(disc)
         # A segment's axis row follows its normal row (n.a of its segment at row - 1); its rate r^2.
         self._axis_rate = [(int(row), float(self.radius[self.owner[row]]) ** 2) for row in np.flatnonzero(axis)]
-        self._hi_list = self.hi.tolist()
         self._cone_rows = [
             np.concatenate(
                 [
@@ -194,7 +193,7 @@ class ReachableSets:
                 if kinds[0] == SEG_NORMAL:
                     self._tests.append((i, p, block.start + 1, None))
                 else:
-                    self._tests.append((i, p, None, np.flatnonzero(kinds == EDGE) + block.start))
+                    self._tests.append((i, p, None, (np.flatnonzero(kinds == EDGE) + block.start).tolist()))
 
     def step(self, actual: np.ndarray, allowed: list[set[int]] | None = None) -> StepRows:
         """The bounds of every row at the actual forces ``actual`` (h, 2) N; ``allowed``: per thruster
@@ -233,13 +232,12 @@ class ReachableSets:
                 [[-sin * e0 - cos * e1, -sin * e1 + cos * e0], [-sin * e0 + cos * e1, -sin * e1 - cos * e0]]
             )
             hi[rows] = 0.0
-        empty = self._empty(na_list, lo, hi, cones, allowed)
+        empty = self._empty(na, lo, hi, cones, allowed)
         return StepRows(lo, hi, relaxed_lo, relaxed_hi, empty, cones)
 
     def _empty(self, na, lo, hi, cones, allowed) -> list[list[bool]]:
         out = [[False] * n for n in self.pieces]
-        base = self._hi_list
-        residual = [x - b for x, b in zip(na, base, strict=True)]  # of each piece's own rows at a (N): <= 0 inside
+        residual = (na - self.hi).tolist()  # of each piece's own rows at a (N): <= 0 inside
         lo_l, hi_l = lo.tolist(), hi.tolist()
         for i, p, axis_row, edges in self._tests:
             if allowed is not None and p not in allowed[i]:
@@ -247,7 +245,7 @@ class ReachableSets:
             elif axis_row is not None:
                 out[i][p] = lo_l[axis_row] > hi_l[axis_row] + EMPTY_TOL_N
             else:
-                worst = max(residual[e] for e in edges.tolist())
+                worst = max([residual[e] for e in edges])
                 if worst <= EMPTY_TOL_N:
                     continue  # a lies in the piece: f = a is reachable
                 if worst > self.radius[i]:

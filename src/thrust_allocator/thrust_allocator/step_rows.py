@@ -57,7 +57,10 @@ class StepRowsIndex:
             self.index[k, : len(idx)] = idx
             self._cones.append(cones)
             cone_rows.append(np.concatenate([r for _, r in cones]) if cones else np.zeros(0, dtype=int))
-        self._cone_values = [np.zeros((2, forms[0].n)) for _ in range(h)]  # per thruster: its cone rows
+        # Per combination, every cone row in one block: its solver takes them in one update. A thruster
+        # whose cone is inactive keeps its rows' last values (unbounded rows: they do not matter).
+        self._cone_all = cone_rows
+        self._cone_values = [f.constraints[r] for f, r in zip(forms, cone_rows, strict=True)]
         # Bounded search only: each combination's dual bound at the step's rows.
         self.dual = StepDualBounds(forms, cone_rows) if bounded else None
         self.rows: StepRows | None = None
@@ -77,12 +80,14 @@ class StepRowsIndex:
         """Combination k's solver takes this step's bounds and cone rows."""
         idx = self.index[k, : self.sizes[k]]
         solver.set_bounds(self.lo[idx], self.hi[idx])
-        for i, local in self._cones[k]:
+        values, changed = self._cone_values[k], False
+        for j, (i, _) in enumerate(self._cones[k]):
             cone = self.rows.cones[i]
-            if cone is not None:  # else its rows are unbounded: their entries do not matter
-                values = self._cone_values[i]
-                values[:, 2 * i : 2 * i + 2] = cone
-                solver.set_rows(local, values)
+            if cone is not None:
+                values[2 * j : 2 * j + 2, 2 * i : 2 * i + 2] = cone
+                changed = True
+        if changed:
+            solver.set_rows(self._cone_all[k], values)
 
     def keep(self, k: int, y: np.ndarray | None) -> None:
         """Combination k's multipliers from this step's solve (bounded search)."""
@@ -90,9 +95,14 @@ class StepRowsIndex:
             idx = self.index[k, : self.sizes[k]]
             self.dual.keep(k, y, self.lo[idx], self.hi[idx])
 
-    def lower_bounds(self, skip: int) -> np.ndarray:
-        """(K,) each combination's lower bound at this step's rows (``skip``'s left as it was)."""
-        return self.dual.bounds(self.lo[self.index], self.hi[self.index], skip=skip)
+    def lower_bounds(self, wanted: list[int]) -> np.ndarray:
+        """(K,) the lower bound of each combination in ``wanted`` at this step's rows (inf elsewhere:
+        the search reads only those it may solve)."""
+        out = np.full(len(self.sizes), np.inf)
+        if wanted:
+            index = self.index[wanted]
+            out[wanted] = self.dual.bounds(self.lo[index], self.hi[index], wanted)
+        return out
 
     def limits_bind(self, k: int, matrix: np.ndarray, f: np.ndarray, tol_n: float) -> bool:
         """Whether a limit side of combination k binds at f (2h,) within ``tol_n`` (N); ``matrix``: its
