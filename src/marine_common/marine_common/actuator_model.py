@@ -128,8 +128,7 @@ def respond(
 def limit_turn(current: np.ndarray, new: np.ndarray, max_turn_rad: float) -> np.ndarray:
     """``new`` (2,) N turned back toward ``current`` so that the angle between them is at most
     ``max_turn_rad``, its magnitude kept; unchanged when either is below ``TURN_THRESHOLD_N``."""
-    turned = _turned(float(current[0]), float(current[1]), float(new[0]), float(new[1]), max_turn_rad)
-    return new if turned == (float(new[0]), float(new[1])) else np.array(turned)
+    return np.array(_turned(float(current[0]), float(current[1]), float(new[0]), float(new[1]), max_turn_rad))
 
 
 def _turned(c0: float, c1: float, n0: float, n1: float, max_turn_rad: float) -> tuple[float, float]:

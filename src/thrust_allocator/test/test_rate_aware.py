@@ -326,3 +326,8 @@ def test_a_reconfiguration_keeps_the_modes_of_the_thrusters_left():
         assert again.actual.mode[i] == before.mode[i] and again.actual.changed_at[i] == before.changed_at[i]
         assert again.actual.mode_changes[i] == before.mode_changes[i]
     assert again.actual.step == before.step
+
+
+def test_dynamics_are_one_per_thruster():
+    with pytest.raises(ValueError, match=r"one per thruster \(3\), got 2"):
+        ThrustAllocator(VESSEL, dynamics=DYNAMICS[:2])

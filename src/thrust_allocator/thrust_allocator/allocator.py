@@ -160,6 +160,8 @@ class ThrustAllocator:
         self.combinations = combinations(vessel)
         if not (np.isfinite(dt) and dt > 0.0):
             raise ValueError(f"dt must be a positive finite number of seconds, got {dt}")
+        if dynamics is not None and len(dynamics) != h:
+            raise ValueError(f"dynamics: one per thruster ({h}), got {len(dynamics)}")
         enabled = dynamics is not None and any(d.enabled for d in dynamics)
         self.actual = ActualForces(vessel, dynamics, dt) if enabled else None
         self.rate_limits = bool(rate_limits and enabled and solver != "pinv")

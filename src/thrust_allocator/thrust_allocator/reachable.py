@@ -11,7 +11,7 @@ when the model, given the setpoint s(f), gives exactly f:
   |f - a| <= r = force_rate dt: the regular polygon of ``RATE_SIDES`` sides
   inscribed in that disc, rows m_k.(f - a) <= r cos(pi / RATE_SIDES). The
   turn rate keeps the angle between f and a at most theta = angle_rate dt
-  (rudder or azimuth, |a| above ``TURN_THRESHOLD_N``): the cone of two
+  (rudder or azimuth, |a| at least ``TURN_THRESHOLD_N``): the cone of two
   half-planes through the origin, f.(-sin(theta) e + cos(theta) e_perp) <= 0
   and f.(-sin(theta) e - cos(theta) e_perp) <= 0, e = a / |a|; its normals
   turn with a, so these two rows are the only matrix entries that change
@@ -60,11 +60,9 @@ def rate_normals() -> np.ndarray:
     return np.column_stack([np.cos(angles), np.sin(angles)])
 
 
-def extra_rows(region: Region, dynamics: ThrusterDynamics, turnable: bool) -> np.ndarray:
-    """The rate rows' normals (k, 2) a piece gets after its own rows: the disc polygon (force rate)
-    and the two cone rows (turn rate, placeholders until a step sets them); none for a segment."""
-    if region.kind == "segment":
-        return np.zeros((0, 2))
+def rate_rows(dynamics: ThrusterDynamics, turnable: bool) -> np.ndarray:
+    """The rate rows' normals (k, 2) a polygon piece gets after its own rows: the disc polygon (force
+    rate) and the two cone rows (turn rate, placeholders until a step sets them)."""
     rows = [rate_normals()] if dynamics.force_rate_n_per_s > 0.0 else []
     if turnable and dynamics.angle_rate_deg_per_s > 0.0:
         rows.append(np.ones((2, 2)))  # nonzero: the sparsity pattern a solver is set up with
@@ -75,12 +73,12 @@ def piece_rows(
     region: Region, dynamics: ThrusterDynamics, turnable: bool
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]:
     """A piece's rows in the allocator's order, (normals (k, 2), lo (k,), hi (k,), kinds): its own
-    rows (a segment: normal row, axis row; a polygon: one per edge) then ``extra_rows``."""
+    rows (a segment: normal row, axis row; a polygon: one per edge, then its ``rate_rows``)."""
     if region.kind == "segment":
         c, lo, hi = region.interval_rows()
         return c, lo, hi, [SEG_NORMAL, SEG_AXIS]
     a, b = region.inequalities()
-    extra = extra_rows(region, dynamics, turnable)
+    extra = rate_rows(dynamics, turnable)
     n_disc = RATE_SIDES if dynamics.force_rate_n_per_s > 0.0 else 0
     kinds = [EDGE] * len(b) + [DISC] * n_disc + [CONE] * (extra.shape[0] - n_disc)
     return (
@@ -222,8 +220,8 @@ class ReachableSets:
                 continue
             a0, a1 = float(actual[i, 0]), float(actual[i, 1])
             norm = math.hypot(a0, a1)
-            if norm <= TURN_THRESHOLD_N:
-                continue
+            if norm < TURN_THRESHOLD_N:
+                continue  # as the model: no direction to keep below the threshold
             e0, e1 = a0 / norm, a1 / norm
             theta = min(self.theta[i], 0.5 * math.pi)
             sin, cos = math.sin(theta), math.cos(theta)
