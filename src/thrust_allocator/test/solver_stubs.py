@@ -26,8 +26,8 @@ class FailingQp:
 def fail_combination(allocator, pieces: tuple[int, ...], robust_too: bool) -> FailingQp:
     """Make combination ``pieces`` of ``allocator`` fail on its primary solver (and, ``robust_too``, on
     the robust path as well); returns the primary stub."""
-    form = allocator._nodes[pieces].form
-    stub = allocator._nodes[pieces] = FailingQp(form, "primary stub failure")
+    form = allocator._qp_of[pieces].form
+    stub = allocator._qp_of[pieces] = FailingQp(form, "primary stub failure")
     if robust_too:
         allocator._robust[stub] = FailingQp(form, "robust stub failure")
     return stub
@@ -35,7 +35,7 @@ def fail_combination(allocator, pieces: tuple[int, ...], robust_too: bool) -> Fa
 
 def fail_everything(allocator) -> None:
     """Every combination fails on both paths, and so does every relaxed (limit shortfall) QP."""
-    for pieces in list(allocator._nodes):
+    for pieces in list(allocator._qp_of):
         fail_combination(allocator, pieces, robust_too=True)
     for number, form in enumerate(allocator.forms, start=1):
         relaxed = allocator._relaxed[number] = FailingQp(form, "relaxed stub failure")

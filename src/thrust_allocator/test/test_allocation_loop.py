@@ -27,7 +27,7 @@ def loop(**changes) -> AllocationLoop:
 def test_before_any_clock_a_command_is_answered_at_once_and_after_one_it_waits_for_its_tick():
     c = loop()
     command, stamp = c.take_tau(TAU)
-    assert command[1] and stamp == 0
+    assert command.finite and stamp == 0
     assert c.take_clock(0) is None
     c.answer(command, 0)
     command, stamp = c.take_tau(TAU)  # ahead of the next tick: held
@@ -40,7 +40,7 @@ def test_a_non_finite_tau_repeats_the_previous_setpoints():
     c = loop()
     first, _, _ = c.answer(c.take_tau(TAU)[0], 0)
     command, _ = c.take_tau(np.array([np.nan, 0.0, 0.0]))
-    assert not command[1]
+    assert not command.finite
     repeated, _, _ = c.answer(command, 10_000_000)
     np.testing.assert_array_equal(repeated.u, first.u)
 

@@ -72,7 +72,7 @@ def test_a_failure_the_search_does_not_need_leaves_the_answer_optimal():
     # hull of its pieces) failing on both paths hides no combination.
     allocator = ThrustAllocator(VESSEL, STRICT, "daqp", search="branch_and_bound")
     root = allocator._node_solver((0, -1, -1))
-    stub = allocator._nodes[(0, -1, -1)] = FailingQp(root.form, "primary stub failure")
+    stub = allocator._qp_of[(0, -1, -1)] = FailingQp(root.form, "primary stub failure")
     allocator._robust[stub] = FailingQp(root.form, "robust stub failure")
     result = allocator.allocate(TAU_206)
     assert result.status == STATUS_OPTIMAL, result.status_text
@@ -84,8 +84,8 @@ def test_a_failed_leaf_of_branch_and_bound_is_unproven():
     allocator = ThrustAllocator(VESSEL, STRICT, "daqp", search="branch_and_bound")
     for node in [(0, -1, -1), *((0, i, -1) for i in range(2)), *((0, -1, i) for i in range(2))]:
         solver = allocator._node_solver(node)  # the relaxations fail too: every leaf is solved
-        allocator._nodes[node] = FailingQp(solver.form)
-        allocator._robust[allocator._nodes[node]] = FailingQp(solver.form)
+        allocator._qp_of[node] = FailingQp(solver.form)
+        allocator._robust[allocator._qp_of[node]] = FailingQp(solver.form)
     for pieces in ((0, 0, 0), (0, 0, 1), (0, 1, 1)):  # the optimum (0, 1, 1) among them
         allocator._node_solver(pieces)
         fail_combination(allocator, pieces, robust_too=True)

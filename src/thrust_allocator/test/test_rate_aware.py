@@ -76,7 +76,7 @@ def test_clarabel_agrees_with_the_rate_aware_qp():
         result = allocator.allocate(tau)
         if step % 40:
             continue
-        solver = allocator._nodes[result.pieces]
+        solver = allocator._qp_of[result.pieces]
         lower, upper, matrix = solver.rows_and_bounds()
         lower, upper = lower.copy(), upper.copy()
         lower[:3] = upper[:3] = tau

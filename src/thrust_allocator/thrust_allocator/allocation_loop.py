@@ -35,7 +35,7 @@ counted too (``thruster_states_corrected``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -59,7 +59,12 @@ from thrust_allocator.config import AllocatorConfig
 from thrust_allocator.delivery import DeliveryMonitor, DeliverySettings, allowed_gap_s
 from thrust_allocator.fault_detection import FaultDetector
 
-Command = tuple[np.ndarray, bool]  # (tau (3,) [N, N, Nm], finite)
+
+class Command(NamedTuple):
+    """A /tau as it arrived."""
+
+    tau: np.ndarray  # (3,) [N, N, Nm]
+    finite: bool  # every entry finite (else rejected, the previous setpoints held)
 
 
 @dataclass(frozen=True)
@@ -141,7 +146,7 @@ class AllocationLoop:
 
     def take_tau(self, tau: np.ndarray) -> tuple[Command, int | None]:
         """(the command, the sim time it answers now, or None: it waits for its tick)."""
-        command = (tau, all_finite(tau))
+        command = Command(tau, all_finite(tau))
         return command, self._stamps.on_command(command, self.sim_time_ns)
 
     def take_clock(self, t_ns: int) -> tuple[Command, int] | None:

@@ -182,7 +182,7 @@ class ThrustAllocator:
         self._piece_rows = [_stacked_rows(t.regions) for t in vessel.thrusters] if bnb else []
         self._nearest = NearestPieces([t.regions for t in vessel.thrusters])
         # Search node (pieces, HULL for a relaxed thruster) -> its QP solver; every combination's at once.
-        self._nodes: dict[tuple[int, ...], object] = (
+        self._qp_of: dict[tuple[int, ...], object] = (
             {}
             if solver == "pinv"
             else {
@@ -231,14 +231,14 @@ class ThrustAllocator:
 
     def _node_solver(self, pieces: tuple[int, ...]):
         """The QP solver of a search node (``HULL`` for a relaxed thruster), made once, warm from then on."""
-        solver = self._nodes.get(pieces)
+        solver = self._qp_of.get(pieces)
         if solver is None:
             regions = tuple(
                 self._hulls[i] if p == HULL else t.regions[p]
                 for i, (t, p) in enumerate(zip(self.vessel.thrusters, pieces, strict=True))
             )
             form = QpForm(self.b_matrix, Combination(0, pieces, regions), self.weights)
-            solver = self._nodes[pieces] = make_qp_solver(self.solver, form, self._settings)
+            solver = self._qp_of[pieces] = make_qp_solver(self.solver, form, self._settings)
         return solver
 
     def _solve(self, primary, tau: np.ndarray) -> QpSolution:
@@ -370,7 +370,7 @@ class ThrustAllocator:
 
         # The solvers' objective is the eq. (38) cost of their solution.
         if self._dual is not None:
-            dual, numbers, solvers = self._dual, self._by_pieces, self._nodes  # every combination's, made
+            dual, numbers, solvers = self._dual, self._by_pieces, self._qp_of  # every combination's, made
 
             def solve_and_keep_bound(pieces: tuple[int, ...]):
                 sol = self._solve(solvers[pieces], tau)
@@ -396,7 +396,7 @@ class ThrustAllocator:
         unproven = found.unproven
 
         if best is not None:
-            _, u, pieces = best
+            u, pieces = best.u, best.pieces
             number = self._by_pieces[pieces]
             form = self.forms[number - 1]
             u = u.copy()  # the solver's own buffer is overwritten by its next solve
@@ -438,7 +438,7 @@ class ThrustAllocator:
         """(setpoints, pieces, status, text) when no QP answered: the previous setpoints if they still
         lie in their pieces, else the least-squares solution projected into the regions."""
         previous = self._previous
-        if previous is not None and self.max_violation(*previous) <= 1e-9:
+        if previous is not None and self.max_violation(*previous) <= PROJECT_TOL_N:
             return previous[0].copy(), previous[1], STATUS_FALLBACK_PREVIOUS, reason + "; previous setpoints reused"
         pieces, u, _ = self._nearest((self.b_pinv @ tau).reshape(len(self.vessel.thrusters), 2))
         text = reason + "; least-squares solution projected into the regions"
@@ -478,7 +478,7 @@ class ThrustAllocator:
         previous setpoints where their pieces still hold them, the actual forces and the modes."""
         if other._previous is not None and [len(t.regions) for t in other.vessel.thrusters] == list(self._piece_counts):
             u, pieces = other._previous
-            if self.max_violation(u, pieces) <= 1e-9:
+            if self.max_violation(u, pieces) <= PROJECT_TOL_N:
                 self._previous = (u.copy(), pieces)
                 self._previous_combination = self._by_pieces[pieces]
         if self.actual is not None and other.actual is not None:
@@ -495,7 +495,7 @@ class ThrustAllocator:
 
         def solve(pieces: tuple[int, ...]):
             k = index[pieces]
-            solver = self._nodes[pieces]
+            solver = self._qp_of[pieces]
             steps.prepare(k, solver)
             sol = self._solve(solver, tau)
             steps.keep(k, sol.y)
@@ -522,7 +522,7 @@ class ThrustAllocator:
             delivered = actual.advance(u, pieces)
             result = self._result(u, pieces, tau, status, text, started, found.iterations, delivered=delivered)
         else:
-            _, f, pieces = found.best
+            f, pieces = found.best.u, found.best.pieces
             u = actual.setpoints(f, pieces)
             violation = 0.0
             for i, p in enumerate(pieces):
@@ -533,7 +533,7 @@ class ThrustAllocator:
                     outside = region.constraint_violation(u[i])
                 violation = max(violation, outside)
             k = index[pieces]
-            matrix = self._nodes[pieces].rows_and_bounds()[2]
+            matrix = self._qp_of[pieces].rows_and_bounds()[2]
             shortfall = None if steps.limits_bind(k, matrix, f.reshape(-1), LIMIT_BINDING_TOL_N) else np.zeros(3)
             delivered = actual.advance(u, pieces)
             status, text = self._words(failures, unproven)

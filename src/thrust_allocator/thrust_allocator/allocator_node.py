@@ -292,8 +292,8 @@ class AllocatorNode(Node):
 
     def _on_tau(self, msg: Decoded) -> None:
         command, stamp = self.loop.take_tau(wrench_to_array(msg))
-        if not command[1]:  # counted on arrival, whether or not it waits for its tick
-            self.health.reject("tau", f"non-finite wrench {command[0].tolist()}: previous setpoints repeated")
+        if not command.finite:  # counted on arrival, whether or not it waits for its tick
+            self.health.reject("tau", f"non-finite wrench {command.tau.tolist()}: previous setpoints repeated")
         if stamp is None:
             self.health.event("commands_ahead_of_clock")
             self._clock_wait.arm(self.params["clock_wait"])

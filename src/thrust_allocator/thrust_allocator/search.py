@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -38,9 +39,17 @@ Solve = Callable[[tuple[int, ...]], object]  # pieces -> solvers.QpSolution
 Locate = Callable[[int, np.ndarray], tuple[int | None, list[float]]]  # (thruster, u_i) -> (piece or None, distances)
 
 
+class Candidate(NamedTuple):
+    """The best combination found so far."""
+
+    ranked_cost: float  # its eq. (38) cost plus the switching penalty it pays
+    u: np.ndarray  # (h, 2) N its optimal pairs (the solver's buffer: copy before the next solve)
+    pieces: tuple[int, ...]  # each thruster's piece
+
+
 @dataclass(slots=True)
 class SearchResult:
-    best: tuple[float, np.ndarray, tuple[int, ...]] | None = None  # (ranked cost, U (h, 2) N, pieces)
+    best: Candidate | None = None
     iterations: int = 0
     qp_solves: int = 0
     failures: list[str] = field(default_factory=list)
@@ -55,8 +64,8 @@ class SearchResult:
             self.fail(pieces, sol)
             return
         ranked = sol.objective + extra
-        if self.best is None or ranked < self.best[0]:
-            self.best = (ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
+        if self.best is None or ranked < self.best.ranked_cost:
+            self.best = Candidate(ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
 
     def fail(self, pieces: tuple[int, ...], sol, hides: bool = True) -> None:
         """A failed solve of ``pieces``; ``hides``: whether the optimum may lie there."""
@@ -110,7 +119,7 @@ def bounded_enumeration(
     others = lower_bounds.tolist()  # a few values: Python's sort is cheaper than numpy's
     rest = [k for k in range(len(others)) if k != k_previous and (closed is None or not closed[k])]
     for k in sorted(rest, key=others.__getitem__):  # stable, as argsort kind="stable"
-        if out.best is not None and others[k] + penalty >= out.best[0]:
+        if out.best is not None and others[k] + penalty >= out.best.ranked_cost:
             break  # the rest have bounds at least as high
         out.offer(combinations[k], solve(combinations[k]), penalty, h)
     return out
@@ -141,7 +150,7 @@ def branch_and_bound(
             continue
         holds_previous = all(p in (HULL, q) for p, q in zip(node, previous, strict=True))
         bound = sol.objective + (0.0 if holds_previous else penalty)
-        if out.best is not None and bound >= out.best[0]:
+        if out.best is not None and bound >= out.best.ranked_cost:
             continue  # nothing below beats the incumbent (a tie keeps it)
         u = sol.z[: 2 * h].reshape(h, 2)
         landed, worst = list(node), None
@@ -154,8 +163,8 @@ def branch_and_bound(
         if worst is None:
             pieces = tuple(landed)
             ranked = sol.objective + _switching(pieces, previous, penalty)
-            if out.best is None or ranked < out.best[0]:
-                out.best = (ranked, u, pieces)
+            if out.best is None or ranked < out.best.ranked_cost:
+                out.best = Candidate(ranked, u, pieces)
             if penalty > 0.0 and holds_previous and pieces != previous:
                 stack.append(previous)  # it may win by the penalty it does not pay
             continue
