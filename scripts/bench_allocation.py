@@ -50,17 +50,13 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-for pkg in ("marine_common", "thrust_allocator"):
-    sys.path.insert(0, str(ROOT / "src" / pkg))
-
-from marine_common.thrust_regions import attainable_forces  # noqa: E402
-from marine_common.vessel import default_vessel_path, load_vessel, vessel_path  # noqa: E402
-from thrust_allocator.allocator import ThrustAllocator  # noqa: E402
-from thrust_allocator.config import AllocatorConfig  # noqa: E402
-from thrust_allocator.qp_problem import QpForm, combinations, paper_weights  # noqa: E402
-from thrust_allocator.reference_qp import solve_reference  # noqa: E402
-from thrust_allocator.solvers import OsqpQp, OsqpSettings, RobustQp  # noqa: E402
+from marine_common.thrust_regions import attainable_forces
+from marine_common.vessel import default_vessel_path, load_vessel, vessel_path
+from thrust_allocator.allocator import ThrustAllocator
+from thrust_allocator.config import AllocatorConfig
+from thrust_allocator.qp_problem import QpForm, combinations, paper_weights
+from thrust_allocator.reference_qp import solve_reference
+from thrust_allocator.solvers import OsqpQp, OsqpSettings, RobustQp
 
 DEFAULT_SEARCH = AllocatorConfig().search
 

@@ -19,12 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-for pkg in ("marine_common", "ship_controller"):
-    sys.path.insert(0, str(ROOT / "src" / pkg))
-
-from ship_controller.config import DEFAULT_PARAMETERS  # noqa: E402
-from ship_controller.controller import ShipController, build_law, build_reference  # noqa: E402
+from ship_controller.config import DEFAULT_PARAMETERS
+from ship_controller.controller import ShipController, build_law, build_reference
 
 
 def bench(n: int, steps: int) -> np.ndarray:

@@ -19,10 +19,6 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parent.parent
-for pkg in ("marine_common", "marine_sim", "marine_bringup"):
-    sys.path.insert(0, str(ROOT / "src" / pkg))
-
 
 def core(steps: int) -> float:
     from marine_common.vessel import default_vessel_path, load_vessel
