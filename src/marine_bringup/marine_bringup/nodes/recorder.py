@@ -30,10 +30,9 @@ from rclpy.serialization import deserialize_message
 
 from marine_bringup.nodes.bag_disk import BagOnDisk
 from marine_bringup.nodes.recorder_config import RecorderConfig
+from marine_bringup.nodes.status_events import StatusEvents
 from marine_common.configs import as_parameters
 from marine_common.ros.cdr import decoder, typestore
-from marine_common.ros.conversions import status_values
-from marine_common.ros.health import FINAL_KEY, alarms_in
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
@@ -43,7 +42,6 @@ from marine_common.ros.parameters import (
     text,
     vector,
 )
-from marine_common.ros.publisher_watch import FOREIGN_KEY, foreign_fields, other_sources
 from marine_common.ros.runtime import main_exit, wall_timer
 from marine_common.ros.topics import BY_NAME, CLOCK, CONTROLLER_STATE, DIAGNOSTICS
 from marine_msgs.msg import ControllerState
@@ -114,6 +112,7 @@ class RecorderNode(Node):
         # Topics a node reported a stranger or an allowed second source on: one that goes on
         # publishing must not keep the drain at shutdown from ever seeing its quiet time.
         self.foreign_topics: set[str] = set()
+        self._status_events = StatusEvents(emit, self.foreign_topics)
         self._subs = []
         depth = self.params["queue_depth"]
         for topic, msgtype in topics:
@@ -144,7 +143,6 @@ class RecorderNode(Node):
 
         The bag time is the last /clock received (what ``use_sim_time`` would make the
         node's clock read, without a Time object per message)."""
-        counts, foreign = self.counts, self.foreign_topics
 
         def write(t_ns: int, data: bytes) -> bool:
             if self.bag.write(conn, t_ns, data):
@@ -154,23 +152,31 @@ class RecorderNode(Node):
             return False
 
         if topic == CLOCK.name:
-            decode = decoder(CLOCK)
+            return self._clock_writer(write)
+        on_message = self._message_writer(topic, write)
+        return self._diagnostics_writer(on_message) if topic == DIAGNOSTICS.name else on_message
 
-            def on_clock(data: bytes) -> None:
-                c = decode(data).clock
-                self._now_ns = c.sec * 1_000_000_000 + c.nanosec
-                if not write(self._now_ns, data):
-                    return
-                counts[topic] += 1
-                self._last_clock_wall = time.monotonic()
-                if topic not in foreign:
-                    self._last_message = self._last_clock_wall
-                if self._first_clock is None:
-                    self._first_clock = (self._now_ns, self._last_clock_wall)
+    def _clock_writer(self, write):
+        """/clock's callback: the sim time of every later message, and the clock's wall span."""
+        decode, topic = decoder(CLOCK), CLOCK.name
 
-            return on_clock
+        def on_clock(data: bytes) -> None:
+            c = decode(data).clock
+            self._now_ns = c.sec * 1_000_000_000 + c.nanosec
+            if not write(self._now_ns, data):
+                return
+            self.counts[topic] += 1
+            self._last_clock_wall = time.monotonic()
+            if topic not in self.foreign_topics:
+                self._last_message = self._last_clock_wall
+            if self._first_clock is None:
+                self._first_clock = (self._now_ns, self._last_clock_wall)
 
-        keep_last = topic == CONTROLLER_STATE.name
+        return on_clock
+
+    def _message_writer(self, topic: str, write):
+        """Any other topic's callback: counted, and the controller's state kept for the progress."""
+        counts, foreign, keep_last = self.counts, self.foreign_topics, topic == CONTROLLER_STATE.name
 
         def on_message(data: bytes) -> None:
             if not write(self._now_ns, data):
@@ -181,33 +187,21 @@ class RecorderNode(Node):
             if keep_last:
                 self._last_state = data
 
-        if topic != DIAGNOSTICS.name:
-            return on_message
-        decode_diagnostics = decoder(DIAGNOSTICS)
-        told: dict[str, str] = {}  # node -> the strangers it reported, as last told
-        alarms_told: dict[str, dict[str, str]] = {}  # node -> its alarms in force, as last told
+        return on_message
+
+    def _diagnostics_writer(self, on_message):
+        """/diagnostics' callback: recorded as any message, then its events told (``status_events``)."""
+        decode = decoder(DIAGNOSTICS)
 
         def on_diagnostics(data: bytes) -> None:
-            """Recorded as any message; a node's final counts and the strangers it saw on its inputs
-            are then told to the orchestrator."""
             if not self.bag.recording:
                 return
             on_message(data)
             try:
-                statuses = decode_diagnostics(data).status
+                statuses = decode(data).status
             except ValueError:
                 return  # recorded as it came; the report's reader says what it makes of it
-            for node, values in map(status_values, statuses):
-                if values.get(FINAL_KEY) == "true":
-                    emit("final", node=node)
-                foreign.update(other_sources(values))
-                if (strangers := values.get(FOREIGN_KEY)) and told.get(node) != strangers:
-                    told[node] = strangers
-                    emit("foreign_publishers", node=node, **foreign_fields(values))
-                alarms = alarms_in(values)
-                if alarms != alarms_told.get(node, {}):
-                    alarms_told[node] = alarms
-                    emit("alarms", node=node, t=self._now_ns / 1e9, alarms=alarms)
+            self._status_events.take(statuses, self._now_ns / 1e9)
 
         return on_diagnostics
 
