@@ -117,26 +117,8 @@ def load_sweep(path: str | Path) -> Sweep:
     if duration is not None and (not isinstance(duration, (int, float)) or not duration > 0):
         raise ScenarioError(f"{path}: 'duration' must be a positive number of seconds")
     grid = data.get("grid") or {}
-    if not isinstance(grid, dict) or any(not isinstance(v, list) or not v for v in grid.values()):
-        raise ScenarioError(f"{path}: 'grid' maps NODE.PARAM to a non-empty list of values")
-    for name in grid:
-        _check_param(name, f"{path}: grid")
-    combos = [dict(zip(grid, values, strict=True)) for values in itertools.product(*grid.values())] if grid else []
-    samples = data.get("samples")
-    drawn: list[dict[str, Any]] = []
-    sample_names: list[str] = []
-    if samples is not None:
-        if not isinstance(samples, dict):
-            raise ScenarioError(f"{path}: 'samples' must be a mapping of count, seed, params")
-        check_names(samples, SAMPLE_KEYS, "key in 'samples'")
-        count, params = samples.get("count"), samples.get("params") or {}
-        if not isinstance(count, int) or count < 1 or not isinstance(params, dict) or not params:
-            raise ScenarioError(f"{path}: samples need a count >= 1 and params")
-        for name in params:
-            _check_param(name, f"{path}: samples")
-        sample_names = list(params)
-        rng = np.random.default_rng(int(samples.get("seed", DEFAULT_SAMPLES_SEED)))
-        drawn = [{k: _draw(rng, spec, f"{path}: samples.{k}") for k, spec in params.items()} for _ in range(count)]
+    combos = _grid_points(grid, path)
+    drawn, sample_names = _samples(data.get("samples"), path)
     # A grid and samples together: every sample at every grid point.
     if combos and drawn:
         points = [{**c, **d} for c in combos for d in drawn]
@@ -151,6 +133,32 @@ def load_sweep(path: str | Path) -> Sweep:
     )
     sweep.runs = [RunSpec(run_id(i, p), p) for i, p in enumerate(points)]
     return sweep
+
+
+def _grid_points(grid: Any, path: Path) -> list[dict[str, Any]]:
+    """Every point of a sweep's ``grid`` ({NODE.PARAM: [values]}), the last name varying fastest."""
+    if not isinstance(grid, dict) or any(not isinstance(v, list) or not v for v in grid.values()):
+        raise ScenarioError(f"{path}: 'grid' maps NODE.PARAM to a non-empty list of values")
+    for name in grid:
+        _check_param(name, f"{path}: grid")
+    return [dict(zip(grid, values, strict=True)) for values in itertools.product(*grid.values())] if grid else []
+
+
+def _samples(samples: Any, path: Path) -> tuple[list[dict[str, Any]], list[str]]:
+    """(the points drawn, the names they set) of a sweep's ``samples`` (count, seed, params)."""
+    if samples is None:
+        return [], []
+    if not isinstance(samples, dict):
+        raise ScenarioError(f"{path}: 'samples' must be a mapping of count, seed, params")
+    check_names(samples, SAMPLE_KEYS, "key in 'samples'")
+    count, params = samples.get("count"), samples.get("params") or {}
+    if not isinstance(count, int) or count < 1 or not isinstance(params, dict) or not params:
+        raise ScenarioError(f"{path}: samples need a count >= 1 and params")
+    for name in params:
+        _check_param(name, f"{path}: samples")
+    rng = np.random.default_rng(int(samples.get("seed", DEFAULT_SAMPLES_SEED)))
+    drawn = [{k: _draw(rng, spec, f"{path}: samples.{k}") for k, spec in params.items()} for _ in range(count)]
+    return drawn, list(params)
 
 
 def flatten_metrics(metrics: dict[str, Any], prefix: str = "") -> dict[str, float | int | str | bool | None]:
