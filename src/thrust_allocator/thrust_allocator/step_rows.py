@@ -41,22 +41,23 @@ class StepRowsIndex:
         self._relaxed_lo, self._relaxed_hi = self.lo.copy(), self.hi.copy()
         self.index = np.full((len(forms), max(f.lower.size for f in forms)), self.lo.size - 1)
         self.sizes = [f.lower.size for f in forms]
-        self._cones: list[list[tuple[int, np.ndarray]]] = []  # per combination: (thruster, its cone rows)
+        self._cone_thrusters: list[list[int]] = []  # per combination: the thrusters with cone rows, in order
         cone_rows = []
         for k, c in enumerate(combinations):
-            idx, cones = [0, 1, 2], []
+            idx, cones, turning = [0, 1, 2], [], []
             for i, p in enumerate(c.pieces):
                 block = reach.blocks[(i, p)]
                 local = np.flatnonzero(reach.kinds[block] == CONE)
                 if local.size:
-                    cones.append((i, len(idx) + local))
+                    cones.append(len(idx) + local)
+                    turning.append(i)
                 idx += [3 + g for g in range(block.start, block.stop)]
             idx += [3 + m_rows + j for j in range(4 * h)]
             if len(idx) != self.sizes[k]:
                 raise ValueError(f"combination {c.number}: {len(idx)} step rows for a form of {self.sizes[k]}")
             self.index[k, : len(idx)] = idx
-            self._cones.append(cones)
-            cone_rows.append(np.concatenate([r for _, r in cones]) if cones else np.zeros(0, dtype=int))
+            self._cone_thrusters.append(turning)
+            cone_rows.append(np.concatenate(cones) if cones else np.zeros(0, dtype=int))
         # Per combination, every cone row in one block: its solver takes them in one update. A thruster
         # whose cone is inactive keeps its rows' last values (unbounded rows: they do not matter).
         self._cone_all = cone_rows
@@ -81,7 +82,7 @@ class StepRowsIndex:
         idx = self.index[k, : self.sizes[k]]
         solver.set_bounds(self.lo[idx], self.hi[idx])
         values, changed = self._cone_values[k], False
-        for j, (i, _) in enumerate(self._cones[k]):
+        for j, i in enumerate(self._cone_thrusters[k]):  # two rows each
             cone = self.rows.cones[i]
             if cone is not None:
                 values[2 * j : 2 * j + 2, 2 * i : 2 * i + 2] = cone
