@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 
 from marine_bringup.capability.confirm import case_events, station_scenario, verdict
 from marine_bringup.capability.current_capability import (
@@ -61,7 +62,7 @@ def test_a_piece_without_the_origin_is_refused_with_the_reason():
                 "name": "pusher",
                 "type": "fixed",
                 "position": [0.0, 0.0],
-                "regions": [{"mode": "ahead_only", "shape": "segment", "angle_deg": 180.0, "t_min": 1.0, "t_max": 5.0}],
+                "regions": [yaml.safe_load("{mode: ahead_only, shape: segment, angle_deg: 180, t_min: 1, t_max: 5}")],
             }
         ],
     }

@@ -100,7 +100,7 @@ def respond(
     # Python floats throughout: called per thruster per step by the plant and the allocator.
     a0, a1 = float(actual[0]), float(actual[1])
     alpha = dynamics.lag_fraction(dt)
-    if piece.kind == "segment":
+    if not piece.planar:
         d0, d1 = float(piece.direction[0]), float(piece.direction[1])
         along = (1.0 - alpha) * (d0 * a0 + d1 * a1) + alpha * (d0 * float(setpoint[0]) + d1 * float(setpoint[1]))
         z0, z1 = along * d0, along * d1
@@ -111,7 +111,7 @@ def respond(
     step = math.hypot(z0 - a0, z1 - a1)
     if step > limit:
         z0, z1 = a0 + (z0 - a0) * limit / step, a1 + (z1 - a1) * limit / step
-    if piece.kind == "polygon":
+    if piece.planar:
         if turnable and dynamics.angle_rate_deg_per_s > 0.0:
             z0, z1 = _turned(a0, a1, z0, z1, dynamics.max_turn_rad(dt))
         new = np.array([z0, z1])

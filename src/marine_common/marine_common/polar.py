@@ -49,7 +49,7 @@ def polar_setpoint(thruster: Thruster, piece: int, u: np.ndarray) -> PolarSetpoi
     """
     region = thruster.regions[piece]
     ux, uy = u.tolist()
-    if region.kind == "segment":
+    if not region.planar:
         angle, force = region.axis_angle_deg % 360.0, region.thrust(u)
     else:
         force = math.hypot(ux, uy)

@@ -9,6 +9,12 @@ the union of its pieces (paper section 3.2.2). Two convex shapes:
   the rotatable thruster of eqs. (34)-(37). :func:`sector_vertices` samples a
   circular sector (propeller with rudder, forward mode) with a stated error.
 
+Whatever differs between the shapes is a method of theirs: the rows the QP
+takes, corners, edges, scaling, sampling. ``planar`` says whether a piece's
+force may point anywhere in the plane (a polygon) or lies on one axis through
+the origin (a segment, with its ``direction``): the actuator model lags a
+force along that axis or in the plane.
+
 Forces are extended thrust pairs u = [u_x, u_y] in N (body frame FRD). The
 plant clips commands with these regions and the allocator constrains its QP
 with them, so both use this one implementation.
@@ -17,7 +23,7 @@ with them, so both use this one implementation.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -49,7 +55,7 @@ class SegmentRegion:
     t_max: float
     direction: np.ndarray = field(init=False, repr=False, compare=False)
 
-    kind = "segment"
+    planar = False  # the force lies on the axis through the origin
 
     def __post_init__(self) -> None:
         _finite(f"segment '{self.mode}'", self.axis_angle_deg, self.t_min, self.t_max)
@@ -100,6 +106,27 @@ class SegmentRegion:
         """Largest residual of the segment's constraints (N); equals the distance here."""
         return self.violation(u)
 
+    @property
+    def single_point(self) -> np.ndarray | None:
+        """The one point (2,) N of a zero-length segment (a failed thruster: the origin), else None."""
+        return self.t_min * self.direction if self.t_min == self.t_max else None
+
+    def corners(self) -> np.ndarray:
+        """The two ends (2, 2) N."""
+        return np.array([self.t_min * self.direction, self.t_max * self.direction])
+
+    def edges(self) -> tuple[np.ndarray, np.ndarray]:
+        """The boundary as edges: their starts (1, 2) and vectors (1, 2) N, the segment itself."""
+        return (self.t_min * self.direction)[None, :], ((self.t_max - self.t_min) * self.direction)[None, :]
+
+    def random_point(self, rng: np.random.Generator) -> np.ndarray:
+        """A point (2,) N uniform along the segment."""
+        return rng.uniform(self.t_min, self.t_max) * self.direction
+
+    def scaled(self, factor: float) -> SegmentRegion:
+        """The segment with both limits times ``factor`` (N)."""
+        return replace(self, t_min=self.t_min * factor, t_max=self.t_max * factor)
+
 
 @dataclass(frozen=True)
 class PolygonRegion:
@@ -114,7 +141,7 @@ class PolygonRegion:
     vertices: np.ndarray
     approximation_error_n: float = 0.0
 
-    kind = "polygon"
+    planar = True  # the force may point anywhere in the polygon
 
     def __post_init__(self) -> None:
         v = np.asarray(self.vertices, dtype=float)
@@ -188,6 +215,28 @@ class PolygonRegion:
         """
         return max(0.0, float((self._a @ u - self._b).max()))
 
+    def interval_rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The same set as rows l <= C u <= h: the edge rows (N, 2), l = -inf, h = b_r."""
+        return self._a.copy(), np.full(self._b.shape, -np.inf), self._b.copy()
+
+    single_point = None  # a polygon has three distinct vertices or more
+
+    def corners(self) -> np.ndarray:
+        """The vertices (N, 2) N."""
+        return self.vertices
+
+    def edges(self) -> tuple[np.ndarray, np.ndarray]:
+        """The boundary as edges: their starts, the vertices (N, 2), and vectors (N, 2) N."""
+        return self.vertices, self._edges
+
+    def random_point(self, rng: np.random.Generator) -> np.ndarray:
+        """A random convex combination (2,) N of the vertices."""
+        return rng.dirichlet(np.ones(len(self.vertices))) @ self.vertices
+
+    def scaled(self, factor: float) -> PolygonRegion:
+        """The polygon scaled about the origin by ``factor`` (N), its stated error too."""
+        return PolygonRegion(self.mode, self.vertices * factor, self.approximation_error_n * factor)
+
 
 Region = SegmentRegion | PolygonRegion
 
@@ -256,24 +305,10 @@ def nearest_piece(regions: tuple[Region, ...], u: np.ndarray) -> tuple[int, np.n
     return best
 
 
-def region_points(region: Region) -> np.ndarray:
-    """The corner points (k, 2) of a piece (N): a segment's two ends, a polygon's vertices."""
-    if region.kind == "segment":
-        return np.array([region.t_min * region.direction, region.t_max * region.direction])
-    return region.vertices
-
-
-def random_point(region: Region, rng: np.random.Generator) -> np.ndarray:
-    """A point (2,) N inside a piece: uniform along a segment, a random convex combination of a
-    polygon's vertices (for attainable test and benchmark forces)."""
-    if region.kind == "segment":
-        return rng.uniform(region.t_min, region.t_max) * region.direction
-    return rng.dirichlet(np.ones(len(region.vertices))) @ region.vertices
-
-
 def attainable_forces(unions: list[tuple[Region, ...]], rng: np.random.Generator) -> np.ndarray:
-    """One pair (h, 2) N inside each thruster's union region, each in a piece drawn at random."""
-    return np.array([random_point(regions[rng.integers(len(regions))], rng) for regions in unions])
+    """One pair (h, 2) N inside each thruster's union region, each in a piece drawn at random (for
+    attainable test and benchmark forces)."""
+    return np.array([regions[rng.integers(len(regions))].random_point(rng) for regions in unions])
 
 
 def convex_hull(regions: tuple[Region, ...]) -> Region:
@@ -286,7 +321,7 @@ def convex_hull(regions: tuple[Region, ...]) -> Region:
         return regions[0]
     from scipy.spatial import ConvexHull, QhullError
 
-    points = np.vstack([region_points(r) for r in regions])
+    points = np.vstack([r.corners() for r in regions])
     try:
         hull = ConvexHull(points)
     except QhullError:  # collinear: every piece on one axis through the origin
@@ -325,11 +360,7 @@ class NearestPieces:
                 row_owners += [i] * a.shape[0]
                 row_starts.append(n_rows)
                 n_rows += a.shape[0]
-                if region.kind == "segment":
-                    v = (region.t_min * region.direction)[None, :]
-                    e = ((region.t_max - region.t_min) * region.direction)[None, :]
-                else:
-                    v, e = region.vertices, region._edges
+                v, e = region.edges()
                 vertices.append(v)
                 edges.append(e)
                 owners += [i] * v.shape[0]

@@ -15,7 +15,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from marine_common.thrust_regions import PolygonRegion, Region, SegmentRegion, region_points
+from marine_common.thrust_regions import Region, SegmentRegion
 from marine_common.vessel import Vessel
 
 FAILED_MODE = "failed"
@@ -27,9 +27,7 @@ def scaled_region(region: Region, factor: float) -> Region:
         raise ValueError(f"capacity factor must be in [0, 1], got {factor}")
     if factor == 0.0:
         return SegmentRegion(FAILED_MODE, 0.0, 0.0, 0.0)
-    if region.kind == "segment":
-        return replace(region, t_min=region.t_min * factor, t_max=region.t_max * factor)
-    return PolygonRegion(region.mode, region.vertices * factor, region.approximation_error_n * factor)
+    return region.scaled(factor)
 
 
 def with_capacity(vessel: Vessel, factors: Mapping[str, float]) -> Vessel:
@@ -72,7 +70,7 @@ def attainable_box(vessel: Vessel) -> tuple[np.ndarray, np.ndarray]:
     b = vessel.configuration_matrix
     lower, upper = np.zeros(3), np.zeros(3)
     for i, thruster in enumerate(vessel.thrusters):
-        points = np.vstack([region_points(r) for r in thruster.regions])  # (k, 2) N
+        points = np.vstack([r.corners() for r in thruster.regions])  # (k, 2) N
         values = points @ b[:, 2 * i : 2 * i + 2].T  # (k, 3): each corner's [X, Y, N]
         lower += values.min(axis=0)
         upper += values.max(axis=0)

@@ -8,6 +8,7 @@ unknown to the control system). See ``config/vessels/cybership2.yaml``.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
@@ -132,6 +133,47 @@ def _parse_rigid_body(data: Any) -> RigidBody:
     return RigidBody(mass_matrix=mass, **coeffs)
 
 
+# A region shape's builder: (mode, number, data) -> the piece, where number(key) reads a finite
+# number of the region's mapping (VesselError when missing) and data is the whole mapping.
+ShapeBuilder = Callable[[str, Callable[[str], float], dict[str, Any]], Region]
+
+
+def _segment(mode: str, number: Callable[[str], float], data: dict[str, Any]) -> Region:
+    return SegmentRegion(mode, number("angle_deg"), number("t_min"), number("t_max"))
+
+
+def _sector(mode: str, number: Callable[[str], float], data: dict[str, Any]) -> Region:
+    vertices, error = sector_vertices(
+        number("angle_deg"), number("half_width_deg"), number("radius"), number("max_error")
+    )
+    return PolygonRegion(mode, vertices, error)
+
+
+def _disk(mode: str, number: Callable[[str], float], data: dict[str, Any]) -> Region:
+    vertices, error = disk_vertices(number("radius"), number("max_error"))
+    return PolygonRegion(mode, vertices, error)
+
+
+def _polygon(mode: str, number: Callable[[str], float], data: dict[str, Any]) -> Region:
+    try:
+        vertices = np.asarray(data.get("vertices"), dtype=float)
+    except (TypeError, ValueError):
+        raise RegionError("vertices: not a list of [u_x, u_y] pairs") from None
+    return PolygonRegion(mode, vertices, 0.0)
+
+
+# The shapes a vessel file may give a region piece: the one place that knows them by name.
+SHAPES: dict[str, ShapeBuilder] = {"segment": _segment, "sector": _sector, "disk": _disk, "polygon": _polygon}
+
+
+def register_shape(name: str, build: ShapeBuilder) -> None:
+    """Add a region shape to the vessel files' vocabulary (ValueError if the name is taken). Its
+    pieces must be convex and hold the origin, as every piece (``thrust_regions``)."""
+    if name in SHAPES:
+        raise ValueError(f"region shape {name!r} exists already")
+    SHAPES[name] = build
+
+
 def _parse_region(data: Any, where: str) -> Region:
     if not isinstance(data, dict):
         raise VesselError(f"{where}: expected a mapping")
@@ -139,31 +181,13 @@ def _parse_region(data: Any, where: str) -> Region:
     if not isinstance(mode, str) or not mode:
         raise VesselError(f"{where}: missing 'mode' name")
     shape = data.get("shape")
+    build = SHAPES.get(shape) if isinstance(shape, str) else None
+    if build is None:
+        raise VesselError(f"{where}: unknown shape {shape!r} ({', '.join(SHAPES)})")
     try:
-        if shape == "segment":
-            return SegmentRegion(
-                mode, _number(data, "angle_deg", where), _number(data, "t_min", where), _number(data, "t_max", where)
-            )
-        if shape == "sector":
-            vertices, error = sector_vertices(
-                _number(data, "angle_deg", where),
-                _number(data, "half_width_deg", where),
-                _number(data, "radius", where),
-                _number(data, "max_error", where),
-            )
-            return PolygonRegion(mode, vertices, error)
-        if shape == "disk":
-            vertices, error = disk_vertices(_number(data, "radius", where), _number(data, "max_error", where))
-            return PolygonRegion(mode, vertices, error)
-        if shape == "polygon":
-            try:
-                vertices = np.asarray(data.get("vertices"), dtype=float)
-            except (TypeError, ValueError):
-                raise VesselError(f"{where}.vertices: not a list of [u_x, u_y] pairs") from None
-            return PolygonRegion(mode, vertices, 0.0)
+        return build(mode, lambda key: _number(data, key, where), data)
     except RegionError as exc:
         raise VesselError(f"{where}: {exc}") from None
-    raise VesselError(f"{where}: unknown shape {shape!r} (segment, sector, disk, polygon)")
 
 
 def _parse_thruster(data: Any, index: int) -> Thruster:

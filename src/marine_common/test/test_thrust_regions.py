@@ -277,7 +277,7 @@ def test_the_hull_of_pieces_on_one_axis_is_the_segment_they_span():
     tunnel = CYBERSHIP.thrusters[0].regions[0]
     reverse = SegmentRegion("reverse", tunnel.axis_angle_deg, -3.0, 0.0)
     line = convex_hull((tunnel, reverse))
-    assert (line.kind, line.mode) == ("segment", "hull")
+    assert (line.planar, line.mode) == (False, "hull")
     np.testing.assert_allclose(line.direction, tunnel.direction, atol=1e-12)
     assert (line.t_min, line.t_max) == pytest.approx((min(tunnel.t_min, -3.0), tunnel.t_max))
     forward, back = CYBERSHIP.thrusters[1].regions

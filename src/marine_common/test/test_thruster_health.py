@@ -19,7 +19,7 @@ def test_scaled_segment_and_polygon_by_hand():
     np.testing.assert_array_equal(half.vertices, [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
     assert half.approximation_error_n == pytest.approx(0.1)
     zero = scaled_region(square, 0.0)
-    assert zero.kind == "segment" and (zero.t_min, zero.t_max) == (0.0, 0.0)
+    np.testing.assert_array_equal(zero.single_point, [0.0, 0.0])
     for bad in (-0.1, 1.5):
         with pytest.raises(ValueError, match=r"\[0, 1\]"):
             scaled_region(seg, bad)

@@ -11,7 +11,7 @@ def test_cybership2_description():
     # Paper Table 2 positions.
     np.testing.assert_allclose(vessel.positions_m, [[1.14, 0.0], [-0.54, -0.075], [-0.54, 0.075]])
     tunnel = vessel.thrusters[0].regions[0]
-    assert (tunnel.kind, tunnel.axis_angle_deg, tunnel.t_min, tunnel.t_max) == ("segment", 90.0, -6.62, 6.76)
+    assert (tunnel.planar, tunnel.axis_angle_deg, tunnel.t_min, tunnel.t_max) == (False, 90.0, -6.62, 6.76)
     assert [r.mode for r in vessel.thrusters[1].regions] == ["forward", "reverse"]
     # Section 4.1 mass matrix.
     np.testing.assert_allclose(vessel.rigid_body.mass_matrix, [[25.8, 0, 0], [0, 24.661, 1.095], [0, 1.095, 2.76]])

@@ -20,12 +20,12 @@ VESSEL = load_vessel(default_vessel_path())
 def test_table3_order():
     combos = combinations(VESSEL)
     assert [c.number for c in combos] == [1, 2, 3, 4]
-    kinds = [tuple(r.kind for r in c.regions) for c in combos]
-    assert kinds == [
-        ("segment", "polygon", "polygon"),  # 1: line, sector, sector
-        ("segment", "polygon", "segment"),  # 2: line, sector, line
-        ("segment", "segment", "polygon"),  # 3: line, line, sector
-        ("segment", "segment", "segment"),  # 4: line, line, line
+    planar = [tuple(r.planar for r in c.regions) for c in combos]
+    assert planar == [
+        (False, True, True),  # 1: line, sector, sector
+        (False, True, False),  # 2: line, sector, line
+        (False, False, True),  # 3: line, line, sector
+        (False, False, False),  # 4: line, line, line
     ]
     assert combos[1].modes == ("fixed", "forward", "reverse")
 
@@ -125,7 +125,7 @@ def test_which_rows_are_thrust_limits_from_the_vessel_file(number):
     form = QpForm(VESSEL.configuration_matrix, combination, paper_weights(3))
     upper, lower, equality = [False] * 3, [False] * 3, [True] * 3
     for region in combination.regions:
-        if region.kind == "segment":
+        if not region.planar:  # a segment
             upper += [False, region.t_max != 0.0]
             lower += [False, region.t_min != 0.0]
             equality += [True, region.t_min == region.t_max]

@@ -54,7 +54,7 @@ def test_a_bound_through_the_origin_is_shape_not_a_limit():
         assert not form.limits_binding(np.zeros(form.n_u), 1e-6), combination.number
         # Full thrust of the first thruster along its piece reaches a limit.
         region = combination.regions[0]
-        point = region.t_max * region.direction if region.kind == "segment" else region.vertices[1]
+        point = region.corners()[1]  # a segment's t_max end, a sector's first arc vertex
         u = np.zeros(form.n_u)
         u[:2] = point
         assert form.limits_binding(u, 1e-6), combination.number

@@ -58,7 +58,7 @@ def test_convex_hull_of_a_union_region():
     assert hull.contains(gap) and forward.violation(gap) > 0 and reverse.violation(gap) > 0
     assert convex_hull((forward,)) is forward
     line = convex_hull(CYBERSHIP.thrusters[0].regions * 2)  # pieces on one axis: a segment
-    assert line.kind == "segment"
+    assert not line.planar and line.corners().shape == (2, 2)
 
 
 @pytest.mark.parametrize("search", ["enumerate", "bounded", "branch_and_bound"])

@@ -92,7 +92,7 @@ class ActualForces:
             self.actual.tolist(), delivered.tolist(), self.thrusters, pieces, self.alpha, strict=True
         ):
             region = thruster.regions[piece]
-            if region.kind == "segment":
+            if not region.planar:
                 d0, d1 = float(region.direction[0]), float(region.direction[1])
                 along = (d0 * f0 + d1 * f1 - (1.0 - alpha) * (d0 * a0 + d1 * a1)) / alpha
                 out.append((along * d0, along * d1))

@@ -213,7 +213,7 @@ class ThrustAllocator:
         # Per combination, the thrusters whose piece is one point (a failed thruster: the origin), with
         # that point: set exactly, whatever the solver's tolerance left there.
         self._points = [
-            [(i, r.t_min * r.direction) for i, r in enumerate(c.regions) if r.kind == "segment" and r.t_min == r.t_max]
+            [(i, r.single_point) for i, r in enumerate(c.regions) if r.single_point is not None]
             for c in self.combinations
         ]
         self._pieces_of = {c.number: c.pieces for c in self.combinations}

@@ -158,11 +158,7 @@ class QpForm:
         upper.append(np.zeros(3))
         self.equality = [True, True, True]
         for i, region in enumerate(combination.regions):
-            if region.kind == "segment":
-                c, lo, hi = region.interval_rows()
-            else:
-                c, hi = region.inequalities()
-                lo = np.full(hi.shape, -np.inf)
+            c, lo, hi = region.interval_rows()
             block = np.zeros((c.shape[0], self.n))
             block[:, 2 * i : 2 * i + 2] = c
             rows.append(block)

@@ -74,7 +74,7 @@ def piece_rows(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[int]]:
     """A piece's rows in the allocator's order, (normals (k, 2), lo (k,), hi (k,), kinds): its own
     rows (a segment: normal row, axis row; a polygon: one per edge, then its ``rate_rows``)."""
-    if region.kind == "segment":
+    if not region.planar:  # its interval rows: the normal row, then the axis row
         c, lo, hi = region.interval_rows()
         return c, lo, hi, [SEG_NORMAL, SEG_AXIS]
     a, b = region.inequalities()
@@ -143,7 +143,7 @@ class ReachableSets:
                 owner += [i] * len(k)
                 self.blocks[(i, p)] = slice(start, start + len(k))
                 start += len(k)
-                self._vertices[i].append(region.vertices if region.kind == "polygon" else None)
+                self._vertices[i].append(region.corners() if region.planar else None)
         self.normals = np.vstack(normals)  # (M, 2)
         self.lo, self.hi = np.concatenate(lo), np.concatenate(hi)
         self.kinds = np.array(kinds)

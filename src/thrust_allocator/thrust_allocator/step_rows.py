@@ -22,8 +22,7 @@ def extra_rows(reach: ReachableSets, thrusters, pieces: tuple[int, ...]) -> list
     the piece's own (a segment has two own rows, a polygon one per edge)."""
     out = []
     for i, (thruster, p) in enumerate(zip(thrusters, pieces, strict=True)):
-        region = thruster.regions[p]
-        own = len(region.inequalities()[1]) if region.kind == "polygon" else 2
+        own = len(thruster.regions[p].interval_rows()[1])
         out.append(reach.normals[reach.blocks[(i, p)]][own:])
     return out
 

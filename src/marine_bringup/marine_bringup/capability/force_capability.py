@@ -144,16 +144,12 @@ def _capability_model(b: np.ndarray, pieces: list[Region]) -> highspy.Highs:
     n = len(pieces)
     rows, lower, upper = [np.hstack([b, -np.ones((3, 1))])], [np.zeros(3)], [np.zeros(3)]
     for i, region in enumerate(pieces):
-        a, rhs = region.inequalities()
-        block = np.zeros((a.shape[0], 2 * n + 1))
-        block[:, 2 * i : 2 * i + 2] = a
-        low = np.full(a.shape[0], -highspy.kHighsInf)
-        if region.kind == "segment":  # its first two rows, n u <= 0 and -n u <= 0, are one equality
-            block, rhs, low = block[1:], rhs[1:], low[1:]
-            low[0] = 0.0
+        c, low, high = region.interval_rows()  # l <= C u <= h: a segment's zero-width pair is one equality
+        block = np.zeros((c.shape[0], 2 * n + 1))
+        block[:, 2 * i : 2 * i + 2] = c
         rows.append(block)
-        lower.append(low)
-        upper.append(rhs)
+        lower.append(np.where(np.isfinite(low), low, -highspy.kHighsInf))
+        upper.append(np.where(np.isfinite(high), high, highspy.kHighsInf))
     matrix = np.vstack(rows)
     model = highspy.Highs()
     model.setOptionValue("output_flag", False)

@@ -17,7 +17,6 @@ import itertools
 import numpy as np
 from scipy.spatial import ConvexHull
 
-from marine_common.thrust_regions import region_points
 from marine_common.vessel import Vessel
 
 RANK_TOL = 1e-9  # relative singular value below which the set is flat in that direction
@@ -83,7 +82,7 @@ class VertexCapability:
     def __init__(self, vessel: Vessel) -> None:
         b = vessel.configuration_matrix
         columns = [b[:, 2 * i : 2 * i + 2] for i in range(len(vessel.thrusters))]
-        corner_sets = [[region_points(r) for r in t.regions] for t in vessel.thrusters]
+        corner_sets = [[r.corners() for r in t.regions] for t in vessel.thrusters]
         self.sets = [Facets(minkowski_vertices(list(c), columns)) for c in itertools.product(*corner_sets)]
 
     def lam(self, d: np.ndarray) -> float:
