@@ -90,7 +90,7 @@ def test_rosbags_type_hashes_match_rosidl():
 
 
 def test_the_allocator_status_codes_are_the_message_constants():
-    from thrust_allocator.allocator import STATUS_NAMES
+    from thrust_allocator.status import STATUS_NAMES
 
     constants = {k: getattr(AllocationStatus, k) for k in dir(AllocationStatus) if k.startswith("STATUS_")}
     assert {f"STATUS_{name.upper()}": code for code, name in STATUS_NAMES.items()} == constants

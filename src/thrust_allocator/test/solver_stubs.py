@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from thrust_allocator.solvers import QpSolution
 
 
@@ -22,12 +24,20 @@ class FailingQp:
         self.calls += 1
         return QpSolution(None, False, self.status, 1, math.nan)
 
+    def rows_and_bounds(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The form's own rows and bounds (a robust path takes them after a failure)."""
+        lower, upper = self.form.bounds(np.zeros(3))
+        return lower, upper, self.form.constraints.copy()
+
+    def load(self, primary) -> None:
+        """As the robust path takes a failed primary's rows: nothing to take, it fails anyway."""
+
 
 def fail_combination(allocator, pieces: tuple[int, ...], robust_too: bool) -> FailingQp:
     """Make combination ``pieces`` of ``allocator`` fail on its primary solver (and, ``robust_too``, on
     the robust path as well); returns the primary stub."""
-    form = allocator._qp_of[pieces].form
-    stub = allocator._qp_of[pieces] = FailingQp(form, "primary stub failure")
+    form = allocator._search.solvers[pieces].form
+    stub = allocator._search.solvers[pieces] = FailingQp(form, "primary stub failure")
     if robust_too:
         allocator._robust[stub] = FailingQp(form, "robust stub failure")
     return stub
@@ -35,8 +45,8 @@ def fail_combination(allocator, pieces: tuple[int, ...], robust_too: bool) -> Fa
 
 def fail_everything(allocator) -> None:
     """Every combination fails on both paths, and so does every relaxed (limit shortfall) QP."""
-    for pieces in list(allocator._qp_of):
+    for pieces in list(allocator._search.solvers):
         fail_combination(allocator, pieces, robust_too=True)
-    for number, form in enumerate(allocator.forms, start=1):
-        relaxed = allocator._relaxed[number] = FailingQp(form, "relaxed stub failure")
+    for k, form in enumerate(allocator.forms):
+        relaxed = allocator._sets.relaxed[k] = FailingQp(form, "relaxed stub failure")
         allocator._robust[relaxed] = FailingQp(form, "robust stub failure")

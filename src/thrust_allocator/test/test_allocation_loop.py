@@ -9,13 +9,13 @@ from marine_common.configs import as_parameters
 from marine_common.notices import RejectedInputError
 from marine_common.thruster_health import attainable_box
 from thrust_allocator.allocation_loop import AllocationLoop, status_notices
-from thrust_allocator.allocator import (
+from thrust_allocator.config import AllocatorConfig
+from thrust_allocator.status import (
     STATUS_FALLBACK_PREVIOUS,
     STATUS_FALLBACK_PROJECTED,
     STATUS_OPTIMAL,
     STATUS_SUBOPTIMAL,
 )
-from thrust_allocator.config import AllocatorConfig
 
 TAU = np.array([2.0, 0.5, 0.2])
 

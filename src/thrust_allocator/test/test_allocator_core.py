@@ -4,15 +4,15 @@ from solver_stubs import FailingQp, fail_combination, fail_everything
 
 from marine_common.polar import polar_setpoint
 from marine_common.vessel import default_vessel_path, load_vessel
-from thrust_allocator.allocator import (
+from thrust_allocator.allocator import ThrustAllocator
+from thrust_allocator.qp_problem import AllocationWeights, QpForm, combinations, paper_weights
+from thrust_allocator.status import (
     STATUS_FALLBACK_PREVIOUS,
     STATUS_FALLBACK_PROJECTED,
     STATUS_OPTIMAL,
     STATUS_SUBOPTIMAL,
     STATUS_UNCONSTRAINED,
-    ThrustAllocator,
 )
-from thrust_allocator.qp_problem import AllocationWeights, QpForm, combinations, paper_weights
 
 VESSEL = load_vessel(default_vessel_path())
 
@@ -255,8 +255,8 @@ def test_a_combination_that_fails_is_named_and_a_failing_relaxed_qp_counts_the_w
     # on both paths, the whole slack counts as limit-caused.
     big = np.array([40.0, 0.0, 0.0])
     number = allocator.allocate(big).combination
-    relaxed = allocator._relaxed[number]
-    allocator._relaxed[number] = stub = FailingQp(relaxed.form)
+    relaxed = allocator._sets.relaxed[number - 1]
+    allocator._sets.relaxed[number - 1] = stub = FailingQp(relaxed.form)
     allocator._robust[stub] = FailingQp(relaxed.form)
     again = allocator.allocate(big)
     assert again.combination == number

@@ -8,15 +8,15 @@ from solver_stubs import fail_combination, fail_everything
 
 from marine_common.thrust_regions import nearest_piece
 from marine_common.vessel import default_vessel_path, load_vessel
-from thrust_allocator.allocator import (
+from thrust_allocator.allocator import ThrustAllocator
+from thrust_allocator.qp_problem import AllocationWeights
+from thrust_allocator.status import (
     STATUS_FALLBACK_PREVIOUS,
     STATUS_FALLBACK_PROJECTED,
     STATUS_OPTIMAL,
     STATUS_REJECTED_INPUT,
     STATUS_UNCONSTRAINED,
-    ThrustAllocator,
 )
-from thrust_allocator.qp_problem import AllocationWeights
 
 VESSEL = load_vessel(default_vessel_path())
 B = VESSEL.configuration_matrix
@@ -58,6 +58,16 @@ def test_the_pinv_baseline_reports_how_far_outside_it_is():
     clipped = np.array([n[1] for n in nearest])
     np.testing.assert_allclose(result.limit_shortfall, B @ (clipped - u).reshape(-1), atol=1e-12)
     assert np.abs(result.limit_shortfall).max() > 1.0 and np.isfinite(result.cost)
+
+
+def test_the_pinv_baseline_repeats_its_previous_setpoints_on_a_rejected_input():
+    # The same step sequence as every other mode: its answer becomes the previous setpoints.
+    allocator = ThrustAllocator(VESSEL, solver="pinv")
+    assert allocator.hold(np.zeros(3)).u.tolist() == [[0.0, 0.0]] * 3  # nothing sent yet: zero thrust
+    sent = allocator.allocate(np.array([2.0, 1.0, 0.3]))
+    held = allocator.hold(np.zeros(3))
+    assert held.status == STATUS_REJECTED_INPUT and held.pieces == sent.pieces
+    np.testing.assert_array_equal(held.u, sent.u)
 
 
 def test_fallbacks_say_why_and_what_they_did():

@@ -8,15 +8,15 @@ from solver_stubs import FailingQp, fail_combination, fail_everything
 
 from marine_common.thrust_regions import attainable_forces
 from marine_common.vessel import default_vessel_path, load_vessel
-from thrust_allocator.allocator import (
+from thrust_allocator.allocator import ThrustAllocator
+from thrust_allocator.qp_problem import AllocationWeights
+from thrust_allocator.status import (
     NOT_OPTIMAL,
     STATUS_FALLBACK_PREVIOUS,
     STATUS_FALLBACK_PROJECTED,
     STATUS_OPTIMAL,
     STATUS_SUBOPTIMAL,
-    ThrustAllocator,
 )
-from thrust_allocator.qp_problem import AllocationWeights
 
 VESSEL = load_vessel(default_vessel_path())
 # The tau of a fresh-clone failure on another CPU (attainable, index 206 of the accuracy test's set),
@@ -71,8 +71,8 @@ def test_a_failure_the_search_does_not_need_leaves_the_answer_optimal():
     # Branch and bound searches below a failed relaxation: the root (every thruster relaxed to the
     # hull of its pieces) failing on both paths hides no combination.
     allocator = ThrustAllocator(VESSEL, STRICT, "daqp", search="branch_and_bound")
-    root = allocator._node_solver((0, -1, -1))
-    stub = allocator._qp_of[(0, -1, -1)] = FailingQp(root.form, "primary stub failure")
+    root = allocator._search.solver_of((0, -1, -1))
+    stub = allocator._search.solvers[(0, -1, -1)] = FailingQp(root.form, "primary stub failure")
     allocator._robust[stub] = FailingQp(root.form, "robust stub failure")
     result = allocator.allocate(TAU_206)
     assert result.status == STATUS_OPTIMAL, result.status_text
@@ -83,11 +83,11 @@ def test_a_failure_the_search_does_not_need_leaves_the_answer_optimal():
 def test_a_failed_leaf_of_branch_and_bound_is_unproven():
     allocator = ThrustAllocator(VESSEL, STRICT, "daqp", search="branch_and_bound")
     for node in [(0, -1, -1), *((0, i, -1) for i in range(2)), *((0, -1, i) for i in range(2))]:
-        solver = allocator._node_solver(node)  # the relaxations fail too: every leaf is solved
-        allocator._qp_of[node] = FailingQp(solver.form)
-        allocator._robust[allocator._qp_of[node]] = FailingQp(solver.form)
+        solver = allocator._search.solver_of(node)  # the relaxations fail too: every leaf is solved
+        allocator._search.solvers[node] = FailingQp(solver.form)
+        allocator._robust[allocator._search.solvers[node]] = FailingQp(solver.form)
     for pieces in ((0, 0, 0), (0, 0, 1), (0, 1, 1)):  # the optimum (0, 1, 1) among them
-        allocator._node_solver(pieces)
+        allocator._search.solver_of(pieces)
         fail_combination(allocator, pieces, robust_too=True)
     result = allocator.allocate(TAU_206)
     assert result.status == STATUS_SUBOPTIMAL and result.pieces == (0, 1, 0)  # the one leaf left
@@ -110,7 +110,7 @@ def test_a_relaxed_qp_that_fails_is_re_solved_too():
     allocator = ThrustAllocator(VESSEL, solver="daqp")
     reference = allocator.allocate(big)
     number = reference.combination
-    allocator._relaxed[number] = FailingQp(allocator._relaxed[number].form)
+    allocator._sets.relaxed[number - 1] = FailingQp(allocator._sets.relaxed[number - 1].form)
     again = allocator.allocate(big)
     np.testing.assert_allclose(again.limit_shortfall, reference.limit_shortfall, atol=1e-9)
     assert np.abs(again.limit_shortfall - again.slack).max() > 0.1  # not the whole slack: solved

@@ -5,9 +5,10 @@ import pytest
 
 from marine_common.thrust_regions import SegmentRegion
 from marine_common.vessel import default_vessel_path, load_vessel
-from thrust_allocator.allocator import STATUS_OPTIMAL, ThrustAllocator
+from thrust_allocator.allocator import ThrustAllocator
 from thrust_allocator.qp_problem import Combination, QpForm, combinations, paper_weights
 from thrust_allocator.reference_qp import solve_reference
+from thrust_allocator.status import STATUS_OPTIMAL
 
 VESSEL = load_vessel(default_vessel_path())
 WEIGHTS = paper_weights(len(VESSEL.thrusters))

@@ -10,10 +10,11 @@ from marine_common.actuator_model import ThrusterDynamics
 from marine_common.thrust_regions import PolygonRegion, SegmentRegion
 from marine_common.vessel import default_vessel_path, load_vessel, vessel_path
 from marine_sim.actuators import ThrusterBank
-from thrust_allocator.allocator import STATUS_OPTIMAL, ThrustAllocator
+from thrust_allocator.allocator import ThrustAllocator
 from thrust_allocator.fault_detection import FaultDetector
 from thrust_allocator.reachable import RATE_SIDES, ReachableSets, polygon_is_empty
 from thrust_allocator.reference_qp import solve_standard_form
+from thrust_allocator.status import STATUS_OPTIMAL
 
 VESSEL = load_vessel(default_vessel_path())
 SIX = load_vessel(vessel_path("six_thrusters"))
@@ -63,7 +64,7 @@ def test_bounded_search_equals_enumeration_over_what_is_reachable(vessel):
         closed += len(enumerate_.combinations) - a.qp_solves  # left out by geometry, never solved
         # Both go on from the enumeration's answer (an exact tie may pick another combination).
         bounded.actual.actual[:] = enumerate_.actual.actual
-        bounded._previous_combination = a.combination
+        bounded._previous_k = a.combination - 1
     print(f"\n{vessel.name}: max relative cost gap {max(gaps):.1e}, QPs {np.mean(qps):.2f}, left out {closed}")
     assert max(gaps) <= 1e-9
     assert closed > 0 and min(qps) == 1
@@ -76,7 +77,7 @@ def test_clarabel_agrees_with_the_rate_aware_qp():
         result = allocator.allocate(tau)
         if step % 40:
             continue
-        solver = allocator._qp_of[result.pieces]
+        solver = allocator._search.solvers[result.pieces]
         lower, upper, matrix = solver.rows_and_bounds()
         lower, upper = lower.copy(), upper.copy()
         lower[:3] = upper[:3] = tau
@@ -242,7 +243,7 @@ def test_the_bounds_at_each_steps_rows_never_exceed_the_optimum():
     from thrust_allocator.solvers import RobustQp
 
     allocator = _rate_aware(solver="daqp", search="bounded")
-    steps = allocator._steps
+    steps = allocator._sets.steps
     exact = [RobustQp(form) for form in allocator.forms]
     checked = tight = 0
     for step, tau in enumerate(_walk(200, 17)):

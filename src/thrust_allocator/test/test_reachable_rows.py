@@ -9,7 +9,7 @@ import pytest
 from marine_common.actuator_model import TURN_THRESHOLD_N, ThrusterDynamics, respond
 from marine_common.thrust_regions import PolygonRegion, sector_vertices
 from marine_common.vessel import Thruster, default_vessel_path, load_vessel, vessel_path
-from thrust_allocator.allocator import STATUS_OPTIMAL, ThrustAllocator
+from thrust_allocator.allocator import ThrustAllocator
 from thrust_allocator.reachable import (
     CONE,
     DISC,
@@ -21,6 +21,7 @@ from thrust_allocator.reachable import (
     polygon_is_empty,
     rate_normals,
 )
+from thrust_allocator.status import STATUS_OPTIMAL
 
 VESSEL = load_vessel(default_vessel_path())
 AZIMUTH = load_vessel(vessel_path("cybership2_azimuth"))

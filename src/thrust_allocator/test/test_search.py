@@ -95,7 +95,7 @@ def test_the_searches_equal_enumeration_with_a_small_switching_penalty(name, pen
         switches += a.combination != previous
         previous = a.combination
         if b.combination != a.combination:  # an exact tie: follow the enumeration's history
-            search._previous_combination = a.combination
+            search._previous_k = a.combination - 1
     assert switches > 10  # the walk did cross between combinations
 
 
@@ -121,8 +121,8 @@ def test_the_iterations_reported_are_the_sum_over_every_qp_solved(search):
         for node in itertools.product(
             *[(-1, *range(len(t.regions))) if len(t.regions) > 1 else (0,) for t in SIX.thrusters]
         ):
-            allocator._node_solver(node)
-    allocator._qp_of = {k: CountingSolver(v, log) for k, v in allocator._qp_of.items()}
+            allocator._search.solver_of(node)
+    allocator._search.solvers = {k: CountingSolver(v, log) for k, v in allocator._search.solvers.items()}
     for tau in _taus(20, 3, [10.0, 8.0, 3.0]):
         log.clear()
         result = allocator.allocate(tau)
@@ -167,4 +167,4 @@ def test_a_large_switching_penalty_prunes_every_other_combination():
     for tau in _walk(300, 9)[:300] * 0.05 + [1.0, 0.0, 0.0]:
         result = search.allocate(tau)
         # every combination's bound is known after the first steps: then exactly one QP
-        assert result.qp_solves == 1 or not np.isfinite(search._dual.bounds(tau)).all()
+        assert result.qp_solves == 1 or not np.isfinite(search._sets.bounds.bounds(tau)).all()

@@ -39,9 +39,14 @@ class ActualForces:
         self.mode_changes = [0] * len(self.thrusters)
         self._mode_times = any(d.min_mode_time_s > 0.0 for d in self.dynamics)  # else no piece is ever held
 
-    def take_over(self, other: ActualForces, failed: Sequence[bool]) -> None:
+    predicts = True
+
+    def take_over(self, other: ActualForces | Unpredicted, failed: Sequence[bool]) -> None:
         """Carry the actual forces and mode history of ``other`` across a reconfiguration; a failed
-        thruster gives nothing (its only piece is the origin) and starts its history anew."""
+        thruster gives nothing (its only piece is the origin) and starts its history anew. From an
+        allocator without dynamics there is nothing to carry."""
+        if not other.predicts:
+            return
         self.actual[:] = other.actual
         self.step = other.step
         for i, gone in enumerate(failed):
@@ -116,3 +121,21 @@ class ActualForces:
                 self.mode[i] = pieces[i]
         self.step += 1
         return self.actual.copy()
+
+
+class Unpredicted:
+    """The actual forces of ideal thrusters (no dynamics, the paper): nothing to predict or carry."""
+
+    predicts = False
+
+    def take_over(self, other, failed: Sequence[bool]) -> None:
+        pass
+
+    def observe(self, measured: np.ndarray, whole: Sequence[bool]) -> int:
+        return 0
+
+    def reset(self) -> None:
+        pass
+
+    def advance(self, setpoints: np.ndarray, pieces: Sequence[int]) -> None:
+        return None

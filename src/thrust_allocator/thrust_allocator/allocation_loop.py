@@ -45,19 +45,13 @@ from marine_common.notices import Notices, RejectedInputError
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
 from marine_common.vessel import Vessel, load_vessel_file
-from thrust_allocator.allocator import (
-    STATUS_FALLBACK_PREVIOUS,
-    STATUS_FALLBACK_PROJECTED,
-    STATUS_SUBOPTIMAL,
-    AllocationResult,
-    ThrustAllocator,
-    build_allocator,
-)
+from thrust_allocator.allocator import AllocationResult, ThrustAllocator, build_allocator
 from thrust_allocator.capacity import CapacitySchedule
 from thrust_allocator.command_stamps import CommandStamps
 from thrust_allocator.config import AllocatorConfig
 from thrust_allocator.delivery import DeliveryMonitor, DeliverySettings, allowed_gap_s
 from thrust_allocator.fault_detection import FaultDetector
+from thrust_allocator.status import STATUS_FALLBACK_PREVIOUS, STATUS_FALLBACK_PROJECTED, STATUS_SUBOPTIMAL
 
 
 class Command(NamedTuple):
@@ -177,7 +171,7 @@ class AllocationLoop:
     def _feedback(self, now_ns: int) -> Notices:
         """The measured state of the step at ``now_ns`` in place of the model's prediction."""
         notices = Notices()
-        if self.allocator.actual is None:
+        if not self.allocator.actual.predicts:  # ideal thrusters: no state to measure
             return notices
         measured = self._measured
         if measured is None or measured[0] != now_ns:

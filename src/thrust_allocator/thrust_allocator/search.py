@@ -174,3 +174,66 @@ def branch_and_bound(
         if out.best is None and holds_previous and previous not in seen:
             stack.append(previous)  # the previous step's answer first: usually the incumbent that prunes
     return out
+
+
+class Enumeration:
+    """One QP per open combination (the paper). ``solvers``: each combination's QP solver, by pieces.
+
+    Every search has this interface: ``solver_of(pieces)`` and ``run(tau, solve, k_previous, sets)``,
+    ``sets`` the step's (``step_sets``): the combinations they close and their lower bounds."""
+
+    def __init__(self, solvers: dict, combinations: list[tuple[int, ...]], penalty: float) -> None:
+        self.solvers = solvers
+        self._all = combinations
+        self._penalty = penalty
+        self._h = len(combinations[0])
+
+    def solver_of(self, pieces: tuple[int, ...]):
+        return self.solvers[pieces]
+
+    def run(self, tau: np.ndarray, solve: Solve, k_previous: int, sets) -> SearchResult:
+        return enumerate_all(self._all, solve, self._all[k_previous], self._penalty, self._h, sets.closed)
+
+
+class BoundedEnumeration(Enumeration):
+    """Enumeration that solves a combination only where its dual bound could beat the best found."""
+
+    def run(self, tau: np.ndarray, solve: Solve, k_previous: int, sets) -> SearchResult:
+        bounds = sets.lower_bounds(k_previous)
+        return bounded_enumeration(self._all, solve, bounds, k_previous, self._penalty, self._h, sets.closed)
+
+
+class BranchAndBound(Enumeration):
+    """Branch and bound over the union regions. ``relaxed_solver(pieces)``: the QP solver of a node
+    that relaxes some thrusters (``HULL``), made at its first visit and warm from then on."""
+
+    def __init__(self, solvers, combinations, penalty: float, piece_counts, locate: Locate, relaxed_solver) -> None:
+        super().__init__(solvers, combinations, penalty)
+        self._piece_counts = tuple(piece_counts)
+        self._locate = locate
+        self._relaxed_solver = relaxed_solver
+
+    def solver_of(self, pieces: tuple[int, ...]):
+        solver = self.solvers.get(pieces)
+        if solver is None:
+            solver = self.solvers[pieces] = self._relaxed_solver(pieces)
+        return solver
+
+    def run(self, tau: np.ndarray, solve: Solve, k_previous: int, sets) -> SearchResult:
+        previous = self._all[k_previous]
+        return branch_and_bound(self._piece_counts, solve, self._locate, previous, self._penalty, self._h)
+
+
+class PseudoInverse:
+    """The unconstrained baseline: U = B^+ tau, no QP; its answer names no piece (``step_sets.NoSets``
+    finds the nearest)."""
+
+    def __init__(self, b_matrix: np.ndarray) -> None:
+        self._b_pinv = np.linalg.pinv(b_matrix)
+        self._h = b_matrix.shape[1] // 2
+
+    def solver_of(self, pieces) -> None:
+        return None
+
+    def run(self, tau: np.ndarray, solve: Solve, k_previous: int, sets) -> SearchResult:
+        return SearchResult(best=Candidate(0.0, (self._b_pinv @ tau).reshape(self._h, 2), None))

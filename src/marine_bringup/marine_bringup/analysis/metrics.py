@@ -12,7 +12,7 @@ from marine_common.actuator_model import mode_changes
 from marine_common.frames import wrap_angles
 from marine_common.tracking_windows import WINDOWS_S, reported_span, window_summary
 from marine_common.vessel import Vessel
-from thrust_allocator.allocator import STATUS_NAMES
+from thrust_allocator.status import STATUS_NAMES
 
 SETTLING_BANDS_M = (0.01, 0.001)  # position error bands of the settling times
 
@@ -245,7 +245,7 @@ def allocation_metrics(arrays: dict[str, Any]) -> dict[str, Any]:
         "allocation_timing": solve_timing(arrays),
         "allocator_max_region_violation_n": float(arrays["max_region_violation_n"].max()),
         "allocation_status_counts": {str(int(k)): int(v) for k, v in Counter(arrays["status"]).items()},
-        # the same by name (thrust_allocator.allocator.STATUS_NAMES): "suboptimal" = not proven optimal
+        # the same by name (thrust_allocator.status.STATUS_NAMES): "suboptimal" = not proven optimal
         "allocation_statuses": {
             STATUS_NAMES.get(int(k), str(int(k))): int(v) for k, v in sorted(Counter(arrays["status"]).items())
         },

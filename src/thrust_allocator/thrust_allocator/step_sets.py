@@ -1,0 +1,198 @@
+"""The sets a step allocates in: the paper's regions, what the thrusters reach this step, or none.
+
+The allocator runs one sequence for every mode (``allocator``); what differs is
+the step's sets, one of three objects chosen at construction, with one interface:
+
+* ``begin(tau)``: the step's rows; ``closed`` then names the combinations left out.
+* ``prepare(k, solver)`` before a QP of combination k (0-based), ``keep(k, y)`` after
+  it (its multipliers, for the bounded search); ``lower_bounds(k_previous)``.
+* ``settle(k, candidate, solver)``: the setpoints (h, 2) N to send for the search's
+  answer (combination k, solved by ``solver``), inside their pieces, the pieces,
+  their largest residual (N) and whether a limit binds.
+* ``shortfall(k, tau, achieved, solve)``: the limit-caused shortfall B U - B U_free.
+* ``deliver(u, pieces)``: the forces the plant will apply (None: not modelled) and
+  those tau_achieved = B f counts.
+
+``IdealSets`` are the paper's regions (eq. (38)), ``ReachSets`` the part of each
+piece a thruster reaches in one step from its actual force (``reachable``), and
+``NoSets`` the pseudo-inverse baseline's: regions ignored.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from marine_common.thrust_regions import NearestPieces
+from thrust_allocator.actual_forces import ActualForces, Unpredicted
+from thrust_allocator.dual_bounds import DualBounds
+from thrust_allocator.qp_problem import QpForm
+from thrust_allocator.reachable import ReachableSets
+from thrust_allocator.search import Candidate, SearchResult
+from thrust_allocator.status import STATUS_OPTIMAL, STATUS_SUBOPTIMAL, STATUS_UNCONSTRAINED
+from thrust_allocator.step_rows import StepRowsIndex
+
+# A limit row this close to its bound (N) counts as binding: the shortfall is then solved for, not
+# assumed zero. Wider than the solvers' tolerance so that no binding limit is missed (OSQP at
+# eps 1e-4 has stopped 1.07e-3 N inside a 5.5 N bound it should sit on, for a demand far beyond
+# the limits); a row that only touches its bound gives U_free = U and a shortfall at solver precision.
+LIMIT_BINDING_TOL_N = 1e-2
+# A solver's pair outside its piece by more than this (N) is projected onto it; what lies within it
+# is published as solved (1e-9 N is far below any thruster's resolution; DAQP and polished OSQP
+# results are usually inside it, so the projection rarely runs).
+PROJECT_TOL_N = 1e-9
+
+
+class NoBounds:
+    """The bounds of a search that reads none: nothing kept."""
+
+    def keep(self, k: int, y: np.ndarray | None) -> None:
+        pass
+
+
+def qp_words(found: SearchResult, resolved: list[str]) -> tuple[int, str]:
+    """(status, status text) of a step whose QPs gave an answer, from its failed QPs and this step's
+    re-solved ones (``resolved``)."""
+    again = "; re-solved by the robust path: " + ", ".join(resolved) if resolved else ""
+    if found.unproven:
+        return STATUS_SUBOPTIMAL, "suboptimal: not solved and not ruled out " + ", ".join(found.unproven) + again
+    # failed QPs whose bound cannot beat the answer, or relaxations the search went below
+    ruled_out = "; failed and not needed: " + ", ".join(found.failures) if found.failures else ""
+    return STATUS_OPTIMAL, "optimal" + again + ruled_out
+
+
+class IdealSets:
+    """The paper's regions, the same at every step; ``actual`` predicts what the thrusters deliver
+    (rate-unaware: predicted only, tau_achieved stays B U)."""
+
+    closed = None  # every combination is open
+
+    def __init__(self, vessel, forms: list[QpForm], relaxed: list, actual: ActualForces | Unpredicted, bounded: bool):
+        self._thrusters = vessel.thrusters
+        self._b_matrix = vessel.configuration_matrix
+        self._forms = forms
+        self.relaxed = relaxed  # per combination: the solver of its form without the limits
+        self._actual = actual
+        self.bounds = DualBounds(forms) if bounded else NoBounds()
+        self.keep = self.bounds.keep  # keep(k, y): combination k's multipliers (bounded search)
+        # Per combination, the thrusters whose piece is one point (a failed thruster: the origin), with
+        # that point: set exactly, whatever the solver's tolerance left there.
+        self._points = [
+            [(i, r.single_point) for i, r in enumerate(f.combination.regions) if r.single_point is not None]
+            for f in forms
+        ]
+        self._tau = np.zeros(3)
+
+    def begin(self, tau: np.ndarray) -> None:
+        self._tau = tau
+
+    def prepare(self, k: int | None, solver) -> None:
+        pass
+
+    def lower_bounds(self, k_previous: int) -> np.ndarray:
+        # The previous combination's is not needed: solved first.
+        return self.bounds.bounds(self._tau, skip=k_previous)
+
+    def settle(self, k: int, best: Candidate, solver) -> tuple[np.ndarray, tuple[int, ...], float, bool]:
+        """(setpoints (h, 2) N, pieces, largest residual N, whether a limit binds) of the answer."""
+        form = self._forms[k]
+        u = best.u.copy()  # the solver's own buffer is overwritten by its next solve
+        flat = u.reshape(-1)
+        for i, point in self._points[k]:
+            u[i] = point
+        residuals = form.residuals(flat).tolist()  # a few values: Python's max is cheaper than numpy's
+        worst = max(residuals)
+        if worst > PROJECT_TOL_N:
+            u = np.array(
+                [t.regions[p].project(pair) for t, p, pair in zip(self._thrusters, best.pieces, u, strict=True)]
+            )
+            flat = u.reshape(-1)
+            residuals = form.residuals(flat).tolist()
+            worst = max(residuals)
+        return u, best.pieces, max(worst, 0.0), form.limits_binding(flat, LIMIT_BINDING_TOL_N, residuals)
+
+    def words(self, found: SearchResult, resolved: list[str]) -> tuple[int, str]:
+        return qp_words(found, resolved)
+
+    def shortfall(self, k: int, tau: np.ndarray, achieved: np.ndarray, solve) -> np.ndarray:
+        """B U - B U_free (3,) for the optimal U of combination k (qp_problem docstring), ``achieved``
+        = B U; ``solve``: the allocator's solve with its robust path."""
+        sol = solve(self.relaxed[k], tau)
+        if not sol.ok:
+            return achieved - tau
+        return achieved - self._b_matrix @ sol.z[: self._forms[k].n_u]
+
+    def deliver(self, u: np.ndarray, pieces: tuple[int, ...]) -> tuple[np.ndarray | None, np.ndarray]:
+        return self._actual.advance(u, pieces), u
+
+
+class ReachSets(IdealSets):
+    """Rate-aware: each step's QP chooses the force f each thruster delivers over the next step,
+    inside what it reaches from its actual force (``reachable``, ``step_rows``); the setpoints
+    are those that give f, and tau_achieved = B f."""
+
+    def __init__(self, vessel, forms, relaxed, actual: ActualForces, reach: ReachableSets, bounded: bool):
+        super().__init__(vessel, forms, relaxed, actual, bounded=False)
+        self._reach = reach
+        self.steps = StepRowsIndex(reach, [f.combination for f in forms], forms, bounded)
+        self._pieces = [f.combination.pieces for f in forms]
+        self.closed: list[bool] = [False] * len(forms)
+        self.prepare = self.steps.prepare  # prepare(k, solver): this step's bounds and cone rows
+        self.keep = self.steps.keep
+
+    def begin(self, tau: np.ndarray) -> None:
+        actual = self._actual
+        rows = self._reach.step(actual.actual, actual.allowed())
+        self.steps.begin(tau, rows)
+        self.closed = [any(rows.empty[i][p] for i, p in enumerate(pieces)) for pieces in self._pieces]
+
+    def lower_bounds(self, k_previous: int) -> np.ndarray:
+        # Bounds only of the combinations the search may solve after the previous one: with rates,
+        # reach usually closes all but one or two.
+        return self.steps.lower_bounds([k for k, shut in enumerate(self.closed) if not shut and k != k_previous])
+
+    def settle(self, k: int, best: Candidate, solver):
+        f, pieces = best.u, best.pieces
+        u = self._actual.setpoints(f, pieces)
+        violation = 0.0
+        for i, p in enumerate(pieces):
+            region = self._thrusters[i].regions[p]
+            outside = region.constraint_violation(u[i])
+            if outside > PROJECT_TOL_N:  # the inverse lag amplifies the solver's tolerance
+                u[i] = region.project(u[i])
+                outside = region.constraint_violation(u[i])
+            violation = max(violation, outside)
+        matrix = solver.rows_and_bounds()[2]
+        binding = self.steps.limits_bind(k, matrix, f.reshape(-1), LIMIT_BINDING_TOL_N)
+        return u, pieces, violation, binding
+
+    def shortfall(self, k: int, tau: np.ndarray, achieved: np.ndarray, solve) -> np.ndarray:
+        # This step's rows without the limits (``step_rows``).
+        self.relaxed[k].set_bounds(*self.steps.relaxed_bounds(k))
+        return super().shortfall(k, tau, achieved, solve)
+
+    def deliver(self, u: np.ndarray, pieces: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+        delivered = self._actual.advance(u, pieces)
+        return delivered, delivered
+
+
+class NoSets(IdealSets):
+    """The pseudo-inverse baseline's: regions ignored. Its pairs are published as computed; it
+    reports how far outside they are, and as limit-caused shortfall what the plant's clipping into
+    the regions takes away."""
+
+    def __init__(self, vessel, forms, actual: ActualForces | Unpredicted) -> None:
+        super().__init__(vessel, forms, [], actual, bounded=False)
+        self._nearest = NearestPieces([t.regions for t in vessel.thrusters])
+        self._clipped = np.zeros(3)
+
+    def settle(self, k: int | None, best: Candidate, solver):
+        u = best.u
+        pieces, clipped, distances = self._nearest(u)
+        self._clipped = self._b_matrix @ (clipped - u).reshape(-1)
+        return u, pieces, max(distances), True
+
+    def words(self, found: SearchResult, resolved: list[str]) -> tuple[int, str]:
+        return STATUS_UNCONSTRAINED, "pseudo-inverse, regions ignored"
+
+    def shortfall(self, k: int, tau: np.ndarray, achieved: np.ndarray, solve) -> np.ndarray:
+        return self._clipped
