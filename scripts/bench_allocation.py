@@ -54,9 +54,9 @@ from marine_common.thrust_regions import attainable_forces
 from marine_common.vessel import default_vessel_path, load_vessel, vessel_path
 from thrust_allocator.allocator import ThrustAllocator
 from thrust_allocator.config import AllocatorConfig
-from thrust_allocator.qp_problem import QpForm, combinations, paper_weights
-from thrust_allocator.reference_qp import solve_reference
-from thrust_allocator.solvers import OsqpQp, OsqpSettings, RobustQp
+from thrust_allocator.qp.problem import QpForm, combinations, paper_weights
+from thrust_allocator.qp.solvers import OsqpQp, OsqpSettings, RobustQp
+from thrust_allocator.testing.reference_qp import solve_reference
 
 DEFAULT_SEARCH = AllocatorConfig().search
 
@@ -261,7 +261,7 @@ def attainable_taus(vessel, count: int, tau_seed: int = 7) -> np.ndarray:
 
 def measure_resolve(vessel, count: int) -> dict:
     """Each OSQP failure on attainable tau (Q = 1e6 I), taken again by each candidate path."""
-    from thrust_allocator.qp_problem import AllocationWeights
+    from thrust_allocator.qp.problem import AllocationWeights
 
     weights = AllocationWeights(np.ones(6), np.full(3, 1e6), 1.0)
     forms = [QpForm(vessel.configuration_matrix, c, weights) for c in combinations(vessel)]

@@ -39,7 +39,7 @@ def main() -> int:
         from marine_common.ros.topics import CONTROLLER_STATE
         from marine_common.thruster_health import attainable_box, with_capacity
         from marine_common.vessel import load_vessel_file
-        from thrust_allocator.capacity import unattainable_part
+        from thrust_allocator.supervision.capacity import unattainable_part
     except ImportError as exc:
         print(f"fault_capacity: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
         return 2

@@ -35,11 +35,14 @@ def pure_modules(root: Path) -> dict[str, str]:
     configuration tests hold against the YAML files)."""
     out = {}
     for package in CORE_PACKAGES:
-        for path in sorted((root / "src" / package / package).glob("*.py")):
+        top = root / "src" / package / package
+        for path in sorted(top.rglob("*.py")):
             text = path.read_text(encoding="utf-8")
             if path.name in ("__init__.py", "config.py") or re.search(r"^\s*(from|import) rclpy", text, re.M):
                 continue
-            out[f"{package}/{path.name}"] = package
+            if "testing" in path.relative_to(top).parts:  # references for checking, not parts of the core
+                continue
+            out[f"{package}/{path.relative_to(top).as_posix()}"] = package
     return out
 
 
@@ -123,7 +126,8 @@ def scores(where: Path) -> dict[str, dict[str, list[str]]]:
         if not match:
             continue
         name = line.strip().split(":")[0]
-        module = ".".join(match.group(1).split(".")[:2])
+        parts = match.group(1).split(".")  # package[.subpackage].module, then the mangled function
+        module = ".".join(parts[: next(i for i, part in enumerate(parts) if part.startswith(("x_", "xǁ")))])
         out[module][match.group(2).strip()].append(name)
     return out
 

@@ -12,9 +12,9 @@ from marine_common.vessel import default_vessel_path, load_vessel
 from marine_sim.disturbance import NoDisturbance
 from marine_sim.plant import Plant
 from thrust_allocator.allocator import ThrustAllocator
-from thrust_allocator.qp_problem import paper_weights
-from thrust_allocator.reference_qp import solve_reference
+from thrust_allocator.qp.problem import paper_weights
 from thrust_allocator.status import STATUS_OPTIMAL
+from thrust_allocator.testing.reference_qp import solve_reference
 
 VESSEL = load_vessel(default_vessel_path())
 WEIGHTS = paper_weights(len(VESSEL.thrusters))

@@ -21,7 +21,7 @@ a (2,) N toward the setpoint s (2,) N, which lies in its piece P:
 The plant advances its thrusters with :func:`respond`; the allocator
 predicts each thruster's actual force with the same function and plans,
 inside what one step can reach, the force the plant will deliver
-(``thrust_allocator.reachable``).
+(``thrust_allocator.reach.reachable``).
 """
 
 from __future__ import annotations

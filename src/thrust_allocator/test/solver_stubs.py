@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from thrust_allocator.solvers import QpSolution
+from thrust_allocator.qp.solvers import QpSolution
 
 
 class FailingQp:

@@ -6,9 +6,9 @@ import pytest
 from marine_common.thrust_regions import attainable_forces
 from marine_common.vessel import default_vessel_path, load_vessel
 from thrust_allocator.allocator import ThrustAllocator
-from thrust_allocator.qp_problem import AllocationWeights
-from thrust_allocator.reference_qp import solve_reference
+from thrust_allocator.qp.problem import AllocationWeights
 from thrust_allocator.status import STATUS_OPTIMAL
+from thrust_allocator.testing.reference_qp import solve_reference
 
 VESSEL = load_vessel(default_vessel_path())
 P, Q_PAPER, BETA = np.ones(6), np.array([100.0, 100.0, 1000.0]), 1.0

@@ -5,7 +5,7 @@ from solver_stubs import FailingQp, fail_combination, fail_everything
 from marine_common.polar import polar_setpoint
 from marine_common.vessel import default_vessel_path, load_vessel
 from thrust_allocator.allocator import ThrustAllocator
-from thrust_allocator.qp_problem import AllocationWeights, QpForm, combinations, paper_weights
+from thrust_allocator.qp.problem import AllocationWeights, QpForm, combinations, paper_weights
 from thrust_allocator.status import (
     STATUS_FALLBACK_PREVIOUS,
     STATUS_FALLBACK_PROJECTED,

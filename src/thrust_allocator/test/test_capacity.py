@@ -6,8 +6,8 @@ import pytest
 from marine_common.thruster_health import attainable_box
 from marine_common.vessel import load_vessel_file
 from thrust_allocator.allocator import ThrustAllocator
-from thrust_allocator.capacity import CapacitySchedule, unattainable_part
-from thrust_allocator.qp_problem import paper_weights
+from thrust_allocator.qp.problem import paper_weights
+from thrust_allocator.supervision.capacity import CapacitySchedule, unattainable_part
 
 
 @pytest.mark.parametrize("solver", ["daqp", "osqp"])

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from thrust_allocator.delivery import (
+from thrust_allocator.supervision.delivery import (
     PLAN_NOT_DELIVERED,
     UNDELIVERED_STEPS,
     DeliveryMonitor,

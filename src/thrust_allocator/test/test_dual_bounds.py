@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from marine_common.vessel import default_vessel_path, load_vessel, vessel_path
-from thrust_allocator.dual_bounds import DualBounds
-from thrust_allocator.qp_problem import AllocationWeights, QpForm, combinations, paper_weights
-from thrust_allocator.solvers import DaqpQp, OsqpQp
+from thrust_allocator.qp.dual_bounds import DualBounds
+from thrust_allocator.qp.problem import AllocationWeights, QpForm, combinations, paper_weights
+from thrust_allocator.qp.solvers import DaqpQp, OsqpQp
 
 
 def forms_of(vessel):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from marine_common.vessel import load_vessel_file
-from thrust_allocator.fault_detection import FaultDetector
+from thrust_allocator.supervision.fault_detection import FaultDetector
 
 VESSEL = load_vessel_file("")
 B = VESSEL.configuration_matrix

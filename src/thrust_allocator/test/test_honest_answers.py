@@ -9,7 +9,7 @@ from solver_stubs import FailingQp, fail_combination, fail_everything
 from marine_common.thrust_regions import attainable_forces
 from marine_common.vessel import default_vessel_path, load_vessel
 from thrust_allocator.allocator import ThrustAllocator
-from thrust_allocator.qp_problem import AllocationWeights
+from thrust_allocator.qp.problem import AllocationWeights
 from thrust_allocator.status import (
     NOT_OPTIMAL,
     STATUS_FALLBACK_PREVIOUS,

@@ -6,9 +6,9 @@ import pytest
 from marine_common.thrust_regions import SegmentRegion
 from marine_common.vessel import default_vessel_path, load_vessel
 from thrust_allocator.allocator import ThrustAllocator
-from thrust_allocator.qp_problem import Combination, QpForm, combinations, paper_weights
-from thrust_allocator.reference_qp import solve_reference
+from thrust_allocator.qp.problem import Combination, QpForm, combinations, paper_weights
 from thrust_allocator.status import STATUS_OPTIMAL
+from thrust_allocator.testing.reference_qp import solve_reference
 
 VESSEL = load_vessel(default_vessel_path())
 WEIGHTS = paper_weights(len(VESSEL.thrusters))

@@ -13,9 +13,9 @@ from marine_common.thrust_regions import PolygonRegion, RegionError
 from marine_common.vessel import parse_vessel
 from marine_sim.actuators import ThrusterBank, vessel_dynamics
 from thrust_allocator.allocator import ThrustAllocator
-from thrust_allocator.qp_problem import paper_weights
-from thrust_allocator.reference_qp import solve_reference
+from thrust_allocator.qp.problem import paper_weights
 from thrust_allocator.status import STATUS_OPTIMAL
+from thrust_allocator.testing.reference_qp import solve_reference
 
 # The ellipse's radial gap to its inscribed polygon is found on this many points per chord.
 GAP_SAMPLES = 64

@@ -11,10 +11,10 @@ from marine_common.thrust_regions import PolygonRegion, SegmentRegion
 from marine_common.vessel import default_vessel_path, load_vessel, vessel_path
 from marine_sim.actuators import ThrusterBank
 from thrust_allocator.allocator import ThrustAllocator
-from thrust_allocator.fault_detection import FaultDetector
-from thrust_allocator.reachable import RATE_SIDES, ReachableSets, polygon_is_empty
-from thrust_allocator.reference_qp import solve_standard_form
+from thrust_allocator.reach.reachable import RATE_SIDES, ReachableSets, polygon_is_empty
 from thrust_allocator.status import STATUS_OPTIMAL
+from thrust_allocator.supervision.fault_detection import FaultDetector
+from thrust_allocator.testing.reference_qp import solve_standard_form
 
 VESSEL = load_vessel(default_vessel_path())
 SIX = load_vessel(vessel_path("six_thrusters"))
@@ -240,7 +240,7 @@ def test_rate_limits_need_a_search_over_whole_pieces():
 def test_the_bounds_at_each_steps_rows_never_exceed_the_optimum():
     # Weak duality at rows that change every step: every combination's bound, at this step's
     # bounds and cone, is at most its optimum there (DAQP from a cold start on the same rows).
-    from thrust_allocator.solvers import RobustQp
+    from thrust_allocator.qp.solvers import RobustQp
 
     allocator = _rate_aware(solver="daqp", search="bounded")
     steps = allocator._sets.steps

@@ -10,7 +10,7 @@ from marine_common.actuator_model import TURN_THRESHOLD_N, ThrusterDynamics, res
 from marine_common.thrust_regions import PolygonRegion, sector_vertices
 from marine_common.vessel import Thruster, default_vessel_path, load_vessel, vessel_path
 from thrust_allocator.allocator import ThrustAllocator
-from thrust_allocator.reachable import (
+from thrust_allocator.reach.reachable import (
     CONE,
     DISC,
     EDGE,

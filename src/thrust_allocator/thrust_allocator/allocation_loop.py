@@ -46,12 +46,12 @@ from marine_common.thruster_health import attainable_box, in_use
 from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
 from marine_common.vessel import Vessel, load_vessel_file
 from thrust_allocator.allocator import AllocationResult, ThrustAllocator, build_allocator
-from thrust_allocator.capacity import CapacitySchedule
 from thrust_allocator.command_stamps import CommandStamps
 from thrust_allocator.config import AllocatorConfig
-from thrust_allocator.delivery import DeliveryMonitor, DeliverySettings, allowed_gap_s
-from thrust_allocator.fault_detection import FaultDetector
 from thrust_allocator.status import STATUS_FALLBACK_PREVIOUS, STATUS_FALLBACK_PROJECTED, STATUS_SUBOPTIMAL
+from thrust_allocator.supervision.capacity import CapacitySchedule
+from thrust_allocator.supervision.delivery import DeliveryMonitor, DeliverySettings, allowed_gap_s
+from thrust_allocator.supervision.fault_detection import FaultDetector
 
 
 class Command(NamedTuple):

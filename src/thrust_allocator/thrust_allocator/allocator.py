@@ -49,21 +49,17 @@ from marine_common.actuator_model import ThrusterDynamics
 from marine_common.thrust_regions import NearestPieces, convex_hull
 from marine_common.thruster_health import in_use
 from marine_common.vessel import Vessel
-from thrust_allocator.actual_forces import ActualForces, Unpredicted
 from thrust_allocator.config import AllocatorConfig
-from thrust_allocator.qp_problem import AllocationWeights, Combination, QpForm, combinations, paper_weights
-from thrust_allocator.reachable import ReachableSets
-from thrust_allocator.search import (
-    HULL,
-    BoundedEnumeration,
-    BranchAndBound,
-    Enumeration,
-    PseudoInverse,
-    SearchResult,
-)
-from thrust_allocator.solvers import SOLVERS, OsqpSettings, QpSolution, RobustQp, make_qp_solver
+from thrust_allocator.qp.problem import AllocationWeights, Combination, QpForm, combinations, paper_weights
+from thrust_allocator.qp.solvers import SOLVERS, OsqpSettings, QpSolution, RobustQp, make_qp_solver
+from thrust_allocator.reach.actual_forces import ActualForces, Unpredicted
+from thrust_allocator.reach.reachable import ReachableSets
+from thrust_allocator.reach.step_rows import extra_rows
+from thrust_allocator.search.branch_and_bound import HULL, BranchAndBound
+from thrust_allocator.search.enumeration import BoundedEnumeration, Enumeration
+from thrust_allocator.search.pseudo_inverse import PseudoInverse
+from thrust_allocator.search.result import SearchResult
 from thrust_allocator.status import STATUS_FALLBACK_PREVIOUS, STATUS_FALLBACK_PROJECTED, STATUS_REJECTED_INPUT
-from thrust_allocator.step_rows import extra_rows
 from thrust_allocator.step_sets import PROJECT_TOL_N, IdealSets, NoSets, ReachSets
 
 # A relaxed setpoint this close to a piece (N) has landed in it (the projection then puts it inside).

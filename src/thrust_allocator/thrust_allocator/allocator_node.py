@@ -59,8 +59,8 @@ from marine_msgs.srv import SetThrusterState
 from thrust_allocator.allocation_loop import AllocationLoop, Capacity, Command, status_notices
 from thrust_allocator.allocator import SEARCHES, AllocationResult, ThrustAllocator
 from thrust_allocator.config import AllocatorConfig
-from thrust_allocator.delivery import PLAN_NOT_DELIVERED
-from thrust_allocator.solvers import SOLVERS
+from thrust_allocator.qp.solvers import SOLVERS
+from thrust_allocator.supervision.delivery import PLAN_NOT_DELIVERED
 
 _D = as_parameters(AllocatorConfig())  # the defaults, once (lists for vectors)
 SPECS = [

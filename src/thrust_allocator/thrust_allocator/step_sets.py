@@ -23,13 +23,13 @@ from __future__ import annotations
 import numpy as np
 
 from marine_common.thrust_regions import NearestPieces
-from thrust_allocator.actual_forces import ActualForces, Unpredicted
-from thrust_allocator.dual_bounds import DualBounds
-from thrust_allocator.qp_problem import QpForm
-from thrust_allocator.reachable import ReachableSets
-from thrust_allocator.search import Candidate, SearchResult
+from thrust_allocator.qp.dual_bounds import DualBounds
+from thrust_allocator.qp.problem import QpForm
+from thrust_allocator.reach.actual_forces import ActualForces, Unpredicted
+from thrust_allocator.reach.reachable import ReachableSets
+from thrust_allocator.reach.step_rows import StepRowsIndex
+from thrust_allocator.search.result import Candidate, SearchResult
 from thrust_allocator.status import STATUS_OPTIMAL, STATUS_SUBOPTIMAL, STATUS_UNCONSTRAINED
-from thrust_allocator.step_rows import StepRowsIndex
 
 # A limit row this close to its bound (N) counts as binding: the shortfall is then solved for, not
 # assumed zero. Wider than the solvers' tolerance so that no binding limit is missed (OSQP at

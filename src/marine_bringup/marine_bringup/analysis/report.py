@@ -32,7 +32,7 @@ from marine_common.vessel import Vessel, load_vessel_file
 from marine_sim.config import SimConfig
 from marine_sim.disturbance import make_disturbance
 from marine_sim.dynamics import HullModel
-from thrust_allocator.delivery import PLAN_NOT_DELIVERED, UNDELIVERED_STEPS
+from thrust_allocator.supervision.delivery import PLAN_NOT_DELIVERED, UNDELIVERED_STEPS
 
 
 def effective_params(run_dir: Path, node: str) -> dict[str, Any]:
@@ -161,7 +161,7 @@ def count_metrics(recorded: dict[str, int], diagnostics: dict[str, dict[str, str
 
 
 def undelivered(events: dict[str, int], values: dict[str, str]) -> dict[str, Any]:
-    """The allocator's delivery check over the run (thrust_allocator/delivery.py): the stretches whose
+    """The allocator's delivery check over the run (thrust_allocator/supervision/delivery.py): the stretches whose
     plan was not delivered, their steps, and the alarm still in force at the end (None: none)."""
     return {
         "stretches": events.get(PLAN_NOT_DELIVERED, 0),

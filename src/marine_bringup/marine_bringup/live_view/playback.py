@@ -20,6 +20,7 @@ from pathlib import Path
 from foxglove.websocket import PlaybackCommand, PlaybackControlRequest, PlaybackState, PlaybackStatus
 
 from marine_bringup.analysis.bag_recovery import Recovery, recover
+from marine_bringup.live_view.config import LiveViewConfig
 from marine_bringup.live_view.feed import ViewFeed
 from marine_bringup.live_view.server import ViewServer, served_topic
 from marine_bringup.live_view.vessel_scene import VesselScene
@@ -148,7 +149,6 @@ def serve_bag(bag_dir: Path, host: str, port: int, stop: threading.Event, say) -
     """Serve a run's bag until ``stop`` is set; the vessel drawn is the run's (its params/), else the default."""
     from marine_bringup.analysis.report import effective_config
     from marine_bringup.live_view.server import LOOPBACK
-    from marine_bringup.nodes.live_view_config import LiveViewConfig
     from marine_common.vessel import load_vessel_file
 
     bag = BagMessages(bag_dir)

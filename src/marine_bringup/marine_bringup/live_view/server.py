@@ -29,6 +29,7 @@ from foxglove import Channel, Schema
 from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
 from foxglove.websocket import Capability, ChannelView, Client, PlaybackControlRequest, PlaybackState, ServerListener
 
+from marine_bringup.live_view.config import LiveViewConfig
 from marine_bringup.live_view.ros2_schema import ros2msg_schema
 from marine_bringup.live_view.vessel_scene import VesselScene
 from marine_common.ros.topics import BY_NAME
@@ -158,8 +159,6 @@ class ViewServer:
 
 def parse_address(text: str) -> tuple[str, int]:
     """'[HOST:]PORT' -> (host, port), '' -> the live view's defaults; raises ValueError naming what is wrong."""
-    from marine_bringup.nodes.live_view_config import LiveViewConfig
-
     if text == "":
         return LiveViewConfig.host, LiveViewConfig.port
     host, sep, port_text = text.rpartition(":")

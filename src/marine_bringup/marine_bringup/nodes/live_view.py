@@ -19,10 +19,10 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 
+from marine_bringup.live_view.config import LiveViewConfig
 from marine_bringup.live_view.feed import LivePump, ViewFeed
 from marine_bringup.live_view.server import LOOPBACK, ServedTopic, ViewServer, served_topic
 from marine_bringup.live_view.vessel_scene import VesselScene
-from marine_bringup.nodes.live_view_config import LiveViewConfig
 from marine_bringup.nodes.recorder import message_class
 from marine_common.configs import as_parameters
 from marine_common.ros.parameters import ConfigurationError, ParameterSet, ParamSpec, integer, positive, text, vector

@@ -67,8 +67,8 @@ def build_cores(
     from marine_sim.plant import build_plant
     from ship_controller.controller import ShipController, build_law, build_network, build_reference
     from thrust_allocator.allocator import build_allocator
-    from thrust_allocator.capacity import CapacitySchedule
     from thrust_allocator.config import AllocatorConfig
+    from thrust_allocator.supervision.capacity import CapacitySchedule
 
     values = {node: checked_values(node, node_values(scenario, node, overrides)) for node in LOOP_NODES}
     if solver is not None:

@@ -97,7 +97,7 @@ NODES: dict[str, GraphNode] = {
             "marine_bringup",
             "live_view",
             "marine_bringup.nodes.live_view:LiveViewNode",
-            "marine_bringup.nodes.live_view_config:LiveViewConfig",
+            "marine_bringup.live_view.config:LiveViewConfig",
             "config/live_view.yaml",
         ),
     )

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from thrust_allocator.dual_bounds import StepDualBounds
-from thrust_allocator.reachable import CONE, ReachableSets, StepRows
+from thrust_allocator.qp.dual_bounds import StepDualBounds
+from thrust_allocator.reach.reachable import CONE, ReachableSets, StepRows
 
 
 def extra_rows(reach: ReachableSets, thrusters, pieces: tuple[int, ...]) -> list[np.ndarray]:

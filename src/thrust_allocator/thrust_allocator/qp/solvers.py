@@ -25,7 +25,7 @@ import numpy as np
 
 from marine_common.finite import all_finite
 from thrust_allocator.config import AllocatorConfig
-from thrust_allocator.qp_problem import QpForm
+from thrust_allocator.qp.problem import QpForm
 
 # DAQP reads |bound| >= 1e30 as "no bound".
 _DAQP_INF = 1e30

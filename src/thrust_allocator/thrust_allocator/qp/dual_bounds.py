@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from thrust_allocator.qp_problem import QpForm
+from thrust_allocator.qp.problem import QpForm
 
 
 class DualBounds:

@@ -89,7 +89,7 @@ def unattainable_part(vessel: Vessel, taus: np.ndarray, distance_solver: str = "
     give tau, else how far tau lies outside what they give (k,). ``distance_solver`` solves those
     QPs (DAQP: exact)."""
     from thrust_allocator.allocator import ThrustAllocator
-    from thrust_allocator.qp_problem import AllocationWeights
+    from thrust_allocator.qp.problem import AllocationWeights
 
     h = len(vessel.thrusters)
     weights = AllocationWeights(np.full(2 * h, _DISTANCE_P), np.full(3, _DISTANCE_Q), 0.0)

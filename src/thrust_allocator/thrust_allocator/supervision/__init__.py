@@ -1,0 +1,1 @@
+"""The thrusters watched: announced failures and deratings, faults seen, plans not delivered."""
