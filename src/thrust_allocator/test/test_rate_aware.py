@@ -243,24 +243,24 @@ def test_the_bounds_at_each_steps_rows_never_exceed_the_optimum():
     from thrust_allocator.qp.solvers import RobustQp
 
     allocator = _rate_aware(solver="daqp", search="bounded")
-    steps = allocator._sets.steps
+    rows = allocator._sets.rows
     exact = [RobustQp(form) for form in allocator.forms]
     checked = tight = 0
     for step, tau in enumerate(_walk(200, 17)):
         chosen = allocator.allocate(tau).combination - 1
         if step % 10:
             continue
-        bounds = steps.lower_bounds(list(range(len(allocator.forms))))
+        bounds = rows.lower_bounds(list(range(len(allocator.forms))))
         assert not np.isnan(bounds).any()  # a bound or none (-inf)
         for k, solver in enumerate(exact):
             if not np.isfinite(bounds[k]):
                 continue
-            steps.prepare(k, solver)
+            rows.prepare(k, solver)
             sol = solver.solve(tau)
             if sol.ok:  # a closed combination has no point: its QP is infeasible
                 assert bounds[k] <= sol.objective * (1 + 1e-9) + 1e-9, (step, k)
                 checked += 1
-                cone = steps.dual._changing[k]
+                cone = rows.dual._changing[k]
                 if k == chosen and not np.abs(sol.y[cone]).any():
                     # its multipliers are this step's and none is dropped: the bound is the optimum
                     assert bounds[k] == pytest.approx(sol.objective, rel=1e-6, abs=1e-9), (step, k)

@@ -53,8 +53,8 @@ from thrust_allocator.config import AllocatorConfig
 from thrust_allocator.qp.problem import AllocationWeights, Combination, QpForm, combinations, paper_weights
 from thrust_allocator.qp.solvers import SOLVERS, OsqpSettings, QpSolution, RobustQp, make_qp_solver
 from thrust_allocator.reach.actual_forces import ActualForces, Unpredicted
+from thrust_allocator.reach.combination_rows import combination_rate_rows
 from thrust_allocator.reach.reachable import ReachableSets
-from thrust_allocator.reach.step_rows import extra_rows
 from thrust_allocator.search.branch_and_bound import HULL, BranchAndBound
 from thrust_allocator.search.enumeration import BoundedEnumeration, Enumeration
 from thrust_allocator.search.pseudo_inverse import PseudoInverse
@@ -380,7 +380,7 @@ def _check(vessel: Vessel, solver: str, search: str, switching_penalty: float, d
 
 def _rate_rows(reach: ReachableSets | None, vessel: Vessel, combination: Combination) -> list[np.ndarray] | None:
     """The rate rows of each thruster's piece in ``combination`` (``reachable``), or None."""
-    return None if reach is None else extra_rows(reach, vessel.thrusters, combination.pieces)
+    return None if reach is None else combination_rate_rows(reach, vessel.thrusters, combination.pieces)
 
 
 def build_allocator(config: AllocatorConfig, vessel: Vessel) -> ThrustAllocator:

@@ -26,8 +26,8 @@ from marine_common.thrust_regions import NearestPieces
 from thrust_allocator.qp.dual_bounds import DualBounds
 from thrust_allocator.qp.problem import QpForm
 from thrust_allocator.reach.actual_forces import ActualForces, Unpredicted
+from thrust_allocator.reach.combination_rows import CombinationRows
 from thrust_allocator.reach.reachable import ReachableSets
-from thrust_allocator.reach.step_rows import StepRowsIndex
 from thrust_allocator.search.result import Candidate, SearchResult
 from thrust_allocator.status import STATUS_OPTIMAL, STATUS_SUBOPTIMAL, STATUS_UNCONSTRAINED
 
@@ -127,28 +127,28 @@ class IdealSets:
 
 class ReachSets(IdealSets):
     """Rate-aware: each step's QP chooses the force f each thruster delivers over the next step,
-    inside what it reaches from its actual force (``reachable``, ``step_rows``); the setpoints
+    inside what it reaches from its actual force (``reachable``, ``combination_rows``); the setpoints
     are those that give f, and tau_achieved = B f."""
 
     def __init__(self, vessel, forms, relaxed, actual: ActualForces, reach: ReachableSets, bounded: bool):
         super().__init__(vessel, forms, relaxed, actual, bounded=False)
         self._reach = reach
-        self.steps = StepRowsIndex(reach, [f.combination for f in forms], forms, bounded)
+        self.rows = CombinationRows(reach, [f.combination for f in forms], forms, bounded)
         self._pieces = [f.combination.pieces for f in forms]
         self.closed: list[bool] = [False] * len(forms)
-        self.prepare = self.steps.prepare  # prepare(k, solver): this step's bounds and cone rows
-        self.keep = self.steps.keep
+        self.prepare = self.rows.prepare  # prepare(k, solver): this step's bounds and cone rows
+        self.keep = self.rows.keep
 
     def begin(self, tau: np.ndarray) -> None:
         actual = self._actual
         rows = self._reach.step(actual.actual, actual.allowed())
-        self.steps.begin(tau, rows)
+        self.rows.begin(tau, rows)
         self.closed = [any(rows.empty[i][p] for i, p in enumerate(pieces)) for pieces in self._pieces]
 
     def lower_bounds(self, k_previous: int) -> np.ndarray:
         # Bounds only of the combinations the search may solve after the previous one: with rates,
         # reach usually closes all but one or two.
-        return self.steps.lower_bounds([k for k, shut in enumerate(self.closed) if not shut and k != k_previous])
+        return self.rows.lower_bounds([k for k, shut in enumerate(self.closed) if not shut and k != k_previous])
 
     def settle(self, k: int, best: Candidate, solver):
         f, pieces = best.u, best.pieces
@@ -162,12 +162,12 @@ class ReachSets(IdealSets):
                 outside = region.constraint_violation(u[i])
             violation = max(violation, outside)
         matrix = solver.rows_and_bounds()[2]
-        binding = self.steps.limits_bind(k, matrix, f.reshape(-1), LIMIT_BINDING_TOL_N)
+        binding = self.rows.limits_bind(k, matrix, f.reshape(-1), LIMIT_BINDING_TOL_N)
         return u, pieces, violation, binding
 
     def shortfall(self, k: int, tau: np.ndarray, achieved: np.ndarray, solve) -> np.ndarray:
-        # This step's rows without the limits (``step_rows``).
-        self.relaxed[k].set_bounds(*self.steps.relaxed_bounds(k))
+        # This step's rows without the limits (``combination_rows``).
+        self.relaxed[k].set_bounds(*self.rows.relaxed_bounds(k))
         return super().shortfall(k, tau, achieved, solve)
 
     def deliver(self, u: np.ndarray, pieces: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:

@@ -113,7 +113,7 @@ def polygon_is_empty(normals: np.ndarray, bounds: np.ndarray, vertices: np.ndarr
 
 
 @dataclass(slots=True)
-class StepRows:
+class ReachBounds:
     """One step's bounds of every piece's rows (global order, ``ReachableSets.blocks``)."""
 
     lo: np.ndarray  # (M,)
@@ -193,7 +193,7 @@ class ReachableSets:
                 else:
                     self._tests.append((i, p, None, (np.flatnonzero(kinds == EDGE) + block.start).tolist()))
 
-    def step(self, actual: np.ndarray, allowed: list[set[int]] | None = None) -> StepRows:
+    def step(self, actual: np.ndarray, allowed: list[set[int]] | None = None) -> ReachBounds:
         """The bounds of every row at the actual forces ``actual`` (h, 2) N; ``allowed``: per thruster
         the pieces it may use this step (None: all)."""
         na = self._flat @ actual.reshape(-1)  # n.a per row
@@ -231,7 +231,7 @@ class ReachableSets:
             )
             hi[rows] = 0.0
         empty = self._empty(na, lo, hi, cones, allowed)
-        return StepRows(lo, hi, relaxed_lo, relaxed_hi, empty, cones)
+        return ReachBounds(lo, hi, relaxed_lo, relaxed_hi, empty, cones)
 
     def _empty(self, na, lo, hi, cones, allowed) -> list[list[bool]]:
         out = [[False] * n for n in self.pieces]

@@ -16,7 +16,12 @@ Locate = Callable[[int, np.ndarray], tuple[int | None, list[float]]]  # (thruste
 
 
 def branch_and_bound(
-    piece_counts: tuple[int, ...], solve: Solve, locate: Locate, previous: tuple[int, ...], penalty: float, h: int
+    piece_counts: tuple[int, ...],
+    solve: Solve,
+    locate: Locate,
+    previous: tuple[int, ...],
+    penalty: float,
+    n_thrusters: int,
 ) -> SearchResult:
     """The cheapest combination (ranked cost with the switching penalty), exact up to the QP solver."""
     out = SearchResult()
@@ -42,7 +47,7 @@ def branch_and_bound(
         bound = sol.objective + (0.0 if holds_previous else penalty)
         if out.best is not None and bound >= out.best.ranked_cost:
             continue  # nothing below beats the incumbent (a tie keeps it)
-        u = sol.z[: 2 * h].reshape(h, 2)
+        u = sol.z[: 2 * n_thrusters].reshape(n_thrusters, 2)
         landed, worst = list(node), None
         for i in relaxed:
             piece, distances = locate(i, u[i])
@@ -84,4 +89,4 @@ class BranchAndBound(Enumeration):
 
     def run(self, tau: np.ndarray, solve: Solve, k_previous: int, sets) -> SearchResult:
         previous = self._all[k_previous]
-        return branch_and_bound(self._piece_counts, solve, self._locate, previous, self._penalty, self._h)
+        return branch_and_bound(self._piece_counts, solve, self._locate, previous, self._penalty, self._n_thrusters)

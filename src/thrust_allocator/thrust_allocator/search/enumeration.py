@@ -13,7 +13,7 @@ def enumerate_all(
     solve: Solve,
     previous: tuple[int, ...],
     penalty: float,
-    h: int,
+    n_thrusters: int,
     closed: list[bool] | None = None,
 ) -> SearchResult:
     """One QP per combination, in the given order (ties keep the first); ``closed``: combinations
@@ -21,7 +21,7 @@ def enumerate_all(
     out = SearchResult()
     for k, pieces in enumerate(combinations):
         if closed is None or not closed[k]:
-            out.offer(pieces, solve(pieces), switching(pieces, previous, penalty), h)
+            out.offer(pieces, solve(pieces), switching(pieces, previous, penalty), n_thrusters)
     return out
 
 
@@ -31,7 +31,7 @@ def bounded_enumeration(
     lower_bounds: np.ndarray,
     k_previous: int,
     penalty: float,
-    h: int,
+    n_thrusters: int,
     closed: list[bool] | None = None,
 ) -> SearchResult:
     """The cheapest combination, solving only those whose lower bound (``dual_bounds``: -inf when
@@ -41,7 +41,7 @@ def bounded_enumeration(
     left out (a piece with nothing within reach), the previous one too."""
     out = SearchResult()
     if closed is None or not closed[k_previous]:
-        out.offer(combinations[k_previous], solve(combinations[k_previous]), 0.0, h)
+        out.offer(combinations[k_previous], solve(combinations[k_previous]), 0.0, n_thrusters)
     # The others (not the previous one, solved first also when it failed, nor the closed ones) by
     # increasing bound; each pays the penalty: its bound plus it. In closed loop the first of them
     # usually cannot beat the previous one, and the search ends there.
@@ -50,7 +50,7 @@ def bounded_enumeration(
     for k in sorted(rest, key=others.__getitem__):  # stable, as argsort kind="stable"
         if out.best is not None and others[k] + penalty >= out.best.ranked_cost:
             break  # the rest have bounds at least as high
-        out.offer(combinations[k], solve(combinations[k]), penalty, h)
+        out.offer(combinations[k], solve(combinations[k]), penalty, n_thrusters)
     return out
 
 
@@ -64,13 +64,13 @@ class Enumeration:
         self.solvers = solvers
         self._all = combinations
         self._penalty = penalty
-        self._h = len(combinations[0])
+        self._n_thrusters = len(combinations[0])
 
     def solver_of(self, pieces: tuple[int, ...]):
         return self.solvers[pieces]
 
     def run(self, tau: np.ndarray, solve: Solve, k_previous: int, sets) -> SearchResult:
-        return enumerate_all(self._all, solve, self._all[k_previous], self._penalty, self._h, sets.closed)
+        return enumerate_all(self._all, solve, self._all[k_previous], self._penalty, self._n_thrusters, sets.closed)
 
 
 class BoundedEnumeration(Enumeration):
@@ -78,4 +78,4 @@ class BoundedEnumeration(Enumeration):
 
     def run(self, tau: np.ndarray, solve: Solve, k_previous: int, sets) -> SearchResult:
         bounds = sets.lower_bounds(k_previous)
-        return bounded_enumeration(self._all, solve, bounds, k_previous, self._penalty, self._h, sets.closed)
+        return bounded_enumeration(self._all, solve, bounds, k_previous, self._penalty, self._n_thrusters, sets.closed)

@@ -13,10 +13,10 @@ class PseudoInverse:
 
     def __init__(self, b_matrix: np.ndarray) -> None:
         self._b_pinv = np.linalg.pinv(b_matrix)
-        self._h = b_matrix.shape[1] // 2
+        self._n_thrusters = b_matrix.shape[1] // 2
 
     def solver_of(self, pieces) -> None:
         return None
 
     def run(self, tau: np.ndarray, solve: Solve, k_previous: int, sets) -> SearchResult:
-        return SearchResult(best=Candidate(0.0, (self._b_pinv @ tau).reshape(self._h, 2), None))
+        return SearchResult(best=Candidate(0.0, (self._b_pinv @ tau).reshape(self._n_thrusters, 2), None))

@@ -28,7 +28,7 @@ class SearchResult:
     failures: list[str] = field(default_factory=list)
     unproven: list[str] = field(default_factory=list)  # the failures that may hide the optimum
 
-    def offer(self, pieces: tuple[int, ...], sol, extra: float, h: int) -> None:
+    def offer(self, pieces: tuple[int, ...], sol, extra: float, n_thrusters: int) -> None:
         """Count the solve of combination ``pieces`` and keep it if its cost plus ``extra`` (the
         switching penalty it pays) beats the best so far (a tie keeps the best)."""
         self.iterations += sol.iterations
@@ -38,7 +38,7 @@ class SearchResult:
             return
         ranked = sol.objective + extra
         if self.best is None or ranked < self.best.ranked_cost:
-            self.best = Candidate(ranked, sol.z[: 2 * h].reshape(h, 2), pieces)
+            self.best = Candidate(ranked, sol.z[: 2 * n_thrusters].reshape(n_thrusters, 2), pieces)
 
     def fail(self, pieces: tuple[int, ...], sol, hides: bool = True) -> None:
         """A failed solve of ``pieces``; ``hides``: whether the optimum may lie there."""

@@ -14,10 +14,10 @@ from __future__ import annotations
 import numpy as np
 
 from thrust_allocator.qp.dual_bounds import StepDualBounds
-from thrust_allocator.reach.reachable import CONE, ReachableSets, StepRows
+from thrust_allocator.reach.reachable import CONE, ReachableSets, ReachBounds
 
 
-def extra_rows(reach: ReachableSets, thrusters, pieces: tuple[int, ...]) -> list[np.ndarray]:
+def combination_rate_rows(reach: ReachableSets, thrusters, pieces: tuple[int, ...]) -> list[np.ndarray]:
     """The rate rows' normals (k, 2) of each thruster's piece of ``pieces``: its block's rows after
     the piece's own (a segment has two own rows, a polygon one per edge)."""
     out = []
@@ -27,16 +27,16 @@ def extra_rows(reach: ReachableSets, thrusters, pieces: tuple[int, ...]) -> list
     return out
 
 
-class StepRowsIndex:
+class CombinationRows:
     """Where each combination's rows take their bounds, and this step's extended bounds."""
 
     def __init__(self, reach: ReachableSets, combinations, forms, bounded: bool) -> None:
-        h = len(reach.pieces)
+        n_thrusters = len(reach.pieces)
         self._reach = reach
         self._m_rows = m_rows = reach.lo.size
-        self._h = h
-        self.lo = np.concatenate([np.zeros(3), reach.lo, np.full(4 * h, -np.inf), [0.0]])
-        self.hi = np.concatenate([np.zeros(3), reach.hi, np.zeros(4 * h), [0.0]])
+        self._n_thrusters = n_thrusters
+        self.lo = np.concatenate([np.zeros(3), reach.lo, np.full(4 * n_thrusters, -np.inf), [0.0]])
+        self.hi = np.concatenate([np.zeros(3), reach.hi, np.zeros(4 * n_thrusters), [0.0]])
         self._relaxed_lo, self._relaxed_hi = self.lo.copy(), self.hi.copy()
         self.index = np.full((len(forms), max(f.lower.size for f in forms)), self.lo.size - 1)
         self.sizes = [f.lower.size for f in forms]
@@ -51,7 +51,7 @@ class StepRowsIndex:
                     cones.append(len(idx) + local)
                     turning.append(i)
                 idx += [3 + g for g in range(block.start, block.stop)]
-            idx += [3 + m_rows + j for j in range(4 * h)]
+            idx += [3 + m_rows + j for j in range(4 * n_thrusters)]
             if len(idx) != self.sizes[k]:
                 raise ValueError(f"combination {c.number}: {len(idx)} step rows for a form of {self.sizes[k]}")
             self.index[k, : len(idx)] = idx
@@ -63,9 +63,9 @@ class StepRowsIndex:
         self._cone_values = [f.constraints[r] for f, r in zip(forms, cone_rows, strict=True)]
         # Bounded search only: each combination's dual bound at the step's rows.
         self.dual = StepDualBounds(forms, cone_rows) if bounded else None
-        self.rows: StepRows | None = None
+        self.rows: ReachBounds | None = None
 
-    def begin(self, tau: np.ndarray, rows: StepRows) -> None:
+    def begin(self, tau: np.ndarray, rows: ReachBounds) -> None:
         """This step's bounds: tau (3,) on the tau rows, ``rows`` (``ReachableSets.step``) on the rest."""
         m = self._m_rows
         self.lo[:3] = tau
@@ -107,7 +107,7 @@ class StepRowsIndex:
     def limits_bind(self, k: int, matrix: np.ndarray, f: np.ndarray, tol_n: float) -> bool:
         """Whether a limit side of combination k binds at f (2h,) within ``tol_n`` (N); ``matrix``: its
         solver's constraint rows. A side is a limit when its bound is tighter than without the limits."""
-        idx = self.index[k, 3 : self.sizes[k] - 4 * self._h]
+        idx = self.index[k, 3 : self.sizes[k] - 4 * self._n_thrusters]
         values = matrix[3 : 3 + idx.size, : f.size] @ f
         lo, hi = self.lo[idx], self.hi[idx]
         r_lo, r_hi = self._relaxed_lo[idx], self._relaxed_hi[idx]
