@@ -15,17 +15,17 @@ import json
 import sys
 import time
 import timeit
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
-from ship_controller.config import DEFAULT_PARAMETERS
-from ship_controller.controller import ShipController, build_law, build_reference
+from ship_controller.config import ControllerConfig
+from ship_controller.controller import build_controller
 
 
 def bench(n: int, steps: int) -> np.ndarray:
-    params = {**DEFAULT_PARAMETERS, "hidden_nodes": n}
-    controller = ShipController(build_law(params), build_reference(params))
+    controller = build_controller(replace(ControllerConfig(), hidden_nodes=n))
     rng = np.random.default_rng(0)
     times = np.empty(steps)
     for k in range(steps):

@@ -52,6 +52,37 @@ def test_the_yaml_file_names_every_parameter_with_the_default(node, config):
             assert value == defaults[name], name
 
 
+def _yaml_comments(text: str) -> dict[str, str]:
+    """{parameter: the comment lines just above it, joined} of a parameter YAML file."""
+    out, comment = {}, []
+    for line in text.splitlines():
+        stripped = line.strip()
+        if stripped.startswith("#") and line.startswith("    "):
+            comment.append(stripped.lstrip("#").strip())
+        elif line.startswith("    ") and ":" in stripped:
+            out[stripped.split(":", 1)[0]] = " ".join(comment)
+            comment = []
+    return out
+
+
+@pytest.mark.parametrize(("node", "config"), CASES, ids=[c[0] for c in CASES])
+def test_each_description_is_written_once_in_the_config(node, config):
+    """The spec reads its description from the config field, and the YAML comment says the same: a
+    description changed in one place only fails here, by name."""
+    from marine_common.configs import described_fields, parameter_yaml
+
+    described = {name: f.metadata["description"] for name, f in described_fields(type(config)).items()}
+    specs = _node_specs(node)
+    assert {name: spec.description for name, spec in specs.items()} == described
+    path = ROOT / "src" / NODES[node].package / NODES[node].params_file
+    text = path.read_text()
+    in_yaml = _yaml_comments(text)
+    differ = sorted(name for name in described if in_yaml.get(name) != described[name])
+    assert not differ, f"{path.name}: the comment of {', '.join(differ)} is not the config's description"
+    written = parameter_yaml(type(config), "scripts/write_parameter_files.py")
+    assert text == written, f"{path.name} is not as written from its config: run scripts/write_parameter_files.py"
+
+
 def test_the_paper_initial_pose_has_one_owner():
     assert SimConfig().initial_pose == PAPER_INITIAL_POSE == (0.0, 0.0, math.pi / 3.0)
     scenario = parse_scenario({"duration": 1.0})

@@ -1,21 +1,18 @@
-# live_view parameters: a Foxglove WebSocket server of the running graph (docs/usage.md, "Live view").
+# live_view parameters: a Foxglove WebSocket server of the graph's topics.
+# Written by scripts/write_parameter_files.py from marine_bringup.live_view.config.LiveViewConfig: edit it there.
 /**:
   ros__parameters:
-    host: 127.0.0.1               # address the server binds to (loopback: this machine only)
-    port: 8765                    # TCP port (Foxglove's default); 0: any free port
-    topics:                       # topic:type entries to serve (the topic registry's)
-      - /clock:rosgraph_msgs/msg/Clock
-      - /odom:nav_msgs/msg/Odometry
-      - /applied_wrench:geometry_msgs/msg/WrenchStamped
-      - /tau:geometry_msgs/msg/Wrench
-      - /controller_state:marine_msgs/msg/ControllerState
-      - /allocation_status:marine_msgs/msg/AllocationStatus
-      - /thruster_setpoints:marine_msgs/msg/ThrusterSetpoints
-      - /thruster_states:marine_msgs/msg/ThrusterStates
-      - /allocation_capacity:marine_msgs/msg/AllocationCapacity
-      - /diagnostics:diagnostic_msgs/msg/DiagnosticArray
-      - /visualization:visualization_msgs/msg/MarkerArray
-    vessel_file: ""               # vessel description drawn; "" the default vessel (the orchestrator sets the run's)
-    view_rate_hz: 25.0            # wall Hz of the vessel's transforms and scene, and of the sending
-    reader_depth: 200             # messages a per-step topic's reader holds between two sends; beyond, the oldest are lost
-    message_backlog: 1024         # messages queued per client; a slow client loses the oldest
+    # Address the WebSocket server binds to (loopback: this machine only)
+    host: "127.0.0.1"
+    # TCP port of the server (Foxglove's default; 0: any free port)
+    port: 8765
+    # topic:type entries to serve
+    topics: ["/clock:rosgraph_msgs/msg/Clock", "/odom:nav_msgs/msg/Odometry", "/applied_wrench:geometry_msgs/msg/WrenchStamped", "/tau:geometry_msgs/msg/Wrench", "/controller_state:marine_msgs/msg/ControllerState", "/allocation_status:marine_msgs/msg/AllocationStatus", "/thruster_setpoints:marine_msgs/msg/ThrusterSetpoints", "/thruster_states:marine_msgs/msg/ThrusterStates", "/allocation_capacity:marine_msgs/msg/AllocationCapacity", "/diagnostics:diagnostic_msgs/msg/DiagnosticArray", "/visualization:visualization_msgs/msg/MarkerArray"]
+    # Vessel description drawn ('' the default)
+    vessel_file: ""
+    # Wall Hz of the transforms, the scene and the sending
+    view_rate_hz: 25.0
+    # Messages a per-step topic's reader holds between two sends; beyond, the oldest are lost
+    reader_depth: 200
+    # Messages queued per client; a slow client loses the oldest
+    message_backlog: 1024

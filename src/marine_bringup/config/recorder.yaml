@@ -1,22 +1,22 @@
 # recorder parameters: every topic of the graph into an MCAP bag.
+# Written by scripts/write_parameter_files.py from marine_bringup.nodes.recorder_config.RecorderConfig: edit it there.
 /**:
   ros__parameters:
-    output: ""                    # bag directory to create (must not exist); the orchestrator sets it
-    topics:                       # topic:type entries to record (the topic registry's)
-      - /clock:rosgraph_msgs/msg/Clock
-      - /odom:nav_msgs/msg/Odometry
-      - /applied_wrench:geometry_msgs/msg/WrenchStamped
-      - /tau:geometry_msgs/msg/Wrench
-      - /controller_state:marine_msgs/msg/ControllerState
-      - /allocation_status:marine_msgs/msg/AllocationStatus
-      - /thruster_setpoints:marine_msgs/msg/ThrusterSetpoints
-      - /thruster_states:marine_msgs/msg/ThrusterStates
-      - /allocation_capacity:marine_msgs/msg/AllocationCapacity
-      - /diagnostics:diagnostic_msgs/msg/DiagnosticArray
-      - /visualization:visualization_msgs/msg/MarkerArray
-    progress_period: 1.0          # wall s between progress lines on stdout
-    drain_time: 0.1               # wall s without messages that end the drain at shutdown
-    queue_depth: 10000            # subscription history depth (messages per topic)
-    reserve_bytes: 16777216       # bytes kept free on the bag's disk: below them recording stops, the bag closed
-    space_check_period: 0.1       # wall s between checks of the free space
-    ballast_bytes: 4194304        # of the reserve, held in a file beside the bag, let go to close it on a failed write
+    # Bag directory to create (must not exist); required
+    output: ""
+    # topic:type entries to record
+    topics: ["/clock:rosgraph_msgs/msg/Clock", "/odom:nav_msgs/msg/Odometry", "/applied_wrench:geometry_msgs/msg/WrenchStamped", "/tau:geometry_msgs/msg/Wrench", "/controller_state:marine_msgs/msg/ControllerState", "/allocation_status:marine_msgs/msg/AllocationStatus", "/thruster_setpoints:marine_msgs/msg/ThrusterSetpoints", "/thruster_states:marine_msgs/msg/ThrusterStates", "/allocation_capacity:marine_msgs/msg/AllocationCapacity", "/diagnostics:diagnostic_msgs/msg/DiagnosticArray", "/visualization:visualization_msgs/msg/MarkerArray"]
+    # Wall seconds between progress lines
+    progress_period: 1.0
+    # Wall seconds without messages that end the drain at shutdown
+    drain_time: 0.1
+    # Subscription history depth (messages per topic)
+    queue_depth: 10000
+    # Bytes kept free on the bag's disk: below them recording stops while the bag can still be
+    # closed (summary, index, metadata.yaml) and the run's report written
+    reserve_bytes: 16777216
+    # Wall seconds between free-space checks
+    space_check_period: 0.1
+    # Bytes of the reserve held in a file beside the bag from its start, let go to close it when a
+    # write fails (a disk filled faster than the checks); 0: none (bag_disk.py)
+    ballast_bytes: 4194304

@@ -9,14 +9,19 @@ vessel runs, loses such steps as a matter of course). With them, each step is pl
 measured state, and every step whose command arrives is delivered exactly.
 """
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from marine_bringup.run.preflight import build_cores, checked_values, node_values
 from marine_bringup.scenarios.scenario import load_scenario
+from marine_common.configs import from_mapping
 from marine_common.polar import polar_setpoint
+from marine_sim.config import SimConfig
 from marine_sim.sim_loop import SimLoop
 from thrust_allocator.allocation_loop import AllocationLoop
+from thrust_allocator.config import AllocatorConfig
 
 SCENARIO = "config/scenarios/paper_ellipse_actuators.yaml"
 LOST = set(range(700, 901, 3))  # steps whose setpoints never reach the plant (7-9 s)
@@ -29,8 +34,8 @@ def run(feedback: bool) -> dict[str, np.ndarray]:
     component, N or Nm) and the position error (m)."""
     scenario = load_scenario(SCENARIO)
     values = {n: checked_values(n, node_values(scenario, n)) for n in ("marine_sim", "thrust_allocator")}
-    values["thrust_allocator"]["solver"] = "daqp"
-    sim, allocation = SimLoop(values["marine_sim"]), AllocationLoop(values["thrust_allocator"])
+    allocator = replace(from_mapping(AllocatorConfig, values["thrust_allocator"]), solver="daqp")
+    sim, allocation = SimLoop(from_mapping(SimConfig, values["marine_sim"])), AllocationLoop(allocator)
     controller = build_cores(scenario).controller
     plant, vessel = sim.plant, allocation.vessel
     sim.start(0.0)

@@ -29,6 +29,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from marine_common.configs import param
+
 UNNAMED = "_NODE_NAMESPACE_UNKNOWN_/_NODE_NAME_UNKNOWN_"  # the rmw's name of a node not yet discovered
 UNNAMED_GRACE_S = 0.5  # s an endpoint without a node name waits for it before it counts as a stranger
 POLICIES = ("stop", "warn")  # stop: the orchestrator ends the run; warn: it goes on, marked contaminated
@@ -38,8 +40,16 @@ POLICIES = ("stop", "warn")  # stop: the orchestrator ends the run; warn: it goe
 class ForeignPublisherConfig:
     """What a loop node does about strangers on the topics it takes (every loop node declares these)."""
 
-    foreign_publisher_policy: str = "stop"  # one of POLICIES
-    foreign_publisher_allow: tuple[str, ...] = ()  # node names allowed as a second source (a joystick)
+    foreign_publisher_policy: str = param(
+        "stop",
+        "A publisher the topic registry does not know on a topic this node takes: stop (the orchestrator ends "
+        "the run) or warn (the run goes on, its results marked contaminated)",
+    )
+    foreign_publisher_allow: tuple[str, ...] = param(
+        (),
+        "Node names allowed to publish the topics this node takes besides the graph's (a joystick, a DP "
+        "operator station)",
+    )
 
 
 def node_names(value: Any) -> list[str]:

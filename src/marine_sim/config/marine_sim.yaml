@@ -1,29 +1,59 @@
-# marine_sim parameters (see `ros2 param describe /marine_sim <name>`).
+# marine_sim parameters: the Cybership II plant of paper section 4.1, its disturbance and thrusters.
+# Written by scripts/write_parameter_files.py from marine_sim.config.SimConfig: edit it there.
 /**:
   ros__parameters:
-    vessel_file: ""               # empty: marine_common's config/vessels/cybership2.yaml
-    dt: 0.01                      # s, RK4 step
-    mode: lockstep                # lockstep | realtime
-    real_time_factor: 1.0         # realtime mode only
-    autostart: true               # false: wait for ~/start (the orchestrator does this)
-    duration: 0.0                 # s of sim time; 0: run until stopped
-    lockstep_timeout: 2.0         # wall s to wait for the answer to a step
-    lockstep_degraded_timeout: 0.01  # wall s per step after a missed answer
-    command_timeout: 0.5          # sim s; older commands give zero thrust
-    initial_pose: [0.0, 0.0, 1.0471975511965976]   # eta0 = [0, 0, pi/3] (paper section 4.1)
+    # Vessel description YAML; empty: marine_common's Cybership II
+    vessel_file: ""
+    # Integration step (s), fixed-step RK4
+    dt: 0.01
+    # lockstep or realtime
+    mode: "lockstep"
+    # realtime mode: sim seconds per wall second
+    real_time_factor: 1.0
+    # Start stepping at once; false: wait for ~/start
+    autostart: true
+    # Stop stepping at this sim time (s); 0: run until stopped
+    duration: 0.0
+    # lockstep: wall seconds to wait for the answer to a step
+    lockstep_timeout: 2.0
+    # lockstep: wall seconds to wait per step after a missed answer, until answers return
+    lockstep_degraded_timeout: 0.01
+    # Sim seconds after which a command is stale: zero thrust
+    command_timeout: 0.5
+    # eta0 = [x, y, psi] (m, m, rad), NED
+    initial_pose: [0.0, 0.0, 1.0471975511965976]
+    # nu0 = [u, v, r] (m/s, m/s, rad/s)
     initial_velocity: [0.0, 0.0, 0.0]
-    disturbance: paper            # paper | none | constant
-    disturbance_constant: [0.0, 0.0, 0.0]           # N, N, Nm (disturbance: constant)
-    actuator_dynamics: false      # true: the vessel file's thruster dynamics (the paper has none)
-    current: none                 # none (the paper) | constant | gauss_markov
-    current_speed: 0.0            # m/s (gauss_markov: mean)
-    current_direction: 0.0        # rad the water flows toward, from north clockwise
-    current_speed_sigma: 0.0      # m/s (gauss_markov)
-    current_direction_sigma: 0.0  # rad (gauss_markov)
-    current_time_constant: 300.0  # s (gauss_markov)
-    current_seed: 0               # (gauss_markov)
-    visualization_period: 0.5     # sim s between /visualization markers; 0: none
-    fault_events: ""              # "T THRUSTER FAULT [ARGS]; ..." (stuck_zero | stuck_at F_N ANGLE_DEG | reduced FACTOR | recover)
-    # A publisher the topic registry does not know on a topic this node takes (docs/usage.md):
-    foreign_publisher_policy: stop  # stop (the orchestrator ends the run) | warn (goes on, marked contaminated)
-    foreign_publisher_allow: []     # node names allowed as a second source, e.g. [joystick]
+    # paper (section 4.1), none or constant
+    disturbance: "paper"
+    # Constant Delta [X, Y, N] (N, N, Nm)
+    disturbance_constant: [0.0, 0.0, 0.0]
+    # Thrusters follow their commands by the vessel file's dynamics (lag, force and turn rates);
+    # false: at once, as in the paper
+    actuator_dynamics: false
+    # Ocean current: none (the paper), constant or gauss_markov (current.py)
+    current: "none"
+    # Current speed (m/s); gauss_markov: its mean
+    current_speed: 0.0
+    # Direction the water flows toward (rad from north, clockwise); gauss_markov: its mean
+    current_direction: 0.0
+    # gauss_markov: speed std deviation (m/s)
+    current_speed_sigma: 0.0
+    # gauss_markov: direction std deviation (rad)
+    current_direction_sigma: 0.0
+    # gauss_markov: correlation time (s)
+    current_time_constant: 300.0
+    # gauss_markov: random seed
+    current_seed: 0
+    # Sim seconds between /visualization markers (hull, thrust arrows); 0: none
+    visualization_period: 0.5
+    # Thruster faults 'T THRUSTER FAULT [ARGS]' separated by ';': stuck_zero, stuck_at FORCE_N
+    # ANGLE_DEG, reduced FACTOR, recover; applied when sim time reaches T (a past T: at the next
+    # step). Setting it replaces the pending events
+    fault_events: ""
+    # A publisher the topic registry does not know on a topic this node takes: stop (the
+    # orchestrator ends the run) or warn (the run goes on, its results marked contaminated)
+    foreign_publisher_policy: "stop"
+    # Node names allowed to publish the topics this node takes besides the graph's (a joystick, a DP
+    # operator station)
+    foreign_publisher_allow: []

@@ -22,11 +22,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
-from marine_common.configs import from_mapping
+from marine_common.configs import changed_fields
 from marine_common.notices import Notices, RejectedInputError
 from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
 from marine_common.timed_events import TimedEvent
@@ -43,9 +42,9 @@ WAIT_TIMEOUTS = {Wait.NORMAL: "lockstep_timeout", Wait.DEGRADED: "lockstep_degra
 Setpoint = Pair  # one thruster's setpoint as a message carries it
 
 
-def shortest_wait_s(p: dict[str, Any]) -> float:
+def shortest_wait_s(config: SimConfig) -> float:
     """The shorter of the two lockstep waits (wall s): the deadline's checks are spaced by it."""
-    return min(p["lockstep_timeout"], p["lockstep_degraded_timeout"])
+    return min(config.lockstep_timeout, config.lockstep_degraded_timeout)
 
 
 @dataclass(frozen=True)
@@ -94,38 +93,37 @@ class ConfigChange:
 
 
 class SimLoop:
-    def __init__(self, p: dict[str, Any]) -> None:
-        """From the node's parameter values (raises VesselError or ValueError with a reason)."""
-        config = from_mapping(SimConfig, p)
-        self.params = dict(p)
+    def __init__(self, config: SimConfig) -> None:
+        """From the node's config (raises VesselError or ValueError with a reason)."""
+        self.config = config
         self.vessel = load_vessel_file(config.vessel_file)
         self.plant = build_plant(config, self.vessel)
         self.faults = FaultSchedule(self.vessel, config.fault_events)
-        self.gate = LockstepGate(p["mode"] == "lockstep", p["duration"])
-        self.freshness = CommandFreshness(p["command_timeout"])
-        self.pacer = RealTimePacer(p["dt"], p["real_time_factor"])
+        self.gate = LockstepGate(config.mode == "lockstep", config.duration)
+        self.freshness = CommandFreshness(config.command_timeout)
+        self.pacer = RealTimePacer(config.dt, config.real_time_factor)
         self._index = {n: i for i, n in enumerate(self.vessel.thruster_names)}
         self._zero = np.zeros((len(self._index), 2))
-        self.marker_every = self._steps_between_markers(p)
+        self.marker_every = self._steps_between_markers(config)
         self.last_step: StepReport | None = None  # the step that ended at the current state
         self._first_answer_by: float | None = None  # real time: wall s until which the pace waits to start
 
     @property
     def tick_period_s(self) -> float:
         """Real time: wall s between step timer ticks."""
-        return self.params["dt"] / self.params["real_time_factor"]
+        return self.config.dt / self.config.real_time_factor
 
     @property
     def wait_s(self) -> float:
         """Lockstep: the bound of the wait for the answer in force (wall s), normal or degraded."""
-        return self.params[WAIT_TIMEOUTS[self.gate.wait]]
+        return getattr(self.config, WAIT_TIMEOUTS[self.gate.wait])
 
     def describe(self) -> str:
         """One line for the start-up log."""
-        p = self.params
+        c = self.config
         return (
-            f"vessel '{self.vessel.name}' with thrusters {', '.join(self.vessel.thruster_names)}; mode {p['mode']}, "
-            f"dt {p['dt']} s, disturbance {p['disturbance']}, eta0 {p['initial_pose']}"
+            f"vessel '{self.vessel.name}' with thrusters {', '.join(self.vessel.thruster_names)}; mode {c.mode}, "
+            f"dt {c.dt} s, disturbance {c.disturbance}, eta0 {list(c.initial_pose)}"
         )
 
     def markers_due(self) -> bool:
@@ -137,7 +135,7 @@ class SimLoop:
         first tick after the answer to the first state has come (``steps_due``)."""
         if not self.gate.start():
             return False
-        self._first_answer_by = wall_s + self.params["lockstep_timeout"]
+        self._first_answer_by = wall_s + self.config.lockstep_timeout
         return True
 
     def reset(self) -> None:
@@ -200,7 +198,7 @@ class SimLoop:
         notices = Notices(events=[("lockstep_timeouts", None)])
         if self.gate.on_timeout():
             notices.warnings.append(
-                f"no thruster command answered t = {self.plant.t:.3f} s within {self.params['lockstep_timeout']} s: "
+                f"no thruster command answered t = {self.plant.t:.3f} s within {self.config.lockstep_timeout} s: "
                 "stepping on with the last command (lockstep degraded)"
             )
         return notices
@@ -242,26 +240,26 @@ class SimLoop:
         """Real time: the next step is taken at ``wall_s`` (its lateness counted)."""
         self.pacer.taken(wall_s, self.plant.step_index)
 
-    def apply(self, p: dict[str, Any], wall_s: float) -> ConfigChange:
-        """The new parameter values ``p`` as one change (ValueError with the reason: nothing changed)."""
-        changed = {k for k in p if p[k] != self.params.get(k)}
+    def apply(self, config: SimConfig, wall_s: float) -> ConfigChange:
+        """The new config as one change (ValueError with the reason: nothing changed)."""
+        changed = changed_fields(self.config, config)
         if "fault_events" in changed:
-            self.faults.replace(p["fault_events"])  # the only check that can refuse: first
+            self.faults.replace(config.fault_events)  # the only check that can refuse: first
         if changed & {"disturbance", "disturbance_constant"}:
-            self.plant.disturbance = make_disturbance(p["disturbance"], np.array(p["disturbance_constant"]))
-        self.plant.eta0, self.plant.nu0 = np.array(p["initial_pose"]), np.array(p["initial_velocity"])
-        self.gate.duration_s = p["duration"]
-        self.freshness.timeout_s = p["command_timeout"]
-        self.marker_every = self._steps_between_markers(p)
-        wait = shortest_wait_s(p) if shortest_wait_s(p) != shortest_wait_s(self.params) else None
+            self.plant.disturbance = make_disturbance(config.disturbance, np.array(config.disturbance_constant))
+        self.plant.eta0, self.plant.nu0 = np.array(config.initial_pose), np.array(config.initial_velocity)
+        self.gate.duration_s = config.duration
+        self.freshness.timeout_s = config.command_timeout
+        self.marker_every = self._steps_between_markers(config)
+        wait = shortest_wait_s(config) if shortest_wait_s(config) != shortest_wait_s(self.config) else None
         tick = None
         if "real_time_factor" in changed and not self.gate.lockstep:
-            self.pacer.factor = p["real_time_factor"]
+            self.pacer.factor = config.real_time_factor
             self.pacer.start(wall_s, self.plant.step_index)
-            tick = p["dt"] / p["real_time_factor"]
-        self.params = dict(p)
+            tick = config.dt / config.real_time_factor
+        self.config = config
         return ConfigChange(changed, wait, tick)
 
-    def _steps_between_markers(self, p: dict[str, Any]) -> int:
+    def _steps_between_markers(self, config: SimConfig) -> int:
         """Plant steps between /visualization markers (0: none), once per parameter change."""
-        return round(p["visualization_period"] / self.plant.dt)
+        return round(config.visualization_period / self.plant.dt)

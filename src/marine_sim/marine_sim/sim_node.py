@@ -29,7 +29,6 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import Marker, MarkerArray
 
-from marine_common.configs import as_parameters
 from marine_common.drawing import hull_outline, thrust_arrows, to_earth
 from marine_common.frames import BODY_FRAME
 from marine_common.notices import RejectedInputError
@@ -43,13 +42,13 @@ from marine_common.ros.markers import marker
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
-    ParamSpec,
     boolean,
     integer,
     non_negative,
     one_of,
     positive,
     real,
+    spec_maker,
     text,
     vector,
 )
@@ -69,92 +68,35 @@ from marine_sim.current import CURRENTS
 from marine_sim.plant import Plant, PlantDivergedError
 from marine_sim.sim_loop import SimLoop, StepReport, shortest_wait_s
 
-_D = as_parameters(SimConfig())  # the defaults, once (lists for vectors)
+spec = spec_maker(SimConfig)  # a parameter's default and description: from the config
 HULL_RGBA, THRUST_RGBA = (0.1, 0.4, 0.8, 1.0), (0.9, 0.2, 0.1, 1.0)
 HULL = hull_outline()  # (k, 2) body-frame outline (m)
 STEPS_LATE = "steps_late"  # event: real-time steps taken more than stepping.LATE_PERIODS periods late
 STEPS_LATE_ONE = "steps_late_one_period"  # event: real-time steps taken more than one period late
 SPECS = [
-    ParamSpec(
-        "vessel_file", _D["vessel_file"], "Vessel description YAML; empty: marine_common's Cybership II", text(), True
-    ),
-    ParamSpec("dt", _D["dt"], "Integration step (s), fixed-step RK4", real(1e-5, 1.0, strict_min=True), True),
-    ParamSpec("mode", _D["mode"], "lockstep or realtime", one_of("lockstep", "realtime"), True),
-    ParamSpec("real_time_factor", _D["real_time_factor"], "realtime mode: sim seconds per wall second", positive()),
-    ParamSpec("autostart", _D["autostart"], "Start stepping at once; false: wait for ~/start", boolean(), True),
-    ParamSpec("duration", _D["duration"], "Stop stepping at this sim time (s); 0: run until stopped", non_negative()),
-    ParamSpec(
-        "lockstep_timeout",
-        _D["lockstep_timeout"],
-        "lockstep: wall seconds to wait for the answer to a step",
-        positive(),
-    ),
-    ParamSpec(
-        "lockstep_degraded_timeout",
-        _D["lockstep_degraded_timeout"],
-        "lockstep: wall seconds to wait per step after a missed answer, until answers return",
-        positive(),
-    ),
-    ParamSpec(
-        "command_timeout", _D["command_timeout"], "Sim seconds after which a command is stale: zero thrust", positive()
-    ),
-    ParamSpec("initial_pose", _D["initial_pose"], "eta0 = [x, y, psi] (m, m, rad), NED", vector(3)),
-    ParamSpec("initial_velocity", _D["initial_velocity"], "nu0 = [u, v, r] (m/s, m/s, rad/s)", vector(3)),
-    ParamSpec(
-        "disturbance", _D["disturbance"], "paper (section 4.1), none or constant", one_of("paper", "none", "constant")
-    ),
-    ParamSpec("disturbance_constant", _D["disturbance_constant"], "Constant Delta [X, Y, N] (N, N, Nm)", vector(3)),
-    ParamSpec(
-        "actuator_dynamics",
-        _D["actuator_dynamics"],
-        "Thrusters follow their commands by the vessel file's dynamics (lag, force and turn rates); "
-        "false: at once, as in the paper",
-        boolean(),
-        True,
-    ),
-    ParamSpec("current", _D["current"], "Ocean current: none, constant or gauss_markov", one_of(*CURRENTS), True),
-    ParamSpec(
-        "current_speed", _D["current_speed"], "Current speed (m/s); gauss_markov: its mean", non_negative(), True
-    ),
-    ParamSpec(
-        "current_direction",
-        _D["current_direction"],
-        "Direction the water flows toward (rad from north, clockwise); gauss_markov: its mean",
-        real(),
-        True,
-    ),
-    ParamSpec(
-        "current_speed_sigma",
-        _D["current_speed_sigma"],
-        "gauss_markov: speed std deviation (m/s)",
-        non_negative(),
-        True,
-    ),
-    ParamSpec(
-        "current_direction_sigma",
-        _D["current_direction_sigma"],
-        "gauss_markov: direction std deviation (rad)",
-        non_negative(),
-        True,
-    ),
-    ParamSpec(
-        "current_time_constant", _D["current_time_constant"], "gauss_markov: correlation time (s)", positive(), True
-    ),
-    ParamSpec("current_seed", _D["current_seed"], "gauss_markov: random seed", integer(0), True),
-    ParamSpec(
-        "visualization_period",
-        _D["visualization_period"],
-        "Sim seconds between /visualization markers (hull, thrust arrows); 0: none",
-        non_negative(),
-    ),
-    ParamSpec(
-        "fault_events",
-        _D["fault_events"],
-        "Thruster faults 'T THRUSTER FAULT [ARGS]' separated by ';': stuck_zero, stuck_at FORCE_N ANGLE_DEG, "
-        "reduced FACTOR, recover; applied when sim time reaches T (a past T: at the next step). Setting it "
-        "replaces the pending events",
-        text(),
-    ),
+    spec("vessel_file", text(), read_only=True),
+    spec("dt", real(1e-5, 1.0, strict_min=True), read_only=True),
+    spec("mode", one_of("lockstep", "realtime"), read_only=True),
+    spec("real_time_factor", positive()),
+    spec("autostart", boolean(), read_only=True),
+    spec("duration", non_negative()),
+    spec("lockstep_timeout", positive()),
+    spec("lockstep_degraded_timeout", positive()),
+    spec("command_timeout", positive()),
+    spec("initial_pose", vector(3)),
+    spec("initial_velocity", vector(3)),
+    spec("disturbance", one_of("paper", "none", "constant")),
+    spec("disturbance_constant", vector(3)),
+    spec("actuator_dynamics", boolean(), read_only=True),
+    spec("current", one_of(*CURRENTS), read_only=True),
+    spec("current_speed", non_negative(), read_only=True),
+    spec("current_direction", real(), read_only=True),
+    spec("current_speed_sigma", non_negative(), read_only=True),
+    spec("current_direction_sigma", non_negative(), read_only=True),
+    spec("current_time_constant", positive(), read_only=True),
+    spec("current_seed", integer(0), read_only=True),
+    spec("visualization_period", non_negative()),
+    spec("fault_events", text()),
     *publisher_watch.SPECS,
 ]
 
@@ -188,17 +130,16 @@ def plant_markers(plant: Plant, positions_m: np.ndarray, t_ns: int) -> MarkerArr
 class SimNode(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__("marine_sim", **kwargs)
-        self.params = ParameterSet(self, SPECS)
-        p = self.params
+        self.params = ParameterSet(self, SPECS, SimConfig)
         try:
-            self.loop = SimLoop(p.values)
+            self.loop = SimLoop(self.params.config)
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None
         self.plant, self.vessel = self.loop.plant, self.loop.vessel
         self.params.on_change = self._on_params
         self.health = NodeHealth(self)
         self.health.stamp_ns = lambda: self.loop.plant.t_ns  # its reports in the sim time it makes
-        self.health.watch_publishers(self.params.values)
+        self.health.watch_publishers(self.params.config)
         self._clock_pub = self.health.publisher(CLOCK)
         self._odom_pub = self.health.publisher(ODOM)
         self._wrench_pub = self.health.publisher(APPLIED_WRENCH)
@@ -218,14 +159,14 @@ class SimNode(Node):
         # Lockstep: the bounded wait for each step's answer (deadline.py: no timer cancelled or reset);
         # real time: the step timer, made when time starts.
         lockstep = self.loop.gate.lockstep
-        self._wait = WallDeadline(self, shortest_wait_s(p.values), self._on_timeout) if lockstep else None
+        self._wait = WallDeadline(self, shortest_wait_s(self.loop.config), self._on_timeout) if lockstep else None
         self._tick_timer = None
         self.get_logger().info(self.loop.describe())
-        if p["autostart"]:
+        if self.loop.config.autostart:
             self._start()
 
-    def _on_params(self, values: dict) -> None:
-        change = self.loop.apply(values, time.monotonic())  # ValueError with a reason: the update is refused
+    def _on_params(self, config: SimConfig) -> None:
+        change = self.loop.apply(config, time.monotonic())  # ValueError with a reason: the update is refused
         if self._wait is not None and change.wait_s is not None:
             self._wait.set_shortest_timeout(change.wait_s)
         if self._tick_timer is not None and change.tick_period_s is not None:

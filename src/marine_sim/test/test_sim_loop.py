@@ -1,9 +1,10 @@
 """The plant node's policy without ROS (sim_loop.py): commands checked, the order of a step, live changes."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
-from marine_common.configs import as_parameters
 from marine_common.notices import RejectedInputError
 from marine_sim.config import SimConfig
 from marine_sim.sim_loop import SimLoop
@@ -13,7 +14,7 @@ STEP_NS = 10_000_000
 
 
 def loop(**changes) -> SimLoop:
-    looped = SimLoop({**as_parameters(SimConfig()), "disturbance": "none", **changes})
+    looped = SimLoop(replace(SimConfig(), disturbance="none", **changes))
     looped.start(0.0)
     return looped
 
@@ -94,34 +95,34 @@ def test_the_run_finishes_at_its_duration():
 
 def test_a_refused_change_changes_nothing():
     c = loop()
-    params = dict(c.params)
+    config = c.config
     with pytest.raises(ValueError, match="unknown thruster"):
-        c.apply({**params, "fault_events": "1 bow stuck_zero", "duration": 5.0}, 0.0)
-    assert c.params == params and c.gate.duration_s == 0.0
+        c.apply(replace(config, fault_events="1 bow stuck_zero", duration=5.0), 0.0)
+    assert c.config is config and c.gate.duration_s == 0.0
 
 
 def test_a_change_says_what_the_timers_need():
     c = loop()
-    change = c.apply({**c.params, "lockstep_degraded_timeout": 0.005, "command_timeout": 1.0}, 0.0)
+    change = c.apply(replace(c.config, lockstep_degraded_timeout=0.005, command_timeout=1.0), 0.0)
     assert change.changed == {"lockstep_degraded_timeout", "command_timeout"}
     assert change.wait_s == 0.005 and change.tick_period_s is None and c.freshness.timeout_s == 1.0
-    assert c.apply({**c.params, "real_time_factor": 2.0}, 0.0).tick_period_s is None  # lockstep: no timer
+    assert c.apply(replace(c.config, real_time_factor=2.0), 0.0).tick_period_s is None  # lockstep: no timer
     r = loop(mode="realtime")
-    assert r.apply({**r.params, "real_time_factor": 2.0}, 0.0).tick_period_s == pytest.approx(0.005)
+    assert r.apply(replace(r.config, real_time_factor=2.0), 0.0).tick_period_s == pytest.approx(0.005)
     assert r.steps_due(0.05) == 10  # the pace at the new factor, from the change on
 
 
 def test_the_disturbance_is_rebuilt_only_when_it_changes():
     c = loop()
     before = c.plant.disturbance
-    c.apply({**c.params, "duration": 3.0}, 0.0)
+    c.apply(replace(c.config, duration=3.0), 0.0)
     assert c.plant.disturbance is before
-    c.apply({**c.params, "disturbance": "constant", "disturbance_constant": [1.0, 0.0, 0.0]}, 0.0)
+    c.apply(replace(c.config, disturbance="constant", disturbance_constant=(1.0, 0.0, 0.0)), 0.0)
     assert c.plant.disturbance is not before
 
 
 def test_time_starts_once_and_the_pace_from_the_first_answer():
-    c = SimLoop({**as_parameters(SimConfig()), "mode": "realtime"})
+    c = SimLoop(replace(SimConfig(), mode="realtime"))
     assert c.start(5.0) is True and c.start(6.0) is False
     assert c.steps_due(5.05) == 0  # the answer to the first state is not in: no pace yet
     c.take_setpoints(0, setpoints())
@@ -130,7 +131,7 @@ def test_time_starts_once_and_the_pace_from_the_first_answer():
 
 
 def test_behind_its_pace_the_plant_steps_on_each_answer_and_never_before_it():
-    c = SimLoop({**as_parameters(SimConfig()), "mode": "realtime"})
+    c = SimLoop(replace(SimConfig(), mode="realtime"))
     c.start(0.0)
     c.take_setpoints(0, setpoints())
     assert c.steps_due(0.0) == 0  # the pace starts here
@@ -150,7 +151,7 @@ def test_behind_its_pace_the_plant_steps_on_each_answer_and_never_before_it():
 
 
 def test_a_due_step_waits_for_its_answer_until_a_period_past_its_time():
-    c = SimLoop({**as_parameters(SimConfig()), "mode": "realtime"})
+    c = SimLoop(replace(SimConfig(), mode="realtime"))
     c.start(0.0)
     c.take_setpoints(0, setpoints())
     c.steps_due(0.0)  # the pace starts
@@ -171,7 +172,7 @@ def test_a_due_step_waits_for_its_answer_until_a_period_past_its_time():
 
 
 def test_without_an_answer_the_pace_starts_once_the_wait_runs_out():
-    c = SimLoop({**as_parameters(SimConfig()), "mode": "realtime", "lockstep_timeout": 2.0})
+    c = SimLoop(replace(SimConfig(), mode="realtime", lockstep_timeout=2.0))
     c.start(5.0)
     assert c.steps_due(6.99) == 0
     assert c.steps_due(7.0) == 0  # the wait ran out: the pace starts here
@@ -235,23 +236,23 @@ def test_a_lockstep_timeout_is_counted_and_said_once_per_degraded_stretch():
 def test_a_change_reaches_every_part_it_names():
     c = loop()
     c.apply(
-        {
-            **c.params,
-            "disturbance": "constant",
-            "disturbance_constant": [1.0, -2.0, 0.5],
-            "initial_pose": [1.0, 2.0, 0.3],
-            "initial_velocity": [0.1, 0.0, 0.0],
-            "duration": 7.0,
-            "visualization_period": 0.1,
-        },
+        replace(
+            c.config,
+            disturbance="constant",
+            disturbance_constant=(1.0, -2.0, 0.5),
+            initial_pose=(1.0, 2.0, 0.3),
+            initial_velocity=(0.1, 0.0, 0.0),
+            duration=7.0,
+            visualization_period=0.1,
+        ),
         0.0,
     )
     assert tuple(c.plant.disturbance(0.0)) == (1.0, -2.0, 0.5)
     assert c.plant.eta0.tolist() == [1.0, 2.0, 0.3] and c.plant.nu0.tolist() == [0.1, 0.0, 0.0]
     assert c.gate.duration_s == 7.0 and c.marker_every == 10
-    c.apply({**c.params, "disturbance_constant": [0.0, 0.0, 1.0]}, 0.0)
+    c.apply(replace(c.config, disturbance_constant=(0.0, 0.0, 1.0)), 0.0)
     assert tuple(c.plant.disturbance(0.0)) == (0.0, 0.0, 1.0)
-    assert c.apply({**c.params, "duration": 8.0}, 0.0).wait_s is None  # the waits did not change
+    assert c.apply(replace(c.config, duration=8.0), 0.0).wait_s is None  # the waits did not change
 
 
 def test_markers_go_out_every_visualization_period():
@@ -269,7 +270,7 @@ def test_markers_go_out_every_visualization_period():
 def test_a_new_disturbance_kind_alone_rebuilds_it():
     c = loop()
     assert tuple(c.plant.disturbance(10.0)) == (0.0, 0.0, 0.0)
-    c.apply({**c.params, "disturbance": "paper"}, 0.0)
+    c.apply(replace(c.config, disturbance="paper"), 0.0)
     assert tuple(c.plant.disturbance(10.0)) != (0.0, 0.0, 0.0)
 
 

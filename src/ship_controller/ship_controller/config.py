@@ -1,52 +1,78 @@
 """ship_controller's configuration: every parameter with its default, written once.
 
-The node declares its ROS parameters from :class:`ControllerConfig`'s
-defaults, ``config/ship_controller.yaml`` repeats them for users (a test
-checks that they agree), and the law's parts take their defaults from here.
+Each field is a ``param``: its default and its description. The node
+declares its ROS parameters from them, ``config/ship_controller.yaml`` is
+written from them (``scripts/write_parameter_files.py``; a test checks it),
+and the law's parts take their defaults from here.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
-from marine_common.configs import as_parameters
+from marine_common.configs import param
 from marine_common.publisher_census import ForeignPublisherConfig
 
 
 @dataclass(frozen=True)
 class ControllerConfig(ForeignPublisherConfig):
-    """Every parameter of the controller with its default, written once (paper Table 1 and section 4.1
-    where the paper gives one). The node declares these; scripts and tests build controllers from them."""
+    """ship_controller parameters: paper Table 1 and section 4.1 defaults where the paper gives one.
 
-    law: str = "rbfnn"  # rbfnn (paper) | pid (baseline)
-    reference: str = "ellipse"  # ellipse | station_keeping | waypoints
-    ellipse_semi_axes: tuple[float, float] = (3.0, 2.0)  # m: x_d = 3 sin(0.1 t), y_d = 2 cos(0.1 t)
-    ellipse_rate: float = 0.1  # rad/s
-    ellipse_center: tuple[float, float] = (0.0, 0.0)  # m, NED
-    station_target: tuple[float, float, float] = (0.0, 0.0, 0.0)  # m, m, rad
-    station_omega: float = 0.2  # rad/s
-    waypoints: tuple[float, ...] = (2.0, 0.0, 0.0, 2.0, 2.0, 1.5708, 0.0, 2.0, 3.1416, 0.0, 0.0, -1.5708)
-    waypoint_transit: float = 30.0  # s
-    waypoint_hold: float = 10.0  # s
-    hidden_nodes: int = 1000  # n (Table 1)
-    sigma: float = 5.0  # Gaussian width (Table 1)
-    seed: int = 0  # centers uniform in [-1, 1]^6
-    input_scale: tuple[float, ...] = (1.0,) * 6  # X = [eta_c_ddot, eta_c_dot] / scale
-    k_eta: tuple[float, float, float] = (0.25, 0.25, 0.25)  # K_eta = 0.25 I (section 4.1)
-    k_c: tuple[float, float, float] = (15.0, 15.0, 15.0)  # K_c = 15 I
-    gamma: float = 1.0  # Gamma = I (Table 1)
-    k_omega: float = 0.02  # K_omega = 0.02 I
-    anti_windup: bool = True  # zeta driven by the force the limits cut; needed by force_limits_enabled
-    anti_windup_inertia: tuple[float, float, float] = (25.0, 25.0, 2.8)  # design m_hat (kg, kg, kg m^2), not M
-    force_limits_enabled: bool = True
-    force_limits: tuple[float, float, float] = (16.0, 15.0, 8.0)  # N, N, Nm: first guard before the allocator
-    pid_kp: tuple[float, float, float] = (10.0, 10.0, 3.0)
-    pid_ki: tuple[float, float, float] = (1.0, 1.0, 0.3)
-    pid_kd: tuple[float, float, float] = (30.0, 30.0, 5.0)
-    allocation_wait_timeout: float = 0.5  # wall s
-    visualization_period: float = 1.0  # sim s between /visualization reference-path markers; 0: none
-    visualization_horizon: float = 60.0  # sim s of reference path ahead drawn
+    The node declares these; scripts and tests build controllers from them."""
 
-
-DEFAULT_PARAMETERS: dict[str, Any] = as_parameters(ControllerConfig())  # the node's parameter values
+    law: str = param("rbfnn", "rbfnn (paper) or pid (baseline)")
+    reference: str = param("ellipse", "ellipse, station_keeping or waypoints", part="reference")
+    ellipse_semi_axes: tuple[float, float] = param(
+        (3.0, 2.0), "[a_x, a_y] (m): x_d = a_x sin(w t), y_d = a_y cos(w t)", part="reference"
+    )
+    ellipse_rate: float = param(0.1, "w (rad/s)", part="reference")
+    ellipse_center: tuple[float, float] = param((0.0, 0.0), "[x, y] (m), NED", part="reference")
+    station_target: tuple[float, float, float] = param((0.0, 0.0, 0.0), "[x, y, psi] (m, m, rad)", part="reference")
+    station_omega: float = param(0.2, "Reference-model bandwidth (rad/s)", part="reference")
+    waypoints: tuple[float, ...] = param(
+        (2.0, 0.0, 0.0, 2.0, 2.0, 1.5708, 0.0, 2.0, 3.1416, 0.0, 0.0, -1.5708),
+        "Flat list of [x, y, psi] triples (m, m, rad)",
+        part="reference",
+    )
+    waypoint_transit: float = param(30.0, "Time per transit (s)", part="reference")
+    waypoint_hold: float = param(10.0, "Hold time at each waypoint (s)", part="reference")
+    hidden_nodes: int = param(1000, "n, hidden nodes (Table 1)", part="network")
+    sigma: float = param(5.0, "Gaussian width (Table 1)", part="network")
+    seed: int = param(0, "Seed of the centers drawn in [-1, 1]^6", part="network")
+    input_scale: tuple[float, ...] = param(
+        (1.0,) * 6, "Normalization of X = [eta_c_ddot, eta_c_dot]: X_i / scale_i", part="network"
+    )
+    k_eta: tuple[float, float, float] = param(
+        (0.25, 0.25, 0.25),
+        "K_eta diagonal (1/s), eq. (10); the paper's 0.25 I (section 4.1)",
+    )
+    k_c: tuple[float, float, float] = param((15.0, 15.0, 15.0), "K_c diagonal, eq. (16)")
+    gamma: float = param(1.0, "Gamma = gamma I_n, eq. (20)")
+    k_omega: float = param(0.02, "K_omega = k_omega I_n, eq. (20)")
+    anti_windup: bool = param(
+        True,
+        "Feed the force the thrust limits cut (the box and the allocator's limit_shortfall) into the "
+        "anti-windup state (rbfnn) or conditional integration (pid); required when force_limits_enabled",
+    )
+    anti_windup_inertia: tuple[float, float, float] = param(
+        (25.0, 25.0, 2.8),
+        "Design parameter: nominal inertia m_hat of the anti-windup state (kg, kg, kg m^2); zeta follows a "
+        "shortfall at rate K_c / m_hat. Not the ship's true M: +/-50 % changes the paper run's RMS by a few %",
+    )
+    force_limits_enabled: bool = param(
+        True,
+        "Clip tau to +/- force_limits before publishing; needs anti_windup true (refused otherwise)",
+    )
+    force_limits: tuple[float, float, float] = param(
+        (16.0, 15.0, 8.0),
+        "Attainable-force box [X, Y, N] (N, N, Nm): the first guard before the allocator",
+    )
+    pid_kp: tuple[float, float, float] = param((10.0, 10.0, 3.0), "PID proportional gains, body frame")
+    pid_ki: tuple[float, float, float] = param((1.0, 1.0, 0.3), "PID integral gains, body frame")
+    pid_kd: tuple[float, float, float] = param((30.0, 30.0, 5.0), "PID derivative gains, body frame")
+    allocation_wait_timeout: float = param(0.5, "Wall s to hold odometry for the previous step's allocation status")
+    visualization_period: float = param(
+        1.0,
+        "Sim seconds between /visualization markers of the reference path; 0: none",
+    )
+    visualization_horizon: float = param(60.0, "Sim seconds of reference path drawn")

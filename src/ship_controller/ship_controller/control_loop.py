@@ -9,21 +9,22 @@ and publishes what they return:
 * ``take_status`` refuses a non-finite limit shortfall;
 * ``step`` runs the controller and never gives a non-finite command (the
   law restarts from zero weights instead);
-* ``apply`` takes a whole new parameter set as one change: it rebuilds what
-  the changed keys need (network, law, reference) and updates the rest in
-  place, or refuses the set with the reason and changes nothing.
+* ``apply`` takes a whole new config as one change: it rebuilds what the
+  changed fields need (network, law, reference) and updates the rest in
+  place, or refuses the config with the reason and changes nothing.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
+from marine_common.configs import changed_fields
 from marine_common.finite import all_finite
 from marine_common.notices import Notices, RejectedInputError
 from ship_controller.allocation_sync import AllocationSync, Measurement
+from ship_controller.config import ControllerConfig
 from ship_controller.controller import (
     NETWORK_KEYS,
     REFERENCE_KEYS,
@@ -32,7 +33,7 @@ from ship_controller.controller import (
     build_law,
     build_network,
     build_reference,
-    check_parameters,
+    check_config,
     update_law,
 )
 
@@ -51,34 +52,33 @@ class ConfigChange:
 
 
 class ControlLoop:
-    def __init__(self, p: dict[str, Any]) -> None:
-        """From the node's parameter values (raises ValueError with a reason)."""
-        self.params = dict(p)
-        self.network = build_network(p) if p["law"] == "rbfnn" else None
-        self.controller = ShipController(build_law(p, self.network), build_reference(p))
-        self.sync = AllocationSync(p["anti_windup"])
+    def __init__(self, config: ControllerConfig) -> None:
+        """From the node's config (raises ValueError with a reason)."""
+        self.config = config
+        self.network = build_network(config) if config.law == "rbfnn" else None
+        self.controller = ShipController(build_law(config, self.network), build_reference(config))
+        self.sync = AllocationSync(config.anti_windup)
         self.last_odom_ns: int | None = None
 
-    def apply(self, p: dict[str, Any]) -> ConfigChange:
-        """The new parameter values ``p`` as one change (ValueError with the reason: nothing changed)."""
-        check_parameters(p)
-        changed = {k for k in p if p[k] != self.params.get(k)}
+    def apply(self, config: ControllerConfig) -> ConfigChange:
+        """The new config as one change (ValueError with the reason: nothing changed)."""
+        check_config(config)
+        changed = changed_fields(self.config, config)
         notices = Notices()
-        rebuild_law = bool(changed & {"law", *NETWORK_KEYS})
-        network = self.network if p["law"] == "rbfnn" else None
-        if p["law"] == "rbfnn" and (network is None or changed & set(NETWORK_KEYS)):
-            network = build_network(p)
+        network = self.network if config.law == "rbfnn" else None
+        if config.law == "rbfnn" and (network is None or changed.intersection(NETWORK_KEYS)):
+            network = build_network(config)
             notices.infos.append(
-                f"network rebuilt: n = {p['hidden_nodes']}, sigma = {p['sigma']}, seed = {p['seed']}; "
+                f"network rebuilt: n = {config.hidden_nodes}, sigma = {config.sigma}, seed = {config.seed}; "
                 "weights reset to zero"
             )
-        law = build_law(p, network) if rebuild_law else self.controller.law
-        reference = build_reference(p) if changed & set(REFERENCE_KEYS) else self.controller.reference
-        update_law(law, p)
+        law = build_law(config, network) if changed.intersection(("law", *NETWORK_KEYS)) else self.controller.law
+        reference = build_reference(config) if changed.intersection(REFERENCE_KEYS) else self.controller.reference
+        update_law(law, config)
         self.network = network
         self.controller.replace_parts(law, reference)
-        self.sync.needed = p["anti_windup"]
-        self.params = dict(p)
+        self.sync.needed = config.anti_windup
+        self.config = config
         return ConfigChange(changed, notices)
 
     def take_measurement(self, stamp_ns: int, eta: np.ndarray, nu: np.ndarray) -> tuple[Measurement | None, bool]:

@@ -1,7 +1,7 @@
 """Reference plus control law plus timing: one controller step per measurement.
 
-``build_reference`` and ``build_law`` make the parts from the node's
-parameter values (a plain dict), so the same configuration builds the same
+``build_reference`` and ``build_law`` make the parts from the controller's
+config (``ControllerConfig``), so the same configuration builds the same
 controller in tests, scripts and the node.
 """
 
@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
+from marine_common.configs import fields_of_part
 from marine_common.tracking_windows import TrackingWindows
 from ship_controller.backstepping import BacksteppingGains, LawOutput, RbfnnBackstepping
+from ship_controller.config import ControllerConfig
 from ship_controller.pid import NonlinearPid
 from ship_controller.rbf_network import RbfNetwork
 from ship_controller.references import (
@@ -28,19 +29,9 @@ from ship_controller.references import (
 REFERENCES = ("ellipse", "station_keeping", "waypoints")
 LAWS = ("rbfnn", "pid")
 
-# Parameter names that rebuild the network (and reset its weights) when changed.
-NETWORK_KEYS = ("hidden_nodes", "sigma", "seed", "input_scale")
-REFERENCE_KEYS = (
-    "reference",
-    "ellipse_semi_axes",
-    "ellipse_rate",
-    "ellipse_center",
-    "station_target",
-    "station_omega",
-    "waypoints",
-    "waypoint_transit",
-    "waypoint_hold",
-)
+# The fields whose change rebuilds the network (its weights reset) or the reference: tagged in the config.
+NETWORK_KEYS = fields_of_part(ControllerConfig, "network")
+REFERENCE_KEYS = fields_of_part(ControllerConfig, "reference")
 
 
 @dataclass
@@ -50,40 +41,39 @@ class ControllerStep:
     output: LawOutput
 
 
-def build_reference(p: dict[str, Any]) -> Reference:
-    kind = p["reference"]
-    if kind == "ellipse":
-        a_x, a_y = p["ellipse_semi_axes"]
-        return EllipseReference(a_x, a_y, p["ellipse_rate"], tuple(p["ellipse_center"]))
-    if kind == "station_keeping":
-        return StationKeepingReference(np.array(p["station_target"]), p["station_omega"])
-    if kind == "waypoints":
-        flat = list(p["waypoints"])
+def build_reference(c: ControllerConfig) -> Reference:
+    if c.reference == "ellipse":
+        a_x, a_y = c.ellipse_semi_axes
+        return EllipseReference(a_x, a_y, c.ellipse_rate, tuple(c.ellipse_center))
+    if c.reference == "station_keeping":
+        return StationKeepingReference(np.array(c.station_target), c.station_omega)
+    if c.reference == "waypoints":
+        flat = list(c.waypoints)
         if len(flat) % 3:
             raise ValueError("waypoints: expected [x, y, psi] triples (a multiple of 3 values)")
-        return WaypointReference(np.array(flat).reshape(-1, 3), p["waypoint_transit"], p["waypoint_hold"])
-    raise ValueError(f"unknown reference {kind!r} ({', '.join(REFERENCES)})")
+        return WaypointReference(np.array(flat).reshape(-1, 3), c.waypoint_transit, c.waypoint_hold)
+    raise ValueError(f"unknown reference {c.reference!r} ({', '.join(REFERENCES)})")
 
 
-def build_network(p: dict[str, Any]) -> RbfNetwork:
-    return RbfNetwork(p["hidden_nodes"], np.array(p["input_scale"]), 3, p["sigma"], p["seed"])
+def build_network(c: ControllerConfig) -> RbfNetwork:
+    return RbfNetwork(c.hidden_nodes, np.array(c.input_scale), 3, c.sigma, c.seed)
 
 
-def gains_of(p: dict[str, Any]) -> BacksteppingGains:
-    return BacksteppingGains(np.array(p["k_eta"]), np.array(p["k_c"]), p["gamma"], p["k_omega"])
+def gains_of(c: ControllerConfig) -> BacksteppingGains:
+    return BacksteppingGains(np.array(c.k_eta), np.array(c.k_c), c.gamma, c.k_omega)
 
 
-def anti_windup_inertia(p: dict[str, Any]) -> np.ndarray | None:
-    return np.array(p["anti_windup_inertia"]) if p["anti_windup"] else None
+def anti_windup_inertia(c: ControllerConfig) -> np.ndarray | None:
+    return np.array(c.anti_windup_inertia) if c.anti_windup else None
 
 
-def force_limits(p: dict[str, Any]) -> np.ndarray | None:
-    return np.array(p["force_limits"]) if p["force_limits_enabled"] else None
+def force_limits(c: ControllerConfig) -> np.ndarray | None:
+    return np.array(c.force_limits) if c.force_limits_enabled else None
 
 
-def check_parameters(p: dict[str, Any]) -> None:
+def check_config(c: ControllerConfig) -> None:
     """Refuse combinations that cannot work (ValueError with the reason)."""
-    if p["force_limits_enabled"] and not p["anti_windup"]:
+    if c.force_limits_enabled and not c.anti_windup:
         raise ValueError(
             "force_limits_enabled true needs anti_windup true: the force box would cut the command without "
             "the law knowing (on the paper ellipse a bang-bang limit cycle of about 0.4 m); set anti_windup "
@@ -91,26 +81,29 @@ def check_parameters(p: dict[str, Any]) -> None:
         )
 
 
-def build_law(p: dict[str, Any], network: RbfNetwork | None = None) -> RbfnnBackstepping | NonlinearPid:
-    check_parameters(p)
-    if p["law"] == "rbfnn":
-        return RbfnnBackstepping(network or build_network(p), gains_of(p), anti_windup_inertia(p), force_limits(p))
-    if p["law"] == "pid":
-        return NonlinearPid(
-            np.array(p["pid_kp"]), np.array(p["pid_ki"]), np.array(p["pid_kd"]), p["anti_windup"], force_limits(p)
-        )
-    raise ValueError(f"unknown law {p['law']!r} ({', '.join(LAWS)})")
+def build_law(c: ControllerConfig, network: RbfNetwork | None = None) -> RbfnnBackstepping | NonlinearPid:
+    check_config(c)
+    if c.law == "rbfnn":
+        return RbfnnBackstepping(network or build_network(c), gains_of(c), anti_windup_inertia(c), force_limits(c))
+    if c.law == "pid":
+        return NonlinearPid(np.array(c.pid_kp), np.array(c.pid_ki), np.array(c.pid_kd), c.anti_windup, force_limits(c))
+    raise ValueError(f"unknown law {c.law!r} ({', '.join(LAWS)})")
 
 
-def update_law(law: RbfnnBackstepping | NonlinearPid, p: dict[str, Any]) -> None:
+def update_law(law: RbfnnBackstepping | NonlinearPid, c: ControllerConfig) -> None:
     """Apply gain and limit changes in place (weights and integrator kept)."""
-    law.force_limits = force_limits(p)
+    law.force_limits = force_limits(c)
     if isinstance(law, RbfnnBackstepping):
-        law.set_gains(gains_of(p))
-        law.set_anti_windup(anti_windup_inertia(p))
+        law.set_gains(gains_of(c))
+        law.set_anti_windup(anti_windup_inertia(c))
     else:
-        law.set_gains(np.array(p["pid_kp"]), np.array(p["pid_ki"]), np.array(p["pid_kd"]))
-        law.anti_windup = p["anti_windup"]
+        law.set_gains(np.array(c.pid_kp), np.array(c.pid_ki), np.array(c.pid_kd))
+        law.anti_windup = c.anti_windup
+
+
+def build_controller(c: ControllerConfig) -> ShipController:
+    """The controller of a config: its law (with a new network for rbfnn) and its reference."""
+    return ShipController(build_law(c), build_reference(c))
 
 
 class ShipController:

@@ -32,97 +32,54 @@ from marine_common.ros.markers import marker
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
-    ParamSpec,
     boolean,
     integer,
     non_negative,
     one_of,
     positive,
+    spec_maker,
     vector,
 )
 from marine_common.ros.runtime import main_exit
 from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU, VISUALIZATION
 from marine_msgs.msg import ControllerState
 from ship_controller.allocation_sync import Measurement
-from ship_controller.config import DEFAULT_PARAMETERS as DEFAULTS
+from ship_controller.config import ControllerConfig
 from ship_controller.control_loop import ControlLoop, LoopStep
 from ship_controller.controller import LAWS, REFERENCES, ShipController
 
 _pos = vector(3, positive())
 REFERENCE_RGBA = (0.2, 0.2, 0.2, 0.8)
+spec = spec_maker(ControllerConfig)  # a parameter's default and description: from the config
 SPECS = [
-    ParamSpec("law", DEFAULTS["law"], "rbfnn (paper) or pid (baseline)", one_of(*LAWS)),
-    ParamSpec("reference", DEFAULTS["reference"], "ellipse, station_keeping or waypoints", one_of(*REFERENCES)),
-    ParamSpec(
-        "ellipse_semi_axes",
-        DEFAULTS["ellipse_semi_axes"],
-        "[a_x, a_y] (m): x_d = a_x sin(w t), y_d = a_y cos(w t)",
-        vector(2, positive()),
-    ),
-    ParamSpec("ellipse_rate", DEFAULTS["ellipse_rate"], "w (rad/s)", positive()),
-    ParamSpec("ellipse_center", DEFAULTS["ellipse_center"], "[x, y] (m), NED", vector(2)),
-    ParamSpec("station_target", DEFAULTS["station_target"], "[x, y, psi] (m, m, rad)", vector(3)),
-    ParamSpec("station_omega", DEFAULTS["station_omega"], "Reference-model bandwidth (rad/s)", positive()),
-    ParamSpec(
-        "waypoints",
-        DEFAULTS["waypoints"],
-        "Flat list of [x, y, psi] triples (m, m, rad)",
-        vector(None),
-    ),
-    ParamSpec("waypoint_transit", DEFAULTS["waypoint_transit"], "Time per transit (s)", positive()),
-    ParamSpec("waypoint_hold", DEFAULTS["waypoint_hold"], "Hold time at each waypoint (s)", non_negative()),
-    ParamSpec("hidden_nodes", DEFAULTS["hidden_nodes"], "n, hidden nodes (Table 1)", integer(1, 200000)),
-    ParamSpec("sigma", DEFAULTS["sigma"], "Gaussian width (Table 1)", positive()),
-    ParamSpec("seed", DEFAULTS["seed"], "Seed of the centers drawn in [-1, 1]^6", integer(0)),
-    ParamSpec(
-        "input_scale",
-        DEFAULTS["input_scale"],
-        "Normalization of X = [eta_c_ddot, eta_c_dot]: X_i / scale_i",
-        vector(6, positive()),
-    ),
-    ParamSpec("k_eta", DEFAULTS["k_eta"], "K_eta diagonal (1/s), eq. (10)", _pos),
-    ParamSpec("k_c", DEFAULTS["k_c"], "K_c diagonal, eq. (16)", _pos),
-    ParamSpec("gamma", DEFAULTS["gamma"], "Gamma = gamma I_n, eq. (20)", positive()),
-    ParamSpec("k_omega", DEFAULTS["k_omega"], "K_omega = k_omega I_n, eq. (20)", non_negative()),
-    ParamSpec(
-        "anti_windup",
-        DEFAULTS["anti_windup"],
-        "Feed the force the thrust limits cut (the box and the allocator's limit_shortfall) into the "
-        "anti-windup state (rbfnn) or conditional integration (pid); required when force_limits_enabled",
-        boolean(),
-    ),
-    ParamSpec(
-        "anti_windup_inertia",
-        DEFAULTS["anti_windup_inertia"],
-        "Design parameter: nominal inertia m_hat of the anti-windup state (kg, kg, kg m^2); zeta follows a "
-        "shortfall at rate K_c / m_hat. Not the ship's true M: +/-50 % changes the paper run's RMS by a few %",
-        _pos,
-    ),
-    ParamSpec(
-        "force_limits_enabled",
-        DEFAULTS["force_limits_enabled"],
-        "Clip tau to +/- force_limits before publishing; needs anti_windup true (refused otherwise)",
-        boolean(),
-    ),
-    ParamSpec("force_limits", DEFAULTS["force_limits"], "Attainable-force box [X, Y, N] (N, N, Nm)", _pos),
-    ParamSpec("pid_kp", DEFAULTS["pid_kp"], "PID proportional gains, body frame", vector(3, non_negative())),
-    ParamSpec("pid_ki", DEFAULTS["pid_ki"], "PID integral gains, body frame", vector(3, non_negative())),
-    ParamSpec("pid_kd", DEFAULTS["pid_kd"], "PID derivative gains, body frame", vector(3, non_negative())),
-    ParamSpec(
-        "visualization_period",
-        DEFAULTS["visualization_period"],
-        "Sim seconds between /visualization markers of the reference path; 0: none",
-        non_negative(),
-    ),
-    ParamSpec(
-        "visualization_horizon", DEFAULTS["visualization_horizon"], "Sim seconds of reference path drawn", positive()
-    ),
-    ParamSpec(
-        "allocation_wait_timeout",
-        DEFAULTS["allocation_wait_timeout"],
-        "Wall s to hold odometry for the previous step's allocation status",
-        positive(),
-    ),
+    spec("law", one_of(*LAWS)),
+    spec("reference", one_of(*REFERENCES)),
+    spec("ellipse_semi_axes", vector(2, positive())),
+    spec("ellipse_rate", positive()),
+    spec("ellipse_center", vector(2)),
+    spec("station_target", vector(3)),
+    spec("station_omega", positive()),
+    spec("waypoints", vector(None)),
+    spec("waypoint_transit", positive()),
+    spec("waypoint_hold", non_negative()),
+    spec("hidden_nodes", integer(1, 200000)),
+    spec("sigma", positive()),
+    spec("seed", integer(0)),
+    spec("input_scale", vector(6, positive())),
+    spec("k_eta", _pos),
+    spec("k_c", _pos),
+    spec("gamma", positive()),
+    spec("k_omega", non_negative()),
+    spec("anti_windup", boolean()),
+    spec("anti_windup_inertia", _pos),
+    spec("force_limits_enabled", boolean()),
+    spec("force_limits", _pos),
+    spec("pid_kp", vector(3, non_negative())),
+    spec("pid_ki", vector(3, non_negative())),
+    spec("pid_kd", vector(3, non_negative())),
+    spec("visualization_period", non_negative()),
+    spec("visualization_horizon", positive()),
+    spec("allocation_wait_timeout", positive()),
     *publisher_watch.SPECS,
 ]
 
@@ -151,14 +108,14 @@ def fill_state(s: ControllerState, m: Measurement, done: LoopStep, law: str, rej
 class ControllerNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("ship_controller", **kwargs)
-        self.params = ParameterSet(self, SPECS)
+        self.params = ParameterSet(self, SPECS, ControllerConfig)
         try:
-            self.loop = ControlLoop(self.params.values)
+            self.loop = ControlLoop(self.params.config)
         except ValueError as exc:
             raise ConfigurationError(str(exc)) from None
         self.params.on_change = self._on_params
         self.health = NodeHealth(self)
-        self.health.watch_publishers(self.params.values)
+        self.health.watch_publishers(self.params.config)
         self._tau_pub = self.health.publisher(TAU)
         self._state_pub = self.health.publisher(CONTROLLER_STATE)
         self._markers_pub = self.health.publisher(VISUALIZATION)
@@ -169,26 +126,30 @@ class ControllerNode(Node):
         )
         subscribe_decoded(self, ODOM, self._on_odom, lambda why: self.health.reject("odometry", why))
         # The bounded wait for the previous step's allocation status (deadline.py: no timer cancelled or reset).
-        self._wait = WallDeadline(self, self.params["allocation_wait_timeout"], self._on_wait_timeout)
+        self._wait = WallDeadline(self, self.config.allocation_wait_timeout, self._on_wait_timeout)
         self.health.extra_values = lambda: self.loop.controller.tracking.as_values()
         self.health.stamp_ns = lambda: self.loop.last_odom_ns or 0
         self._state = ControllerState()
         self._state.header.frame_id = WORLD_FRAME
         self._tau = Wrench()
         self.get_logger().info(
-            f"law {self.params['law']}, reference {self.params['reference']}, n = {self.params['hidden_nodes']}, "
-            f"anti-windup {'on' if self.params['anti_windup'] else 'off'}"
+            f"law {self.config.law}, reference {self.config.reference}, n = {self.config.hidden_nodes}, "
+            f"anti-windup {'on' if self.config.anti_windup else 'off'}"
         )
 
     @property
     def controller(self) -> ShipController:
         return self.loop.controller
 
-    def _on_params(self, p: dict[str, Any]) -> None:
-        change = self.loop.apply(p)  # ValueError with a reason: the update is refused
+    @property
+    def config(self) -> ControllerConfig:
+        return self.loop.config
+
+    def _on_params(self, config: ControllerConfig) -> None:
+        change = self.loop.apply(config)  # ValueError with a reason: the update is refused
         self.health.tell(change.notices)
         if "allocation_wait_timeout" in change.changed:
-            self._wait.set_shortest_timeout(p["allocation_wait_timeout"])
+            self._wait.set_shortest_timeout(self.config.allocation_wait_timeout)
 
     def _on_status(self, msg: Decoded) -> None:
         try:
@@ -213,7 +174,7 @@ class ControllerNode(Node):
             self._wait.disarm()
             self.health.event("superseded_odometry")
         if ready is None:
-            self._wait.arm(self.params["allocation_wait_timeout"])
+            self._wait.arm(self.config.allocation_wait_timeout)
         else:
             self._process(ready)
 
@@ -224,7 +185,7 @@ class ControllerNode(Node):
         self.health.event(
             "missing_allocation_status",
             f"no allocation status for t = {self.loop.sync.last_command_ns / 1e9:.3f} s within "
-            f"{self.params['allocation_wait_timeout']} s: using the force box only until statuses return",
+            f"{self.config.allocation_wait_timeout} s: using the force box only until statuses return",
         )
         self._process(held)
 
@@ -236,10 +197,10 @@ class ControllerNode(Node):
         self._tau_pub.publish(self._tau)
         fill_state(self._state, m, done, self.loop.controller.law.law, self.health.rejected_total)
         self._state_pub.publish(self._state)
-        period = self.params["visualization_period"]
+        period = self.config.visualization_period
         if period > 0.0 and m.stamp_ns >= self._next_markers_ns:
             self._next_markers_ns = m.stamp_ns + round(period * 1e9)
-            path = self.loop.controller.path_ahead(m.stamp_ns / 1e9, self.params["visualization_horizon"])
+            path = self.loop.controller.path_ahead(m.stamp_ns / 1e9, self.config.visualization_horizon)
             ref = marker("reference", 0, Marker.LINE_STRIP, path[:, :2], m.stamp_ns, REFERENCE_RGBA, 0.01)
             self._markers_pub.publish(MarkerArray(markers=[ref]))
 

@@ -1,21 +1,22 @@
 """The PID baseline and the other references, closed loop with the core plant (ideal actuators)."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from marine_common.vessel import default_vessel_path, load_vessel
 from marine_sim.plant import Plant
-from ship_controller.config import DEFAULT_PARAMETERS
-from ship_controller.controller import ShipController, build_law, build_reference
+from ship_controller.config import ControllerConfig
+from ship_controller.controller import build_controller
 
 VESSEL = load_vessel(default_vessel_path())
 
 
 def run(law: str, reference: str, duration: float = 120.0) -> np.ndarray:
-    p = {**DEFAULT_PARAMETERS, "law": law, "reference": reference, "station_target": [1.0, -0.5, 0.5]}
-    controller = ShipController(build_law(p), build_reference(p))
+    config = replace(ControllerConfig(), law=law, reference=reference, station_target=(1.0, -0.5, 0.5))
+    controller = build_controller(config)
     plant = Plant(VESSEL)
     errors = []
     for _ in range(round(duration / 0.01) + 1):

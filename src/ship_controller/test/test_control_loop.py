@@ -1,17 +1,19 @@
 """The controller node's policy without ROS (control_loop.py): inputs refused, the step, live changes."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from marine_common.notices import RejectedInputError
-from ship_controller.config import DEFAULT_PARAMETERS
+from ship_controller.config import ControllerConfig
 from ship_controller.control_loop import ControlLoop
 
 ETA, NU = np.array([0.1, 1.9, 0.5]), np.zeros(3)
 
 
 def loop(**changes) -> ControlLoop:
-    return ControlLoop({**DEFAULT_PARAMETERS, "hidden_nodes": 20, **changes})
+    return ControlLoop(replace(ControllerConfig(), hidden_nodes=20, **changes))
 
 
 def test_odometry_whose_stamp_does_not_increase_is_refused():
@@ -51,7 +53,7 @@ def test_a_gain_change_is_made_in_place_and_keeps_what_the_law_learned():
     law, network, reference = c.controller.law, c.network, c.controller.reference
     law.anti_windup.zeta = (0.1, 0.2, 0.3)
     weights = network.weights.copy()
-    change = c.apply({**c.params, "k_c": [20.0, 20.0, 20.0], "anti_windup_inertia": [30.0, 30.0, 3.0]})
+    change = c.apply(replace(c.config, k_c=(20.0, 20.0, 20.0), anti_windup_inertia=(30.0, 30.0, 3.0)))
     assert change.changed == {"k_c", "anti_windup_inertia"} and change.notices.infos == []
     assert c.controller.law is law and c.network is network and c.controller.reference is reference
     assert law.k_c.tolist() == [20.0, 20.0, 20.0] and law.anti_windup.inertia.tolist() == [30.0, 30.0, 3.0]
@@ -61,7 +63,7 @@ def test_a_gain_change_is_made_in_place_and_keeps_what_the_law_learned():
 def test_a_network_change_rebuilds_the_network_and_the_law_and_says_so():
     c = loop()
     old_law, old_network = c.controller.law, c.network
-    change = c.apply({**c.params, "seed": 7})
+    change = c.apply(replace(c.config, seed=7))
     assert change.changed == {"seed"} and "network rebuilt" in change.notices.infos[0]
     assert c.network is not old_network and c.network.seed == 7
     assert c.controller.law is not old_law and c.controller.law.network is c.network
@@ -70,30 +72,30 @@ def test_a_network_change_rebuilds_the_network_and_the_law_and_says_so():
 def test_a_reference_change_keeps_the_law():
     c = loop()
     law = c.controller.law
-    c.apply({**c.params, "reference": "station_keeping"})
+    c.apply(replace(c.config, reference="station_keeping"))
     assert c.controller.law is law and type(c.controller.reference).__name__ == "StationKeepingReference"
 
 
 def test_switching_laws_drops_and_rebuilds_the_network():
     c = loop()
-    c.apply({**c.params, "law": "pid"})
+    c.apply(replace(c.config, law="pid"))
     assert c.network is None and c.controller.law.law == "pid"
-    c.apply({**c.params, "law": "rbfnn"})
+    c.apply(replace(c.config, law="rbfnn"))
     assert c.network is not None and c.controller.law.network is c.network
 
 
 def test_a_refused_change_changes_nothing():
     c = loop()
-    law, params = c.controller.law, dict(c.params)
+    law, config = c.controller.law, c.config
     with pytest.raises(ValueError, match="force_limits_enabled true needs anti_windup true"):
-        c.apply({**c.params, "anti_windup": False, "k_c": [1.0, 1.0, 1.0]})
-    assert c.params == params and c.controller.law is law and law.k_c.tolist() == [15.0, 15.0, 15.0]
+        c.apply(replace(c.config, anti_windup=False, k_c=(1.0, 1.0, 1.0)))
+    assert c.config is config and c.controller.law is law and law.k_c.tolist() == [15.0, 15.0, 15.0]
     assert c.sync.needed
 
 
 def test_the_wait_for_statuses_follows_anti_windup():
     c = loop()
-    c.apply({**c.params, "anti_windup": False, "force_limits_enabled": False})
+    c.apply(replace(c.config, anti_windup=False, force_limits_enabled=False))
     assert not c.sync.needed and c.controller.law.anti_windup is None
     c.step(c.take_measurement(10, ETA, NU)[0])
     assert c.take_measurement(20, ETA, NU)[0] is not None  # no status awaited
@@ -112,9 +114,9 @@ def test_the_messages_say_what_was_refused_and_what_was_rebuilt():
         c.take_measurement(1_250_000_000, ETA, NU)
     with pytest.raises(RejectedInputError, match=r"^non-finite limit_shortfall$"):
         c.take_status(0, np.array([np.inf, 0.0, 0.0]))
-    change = c.apply({**c.params, "hidden_nodes": 30, "sigma": 4.0})
+    change = c.apply(replace(c.config, hidden_nodes=30, sigma=4.0))
     assert change.notices.infos == ["network rebuilt: n = 30, sigma = 4.0, seed = 0; weights reset to zero"]
-    c.apply({**c.params, "anti_windup": True, "k_c": [20.0, 20.0, 20.0]})
+    c.apply(replace(c.config, anti_windup=True, k_c=(20.0, 20.0, 20.0)))
     assert c.sync.needed is True
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -16,8 +17,8 @@ from rosgraph_msgs.msg import Clock
 from marine_common.ros.conversions import fill_odometry, ns_to_stamp, odometry_to_state, stamp_to_ns
 from marine_common.ros.qos import diagnostics_qos
 from marine_msgs.msg import AllocationStatus, ControllerState
-from ship_controller.config import DEFAULT_PARAMETERS
-from ship_controller.controller import ShipController, build_law, build_reference
+from ship_controller.config import ControllerConfig
+from ship_controller.controller import build_controller
 from ship_controller.controller_node import ControllerNode
 
 
@@ -67,8 +68,7 @@ def test_odometry_in_tau_and_state_out_as_the_core_computes_them(graph):
     # measurements with the same parameters: the node adds nothing and loses nothing.
     ros, node, pub, clock, taus, states = graph
     diagnostics = ros.collect(DiagnosticArray, "/diagnostics", diagnostics_qos())
-    p = {**DEFAULT_PARAMETERS, "anti_windup": False, "force_limits_enabled": False}
-    core = ShipController(build_law(p), build_reference(p))
+    core = build_controller(replace(ControllerConfig(), anti_windup=False, force_limits_enabled=False))
     motion = [(0.01 * k, 0.02 * k, math.pi / 3 - 0.01 * k) for k in range(5)]
     expected = []
     for k, eta in enumerate(motion):

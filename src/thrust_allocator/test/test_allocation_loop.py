@@ -1,11 +1,11 @@
 """The allocator node's policy without ROS (allocation_loop.py): commands and ticks, capacity, faults."""
 
+from dataclasses import replace
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from marine_common.configs import as_parameters
 from marine_common.notices import RejectedInputError
 from marine_common.thruster_health import attainable_box
 from thrust_allocator.allocation_loop import AllocationLoop, status_notices
@@ -21,7 +21,7 @@ TAU = np.array([2.0, 0.5, 0.2])
 
 
 def loop(**changes) -> AllocationLoop:
-    return AllocationLoop({**as_parameters(AllocatorConfig()), "solver": "daqp", **changes})
+    return AllocationLoop(replace(AllocatorConfig(), solver="daqp", **changes))
 
 
 def test_before_any_clock_a_command_is_answered_at_once_and_after_one_it_waits_for_its_tick():
@@ -96,9 +96,9 @@ def test_a_refused_parameter_change_changes_nothing_and_a_good_one_keeps_the_sta
     c.answer(c.take_tau(TAU)[0], 0)
     before = c.allocator
     with pytest.raises(ValueError):
-        c.apply({**c.params, "thruster_events": "1 bow failed", "solver": "osqp"})
-    assert c.allocator is before and c.params["solver"] == "daqp"
-    c.apply({**c.params, "solver": "osqp"})
+        c.apply(replace(c.config, thruster_events="1 bow failed", solver="osqp"))
+    assert c.allocator is before and c.config.solver == "daqp"
+    c.apply(replace(c.config, solver="osqp"))
     assert c.allocator.solver == "osqp" and c.allocator is not before
 
 

@@ -35,17 +35,16 @@ counted too (``thruster_states_corrected``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
-from marine_common.configs import from_mapping
 from marine_common.finite import all_finite
 from marine_common.notices import Notices, RejectedInputError
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
 from marine_common.vessel import Vessel, load_vessel_file
-from thrust_allocator.allocator import AllocationResult, ThrustAllocator, build_allocator
+from thrust_allocator.allocator import AllocationResult, build_allocator
 from thrust_allocator.command_stamps import CommandStamps
 from thrust_allocator.config import AllocatorConfig
 from thrust_allocator.status import STATUS_FALLBACK_PREVIOUS, STATUS_FALLBACK_PROJECTED, STATUS_SUBOPTIMAL
@@ -87,15 +86,15 @@ def status_notices(result: AllocationResult) -> Notices:
 
 
 class AllocationLoop:
-    def __init__(self, p: dict[str, Any]) -> None:
-        """From the node's parameter values (raises VesselError or ValueError with a reason)."""
-        self.params = dict(p)
-        self.vessel = load_vessel_file(p["vessel_file"])
-        self.capacity = CapacitySchedule(self.vessel, p["thruster_events"])
-        self.allocator = self._build(self.vessel, p)
+    def __init__(self, config: AllocatorConfig) -> None:
+        """From the node's config (raises VesselError or ValueError with a reason)."""
+        self.config = config
+        self.vessel = load_vessel_file(config.vessel_file)
+        self.capacity = CapacitySchedule(self.vessel, config.thruster_events)
+        self.allocator = build_allocator(config, self.vessel)
         self.detector = (
-            FaultDetector(self.vessel, p["fault_detection_threshold"], p["fault_detection_steps"])
-            if p["fault_detection"]
+            FaultDetector(self.vessel, config.fault_detection_threshold, config.fault_detection_steps)
+            if config.fault_detection
             else None
         )
         # stamp (ns) -> (the forces (h, 2) N the thrusters give over the step, B of them [X, Y, N]) as
@@ -103,38 +102,34 @@ class AllocationLoop:
         self._sent: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._index = {n: i for i, n in enumerate(self.vessel.thruster_names)}
         self._measured: tuple[int, np.ndarray] | None = None  # the latest /thruster_states: (stamp ns, (h, 2) N)
-        self.delivery = self._delivery(p)
+        self.delivery = self._delivery(config)
         self._stamps: CommandStamps[Command] = CommandStamps()
         # Sim time as the last /clock says: its first message (t = 0) changes no time, and a command
         # that overtakes a tick waits for that tick, the first included (command_stamps.py).
         self.clock_ns: int | None = None
         self.capacity_in_force = self._capacity(self.capacity.vessel(), 0, "")
 
-    def _delivery(self, p: dict[str, Any]) -> DeliveryMonitor:
-        """The delivery check of ``p`` (``delivery.py``): gaps may last as the vessel's thrusters lag."""
+    def _delivery(self, config: AllocatorConfig) -> DeliveryMonitor:
+        """The delivery check of ``config`` (``delivery.py``): gaps may last as the vessel's thrusters lag."""
         settings = DeliverySettings(
-            p["delivery_gap_threshold"], p["delivery_gap_time_constants"], p["delivery_gap_min_steps"]
+            config.delivery_gap_threshold, config.delivery_gap_time_constants, config.delivery_gap_min_steps
         )
-        lags = [t.dynamics.time_constant_s for t in self.vessel.thrusters] if p["actuator_dynamics"] else []
-        return DeliveryMonitor(settings.threshold, allowed_gap_s(settings, lags, p["dt"]))
-
-    @staticmethod
-    def _build(vessel: Vessel, p: dict[str, Any]) -> ThrustAllocator:
-        return build_allocator(from_mapping(AllocatorConfig, p), vessel)
+        lags = [t.dynamics.time_constant_s for t in self.vessel.thrusters] if config.actuator_dynamics else []
+        return DeliveryMonitor(settings.threshold, allowed_gap_s(settings, lags, config.dt))
 
     @property
     def sim_time_ns(self) -> int:
         """Sim time (ns) of the last /clock; zero before any (where sim time starts)."""
         return self.clock_ns if self.clock_ns is not None else 0
 
-    def apply(self, p: dict[str, Any]) -> None:
-        """The new parameter values ``p`` as one change (ValueError with the reason: nothing changed)."""
-        allocator = self._build(self.capacity.vessel(), p)
-        delivery = self._delivery(p)
-        if p["thruster_events"] != self.params["thruster_events"]:
-            self.capacity.replace(p["thruster_events"])
+    def apply(self, config: AllocatorConfig) -> None:
+        """The new config as one change (ValueError with the reason: nothing changed)."""
+        allocator = build_allocator(config, self.capacity.vessel())
+        delivery = self._delivery(config)
+        if config.thruster_events != self.config.thruster_events:
+            self.capacity.replace(config.thruster_events)
         allocator.take_state(self.allocator)
-        self.allocator, self.params = allocator, dict(p)
+        self.allocator, self.config = allocator, config
         if (delivery.threshold, delivery.allowed_s) != (self.delivery.threshold, self.delivery.allowed_s):
             self.delivery = delivery
 
@@ -210,7 +205,7 @@ class AllocationLoop:
 
     def _reconfigure(self, t_ns: int, why: str) -> Capacity:
         vessel = self.capacity.vessel()
-        allocator = self._build(vessel, self.params)
+        allocator = build_allocator(self.config, vessel)
         allocator.take_state(self.allocator)
         self.allocator = allocator
         self.capacity_in_force = self._capacity(vessel, t_ns, why)

@@ -22,7 +22,6 @@ from typing import Any
 
 from rclpy.node import Node
 
-from marine_common.configs import as_parameters
 from marine_common.frames import BODY_FRAME
 from marine_common.notices import RejectedInputError
 from marine_common.polar import polar_setpoint
@@ -34,12 +33,12 @@ from marine_common.ros.health import NodeHealth
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
-    ParamSpec,
     boolean,
     integer,
     non_negative,
     one_of,
     positive,
+    spec_maker,
     text,
     vector,
 )
@@ -62,105 +61,30 @@ from thrust_allocator.config import AllocatorConfig
 from thrust_allocator.qp.solvers import SOLVERS
 from thrust_allocator.supervision.delivery import PLAN_NOT_DELIVERED
 
-_D = as_parameters(AllocatorConfig())  # the defaults, once (lists for vectors)
+spec = spec_maker(AllocatorConfig)  # a parameter's default and description: from the config
 SPECS = [
-    ParamSpec(
-        "vessel_file", _D["vessel_file"], "Vessel description YAML; empty: marine_common's Cybership II", text(), True
-    ),
-    ParamSpec("solver", _D["solver"], "osqp, daqp or pinv (unconstrained baseline)", one_of(*SOLVERS)),
-    ParamSpec(
-        "p_diag",
-        _D["p_diag"],
-        "P diagonal, eq. (38): one value p (P = p I, sized from the vessel) or one per force component (2h)",
-        vector(None, positive()),
-    ),
-    ParamSpec("q_diag", _D["q_diag"], "Q diagonal, eq. (38): slack weights [X, Y, N]", vector(3, positive())),
-    ParamSpec("beta", _D["beta"], "beta, eq. (38): weight of the largest force", non_negative()),
-    ParamSpec(
-        "switching_penalty",
-        _D["switching_penalty"],
-        "Cost added to a combination other than the previous one",
-        non_negative(),
-    ),
-    ParamSpec(
-        "search",
-        _D["search"],
-        "Combination search: bounded (enumeration pruned by dual bounds, usually one QP), enumerate (one QP per "
-        "combination, the paper) or branch_and_bound (convex-hull relaxation); all give the same optimum",
-        one_of(*SEARCHES),
-    ),
-    ParamSpec("osqp_eps_abs", _D["osqp_eps_abs"], "OSQP absolute tolerance", positive()),
-    ParamSpec("osqp_eps_rel", _D["osqp_eps_rel"], "OSQP relative tolerance", positive()),
-    ParamSpec("osqp_max_iter", _D["osqp_max_iter"], "OSQP iteration cap", integer(1)),
-    ParamSpec("osqp_polishing", _D["osqp_polishing"], "OSQP solution polishing", boolean()),
-    ParamSpec(
-        "fault_detection",
-        _D["fault_detection"],
-        "Take out, without being told, a thruster whose delivered force (from /applied_wrench) differs "
-        "from its command by more than fault_detection_threshold on fault_detection_steps steps in a row. "
-        "The command is compared with what the allocator predicts the thruster gives (actuator_dynamics)",
-        boolean(),
-        True,
-    ),
-    ParamSpec(
-        "fault_detection_threshold",
-        _D["fault_detection_threshold"],
-        "Pair error (N) that counts as not delivered",
-        positive(),
-        True,
-    ),
-    ParamSpec(
-        "fault_detection_steps", _D["fault_detection_steps"], "Consecutive steps that declare a fault", integer(1), True
-    ),
-    ParamSpec(
-        "delivery_gap_threshold",
-        _D["delivery_gap_threshold"],
-        "Largest component (N, Nm) of |applied - planned| wrench above which a step counts as not delivered",
-        positive(),
-    ),
-    ParamSpec(
-        "delivery_gap_time_constants",
-        _D["delivery_gap_time_constants"],
-        "How many of the slowest thruster's time constants a gap may last before it is an alarm",
-        non_negative(),
-    ),
-    ParamSpec(
-        "delivery_gap_min_steps",
-        _D["delivery_gap_min_steps"],
-        "Steps a gap may always last before it is an alarm",
-        integer(1),
-    ),
-    ParamSpec(
-        "clock_wait",
-        _D["clock_wait"],
-        "Wall seconds a /tau that arrived before its step's /clock (possible across hosts) waits for that "
-        "tick before it is answered at the current sim time",
-        positive(),
-        True,
-    ),
-    ParamSpec(
-        "actuator_dynamics",
-        _D["actuator_dynamics"],
-        "The thrusters follow their setpoints by the vessel file's dynamics (as the plant's actuator_dynamics): "
-        "their actual forces are predicted",
-        boolean(),
-    ),
-    ParamSpec(
-        "rate_limits",
-        _D["rate_limits"],
-        "With actuator_dynamics: each step, plan forces the thrusters can reach from their actual ones "
-        "(lag, force and turn rates); false: the paper's QP",
-        boolean(),
-    ),
-    ParamSpec("dt", _D["dt"], "One allocation step (s): the plant's step", positive()),
-    ParamSpec(
-        "thruster_events",
-        _D["thruster_events"],
-        "Announced thruster states 'T THRUSTER failed|derated FACTOR|ok' separated by ';', taken when sim "
-        "time reaches T (a past T: at the next /tau); the next QPs are formed without a failed thruster and "
-        "with a derated one's region scaled. Setting it replaces the pending events",
-        text(),
-    ),
+    spec("vessel_file", text(), read_only=True),
+    spec("solver", one_of(*SOLVERS)),
+    spec("p_diag", vector(None, positive())),
+    spec("q_diag", vector(3, positive())),
+    spec("beta", non_negative()),
+    spec("switching_penalty", non_negative()),
+    spec("search", one_of(*SEARCHES)),
+    spec("osqp_eps_abs", positive()),
+    spec("osqp_eps_rel", positive()),
+    spec("osqp_max_iter", integer(1)),
+    spec("osqp_polishing", boolean()),
+    spec("fault_detection", boolean(), read_only=True),
+    spec("fault_detection_threshold", positive(), read_only=True),
+    spec("fault_detection_steps", integer(1), read_only=True),
+    spec("delivery_gap_threshold", positive()),
+    spec("delivery_gap_time_constants", non_negative()),
+    spec("delivery_gap_min_steps", integer(1)),
+    spec("clock_wait", positive(), read_only=True),
+    spec("actuator_dynamics", boolean()),
+    spec("rate_limits", boolean()),
+    spec("dt", positive()),
+    spec("thruster_events", text()),
     *publisher_watch.SPECS,
 ]
 
@@ -206,15 +130,15 @@ def capacity_message(capacity: Capacity) -> AllocationCapacity:
 class AllocatorNode(Node):
     def __init__(self, **kwargs: Any) -> None:
         super().__init__("thrust_allocator", **kwargs)
-        self.params = ParameterSet(self, SPECS)
+        self.params = ParameterSet(self, SPECS, AllocatorConfig)
         try:
-            self.loop = AllocationLoop(self.params.values)
+            self.loop = AllocationLoop(self.params.config)
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None
         self.vessel = self.loop.vessel
         self.params.on_change = self._on_params
         self.health = NodeHealth(self)
-        self.health.watch_publishers(self.params.values)
+        self.health.watch_publishers(self.params.config)
         self.health.stamp_ns = lambda: self.loop.sim_time_ns
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
@@ -222,7 +146,7 @@ class AllocatorNode(Node):
         subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
         subscribe_decoded(self, CLOCK, self._on_clock, lambda why: self.health.reject("clock", why))
         # The bounded wait of a /tau for its /clock tick (deadline.py: no timer cancelled or reset).
-        self._clock_wait = WallDeadline(self, self.params["clock_wait"], self._on_clock_wait_over)
+        self._clock_wait = WallDeadline(self, self.loop.config.clock_wait, self._on_clock_wait_over)
         subscribe_decoded(self, APPLIED_WRENCH, self._on_applied, lambda why: self.health.reject("applied_wrench", why))
         subscribe_decoded(
             self, THRUSTER_STATES, self._on_states, lambda why: self.health.reject("thruster_states", why)
@@ -235,17 +159,19 @@ class AllocatorNode(Node):
         self._capacity_pub.publish(capacity_message(self.loop.capacity_in_force))
         self.create_service(SetThrusterState, "~/set_thruster_state", self._on_set_state)
         self.get_logger().info(
-            f"{len(self.allocator.combinations)} region combinations, solver {self.params['solver']}, "
-            f"Q = {self.params['q_diag']}, beta = {self.params['beta']}"
+            f"{len(self.allocator.combinations)} region combinations, solver {self.loop.config.solver}, "
+            f"Q = {list(self.loop.config.q_diag)}, beta = {self.loop.config.beta}"
         )
 
     @property
     def allocator(self) -> ThrustAllocator:
         return self.loop.allocator
 
-    def _on_params(self, p: dict[str, Any]) -> None:
-        self.loop.apply(p)  # ValueError with a reason: the update is refused, with nothing changed
-        self.get_logger().info(f"allocator rebuilt: solver {p['solver']}, Q = {p['q_diag']}, beta = {p['beta']}")
+    def _on_params(self, config: AllocatorConfig) -> None:
+        self.loop.apply(config)  # ValueError with a reason: the update is refused, with nothing changed
+        self.get_logger().info(
+            f"allocator rebuilt: solver {config.solver}, Q = {list(config.q_diag)}, beta = {config.beta}"
+        )
 
     def _announce(self, capacity: Capacity) -> None:
         """A reconfiguration: /allocation_capacity, counted and logged."""
@@ -296,7 +222,7 @@ class AllocatorNode(Node):
             self.health.reject("tau", f"non-finite wrench {command.tau.tolist()}: previous setpoints repeated")
         if stamp is None:
             self.health.event("commands_ahead_of_clock")
-            self._clock_wait.arm(self.params["clock_wait"])
+            self._clock_wait.arm(self.loop.config.clock_wait)
         else:
             self._answer(command, stamp)
 
@@ -311,7 +237,7 @@ class AllocatorNode(Node):
         if held is not None:
             self.health.event(
                 "clock_wait_timeouts",
-                f"/tau arrived before its step's /clock, which did not come within {self.params['clock_wait']} s: "
+                f"/tau arrived before its step's /clock, which did not come within {self.loop.config.clock_wait} s: "
                 "answered at the current sim time",
             )
             self._answer(*held)

@@ -1,8 +1,9 @@
 """thrust_allocator's configuration: every parameter with its default, written once.
 
-The node declares its ROS parameters from :class:`AllocatorConfig`'s
-defaults (``config/thrust_allocator.yaml`` repeats them; a test checks that
-they agree), the allocator's parts take their defaults from here, and
+Each field is a ``param``: its default and its description. The node
+declares its ROS parameters from them, ``config/thrust_allocator.yaml`` is
+written from them (``scripts/write_parameter_files.py``; a test checks it),
+the allocator's parts take their defaults from here, and
 ``allocator.build_allocator`` makes the allocator from a config in the node
 and in the compute-only loop alike.
 """
@@ -11,48 +12,74 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from marine_common.configs import PAPER_STEP_S
+from marine_common.configs import PAPER_STEP_S, param
 from marine_common.publisher_census import ForeignPublisherConfig
 
 
 @dataclass(frozen=True)
 class AllocatorConfig(ForeignPublisherConfig):
-    vessel_file: str = ""  # vessel description YAML; empty: marine_common's Cybership II
-    solver: str = "osqp"  # osqp | daqp | pinv (unconstrained baseline)
-    # P diagonal, eq. (38): one value p (P = p I, sized from the vessel: the paper's P = I6 on Cybership II)
-    # or one per force component (2h)
-    p_diag: tuple[float, ...] = (1.0,)
-    q_diag: tuple[float, float, float] = (100.0, 100.0, 1000.0)  # Q diagonal, eq. (38): slack weights [X, Y, N]
-    beta: float = 1.0  # beta, eq. (38): weight of the largest force
-    switching_penalty: float = 0.0  # cost added to a combination other than the previous one (the paper: 0)
-    # enumerate: one QP per combination (the paper); bounded: the same optimum, a combination solved only
-    # where its dual bound could beat the previous step's (search.py); branch_and_bound: the convex-hull
-    # relaxation. Measured (scripts/bench_allocation.py): bounded solves 1.01 QPs per step on the smooth
-    # sequence, on Cybership II and on the 16-combination vessel alike.
-    search: str = "bounded"
-    osqp_eps_abs: float = 1e-4
-    osqp_eps_rel: float = 1e-4
-    osqp_max_iter: int = 4000
-    osqp_polishing: bool = True
-    # Detection (fault_detection.py): a thruster whose delivered force, seen in /applied_wrench,
-    # differs from its command by more than the threshold on that many steps in a row is taken out.
-    fault_detection: bool = False
-    fault_detection_threshold: float = 0.05  # N, pair error
-    fault_detection_steps: int = 10
-    # The delivery check (delivery.py): a gap between the planned and the applied wrench above the
-    # threshold (N, Nm) that lasts longer than that many of the slowest thruster's time constants,
-    # and at least that many steps, is an alarm on /diagnostics: the plan is not delivered.
-    delivery_gap_threshold: float = 0.05
-    delivery_gap_time_constants: float = 3.0
-    delivery_gap_min_steps: int = 10  # 0.1 s at the paper's step: a detected fault (10 steps) is out by then
-    # Wall seconds a /tau that arrived before its step's /clock waits for that tick (command_stamps.py)
-    # before it is answered at the current sim time.
-    clock_wait: float = 0.1
-    thruster_events: str = ""  # announced "T THRUSTER failed|derated FACTOR|ok; ..." (capacity.py); empty: none
-    # true: the thrusters follow their setpoints by the vessel file's dynamics (the plant's
-    # actuator_dynamics); the allocator predicts their actual forces (marine_common.actuator_model)
-    actuator_dynamics: bool = False
-    # with actuator_dynamics: plan, each step, forces the thrusters can reach from their actual forces
-    # (reachable.py); false: the paper's QP, the dynamics only predicted
-    rate_limits: bool = True
-    dt: float = PAPER_STEP_S  # s, one allocation step (the plant's step, one /tau each)
+    """thrust_allocator parameters: paper section 4.2 defaults."""
+
+    vessel_file: str = param("", "Vessel description YAML; empty: marine_common's Cybership II")
+    solver: str = param("osqp", "osqp, daqp or pinv (unconstrained baseline)")
+    p_diag: tuple[float, ...] = param(
+        (1.0,),
+        "P diagonal, eq. (38): one value p (P = p I, sized from the vessel: the paper's P = I6 on Cybership "
+        "II) or one per force component (2h)",
+    )
+    q_diag: tuple[float, float, float] = param((100.0, 100.0, 1000.0), "Q diagonal, eq. (38): slack weights [X, Y, N]")
+    beta: float = param(1.0, "beta, eq. (38): weight of the largest force")
+    switching_penalty: float = param(0.0, "Cost added to a combination other than the previous one")
+    # Measured (scripts/bench_allocation.py): bounded solves 1.01 QPs per step on the smooth sequence, on
+    # Cybership II and on the 16-combination vessel alike.
+    search: str = param(
+        "bounded",
+        "Combination search: bounded (enumeration pruned by dual bounds, usually one QP), enumerate (one QP "
+        "per combination, the paper) or branch_and_bound (convex-hull relaxation); all give the same optimum",
+    )
+    osqp_eps_abs: float = param(1e-4, "OSQP absolute tolerance")
+    osqp_eps_rel: float = param(1e-4, "OSQP relative tolerance")
+    osqp_max_iter: int = param(4000, "OSQP iteration cap")
+    osqp_polishing: bool = param(True, "OSQP solution polishing")
+    # Fault detection: supervision/fault_detection.py
+    fault_detection: bool = param(
+        False,
+        "Take out, without being told, a thruster whose delivered force (from /applied_wrench) differs from "
+        "its command by more than fault_detection_threshold on fault_detection_steps steps in a row. The "
+        "command is compared with what the allocator predicts the thruster gives (actuator_dynamics)",
+    )
+    fault_detection_threshold: float = param(0.05, "Pair error (N) that counts as not delivered")
+    fault_detection_steps: int = param(10, "Consecutive steps that declare a fault")
+    # The delivery check, an alarm on /diagnostics: supervision/delivery.py
+    delivery_gap_threshold: float = param(
+        0.05,
+        "Largest component (N, Nm) of |applied - planned| wrench above which a step counts as not delivered",
+    )
+    delivery_gap_time_constants: float = param(
+        3.0,
+        "How many of the slowest thruster's time constants a gap may last before it is an alarm",
+    )
+    # 0.1 s at the paper's step: a detected fault (10 steps) is out by then
+    delivery_gap_min_steps: int = param(10, "Steps a gap may always last before it is an alarm")
+    clock_wait: float = param(
+        0.1,
+        "Wall seconds a /tau that arrived before its step's /clock (possible across hosts) waits for that tick "
+        "before it is answered at the current sim time",
+    )
+    thruster_events: str = param(
+        "",
+        "Announced thruster states 'T THRUSTER failed|derated FACTOR|ok' separated by ';', taken when sim time "
+        "reaches T (a past T: at the next /tau); the next QPs are formed without a failed thruster and with a "
+        "derated one's region scaled. Setting it replaces the pending events",
+    )
+    actuator_dynamics: bool = param(
+        False,
+        "The thrusters follow their setpoints by the vessel file's dynamics (as the plant's "
+        "actuator_dynamics): their actual forces are predicted",
+    )
+    rate_limits: bool = param(
+        True,
+        "With actuator_dynamics: each step, plan forces the thrusters can reach from their actual ones (lag, "
+        "force and turn rates); false: the paper's QP",
+    )
+    dt: float = param(PAPER_STEP_S, "One allocation step (s): the plant's step")

@@ -1,23 +1,29 @@
 """The live view's configuration: every parameter with its default, written once.
 
-The live_view node declares its ROS parameters from :class:`LiveViewConfig`'s
-defaults and ``config/live_view.yaml`` repeats them for users (a test checks
-that they agree).
+Each field is a ``param``: its default and its description. The live_view
+node declares its ROS parameters from them, and ``config/live_view.yaml`` is
+written from them (``scripts/write_parameter_files.py``; a test checks it).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+from marine_common.configs import param
 from marine_common.ros.topics import TOPICS
 
 
 @dataclass(frozen=True)
 class LiveViewConfig:
-    host: str = "127.0.0.1"  # address the WebSocket server binds to (loopback: this machine only)
-    port: int = 8765  # TCP port of the server (Foxglove's default); 0: any free port
-    topics: tuple[str, ...] = tuple(f"{t.name}:{t.type_name}" for t in TOPICS)  # "topic:pkg/msg/Type" to serve
-    vessel_file: str = ""  # the vessel description drawn (thruster positions); "" the default vessel
-    view_rate_hz: float = 25.0  # wall Hz of the vessel's transforms and scene, and of the sending
-    reader_depth: int = 200  # messages a per-step topic's reader holds between two sends; beyond, the oldest are lost
-    message_backlog: int = 1024  # messages queued per client; a slow client loses the oldest
+    """live_view parameters: a Foxglove WebSocket server of the graph's topics."""
+
+    host: str = param("127.0.0.1", "Address the WebSocket server binds to (loopback: this machine only)")
+    port: int = param(8765, "TCP port of the server (Foxglove's default; 0: any free port)")
+    topics: tuple[str, ...] = param(tuple(f"{t.name}:{t.type_name}" for t in TOPICS), "topic:type entries to serve")
+    vessel_file: str = param("", "Vessel description drawn ('' the default)")
+    view_rate_hz: float = param(25.0, "Wall Hz of the transforms, the scene and the sending")
+    reader_depth: int = param(
+        200,
+        "Messages a per-step topic's reader holds between two sends; beyond, the oldest are lost",
+    )
+    message_backlog: int = param(1024, "Messages queued per client; a slow client loses the oldest")

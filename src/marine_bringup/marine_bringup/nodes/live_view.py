@@ -24,29 +24,28 @@ from marine_bringup.live_view.feed import LivePump, ViewFeed
 from marine_bringup.live_view.server import LOOPBACK, ServedTopic, ViewServer, served_topic
 from marine_bringup.live_view.vessel_scene import VesselScene
 from marine_bringup.nodes.recorder import message_class
-from marine_common.configs import as_parameters
-from marine_common.ros.parameters import ConfigurationError, ParameterSet, ParamSpec, integer, positive, text, vector
+from marine_common.ros.parameters import (
+    ConfigurationError,
+    ParameterSet,
+    integer,
+    positive,
+    spec_maker,
+    text,
+    vector,
+)
 from marine_common.ros.runtime import main_exit, wall_timer
 from marine_common.ros.topics import BY_NAME, CLOCK
 from marine_common.vessel import VesselError, load_vessel_file
 
-_D = as_parameters(LiveViewConfig())
+spec = spec_maker(LiveViewConfig)  # a parameter's default and description: from the config
 SPECS = [
-    ParamSpec("host", _D["host"], "Address the WebSocket server binds to", text(), True),
-    ParamSpec("port", _D["port"], "TCP port of the server (0: any free port)", integer(0, 65535), True),
-    ParamSpec("topics", _D["topics"], "topic:type entries to serve", vector(None, text()), True),
-    ParamSpec("vessel_file", _D["vessel_file"], "Vessel description drawn ('' the default)", text(), True),
-    ParamSpec(
-        "view_rate_hz", _D["view_rate_hz"], "Wall Hz of the transforms, the scene and the sending", positive(), True
-    ),
-    ParamSpec(
-        "reader_depth",
-        _D["reader_depth"],
-        "Messages a per-step topic's reader holds between two sends",
-        integer(1),
-        True,
-    ),
-    ParamSpec("message_backlog", _D["message_backlog"], "Messages queued per client", integer(1), True),
+    spec("host", text(), read_only=True),
+    spec("port", integer(0, 65535), read_only=True),
+    spec("topics", vector(None, text()), read_only=True),
+    spec("vessel_file", text(), read_only=True),
+    spec("view_rate_hz", positive(), read_only=True),
+    spec("reader_depth", integer(1), read_only=True),
+    spec("message_backlog", integer(1), read_only=True),
 ]
 REPORT_PERIOD_S = 10.0  # wall s between the log lines of what was sent
 

@@ -31,14 +31,13 @@ from rclpy.serialization import deserialize_message
 from marine_bringup.nodes.bag_disk import BagOnDisk
 from marine_bringup.nodes.recorder_config import RecorderConfig
 from marine_bringup.nodes.status_events import StatusEvents
-from marine_common.configs import as_parameters
 from marine_common.ros.cdr import decoder, typestore
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
-    ParamSpec,
     integer,
     positive,
+    spec_maker,
     text,
     vector,
 )
@@ -46,28 +45,16 @@ from marine_common.ros.runtime import main_exit, wall_timer
 from marine_common.ros.topics import BY_NAME, CLOCK, CONTROLLER_STATE, DIAGNOSTICS
 from marine_msgs.msg import ControllerState
 
-_D = as_parameters(RecorderConfig())  # the defaults, once (lists for vectors)
+spec = spec_maker(RecorderConfig)  # a parameter's default and description: from the config
 SPECS = [
-    ParamSpec("output", _D["output"], "Bag directory to create (must not exist)", text(), True),
-    ParamSpec("topics", _D["topics"], "topic:type entries to record", vector(None, text()), True),
-    ParamSpec("progress_period", _D["progress_period"], "Wall seconds between progress lines", positive()),
-    ParamSpec(
-        "drain_time", _D["drain_time"], "Wall seconds without messages that end the drain at shutdown", positive()
-    ),
-    ParamSpec("queue_depth", _D["queue_depth"], "Subscription history depth (messages per topic)", integer(1)),
-    ParamSpec(
-        "reserve_bytes",
-        _D["reserve_bytes"],
-        "Bytes kept free on the bag's disk: below them recording stops and the bag is closed",
-        integer(0),
-    ),
-    ParamSpec("space_check_period", _D["space_check_period"], "Wall seconds between free-space checks", positive()),
-    ParamSpec(
-        "ballast_bytes",
-        _D["ballast_bytes"],
-        "Bytes of the reserve held in a file beside the bag, let go to close it when a write fails (bag_disk.py)",
-        integer(0),
-    ),
+    spec("output", text(), read_only=True),
+    spec("topics", vector(None, text()), read_only=True),
+    spec("progress_period", positive()),
+    spec("drain_time", positive()),
+    spec("queue_depth", integer(1)),
+    spec("reserve_bytes", integer(0)),
+    spec("space_check_period", positive()),
+    spec("ballast_bytes", integer(0)),
 ]
 
 

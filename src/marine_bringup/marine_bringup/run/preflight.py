@@ -65,7 +65,8 @@ def build_cores(
     from marine_sim.config import SimConfig
     from marine_sim.faults import FaultSchedule
     from marine_sim.plant import build_plant
-    from ship_controller.controller import ShipController, build_law, build_network, build_reference
+    from ship_controller.config import ControllerConfig
+    from ship_controller.controller import build_controller
     from thrust_allocator.allocator import build_allocator
     from thrust_allocator.config import AllocatorConfig
     from thrust_allocator.supervision.capacity import CapacitySchedule
@@ -79,8 +80,7 @@ def build_cores(
         plant = build_plant(sim, load_vessel_file(sim.vessel_file))
         FaultSchedule(plant.thrusters.vessel, sim.fault_events)  # the events parse and name its thrusters
         node = "ship_controller"
-        p = values[node]
-        controller = ShipController(build_law(p, build_network(p) if p["law"] == "rbfnn" else None), build_reference(p))
+        controller = build_controller(from_mapping(ControllerConfig, values[node]))
         node = "thrust_allocator"
         config = from_mapping(AllocatorConfig, values[node])
         vessel = load_vessel_file(config.vessel_file)

@@ -11,12 +11,12 @@ from __future__ import annotations
 import time
 from collections import Counter
 from collections.abc import Callable
-from typing import Any
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rclpy.node import Node
 
 from marine_common.notices import Notices
+from marine_common.publisher_census import ForeignPublisherConfig
 from marine_common.ros.conversions import set_stamp
 from marine_common.ros.matching import unmatched
 from marine_common.ros.publisher_watch import PublisherWatch
@@ -64,13 +64,13 @@ class NodeHealth:
         self.watch: PublisherWatch | None = None
         self.alarms: dict[str, str] = {}  # kind -> what is wrong now: the status is an ERROR while any holds
 
-    def watch_publishers(self, params: dict[str, Any]) -> None:
+    def watch_publishers(self, config: ForeignPublisherConfig) -> None:
         """Watch who publishes the topics this node takes (``publisher_watch.py``), with the node's
         ``foreign_publisher_policy`` and ``foreign_publisher_allow``."""
         self.watch = PublisherWatch(
             self._node,
-            params["foreign_publisher_policy"],
-            params["foreign_publisher_allow"],
+            config.foreign_publisher_policy,
+            config.foreign_publisher_allow,
             self._now_ns,
             self._on_strangers,
         )

@@ -19,6 +19,8 @@ from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from marine_common.configs import as_parameters, described_fields, from_mapping
+
 
 class ConfigurationError(ValueError):
     """The node's parameters are invalid; the message lists every reason."""
@@ -34,6 +36,18 @@ class ParamSpec:
     description: str
     check: Check
     read_only: bool = False
+
+
+def spec_maker(config: type) -> Callable[..., ParamSpec]:
+    """``spec(name, check, read_only=False)``: the ParamSpec of a field of ``config``, its default and
+    its description read from the config class (``marine_common.configs.param``), written there once."""
+    described = described_fields(config)
+    defaults = as_parameters(config())
+
+    def spec(name: str, check: Check, read_only: bool = False) -> ParamSpec:
+        return ParamSpec(name, defaults[name], described[name].metadata["description"], check, read_only)
+
+    return spec
 
 
 # --- checks -------------------------------------------------------------------
@@ -145,17 +159,20 @@ EXECUTOR_SPEC = ParamSpec(
 
 
 class ParameterSet:
-    """The validated parameters of one node.
+    """The validated parameters of one node, and the node's config made from them (``config_class``).
 
-    ``on_change(changes)`` is called with the normalized values of an accepted
-    update; it may refuse the update by raising ValueError with a reason.
+    ``on_change(config)`` is called with the config of an accepted update (the
+    values with the update, turned into ``config_class`` here, the one place a
+    node's parameters become its config); it may refuse the update by raising
+    ValueError with a reason.
     """
 
-    def __init__(self, node: Node, specs: Sequence[ParamSpec]) -> None:
+    def __init__(self, node: Node, specs: Sequence[ParamSpec], config_class: type | None = None) -> None:
         self._node = node
         self._specs = {s.name: s for s in (*specs, EXECUTOR_SPEC)}
+        self._config_class = config_class
         self.values: dict[str, Any] = {}
-        self.on_change: Callable[[dict[str, Any]], None] | None = None
+        self.on_change: Callable[[Any], None] | None = None
         errors = []
         for spec in self._specs.values():
             descriptor = ParameterDescriptor(
@@ -168,7 +185,11 @@ class ParameterSet:
                 errors.append(f"{spec.name}: {exc}")
         if errors:
             raise ConfigurationError("invalid parameters: " + "; ".join(errors))
+        self.config = self._config_of(self.values)
         node.add_on_set_parameters_callback(self._on_set)
+
+    def _config_of(self, values: dict[str, Any]) -> Any:
+        return None if self._config_class is None else from_mapping(self._config_class, values)
 
     def __getitem__(self, name: str) -> Any:
         return self.values[name]
@@ -190,12 +211,13 @@ class ParameterSet:
         if not changes:
             return SetParametersResult(successful=True)
         candidate = {**self.values, **changes}
+        config = self._config_of(candidate)
         if self.on_change is not None:
             try:
-                self.on_change(candidate)
+                self.on_change(config)
             except ValueError as exc:
                 return self._refuse(str(exc))
-        self.values = candidate
+        self.values, self.config = candidate, config
         self._node.get_logger().info("parameters updated: " + ", ".join(f"{k}={_brief(v)}" for k, v in changes.items()))
         return SetParametersResult(successful=True)
 

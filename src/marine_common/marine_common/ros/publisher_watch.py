@@ -22,7 +22,6 @@ from typing import Any
 
 from rclpy.node import Node
 
-from marine_common.configs import as_parameters
 from marine_common.publisher_census import (
     POLICIES,
     ForeignPublisherConfig,
@@ -31,7 +30,7 @@ from marine_common.publisher_census import (
     node_names,
     qualified,
 )
-from marine_common.ros.parameters import ParamSpec, one_of
+from marine_common.ros.parameters import one_of, spec_maker
 from marine_common.ros.runtime import wall_timer
 from marine_common.ros.topics import TOPICS
 
@@ -44,24 +43,10 @@ FOREIGN_SINCE_KEY = "foreign_since_s"  # sim s of the first stranger: results co
 FOREIGN_WALL_KEY = "foreign_detected_wall"  # wall clock (Unix s) of the first detection
 
 
-_D = as_parameters(ForeignPublisherConfig())
+spec = spec_maker(ForeignPublisherConfig)  # a parameter's default and description: from the config
 SPECS = [
-    ParamSpec(
-        "foreign_publisher_policy",
-        _D["foreign_publisher_policy"],
-        "A publisher the topic registry does not know on a topic this node takes: stop (the "
-        "orchestrator ends the run) or warn (the run goes on, its results marked contaminated)",
-        one_of(*POLICIES),
-        read_only=True,
-    ),
-    ParamSpec(
-        "foreign_publisher_allow",
-        _D["foreign_publisher_allow"],
-        "Node names allowed to publish the topics this node takes besides the graph's (a joystick, "
-        "a DP operator station)",
-        node_names,
-        read_only=True,
-    ),
+    spec("foreign_publisher_policy", one_of(*POLICIES), read_only=True),
+    spec("foreign_publisher_allow", node_names, read_only=True),
 ]
 """The parameters every loop node declares (their defaults: ``ForeignPublisherConfig``)."""
 
