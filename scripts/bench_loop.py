@@ -165,22 +165,12 @@ def floor_ms(tmp: Path, duration: float, index: int) -> float:
     return json.loads(out.stdout.strip().splitlines()[-1])["ms_per_step"]
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--duration", type=float, default=20.0, help="sim seconds per run")
-    parser.add_argument("--repeat", type=int, default=1)
-    parser.add_argument("--json", type=Path, default=None)
-    parser.add_argument(
-        "--glue", action="store_true", help="only what the glue ratio needs: composed DAQP, the cores, the floor"
-    )
-    parser.add_argument("--foxglove", action="store_true", help="the live view's cost instead (see above)")
-    args = parser.parse_args()
-    if args.foxglove:
-        return foxglove_bench(args)
+def measure(args, configs) -> tuple[dict[tuple, list[float]], dict[str, list[float]], list[float]]:
+    """Per configuration its RTFs, per solver the cores' RTFs, and the floor's ms/step, interleaved
+    ``args.repeat`` times (RuntimeError: a run failed)."""
     from marine_bringup.run.closed_loop import run_closed_loop
     from marine_bringup.scenarios.scenario import load_scenario
 
-    configs = CONFIGS[:1] if args.glue else CONFIGS
     samples: dict[tuple, list[float]] = {c: [] for c in configs}
     ceiling: dict[str, list[float]] = {"daqp": [], "osqp": []}
     floors: list[float] = []
@@ -188,18 +178,15 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for index in range(args.repeat):
             for config in configs:
-                try:
-                    samples[config].append(graph_rtf(Path(tmp), *config, args.duration, index))
-                except RuntimeError as exc:
-                    print(exc, file=sys.stderr)
-                    return 1
+                samples[config].append(graph_rtf(Path(tmp), *config, args.duration, index))
             for solver in ceiling:
                 ceiling[solver].append(run_closed_loop(scenario, args.duration, solver).real_time_factor)
-            try:
-                floors.append(floor_ms(Path(tmp), args.duration, index))
-            except RuntimeError as exc:
-                print(exc, file=sys.stderr)
-                return 1
+            floors.append(floor_ms(Path(tmp), args.duration, index))
+    return samples, ceiling, floors
+
+
+def report(args, samples, ceiling, floors) -> dict:
+    """Print the table and the glue ratio; the figures as the JSON file has them."""
     runs = []
     for (runtime, solver, executor), values in samples.items():
         rtf = statistics.median(values)
@@ -234,17 +221,37 @@ def main() -> int:
     print(
         f"composed DAQP / (floor + cores DAQP) = {composed:.3f} / ({floor:.3f} + {cores:.3f}) = {ratio:.2f} (goal 1.25)"
     )
+    return {
+        "runs": runs,
+        "compute_only_real_time_factor": compute["daqp"],
+        "compute_only": compute,
+        "floor_ms_per_step": floor,
+        "cores_ms_per_step": cores,
+        "composed_over_floor_plus_cores": ratio,
+        "duration_s": args.duration,
+        "repeat": args.repeat,
+    }
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=20.0, help="sim seconds per run")
+    parser.add_argument("--repeat", type=int, default=1)
+    parser.add_argument("--json", type=Path, default=None)
+    parser.add_argument(
+        "--glue", action="store_true", help="only what the glue ratio needs: composed DAQP, the cores, the floor"
+    )
+    parser.add_argument("--foxglove", action="store_true", help="the live view's cost instead (see above)")
+    args = parser.parse_args()
+    if args.foxglove:
+        return foxglove_bench(args)
+    try:
+        samples, ceiling, floors = measure(args, CONFIGS[:1] if args.glue else CONFIGS)
+    except RuntimeError as exc:
+        print(exc, file=sys.stderr)
+        return 1
+    payload = report(args, samples, ceiling, floors)
     if args.json:
-        payload = {
-            "runs": runs,
-            "compute_only_real_time_factor": compute["daqp"],
-            "compute_only": compute,
-            "floor_ms_per_step": floor,
-            "cores_ms_per_step": cores,
-            "composed_over_floor_plus_cores": ratio,
-            "duration_s": args.duration,
-            "repeat": args.repeat,
-        }
         args.json.write_text(json.dumps(payload, indent=2))
     return 0
 

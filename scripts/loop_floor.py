@@ -28,17 +28,25 @@ from pathlib import Path
 WARM_UP_STEPS = 100
 
 
+DT_NS = 10_000_000  # one step of the paper (ns)
+
+
 def make_nodes(steps: int, done: list[float]):
-    from geometry_msgs.msg import Wrench, WrenchStamped
+    """The plant, controller and allocator stand-ins; ``done`` gets the ms per step after ``steps``."""
+    return make_plant(steps, done), make_controller(), make_allocator()
+
+
+def make_plant(steps: int, done: list[float]):
+    """/clock, /odom and /applied_wrench each step, the next step when its setpoints come."""
+    from geometry_msgs.msg import WrenchStamped
     from nav_msgs.msg import Odometry
     from rclpy.node import Node
     from rosgraph_msgs.msg import Clock
 
     from marine_common.ros import topics as t
-    from marine_msgs.msg import AllocationStatus, ControllerState, ThrusterSetpoint, ThrusterSetpoints
+    from marine_msgs.msg import ThrusterSetpoints
 
-    dt_ns = 10_000_000
-
+    dt_ns = DT_NS
     plant = Node("marine_sim")
     clock_pub = plant.create_publisher(Clock, t.CLOCK.name, t.CLOCK.qos())
     odom_pub = plant.create_publisher(Odometry, t.ODOM.name, t.ODOM.qos())
@@ -72,6 +80,18 @@ def make_nodes(steps: int, done: list[float]):
     plant.create_subscription(ThrusterSetpoints, t.THRUSTER_SETPOINTS.name, on_setpoints, t.THRUSTER_SETPOINTS.qos())
     plant.start = publish_state
 
+    return plant
+
+
+def make_controller():
+    """A /tau and a /controller_state for each /odom, held until the previous step's status came."""
+    from geometry_msgs.msg import Wrench
+    from nav_msgs.msg import Odometry
+    from rclpy.node import Node
+
+    from marine_common.ros import topics as t
+    from marine_msgs.msg import AllocationStatus, ControllerState
+
     controller = Node("ship_controller")
     tau_pub = controller.create_publisher(Wrench, t.TAU.name, t.TAU.qos())
     state_pub = controller.create_publisher(ControllerState, t.CONTROLLER_STATE.name, t.CONTROLLER_STATE.qos())
@@ -100,6 +120,18 @@ def make_nodes(steps: int, done: list[float]):
     controller.create_subscription(AllocationStatus, t.ALLOCATION_STATUS.name, on_status, t.ALLOCATION_STATUS.qos())
     controller.create_subscription(Odometry, t.ODOM.name, on_odom, t.ODOM.qos())
 
+    return controller
+
+
+def make_allocator():
+    """Setpoints and a status for each /tau, stamped with the last /clock."""
+    from geometry_msgs.msg import Wrench
+    from rclpy.node import Node
+    from rosgraph_msgs.msg import Clock
+
+    from marine_common.ros import topics as t
+    from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
+
     allocator = Node("thrust_allocator")
     setpoints_pub = allocator.create_publisher(ThrusterSetpoints, t.THRUSTER_SETPOINTS.name, t.THRUSTER_SETPOINTS.qos())
     status_pub = allocator.create_publisher(AllocationStatus, t.ALLOCATION_STATUS.name, t.ALLOCATION_STATUS.qos())
@@ -122,7 +154,7 @@ def make_nodes(steps: int, done: list[float]):
 
     allocator.create_subscription(Clock, t.CLOCK.name, on_clock, t.CLOCK.qos())
     allocator.create_subscription(Wrench, t.TAU.name, on_tau, t.TAU.qos())
-    return plant, controller, allocator
+    return allocator
 
 
 def main() -> int:

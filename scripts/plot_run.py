@@ -73,30 +73,39 @@ def main() -> int:
     except BagError as exc:
         print(f"plot_run: {exc}", file=sys.stderr)
         return 2
-    # A bag holds sim time only: the real-time factor comes from the run's own metrics.json.
-    previous = run_dir / "metrics.json"
-    if previous.is_file():
-        old = json.loads(previous.read_text())
-        metrics["real_time_factor"] = old.get("real_time_factor")
-        if "run" in old:
-            metrics["run"] = old["run"]
+    keep_run_facts(metrics, run_dir / "metrics.json")
     from marine_common.atomic_file import write_atomically
 
     write_atomically(out / "metrics.json", json.dumps(metrics, indent=2))
     written = write_figures(arrays, out / "plots", title=run_dir.name)
     if args.animate:
-        if "eta" in arrays and "state_eta_d" in arrays:
-            from marine_bringup.analysis.animation import write_animation
-            from marine_bringup.analysis.report import effective_config
-            from marine_common.vessel import load_vessel_file
-
-            vessel = load_vessel_file(effective_config(run_dir, "marine_sim").vessel_file)
-            written.append(write_animation(arrays, vessel.positions_m, out / "plots" / "animation.gif"))
-        else:
-            print("plot_run: no /odom and /controller_state in the bag: no animation", file=sys.stderr)
+        written += animate(arrays, run_dir, out / "plots" / "animation.gif")
     print(summary_table(metrics))
     print(f"{len(written)} figures in {out / 'plots'}; metrics in {out / 'metrics.json'}")
     return 0
+
+
+def keep_run_facts(metrics: dict, previous: Path) -> None:
+    """A bag holds sim time only: the real-time factor and the run's facts come from the run's own
+    metrics.json (``previous``), when there is one."""
+    if previous.is_file():
+        old = json.loads(previous.read_text())
+        metrics["real_time_factor"] = old.get("real_time_factor")
+        if "run" in old:
+            metrics["run"] = old["run"]
+
+
+def animate(arrays: dict, run_dir: Path, path: Path) -> list[Path]:
+    """The run's animation at ``path`` (none, said on stderr, without /odom and /controller_state)."""
+    if "eta" not in arrays or "state_eta_d" not in arrays:
+        print("plot_run: no /odom and /controller_state in the bag: no animation", file=sys.stderr)
+        return []
+    from marine_bringup.analysis.animation import write_animation
+    from marine_bringup.analysis.report import effective_config
+    from marine_common.vessel import load_vessel_file
+
+    vessel = load_vessel_file(effective_config(run_dir, "marine_sim").vessel_file)
+    return [write_animation(arrays, vessel.positions_m, path)]
 
 
 def serve(bag: Path, address: str) -> int:

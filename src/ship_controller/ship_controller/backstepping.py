@@ -29,6 +29,32 @@ from ship_controller.config import ControllerConfig
 from ship_controller.rbf_network import RbfNetwork
 from ship_controller.references import ReferenceSample
 
+Triple = tuple[float, float, float]
+
+
+def virtual_control(
+    eta: np.ndarray, nu: np.ndarray, ref: ReferenceSample, k_eta: Triple
+) -> tuple[float, Triple, Triple, Triple, Triple]:
+    """(psi rad; eta_tilde, eta_c_dot, e_c, eta_c_ddot in the earth frame) at the measured (eta, nu)
+    for the reference sample ``ref``, eqs. (4), (10), (12)."""
+    # Scalar arithmetic for the 3-vectors (several times faster than small numpy operations).
+    x, y, psi = (float(a) for a in eta)
+    u, v, r_ = (float(a) for a in nu)
+    c, s = math.cos(psi), math.sin(psi)
+    xd, yd, psid = ref.eta_dot.tolist()
+    xdd, ydd, psidd = ref.eta_ddot.tolist()
+    ex, ey, epsi = x - float(ref.eta[0]), y - float(ref.eta[1]), wrap_angle(psi - float(ref.eta[2]))
+    ke0, ke1, ke2 = k_eta
+    # eta_dot = J(psi) nu, eq. (4)
+    ed0, ed1, ed2 = c * u - s * v, s * u + c * v, r_
+    # eta_c_dot = eta_d_dot - K_eta eta_tilde, eq. (10)
+    cd0, cd1, cd2 = xd - ke0 * ex, yd - ke1 * ey, psid - ke2 * epsi
+    # e_c = eta_c_dot - eta_dot, eq. (12)
+    ec = (cd0 - ed0, cd1 - ed1, cd2 - ed2)
+    # eta_c_ddot = eta_d_ddot - K_eta (eta_dot - eta_d_dot), the derivative of eq. (10)
+    cdd = (xdd - ke0 * (ed0 - xd), ydd - ke1 * (ed1 - yd), psidd - ke2 * (ed2 - psid))
+    return psi, (ex, ey, epsi), (cd0, cd1, cd2), ec, cdd
+
 
 @dataclass
 class LawOutput:
@@ -116,28 +142,14 @@ class RbfnnBackstepping:
         command (body frame, N, N, Nm; zero when no thrust limit bound); None: not
         known, only the force box counts. See ``anti_windup.limit_delta_tau``.
         """
-        # Scalar arithmetic for the 3-vectors (several times faster than small numpy
-        # operations); numpy for the network.
-        x, y, psi = (float(a) for a in eta)
-        u, v, r_ = (float(a) for a in nu)
         if self.anti_windup is not None and self._last_raw is not None:
             delta = limit_delta_tau(self._last_raw, self.force_limits, limit_shortfall)
             self.anti_windup.update(dt, self._last_psi, delta)
         z0, z1, z2 = self.anti_windup.zeta if self.anti_windup is not None else (0.0, 0.0, 0.0)
-
+        psi, (ex, ey, epsi), (cd0, cd1, cd2), (ec0, ec1, ec2), (cdd0, cdd1, cdd2) = virtual_control(
+            eta, nu, ref, self._k_eta
+        )
         c, s = math.cos(psi), math.sin(psi)
-        xd, yd, psid = ref.eta_dot.tolist()
-        xdd, ydd, psidd = ref.eta_ddot.tolist()
-        ex, ey, epsi = x - float(ref.eta[0]), y - float(ref.eta[1]), wrap_angle(psi - float(ref.eta[2]))
-        ke0, ke1, ke2 = self._k_eta
-        # eta_dot = J(psi) nu, eq. (4)
-        ed0, ed1, ed2 = c * u - s * v, s * u + c * v, r_
-        # eta_c_dot = eta_d_dot - K_eta eta_tilde, eq. (10)
-        cd0, cd1, cd2 = xd - ke0 * ex, yd - ke1 * ey, psid - ke2 * epsi
-        # e_c = eta_c_dot - eta_dot, eq. (12)
-        ec0, ec1, ec2 = cd0 - ed0, cd1 - ed1, cd2 - ed2
-        # eta_c_ddot = eta_d_ddot - K_eta (eta_dot - eta_d_dot), the derivative of eq. (10)
-        cdd0, cdd1, cdd2 = xdd - ke0 * (ed0 - xd), ydd - ke1 * (ed1 - yd), psidd - ke2 * (ed2 - psid)
         error = np.array((ec0 - z0, ec1 - z1, ec2 - z2))
 
         net = self.network

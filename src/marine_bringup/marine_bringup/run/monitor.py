@@ -46,23 +46,27 @@ class RecorderEvents:
                     event = json.loads(line)
                 except json.JSONDecodeError:
                     continue
-                if not isinstance(event, dict):
-                    continue
-                self.events.append(event)
-                if event.get("event") == "progress":
-                    self.progress = event
-                elif event.get("event") == "recording_stopped":
-                    self.recording_stopped = event
-                elif event.get("event") == "foreign_publishers":
-                    self.foreign[str(event.get("node"))] = event
-                elif event.get("event") == "alarms":
-                    self._take_alarms(event)
-                elif event.get("event") == "final":
-                    self.finals.add(str(event.get("node")))
-                elif event.get("event") == "closed":
-                    self.closed = event
+                if isinstance(event, dict):
+                    self._take(event)
         except (OSError, ValueError):
             pass  # the stream was closed under us
+
+    def _take(self, event: dict) -> None:
+        """One event of the stream, kept, and where its kind says, noted."""
+        self.events.append(event)
+        kind = event.get("event")
+        if kind == "progress":
+            self.progress = event
+        elif kind == "recording_stopped":
+            self.recording_stopped = event
+        elif kind == "foreign_publishers":
+            self.foreign[str(event.get("node"))] = event
+        elif kind == "alarms":
+            self._take_alarms(event)
+        elif kind == "final":
+            self.finals.add(str(event.get("node")))
+        elif kind == "closed":
+            self.closed = event
 
     def _take_alarms(self, event: dict) -> None:
         node, alarms = str(event.get("node")), event.get("alarms") or {}

@@ -30,6 +30,17 @@ def missing_on_graph(node) -> str | None:
     return None
 
 
+def _missing(node, matched: dict[str, bool], recorder_ready: Callable[[], bool]) -> str | None:
+    """What the start still waits for (None: nothing): the graph, the recorder's matches, or the loop
+    nodes whose own topics have not all matched."""
+    missing = missing_on_graph(node)
+    if missing is None and not recorder_ready():
+        missing = "the recorder's matches"
+    if missing is None and (waiting := [n for n in LOOP_NODES if not matched.get(n)]):
+        missing = f"the loop topics of {', '.join(waiting)} to match"
+    return missing
+
+
 def start_when_ready(
     domain_id: int,
     localhost_only: bool,
@@ -67,11 +78,7 @@ def start_when_ready(
             while time.monotonic() < deadline:
                 if (reason := problem()) is not None:
                     return reason, ""
-                missing = missing_on_graph(node)
-                if missing is None and not recorder_ready():
-                    missing = "the recorder's matches"
-                if missing is None and (waiting := [n for n in LOOP_NODES if not matched.get(n)]):
-                    missing = f"the loop topics of {', '.join(waiting)} to match"
+                missing = _missing(node, matched, recorder_ready)
                 if missing is None:
                     return _call_start(node, executor, deadline)
                 executor.spin_once(timeout_sec=0.05)

@@ -134,47 +134,58 @@ def run_nodes(
     stop.clear()
     _keeper_here[0] = False
     stopped = Future()
-    executor: Executor | None = None
+    executor: list[Executor] = []  # the one executor, once made: the signal handler stops it
 
     def on_signal(signum: int, _frame: object) -> None:
         stop.append(signum)
-        request_stop(executor, stopped)
+        request_stop(executor[0] if executor else None, stopped)
 
     previous = {s: signal.signal(s, on_signal) for s in stop_signals()}
     logger = get_logger(name)
-    code = EXIT_OK
     nodes: list[Node] = []
     try:
-        for node_name, factory in factories:
-            try:
-                nodes.append(factory())
-            except ConfigurationError as exc:
-                logger.error(f"{node_name} not started: {exc}")
-                print(f"{node_name}: not started: {exc}", file=sys.stderr, flush=True)
-                return EXIT_CONFIG
-        kind = executor_kind or nodes[0].get_parameter("executor").value
-        executor = make_executor(kind)
-        for node in nodes:
-            executor.add_node(node)
-        # What start-up made (modules, vessels, solvers) stays: out of the collector's sight, so that a
-        # full collection inside a step walks only what the run makes.
-        gc.collect()
-        gc.freeze()
-        try:
-            spin_until_stopped(executor, lambda: bool(stop), stopped)
-        except NodeFatalError as exc:
-            logger.fatal(f"stopping: {exc}")
-            code = EXIT_FATAL
-        if stop:
-            logger.info(f"{signal.Signals(stop[0]).name} received, shutting down")
-        shut_down(executor, nodes)
-        executor.shutdown(timeout_sec=1.0)
+        if not _create_nodes(factories, nodes, logger):
+            return EXIT_CONFIG
+        executor.append(make_executor(executor_kind or nodes[0].get_parameter("executor").value))
+        return _spin(executor[0], nodes, stop, stopped, logger)
     finally:
         for node in nodes:
             node.destroy_node()
         rclpy.try_shutdown()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+def _create_nodes(factories: Sequence[tuple[str, NodeFactory]], nodes: list[Node], logger) -> bool:
+    """Each node into ``nodes``; False (logged, and said on stderr) when one refuses its configuration."""
+    for node_name, factory in factories:
+        try:
+            nodes.append(factory())
+        except ConfigurationError as exc:
+            logger.error(f"{node_name} not started: {exc}")
+            print(f"{node_name}: not started: {exc}", file=sys.stderr, flush=True)
+            return False
+    return True
+
+
+def _spin(executor: Executor, nodes: list[Node], stop: list[int], stopped: Future, logger) -> int:
+    """Spin ``nodes`` on ``executor`` until a signal or a fatal error, then shut them down; the exit code."""
+    code = EXIT_OK
+    for node in nodes:
+        executor.add_node(node)
+    # What start-up made (modules, vessels, solvers) stays: out of the collector's sight, so that a
+    # full collection inside a step walks only what the run makes.
+    gc.collect()
+    gc.freeze()
+    try:
+        spin_until_stopped(executor, lambda: bool(stop), stopped)
+    except NodeFatalError as exc:
+        logger.fatal(f"stopping: {exc}")
+        code = EXIT_FATAL
+    if stop:
+        logger.info(f"{signal.Signals(stop[0]).name} received, shutting down")
+    shut_down(executor, nodes)
+    executor.shutdown(timeout_sec=1.0)
     return code
 
 

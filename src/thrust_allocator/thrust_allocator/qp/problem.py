@@ -123,6 +123,47 @@ def combinations(vessel: Vessel) -> list[Combination]:
     return out
 
 
+def _block(normals: np.ndarray, i: int, n: int) -> np.ndarray:
+    """Rows (k, n) with ``normals`` (k, 2) in thruster i's two columns of z."""
+    block = np.zeros((normals.shape[0], n))
+    block[:, 2 * i : 2 * i + 2] = normals
+    return block
+
+
+def _rows(
+    b_matrix: np.ndarray, combination: Combination, extra_rows: list[np.ndarray] | None, n: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(C (m, n), l (m,), h (m,), equality (m,)) of eq. (38)'s rows in z = [U, S, ubar]: B U - S = tau
+    (the tau rows, bounds set per solve), each thruster's region rows then its ``extra_rows``
+    (unbounded), and the box -ubar <= U_j <= ubar."""
+    nu_ = b_matrix.shape[1]
+    tau_rows = np.zeros((3, n))
+    tau_rows[:, :nu_] = b_matrix
+    tau_rows[:, nu_ : nu_ + 3] = -np.eye(3)
+    rows, lower, upper, equality = [tau_rows], [np.zeros(3)], [np.zeros(3)], [True, True, True]
+    for i, region in enumerate(combination.regions):
+        c, lo, hi = region.interval_rows()
+        rows.append(_block(c, i, n))
+        lower.append(lo)
+        upper.append(hi)
+        equality += [bool(a == b) for a, b in zip(lo, hi, strict=True)]
+        extra = extra_rows[i] if extra_rows is not None else np.zeros((0, 2))
+        if extra.shape[0]:
+            rows.append(_block(extra, i, n))
+            lower.append(np.full(extra.shape[0], -np.inf))
+            upper.append(np.full(extra.shape[0], np.inf))
+            equality += [False] * extra.shape[0]
+    box = np.zeros((2 * nu_, n))
+    box[:nu_, :nu_] = np.eye(nu_)
+    box[nu_:, :nu_] = -np.eye(nu_)
+    box[:, n - 1] = -1.0
+    rows.append(box)
+    lower.append(np.full(2 * nu_, -np.inf))
+    upper.append(np.zeros(2 * nu_))
+    equality += [False] * (2 * nu_)
+    return np.vstack(rows), np.concatenate(lower), np.concatenate(upper), np.array(equality)
+
+
 class QpForm:
     """Standard-form matrices of eq. (38) for one combination."""
 
@@ -148,43 +189,7 @@ class QpForm:
         self.hessian = 2.0 * np.diag(np.concatenate([weights.p_diag, weights.q_diag, [0.0]]))
         self.gradient = np.zeros(self.n)
         self.gradient[self.i_ubar] = weights.beta
-
-        rows, lower, upper = [], [], []
-        tau_rows = np.zeros((3, self.n))
-        tau_rows[:, :nu_] = b_matrix
-        tau_rows[:, self.i_s : self.i_s + 3] = -np.eye(3)
-        rows.append(tau_rows)
-        lower.append(np.zeros(3))
-        upper.append(np.zeros(3))
-        self.equality = [True, True, True]
-        for i, region in enumerate(combination.regions):
-            c, lo, hi = region.interval_rows()
-            block = np.zeros((c.shape[0], self.n))
-            block[:, 2 * i : 2 * i + 2] = c
-            rows.append(block)
-            lower.append(lo)
-            upper.append(hi)
-            self.equality += [bool(a == b) for a, b in zip(lo, hi, strict=True)]
-            extra = extra_rows[i] if extra_rows is not None else np.zeros((0, 2))
-            if extra.shape[0]:
-                block = np.zeros((extra.shape[0], self.n))
-                block[:, 2 * i : 2 * i + 2] = extra
-                rows.append(block)
-                lower.append(np.full(extra.shape[0], -np.inf))
-                upper.append(np.full(extra.shape[0], np.inf))
-                self.equality += [False] * extra.shape[0]
-        box = np.zeros((2 * nu_, self.n))
-        box[:nu_, :nu_] = np.eye(nu_)
-        box[nu_:, :nu_] = -np.eye(nu_)
-        box[:, self.i_ubar] = -1.0
-        rows.append(box)
-        lower.append(np.full(2 * nu_, -np.inf))
-        upper.append(np.zeros(2 * nu_))
-        self.equality += [False] * (2 * nu_)
-        self.constraints = np.vstack(rows)
-        self.lower = np.concatenate(lower)
-        self.upper = np.concatenate(upper)
-        self.equality = np.array(self.equality)
+        self.constraints, self.lower, self.upper, self.equality = _rows(b_matrix, combination, extra_rows, self.n)
         region = np.zeros(self.lower.size, dtype=bool)
         region[3 : self.lower.size - 2 * nu_] = True
         inequality = region & ~self.equality
@@ -192,20 +197,23 @@ class QpForm:
         # restricts a direction, never how much force a thruster gives (module docstring).
         self.upper_limits = inequality & np.isfinite(self.upper) & (self.upper != 0.0)  # (rows,)
         self.lower_limits = inequality & np.isfinite(self.lower) & (self.lower != 0.0)  # (rows,)
-        # Every finite side of the region rows as one-sided rows A U <= b (unit normals: residuals in N),
-        # and which of them are thrust limits: one product per step gives both (``residuals``).
-        # The limit rows come first, so that they are a slice of the residuals.
+        self._region_sides(region)
+        if not limits:
+            self.upper[self.upper_limits] = np.inf
+            self.lower[self.lower_limits] = -np.inf
+
+    def _region_sides(self, region: np.ndarray) -> None:
+        """Every finite side of the region rows (mask ``region``) as one-sided rows A U <= b (unit
+        normals: residuals in N), and which of them are thrust limits: one product per step gives both
+        (``residuals``). The limit rows come first, so that they are a slice of the residuals."""
         up, lo = region & np.isfinite(self.upper), region & np.isfinite(self.lower)
-        c_u = self.constraints[:, :nu_]
+        c_u = self.constraints[:, : self.n_u]
         a = np.vstack([c_u[up], -c_u[lo]])
         b = np.concatenate([self.upper[up], -self.lower[lo]])
         is_limit = np.concatenate([self.upper_limits[up], self.lower_limits[lo]])
         order = np.argsort(~is_limit, kind="stable")
         self._region_a, self._region_b = a[order], b[order]
         self.limit_rows = int(is_limit.sum())  # the first rows of ``residuals`` that are thrust limits
-        if not limits:
-            self.upper[self.upper_limits] = np.inf
-            self.lower[self.lower_limits] = -np.inf
 
     def residuals(self, u: np.ndarray) -> np.ndarray:
         """A U - b (m,) of every region row side at U (2h,), in N: positive outside."""

@@ -128,26 +128,7 @@ class ReachableSets:
     """Every thruster's pieces' rows, and per step their bounds from the actual forces (h, 2) N."""
 
     def __init__(self, thrusters, dynamics: list[ThrusterDynamics], dt: float) -> None:
-        self.blocks: dict[tuple[int, int], slice] = {}  # (thruster, piece) -> its rows in the global order
-        normals, lo, hi, kinds, owner = [], [], [], [], []
-        self._vertices: list[list[np.ndarray | None]] = []
-        start = 0
-        for i, (thruster, dyn) in enumerate(zip(thrusters, dynamics, strict=True)):
-            self._vertices.append([])
-            for p, region in enumerate(thruster.regions):
-                c, l_, h_, k = piece_rows(region, dyn, thruster.turnable)
-                normals.append(c)
-                lo.append(l_)
-                hi.append(h_)
-                kinds += k
-                owner += [i] * len(k)
-                self.blocks[(i, p)] = slice(start, start + len(k))
-                start += len(k)
-                self._vertices[i].append(region.corners() if region.planar else None)
-        self.normals = np.vstack(normals)  # (M, 2)
-        self.lo, self.hi = np.concatenate(lo), np.concatenate(hi)
-        self.kinds = np.array(kinds)
-        self.owner = np.array(owner)
+        self._stack_rows(thrusters, dynamics)
         self.pieces = [len(t.regions) for t in thrusters]
         self.alpha = np.array([d.lag_fraction(dt) for d in dynamics])[self.owner]  # per row
         self.radius = np.array([d.max_step_n(dt) for d in dynamics])  # per thruster, N
@@ -173,6 +154,34 @@ class ReachableSets:
         self._disc_rows = np.flatnonzero(disc)
         # A segment's axis row follows its normal row (n.a of its segment at row - 1); its rate r^2.
         self._axis_rate = [(int(row), float(self.radius[self.owner[row]]) ** 2) for row in np.flatnonzero(axis)]
+        self._index_rows(len(thrusters))
+
+    def _stack_rows(self, thrusters, dynamics: list[ThrusterDynamics]) -> None:
+        """Every thruster's pieces' rows in one global order (``piece_rows``), and where each piece's are."""
+        self.blocks: dict[tuple[int, int], slice] = {}  # (thruster, piece) -> its rows in the global order
+        normals, lo, hi, kinds, owner = [], [], [], [], []
+        self._vertices: list[list[np.ndarray | None]] = []
+        start = 0
+        for i, (thruster, dyn) in enumerate(zip(thrusters, dynamics, strict=True)):
+            self._vertices.append([])
+            for p, region in enumerate(thruster.regions):
+                c, l_, h_, k = piece_rows(region, dyn, thruster.turnable)
+                normals.append(c)
+                lo.append(l_)
+                hi.append(h_)
+                kinds += k
+                owner += [i] * len(k)
+                self.blocks[(i, p)] = slice(start, start + len(k))
+                start += len(k)
+                self._vertices[i].append(region.corners() if region.planar else None)
+        self.normals = np.vstack(normals)  # (M, 2)
+        self.lo, self.hi = np.concatenate(lo), np.concatenate(hi)
+        self.kinds = np.array(kinds)
+        self.owner = np.array(owner)
+
+    def _index_rows(self, n_thrusters: int) -> None:
+        """Per thruster its cone rows; per piece, for the emptiness test, a segment's axis row or a
+        polygon's edge rows (global indices)."""
         self._cone_rows = [
             np.concatenate(
                 [
@@ -180,11 +189,10 @@ class ReachableSets:
                     for p in range(self.pieces[i])
                 ]
             )
-            for i in range(len(thrusters))
+            for i in range(n_thrusters)
         ]
-        # Per piece, for the emptiness test: a segment's axis row, or a polygon's edge rows (global).
         self._tests = []
-        for i in range(len(thrusters)):
+        for i in range(n_thrusters):
             for p in range(self.pieces[i]):
                 block = self.blocks[(i, p)]
                 kinds = self.kinds[block]
