@@ -54,9 +54,9 @@ def main() -> int:
     parser.add_argument("b", type=Path, help="checkout B")
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--keys", nargs="+", default=["median_us", "ms_per_step"])
-    parser.add_argument("bench", nargs=argparse.REMAINDER, help="-- the bench script and its arguments")
-    args = parser.parse_args()
-    bench = args.bench[1:] if args.bench[:1] == ["--"] else args.bench
+    argv = sys.argv[1:]
+    split = argv.index("--") if "--" in argv else len(argv)
+    args, bench = parser.parse_args(argv[:split]), argv[split + 1 :]  # the bench's own arguments after --
     if not bench or args.rounds < 1:
         parser.error("give -- BENCH [ARGS ...] and --rounds >= 1")
     bench = [f"scripts/{bench[0]}", *bench[1:]]

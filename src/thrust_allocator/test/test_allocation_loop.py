@@ -246,3 +246,10 @@ def test_the_delivery_check_sees_every_step_and_alarms_on_a_gap_that_lasts():
     result, _, _ = c.answer(c.take_tau(TAU)[0], 60_000_000)
     assert c.take_applied(60_000_000, result.tau_achieved)[1].infos  # delivered again
     assert c.delivery.alarm is None
+
+
+def test_the_loop_measures_the_cpu_time_of_each_answer_and_the_core_does_not():
+    c = loop()
+    result, _, _ = c.answer(c.take_tau(TAU)[0], 0)
+    assert result.solve_cpu_us > 0.0  # the thread's CPU clock around the allocation (real time's figure)
+    assert c.allocator.allocate(TAU).solve_cpu_us == 0.0  # the core alone: no system call per step

@@ -122,7 +122,7 @@ def test_the_iterations_reported_are_the_sum_over_every_qp_solved(search):
             *[(-1, *range(len(t.regions))) if len(t.regions) > 1 else (0,) for t in SIX.thrusters]
         ):
             allocator._search.solver_of(node)
-    allocator._search.solvers = {k: CountingSolver(v, log) for k, v in allocator._search.solvers.items()}
+    allocator._search.solvers.update({k: CountingSolver(v, log) for k, v in allocator._search.solvers.items()})
     for tau in _taus(20, 3, [10.0, 8.0, 3.0]):
         log.clear()
         result = allocator.allocate(tau)

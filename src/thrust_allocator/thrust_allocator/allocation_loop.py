@@ -34,6 +34,7 @@ counted too (``thruster_states_corrected``).
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -158,7 +159,9 @@ class AllocationLoop:
         changed = self._reconfigure(now_ns, "; ".join(str(e) for e in due)) if due else None
         notices = self._feedback(now_ns)
         tau, finite = command
+        cpu_started = time.thread_time_ns()
         result = self.allocator.allocate(tau) if finite else self.allocator.hold(np.zeros(3))
+        result.solve_cpu_us = (time.thread_time_ns() - cpu_started) / 1e3  # real time: compute, not preemption
         # What the thrusters give over the step, as planned: against the applied wrench.
         self._sent[now_ns] = ((result.u if result.delivered is None else result.delivered).copy(), result.tau_achieved)
         return result, changed, notices

@@ -87,7 +87,9 @@ class AllocationResult:
     qp_solves: int = 0  # QPs solved this step
     robust_solves: int = 0  # of them, failed QPs the robust path solved
     delivered: np.ndarray | None = None  # (h, 2) N the thrusters' actual forces over the step (None: u)
-    solve_cpu_us: float = 0.0  # the calling thread's CPU time of the step (us): solve_time_us less preemption
+    # The calling thread's CPU time of the step (us): solve_time_us less preemption. Measured by the
+    # allocation loop, not here: a thread's CPU clock is a system call, about 3 us a step of the core's 45.
+    solve_cpu_us: float = 0.0
 
     @property
     def slack_norm(self) -> float:
@@ -153,6 +155,7 @@ class ThrustAllocator:
         self._index_of = {c.pieces: k for k, c in enumerate(self.combinations)}
         self._nearest = NearestPieces([t.regions for t in vessel.thrusters])
         self._search, self._sets = self._modes(reach, rate_rows)
+        self._sets.bind(self._solve, self._search.solver_of)
         self._previous: tuple[np.ndarray, tuple[int, ...]] | None = None
         self._previous_k = 0
         working = set(in_use(vessel))
@@ -241,10 +244,11 @@ class ThrustAllocator:
         self, u, pieces, tau, status, text, started, iterations, violation, shortfall, delivered, applied
     ) -> AllocationResult:
         """The result: tau_achieved = B ``applied`` (the pairs, or rate-aware the delivered forces)."""
-        achieved = self.b_matrix @ applied.reshape(-1)
+        flat = applied.reshape(-1)
+        achieved = self.b_matrix @ flat
         slack = achieved - tau
         k = self._index_of[pieces]  # every thruster's piece: one of the combinations
-        cost = self.forms[k].cost(applied.reshape(-1), slack)
+        cost = self.forms[k].cost(flat, slack)
         # Positional, in the fields' order: a third of the keyword form's cost, once per step.
         return AllocationResult(
             u,
@@ -277,27 +281,16 @@ class ThrustAllocator:
 
         The same sequence in every mode: the step's sets, the search, the setpoints settled in their
         pieces, the status, the limit-caused shortfall; the fallback when no QP answered."""
-        started, cpu_started = time.perf_counter(), time.thread_time_ns()
+        started = time.perf_counter()
         tau = np.asarray(tau, dtype=float)
         self._resolved = []
-        sets, search, index = self._sets, self._search, self._index_of
+        sets, search = self._sets, self._search
         sets.begin(tau)
-
-        def solve(pieces: tuple[int, ...]) -> QpSolution:
-            k = index.get(pieces)  # None for a node that relaxes a thruster (branch and bound)
-            solver = search.solver_of(pieces)
-            sets.prepare(k, solver)
-            sol = self._solve(solver, tau)
-            sets.keep(k, sol.y)
-            return sol
-
-        found = search.run(tau, solve, self._previous_k, sets)
+        found = search.run(tau, sets.solve, self._previous_k, sets)
         if found.best is None:
             result = self._fallback(tau, found, started)
         else:
-            best = found.best
-            u, pieces, violation, binding = sets.settle(index.get(best.pieces), best, search.solver_of(best.pieces))
-            k = index[pieces]
+            k, u, pieces, violation, binding = sets.settle(found.best, search.solver_of)
             status, text = sets.words(found, self._resolved)
             delivered, applied = sets.deliver(u, pieces)
             result = self._result(
@@ -306,7 +299,6 @@ class ThrustAllocator:
             shortfall = sets.shortfall(k, tau, result.tau_achieved, self._solve) if binding else np.zeros(3)
             result.limit_shortfall = shortfall
         result.solve_time_us = (time.perf_counter() - started) * 1e6
-        result.solve_cpu_us = (time.thread_time_ns() - cpu_started) / 1e3
         return self._record(result, found)
 
     def _fallback(self, tau: np.ndarray, found: SearchResult, started: float) -> AllocationResult:

@@ -4,11 +4,13 @@ The allocator runs one sequence for every mode (``allocator``); what differs is
 the step's sets, one of three objects chosen at construction, with one interface:
 
 * ``begin(tau)``: the step's rows; ``closed`` then names the combinations left out.
-* ``prepare(k, solver)`` before a QP of combination k (0-based), ``keep(k, y)`` after
-  it (its multipliers, for the bounded search); ``lower_bounds(k_previous)``.
-* ``settle(k, candidate, solver)``: the setpoints (h, 2) N to send for the search's
-  answer (combination k, solved by ``solver``), inside their pieces, the pieces,
-  their largest residual (N) and whether a limit binds.
+* ``bind(solve_qp, solver_of)``, once: makes ``solve(pieces)``, a search node's
+  solution at this step: its QP solver given this step's rows, solved
+  (``solve_qp``: with the robust path), its multipliers kept where the bounded
+  search reads them (``lower_bounds(k_previous)``).
+* ``settle(candidate, solver_of)``: the search's answer as (combination k, the
+  setpoints (h, 2) N to send, inside their pieces, the pieces, their largest
+  residual N, whether a limit binds).
 * ``shortfall(k, tau, achieved, solve)``: the limit-caused shortfall B U - B U_free.
 * ``deliver(u, pieces)``: the forces the plant will apply (None: not modelled) and
   those tau_achieved = B f counts.
@@ -70,10 +72,12 @@ class IdealSets:
         self._thrusters = vessel.thrusters
         self._b_matrix = vessel.configuration_matrix
         self._forms = forms
+        self._index = {f.combination.pieces: k for k, f in enumerate(forms)}
         self.relaxed = relaxed  # per combination: the solver of its form without the limits
         self._actual = actual
         self.bounds = DualBounds(forms) if bounded else NoBounds()
-        self.keep = self.bounds.keep  # keep(k, y): combination k's multipliers (bounded search)
+        self._bounded = bounded
+        self.solve = None  # solve(pieces), made by bind
         # Per combination, the thrusters whose piece is one point (a failed thruster: the origin), with
         # that point: set exactly, whatever the solver's tolerance left there.
         self._points = [
@@ -85,15 +89,27 @@ class IdealSets:
     def begin(self, tau: np.ndarray) -> None:
         self._tau = tau
 
-    def prepare(self, k: int | None, solver) -> None:
-        pass
+    def bind(self, solve_qp, solver_of) -> None:
+        """Make ``solve`` from the allocator's ``solve_qp`` and the search's ``solver_of``."""
+        keep, index = self.bounds.keep, self._index
+
+        def solve(pieces: tuple[int, ...]):
+            return solve_qp(solver_of(pieces), self._tau)
+
+        def solve_and_keep(pieces: tuple[int, ...]):
+            sol = solve_qp(solver_of(pieces), self._tau)
+            keep(index[pieces], sol.y)
+            return sol
+
+        self.solve = solve_and_keep if self._bounded else solve
 
     def lower_bounds(self, k_previous: int) -> np.ndarray:
         # The previous combination's is not needed: solved first.
         return self.bounds.bounds(self._tau, skip=k_previous)
 
-    def settle(self, k: int, best: Candidate, solver) -> tuple[np.ndarray, tuple[int, ...], float, bool]:
-        """(setpoints (h, 2) N, pieces, largest residual N, whether a limit binds) of the answer."""
+    def settle(self, best: Candidate, solver_of) -> tuple[int, np.ndarray, tuple[int, ...], float, bool]:
+        """(combination k, setpoints (h, 2) N, pieces, largest residual N, whether a limit binds)."""
+        k = self._index[best.pieces]
         form = self._forms[k]
         u = best.u.copy()  # the solver's own buffer is overwritten by its next solve
         flat = u.reshape(-1)
@@ -108,7 +124,7 @@ class IdealSets:
             flat = u.reshape(-1)
             residuals = form.residuals(flat).tolist()
             worst = max(residuals)
-        return u, best.pieces, max(worst, 0.0), form.limits_binding(flat, LIMIT_BINDING_TOL_N, residuals)
+        return k, u, best.pieces, max(worst, 0.0), form.limits_binding(flat, LIMIT_BINDING_TOL_N, residuals)
 
     def words(self, found: SearchResult, resolved: list[str]) -> tuple[int, str]:
         return qp_words(found, resolved)
@@ -136,22 +152,34 @@ class ReachSets(IdealSets):
         self.rows = CombinationRows(reach, [f.combination for f in forms], forms, bounded)
         self._pieces = [f.combination.pieces for f in forms]
         self.closed: list[bool] = [False] * len(forms)
-        self.prepare = self.rows.prepare  # prepare(k, solver): this step's bounds and cone rows
-        self.keep = self.rows.keep
 
     def begin(self, tau: np.ndarray) -> None:
+        self._tau = tau
         actual = self._actual
         rows = self._reach.step(actual.actual, actual.allowed())
         self.rows.begin(tau, rows)
         self.closed = [any(rows.empty[i][p] for i, p in enumerate(pieces)) for pieces in self._pieces]
+
+    def bind(self, solve_qp, solver_of) -> None:
+        prepare, keep, index = self.rows.prepare, self.rows.keep, self._index
+
+        def solve(pieces: tuple[int, ...]):
+            k, solver = index[pieces], solver_of(pieces)
+            prepare(k, solver)  # this step's bounds and cone rows
+            sol = solve_qp(solver, self._tau)
+            keep(k, sol.y)
+            return sol
+
+        self.solve = solve
 
     def lower_bounds(self, k_previous: int) -> np.ndarray:
         # Bounds only of the combinations the search may solve after the previous one: with rates,
         # reach usually closes all but one or two.
         return self.rows.lower_bounds([k for k, shut in enumerate(self.closed) if not shut and k != k_previous])
 
-    def settle(self, k: int, best: Candidate, solver):
+    def settle(self, best: Candidate, solver_of):
         f, pieces = best.u, best.pieces
+        k = self._index[pieces]
         u = self._actual.setpoints(f, pieces)
         violation = 0.0
         for i, p in enumerate(pieces):
@@ -161,9 +189,9 @@ class ReachSets(IdealSets):
                 u[i] = region.project(u[i])
                 outside = region.constraint_violation(u[i])
             violation = max(violation, outside)
-        matrix = solver.rows_and_bounds()[2]
+        matrix = solver_of(pieces).rows_and_bounds()[2]
         binding = self.rows.limits_bind(k, matrix, f.reshape(-1), LIMIT_BINDING_TOL_N)
-        return u, pieces, violation, binding
+        return k, u, pieces, violation, binding
 
     def shortfall(self, k: int, tau: np.ndarray, achieved: np.ndarray, solve) -> np.ndarray:
         # This step's rows without the limits (``combination_rows``).
@@ -185,11 +213,11 @@ class NoSets(IdealSets):
         self._nearest = NearestPieces([t.regions for t in vessel.thrusters])
         self._clipped = np.zeros(3)
 
-    def settle(self, k: int | None, best: Candidate, solver):
+    def settle(self, best: Candidate, solver_of):
         u = best.u
         pieces, clipped, distances = self._nearest(u)
         self._clipped = self._b_matrix @ (clipped - u).reshape(-1)
-        return u, pieces, max(distances), True
+        return self._index[pieces], u, pieces, max(distances), True
 
     def words(self, found: SearchResult, resolved: list[str]) -> tuple[int, str]:
         return STATUS_UNCONSTRAINED, "pseudo-inverse, regions ignored"

@@ -106,8 +106,9 @@ class BranchAndBound(Enumeration):
         self._piece_counts = tuple(piece_counts)
         self._locate = locate
         self._relaxed_solver = relaxed_solver
+        self.solver_of = self._solver_of
 
-    def solver_of(self, pieces: tuple[int, ...]):
+    def _solver_of(self, pieces: tuple[int, ...]):
         solver = self.solvers.get(pieces)
         if solver is None:
             solver = self.solvers[pieces] = self._relaxed_solver(pieces)

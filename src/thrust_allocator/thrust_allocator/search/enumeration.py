@@ -62,12 +62,10 @@ class Enumeration:
 
     def __init__(self, solvers: dict, combinations: list[tuple[int, ...]], penalty: float) -> None:
         self.solvers = solvers
+        self.solver_of = solvers.__getitem__  # solver_of(pieces): the QP solver of a search node
         self._all = combinations
         self._penalty = penalty
         self._n_thrusters = len(combinations[0])
-
-    def solver_of(self, pieces: tuple[int, ...]):
-        return self.solvers[pieces]
 
     def run(self, tau: np.ndarray, solve: Solve, k_previous: int, sets) -> SearchResult:
         return enumerate_all(self._all, solve, self._all[k_previous], self._penalty, self._n_thrusters, sets.closed)
