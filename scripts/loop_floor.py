@@ -6,7 +6,7 @@
 Three plain rclpy nodes (no project code but the message definitions and the
 topic registry's names, types and QoS) pass, each lockstep step, the
 messages the graph passes, in the same order and with the same sizes: the
-plant /clock and /odom; the controller, once the status answering its last
+plant /thruster_states, /clock and /odom; the controller, once the status answering its last
 command is in, /tau and /controller_state; the allocator, at the last
 /clock's time, /thruster_setpoints and /allocation_status; the plant, on the
 setpoints of its step, /applied_wrench and the next /clock and /odom. The
@@ -29,6 +29,7 @@ WARM_UP_STEPS = 100
 
 
 DT_NS = 10_000_000  # one step of the paper (ns)
+THRUSTERS = ("tunnel", "main_port", "main_starboard")  # Cybership II's
 
 
 def make_nodes(steps: int, done: list[float]):
@@ -37,26 +38,30 @@ def make_nodes(steps: int, done: list[float]):
 
 
 def make_plant(steps: int, done: list[float]):
-    """/clock, /odom and /applied_wrench each step, the next step when its setpoints come."""
+    """/thruster_states, /clock, /odom and /applied_wrench each step, the next step when its setpoints come."""
     from geometry_msgs.msg import WrenchStamped
     from nav_msgs.msg import Odometry
     from rclpy.node import Node
     from rosgraph_msgs.msg import Clock
 
     from marine_common.ros import topics as t
-    from marine_msgs.msg import ThrusterSetpoints
+    from marine_msgs.msg import ThrusterSetpoints, ThrusterState, ThrusterStates
 
     dt_ns = DT_NS
     plant = Node("marine_sim")
     clock_pub = plant.create_publisher(Clock, t.CLOCK.name, t.CLOCK.qos())
     odom_pub = plant.create_publisher(Odometry, t.ODOM.name, t.ODOM.qos())
     wrench_pub = plant.create_publisher(WrenchStamped, t.APPLIED_WRENCH.name, t.APPLIED_WRENCH.qos())
+    states_pub = plant.create_publisher(ThrusterStates, t.THRUSTER_STATES.name, t.THRUSTER_STATES.qos())
+    states = ThrusterStates(thrusters=[ThrusterState(name=n, mode="forward") for n in THRUSTERS])
     state = {"k": 0, "t0": 0.0}
 
     def publish_state() -> None:
         k = state["k"]
         clock = Clock()
         clock.clock.sec, clock.clock.nanosec = divmod(k * dt_ns, 1_000_000_000)
+        states.header.stamp = clock.clock
+        states_pub.publish(states)  # first, as the plant: the allocator has them before the tick
         clock_pub.publish(clock)
         odom = Odometry()
         odom.header.stamp = clock.clock
@@ -124,13 +129,13 @@ def make_controller():
 
 
 def make_allocator():
-    """Setpoints and a status for each /tau, stamped with the last /clock."""
+    """Setpoints and a status for each /tau, stamped with the last /clock; /thruster_states taken."""
     from geometry_msgs.msg import Wrench
     from rclpy.node import Node
     from rosgraph_msgs.msg import Clock
 
     from marine_common.ros import topics as t
-    from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints
+    from marine_msgs.msg import AllocationStatus, ThrusterSetpoint, ThrusterSetpoints, ThrusterStates
 
     allocator = Node("thrust_allocator")
     setpoints_pub = allocator.create_publisher(ThrusterSetpoints, t.THRUSTER_SETPOINTS.name, t.THRUSTER_SETPOINTS.qos())
@@ -139,7 +144,7 @@ def make_allocator():
     setpoints = ThrusterSetpoints()
     setpoints.thrusters = [
         ThrusterSetpoint(name=n, type="tunnel" if n == "tunnel" else "propeller_rudder", mode="forward")
-        for n in ("tunnel", "main_port", "main_starboard")
+        for n in THRUSTERS
     ]
 
     def on_clock(clock: Clock) -> None:
@@ -152,8 +157,12 @@ def make_allocator():
         status.header.stamp = now["clock"]
         status_pub.publish(status)
 
+    def on_states(states: ThrusterStates) -> None:
+        now["states"] = states  # the thrusters' state the plan starts from
+
     allocator.create_subscription(Clock, t.CLOCK.name, on_clock, t.CLOCK.qos())
     allocator.create_subscription(Wrench, t.TAU.name, on_tau, t.TAU.qos())
+    allocator.create_subscription(ThrusterStates, t.THRUSTER_STATES.name, on_states, t.THRUSTER_STATES.qos())
     return allocator
 
 
