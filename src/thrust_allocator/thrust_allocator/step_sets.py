@@ -66,8 +66,6 @@ class IdealSets:
     """The paper's regions, the same at every step; ``actual`` predicts what the thrusters deliver
     (rate-unaware: predicted only, tau_achieved stays B U)."""
 
-    closed = None  # every combination is open
-
     def __init__(self, vessel, forms: list[QpForm], relaxed: list, actual: ActualForces | Unpredicted, bounded: bool):
         self._thrusters = vessel.thrusters
         self._b_matrix = vessel.configuration_matrix
@@ -77,6 +75,7 @@ class IdealSets:
         self._actual = actual
         self.bounds = DualBounds(forms) if bounded else NoBounds()
         self._bounded = bounded
+        self.closed = [False] * len(forms)  # every combination is open
         self.solve = None  # solve(pieces), made by bind
         # Per combination, the thrusters whose piece is one point (a failed thruster: the origin), with
         # that point: set exactly, whatever the solver's tolerance left there.
@@ -84,7 +83,7 @@ class IdealSets:
             [(i, r.single_point) for i, r in enumerate(f.combination.regions) if r.single_point is not None]
             for f in forms
         ]
-        self._tau = np.zeros(3)
+        self._tau = np.zeros(3)  # this step's (begin)
 
     def begin(self, tau: np.ndarray) -> None:
         self._tau = tau
@@ -151,7 +150,6 @@ class ReachSets(IdealSets):
         self._reach = reach
         self.rows = CombinationRows(reach, [f.combination for f in forms], forms, bounded)
         self._pieces = [f.combination.pieces for f in forms]
-        self.closed: list[bool] = [False] * len(forms)
 
     def begin(self, tau: np.ndarray) -> None:
         self._tau = tau
