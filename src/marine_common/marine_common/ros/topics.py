@@ -46,7 +46,8 @@ class Topic:
 # The controller takes its time from the /odom stamps, not from /clock.
 CLOCK = Topic("/clock", "rosgraph_msgs/msg/Clock", (SIM,), (ALLOCATOR,))
 ODOM = Topic("/odom", "nav_msgs/msg/Odometry", (SIM,), (CONTROLLER,))
-APPLIED_WRENCH = Topic("/applied_wrench", "geometry_msgs/msg/WrenchStamped", (SIM,), ())
+# What the plant applied over each step: the allocator holds it against its plan (delivery, faults).
+APPLIED_WRENCH = Topic("/applied_wrench", "geometry_msgs/msg/WrenchStamped", (SIM,), (ALLOCATOR,))
 TAU = Topic("/tau", "geometry_msgs/msg/Wrench", (CONTROLLER,), (ALLOCATOR,))
 CONTROLLER_STATE = Topic("/controller_state", "marine_msgs/msg/ControllerState", (CONTROLLER,), ())
 ALLOCATION_STATUS = Topic("/allocation_status", "marine_msgs/msg/AllocationStatus", (ALLOCATOR,), (CONTROLLER,))
