@@ -165,7 +165,7 @@ class ThrustAllocator:
     def _modes(self, reach: ReachableSets | None, rate_rows: list):
         """(search, sets) of this allocator's modes; ``rate_rows``: each combination's (or None)."""
         if self.solver == "pinv":
-            return PseudoInverse(self.b_matrix), NoSets(self.vessel, self.forms, self.actual)
+            return PseudoInverse(self.b_pinv), NoSets(self.vessel, self.forms, self.actual, self._nearest)
         # Every combination's QP solver at once, and each one's relaxed form (the limit-caused
         # shortfall) made here, not at its first use: an OSQP setup (about 4 ms) inside a step made
         # the run's first steps late.

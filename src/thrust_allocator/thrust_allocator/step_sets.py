@@ -206,9 +206,10 @@ class NoSets(IdealSets):
     reports how far outside they are, and as limit-caused shortfall what the plant's clipping into
     the regions takes away."""
 
-    def __init__(self, vessel, forms, actual: ActualForces | Unpredicted) -> None:
+    def __init__(self, vessel, forms, actual: ActualForces | Unpredicted, nearest: NearestPieces) -> None:
+        """``nearest``: the vessel's pieces nearest to a pair (the allocator's, as its fallback uses)."""
         super().__init__(vessel, forms, [], actual, bounded=False)
-        self._nearest = NearestPieces([t.regions for t in vessel.thrusters])
+        self._nearest = nearest
         self._clipped = np.zeros(3)
 
     def settle(self, best: Candidate, solver_of):

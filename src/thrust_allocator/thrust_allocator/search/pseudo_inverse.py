@@ -11,9 +11,10 @@ class PseudoInverse:
     """The unconstrained baseline: U = B^+ tau, no QP; its answer names no piece (``step_sets.NoSets``
     finds the nearest)."""
 
-    def __init__(self, b_matrix: np.ndarray) -> None:
-        self._b_pinv = np.linalg.pinv(b_matrix)
-        self._n_thrusters = b_matrix.shape[1] // 2
+    def __init__(self, b_pinv: np.ndarray) -> None:
+        """``b_pinv``: B^+ (2h, 3), the allocator's."""
+        self._b_pinv = b_pinv
+        self._n_thrusters = b_pinv.shape[0] // 2
 
     def solver_of(self, pieces) -> None:
         return None
