@@ -103,9 +103,8 @@ class RecorderNode(Node):
         topics = parse_topics(list(self.config.topics))
         self.bag = BagOnDisk(Path(self.config.output), self.config.ballast_bytes)
         self.taken = Taken({topic: 0 for topic, _ in topics}, set())
-        self.counts, self.foreign_topics = self.taken.counts, self.taken.foreign_topics
         self._writers = TopicWriters(
-            self.bag, self.taken, StatusEvents(emit, self.foreign_topics), self._stopped_recording
+            self.bag, self.taken, StatusEvents(emit, self.taken.foreign_topics), self._stopped_recording
         )
         self._subs = [self._subscribe(topic, msgtype, typestore()) for topic, msgtype in topics]
         self._ready = False
@@ -141,7 +140,7 @@ class RecorderNode(Node):
     def _stopped_recording(self) -> None:
         """The bag stopped recording (its reserve reached, or a write failed): said once, logged and
         told to the orchestrator, with whether the bag needs recovering."""
-        stopped, t, kept = self.bag.stopped, self.taken.now_ns / 1e9, sum(self.counts.values())
+        stopped, t, kept = self.bag.stopped, self.taken.now_ns / 1e9, sum(self.taken.counts.values())
         free = shutil.disk_usage(self.config.output).free if Path(self.config.output).exists() else 0
         closed = "bag closed" if stopped.closed else "the bag could not be closed: recover it with --reindex"
         self.get_logger().error(
@@ -171,7 +170,7 @@ class RecorderNode(Node):
         if taken.last_state is not None:
             e = deserialize_message(taken.last_state, ControllerState).eta_error
             error = math.hypot(e[0], e[1])
-        emit("progress", t=t, wall=time.monotonic() - self._wall0, position_error=error, counts=self.counts)
+        emit("progress", t=t, wall=time.monotonic() - self._wall0, position_error=error, counts=self.taken.counts)
 
     def drain(self, executor: Any) -> None:
         """Take what is queued until ``drain_time`` passes without a message (at most 10 s)."""
@@ -190,8 +189,9 @@ class RecorderNode(Node):
         if first is not None:
             span = (self.taken.now_ns - first[0]) / 1e9
             wall = self.taken.last_clock_wall - first[1]
-        emit("closed", counts=self.counts, clock_span_s=span, clock_wall_span_s=wall)
-        self.get_logger().info(f"bag closed: {sum(self.counts.values())} messages {self.counts}")
+        counts = self.taken.counts
+        emit("closed", counts=counts, clock_span_s=span, clock_wall_span_s=wall)
+        self.get_logger().info(f"bag closed: {sum(counts.values())} messages {counts}")
 
 
 def main() -> None:
