@@ -53,6 +53,9 @@ def taus() -> np.ndarray:
     return np.vstack([smooth, wild, smooth[::-1] * 3.0])
 
 
+TAUS = taus()  # every configuration allocates the same sequence
+
+
 def step_digest(r) -> str:
     parts = [r.u, r.tau_achieved, r.slack, r.limit_shortfall, r.delivered if r.delivered is not None else np.zeros(0)]
     text = repr((r.pieces, r.combination, r.cost, r.status, r.status_text, r.iterations, r.max_violation_n))
@@ -72,7 +75,7 @@ def run(vessel, solver: str, search: str, thrusters: str, penalty: float) -> lis
     except ValueError as exc:
         return f"refused: {exc}"
     out = []
-    for step, tau in enumerate(taus()):
+    for step, tau in enumerate(TAUS):
         out.append(step_digest(allocator.hold(tau) if step == HOLD_STEP else allocator.allocate(tau)))
         actual = allocator.actual  # None without dynamics in older trees, which this may check too
         if step == OBSERVE_STEP and getattr(actual, "predicts", actual is not None):
