@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AllocationCapacity.msg"
   "msg/ControllerState.msg"
   "srv/SetThrusterState.srv"
+  "srv/SetMode.srv"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs
 )
 

@@ -15,10 +15,10 @@ from marine_bringup.capability.current_capability import (
     current_load,
     flows_to_direction,
 )
-from marine_bringup.capability.force_capability import CapabilityError, ForceCapability, direction
 from marine_bringup.capability.rose import INTACT, WORST, cases, failure_cases, rose, summary, worst_failure
 from marine_bringup.capability.vertex_check import VertexCapability
 from marine_bringup.scenarios.scenario import parse_scenario
+from marine_common.force_capability import CapabilityError, ForceCapability, direction
 from marine_common.thruster_health import with_capacity
 from marine_common.vessel import load_vessel, parse_vessel, vessel_path
 from marine_sim.dynamics import HullModel

@@ -10,3 +10,6 @@ string[] thrusters_in_use            # thrusters the QPs may use (not announced 
 bool degraded                        # some thruster is failed or derated
 geometry_msgs/Wrench attainable_min  # per-axis bounds of B U over the usable regions [N, N, Nm]: each
 geometry_msgs/Wrench attainable_max  # axis alone (a box around the attainable set, not all corners reachable)
+geometry_msgs/Wrench axis_min        # the most negative pure force of each axis with the other two at zero
+geometry_msgs/Wrench axis_max        # and the largest (the capability LP along -e_i and +e_i) [N, N, Nm]:
+                                     # what a joystick's full deflection asks for on that axis

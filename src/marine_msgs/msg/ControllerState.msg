@@ -8,6 +8,9 @@
 
 std_msgs/Header header
 string law                          # "rbfnn" (paper) or "pid" (baseline)
+string mode                         # auto_track, auto_position, auto_heading or joystick (modes.py)
+string commanded_by                 # the station in command: "" none (the scenario's reference),
+                                    # "script" the scenario's scripted pilot, else a station's name
 
 float64[3] eta                      # measured pose [m, m, rad], heading wrapped to (-pi, pi]
 float64[3] eta_d                    # reference pose [m, m, rad], heading continuous
@@ -29,3 +32,13 @@ float64[3] anti_windup_state        # rbfnn: zeta, the auxiliary state driven by
                                     # [m s, m s, rad s]
 float64 weight_norm                 # Frobenius norm of the weight estimate W (n x 3)
 uint64 rejected_inputs              # /odom and status messages rejected since start
+
+float64[3] pilot_command            # the pilot's part used this step, body frame FRD [surge, sway, yaw],
+                                    # each in [-1, 1] (after the clamp, the dead man and the ramp)
+bool pilot_fresh                    # a pilot command came within pilot_timeout_s (the dead man is held)
+float64[3] setpoint                 # auto_position: the jogged setpoint [m, m, rad]; else eta_d
+bool switch_transfer                # after a switch, the command still moves toward the new mode's
+uint64 pilot_refused                # pilot commands and mode requests refused since start (malformed,
+                                    # burst, unknown mode, input missing)
+uint64 pilot_ignored                # pilot commands from a station not in command, since start
+uint64 pilot_clamped                # pilot commands with a value past +/-1, clamped, since start

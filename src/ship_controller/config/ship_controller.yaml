@@ -55,6 +55,39 @@
     pid_ki: [1.0, 1.0, 0.3]
     # PID derivative gains, body frame
     pid_kd: [30.0, 30.0, 5.0]
+    # lockstep or realtime, as the plant's mode: how a pilot message is timed (lockstep: the sim
+    # time of the last measurement; realtime: that plus the wall time since it came)
+    run_mode: "lockstep"
+    # The scripted pilot: 'T mode NAME; T command SURGE SWAY YAW; ...' at sim times T (s), commands
+    # body frame FRD in [-1, 1] (pilot_events.py)
+    pilot_events: ""
+    # Dead man (s): with no pilot command for this long, the pilot's part goes to zero
+    pilot_timeout_s: 1.5
+    # The pilot's part moves at most this many full deflections per second
+    pilot_ramp_per_s: 2.0
+    # Pilot messages closer than 1 / this (wall s) to the last are refused
+    pilot_max_rate_hz: 100.0
+    # auto_position: setpoint speed at full deflection (m/s), body frame
+    jog_speed_m_s: 0.05
+    # auto_position: setpoint yaw rate at full deflection (deg/s)
+    jog_yaw_rate_deg_s: 2.0
+    # auto_position reference model bandwidth (rad/s), setpoint_model.py
+    position_ref_omega: 0.5
+    # auto_position reference model speed limit (m/s)
+    position_ref_speed_m_s: 0.1
+    # auto_position reference model yaw-rate limit (deg/s)
+    position_ref_yaw_rate_deg_s: 5.0
+    # auto_position reference model acceleration limit (m/s^2)
+    position_ref_accel_m_s2: 0.05
+    # auto_position reference model yaw acceleration limit (deg/s^2)
+    position_ref_yaw_accel_deg_s2: 2.0
+    # Back to auto_track: bandwidth (rad/s) at which the reference is rejoined
+    rejoin_omega: 0.2
+    # A switch's step change is bounded by the largest one in this window (s)
+    switch_window_s: 1.0
+    # After a switch, the gap to the new mode's command shrinks by a step bound growing at this rate
+    # (N/s^2, N/s^2, Nm/s^2), bumpless.py
+    switch_growth: [2.0, 2.0, 1.0]
     # Wall s to hold odometry for the previous step's allocation status
     allocation_wait_timeout: 0.5
     # Sim seconds between /visualization markers of the reference path; 0: none

@@ -30,6 +30,7 @@ from ship_controller.rbf_network import RbfNetwork
 from ship_controller.references import ReferenceSample
 
 Triple = tuple[float, float, float]
+NONE_HELD = (False, False, False)  # no axis held by a pilot: the paper's law
 
 
 def virtual_control(
@@ -135,16 +136,22 @@ class RbfnnBackstepping:
         ref: ReferenceSample,
         dt: float,
         limit_shortfall: np.ndarray | None,
+        held: tuple[bool, bool, bool] = NONE_HELD,
     ) -> LawOutput:
         """One control step at the measured (eta, nu); ``dt`` (s) since the last step.
 
         ``limit_shortfall``: the allocator's limit-caused shortfall for the previous
         command (body frame, N, N, Nm; zero when no thrust limit bound); None: not
         known, only the force box counts. See ``anti_windup.limit_delta_tau``.
+        ``held``: the earth axes [x, y, psi] a pilot commands (``modes.py``): their network
+        weights and zeta stay as they are, since the command sent on them is not the law's.
         """
         if self.anti_windup is not None and self._last_raw is not None:
             delta = limit_delta_tau(self._last_raw, self.force_limits, limit_shortfall)
-            self.anti_windup.update(dt, self._last_psi, delta)
+            before = self.anti_windup.zeta
+            after = self.anti_windup.update(dt, self._last_psi, delta)
+            if any(held):
+                self.anti_windup.zeta = tuple(b if h else a for a, b, h in zip(after, before, held, strict=True))
         z0, z1, z2 = self.anti_windup.zeta if self.anti_windup is not None else (0.0, 0.0, 0.0)
         psi, (ex, ey, epsi), (cd0, cd1, cd2), (ec0, ec1, ec2), (cdd0, cdd1, cdd2) = virtual_control(
             eta, nu, ref, self._k_eta
@@ -155,7 +162,7 @@ class RbfnnBackstepping:
         net = self.network
         basis = net.basis(np.array((cdd0, cdd1, cdd2, cd0, cd1, cd2)))  # eqs. (2), (15): X = [eta_c_ddot, eta_c_dot]
         if dt > 0.0:
-            net.update(basis, error, dt, self.gamma, self.k_omega)  # eq. (20)
+            net.update(basis, error, dt, self.gamma, self.k_omega, held)  # eq. (20)
         f_hat = net.output(basis)  # eq. (15)
         kc0, kc1, kc2 = self._k_c
         # tau_eta = W^T r + K_c e, eq. (16); tau = J^-1 tau_eta = J^T tau_eta

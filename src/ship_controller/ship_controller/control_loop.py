@@ -11,7 +11,14 @@ and publishes what they return:
   law restarts from zero weights instead);
 * ``apply`` takes a whole new config as one change: it rebuilds what the
   changed fields need (network, law, reference) and updates the rest in
-  place, or refuses the config with the reason and changes nothing.
+  place, or refuses the config with the reason and changes nothing;
+* ``request_mode``, ``take_pilot`` and ``take_axis_forces`` feed the modes
+  (``modes.py``); the scripted pilot's events are applied at their sim times
+  in ``step``, before the law runs, as the plant applies thruster events.
+
+The pilot's clock is sim time (s): in lockstep the node stamps a pilot
+message with the sim time of the last measurement, in real time with that
+plus the wall time since it came, so the dead man runs on wall time there.
 """
 
 from __future__ import annotations
@@ -23,6 +30,7 @@ import numpy as np
 from marine_common.configs import changed_fields
 from marine_common.finite import all_finite
 from marine_common.notices import Notices, RejectedInputError
+from marine_common.timed_events import EventSchedule
 from ship_controller.allocation_sync import AllocationSync, Measurement
 from ship_controller.config import ControllerConfig
 from ship_controller.controller import (
@@ -36,6 +44,8 @@ from ship_controller.controller import (
     check_config,
     update_law,
 )
+from ship_controller.modes import MODES, AxisForces, PilotModes
+from ship_controller.pilot_events import SCRIPT_STATION, parse_pilot_events
 
 
 @dataclass
@@ -56,9 +66,53 @@ class ControlLoop:
         """From the node's config (raises ValueError with a reason)."""
         self.config = config
         self.network = build_network(config) if config.law == "rbfnn" else None
-        self.controller = ShipController(build_law(config, self.network), build_reference(config))
+        self.modes = PilotModes(config)
+        self.controller = ShipController(build_law(config, self.network), build_reference(config), self.modes)
         self.sync = AllocationSync(config.anti_windup)
         self.last_odom_ns: int | None = None
+        self.script = EventSchedule(parse_pilot_events(config.pilot_events, MODES))
+        self.script_notices = Notices()  # what the scripted pilot did at the last step, for the log
+        self.pilot_refused = 0  # malformed or bursting commands and refused mode requests
+        self.pilot_ignored = 0  # commands of a station not in command
+
+    def request_mode(self, mode: str, station: str) -> str:
+        """A mode for the next step, ``station`` taking command (``modes.PilotModes.request``): what
+        the log says. ModeRequestError with the reason (counted in ``pilot_refused``)."""
+        try:
+            return self.modes.request(mode, station, self.last_odom_ns is not None)
+        except ValueError:
+            self.pilot_refused += 1
+            raise
+
+    def take_pilot(self, command: np.ndarray, t_s: float, arrival_s: float | None, station: str) -> str:
+        """A pilot command (3,) body frame FRD from ``station`` at pilot time ``t_s`` (s): "used",
+        "clamped" (a value past +/-1) or "ignored" (``station`` is not in command; counted).
+        RejectedInputError for a malformed command or a burst (counted in ``pilot_refused``)."""
+        if station != self.modes.station:
+            self.pilot_ignored += 1
+            return "ignored"
+        try:
+            return "clamped" if self.modes.pilot.take(command, t_s, arrival_s) else "used"
+        except ValueError:
+            self.pilot_refused += 1
+            raise
+
+    def take_axis_forces(self, largest: np.ndarray, smallest: np.ndarray) -> None:
+        """The vessel's largest pure force per axis now (3,) each (N, N, Nm); RejectedInputError."""
+        if not (all_finite(largest) and all_finite(smallest)) or np.any(largest < 0.0) or np.any(smallest > 0.0):
+            raise RejectedInputError("axis forces must be finite, largest >= 0 and smallest <= 0")
+        self.modes.axis_forces = AxisForces(np.array(largest, dtype=float), np.array(smallest, dtype=float))
+
+    def _run_script(self, t_s: float) -> None:
+        self.script_notices = Notices()
+        for event in self.script.due(t_s):
+            try:
+                if event.switch_to:
+                    self.script_notices.infos.append(self.request_mode(event.switch_to, SCRIPT_STATION))
+                else:
+                    self.take_pilot(np.array(event.command), t_s, None, SCRIPT_STATION)
+            except ValueError as exc:  # ModeRequestError, RejectedInputError
+                self.script_notices.warnings.append(f"pilot event '{event}' refused: {exc}")
 
     def apply(self, config: ControllerConfig) -> ConfigChange:
         """The new config as one change (ValueError with the reason: nothing changed)."""
@@ -74,7 +128,10 @@ class ControlLoop:
             )
         law = build_law(config, network) if changed.intersection(("law", *NETWORK_KEYS)) else self.controller.law
         reference = build_reference(config) if changed.intersection(REFERENCE_KEYS) else self.controller.reference
+        if "pilot_events" in changed:
+            self.script = EventSchedule(parse_pilot_events(config.pilot_events, MODES))
         update_law(law, config)
+        self.modes.apply(config)
         self.network = network
         self.controller.replace_parts(law, reference)
         self.sync.needed = config.anti_windup
@@ -100,6 +157,7 @@ class ControlLoop:
     def step(self, m: Measurement) -> LoopStep:
         """One controller step for ``m``; the command it gives is the one to publish."""
         shortfall = self.sync.shortfall()
+        self._run_script(m.stamp_ns / 1e9)
         step = self.controller.step(m.stamp_ns / 1e9, m.eta, m.nu, shortfall)
         reset = not all_finite(step.output.tau)
         if reset:

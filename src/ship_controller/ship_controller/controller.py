@@ -16,7 +16,9 @@ from marine_common.configs import fields_of_part
 from marine_common.tracking_windows import TrackingWindows
 from ship_controller.backstepping import BacksteppingGains, LawOutput, RbfnnBackstepping
 from ship_controller.config import ControllerConfig
+from ship_controller.modes import MODES, PilotModes
 from ship_controller.pid import NonlinearPid
+from ship_controller.pilot_events import parse_pilot_events
 from ship_controller.rbf_network import RbfNetwork
 from ship_controller.references import (
     EllipseReference,
@@ -73,6 +75,7 @@ def force_limits(c: ControllerConfig) -> np.ndarray | None:
 
 def check_config(c: ControllerConfig) -> None:
     """Refuse combinations that cannot work (ValueError with the reason)."""
+    parse_pilot_events(c.pilot_events, MODES)
     if c.force_limits_enabled and not c.anti_windup:
         raise ValueError(
             "force_limits_enabled true needs anti_windup true: the force box would cut the command without "
@@ -109,9 +112,13 @@ def build_controller(c: ControllerConfig) -> ShipController:
 class ShipController:
     """Samples the reference at each measurement time and runs the law with the actual dt."""
 
-    def __init__(self, law: RbfnnBackstepping | NonlinearPid, reference: Reference) -> None:
+    def __init__(
+        self, law: RbfnnBackstepping | NonlinearPid, reference: Reference, modes: PilotModes | None = None
+    ) -> None:
+        """``modes``: the pilot's modes (``modes.py``); None: the scenario's reference only."""
         self.law = law
         self.reference = reference
+        self.modes = modes
         self._t_last: float | None = None
         self.tracking = TrackingWindows()  # the error of every step, for a stopped run's report
 
@@ -136,7 +143,12 @@ class ShipController:
             raise ValueError(f"time went backwards ({self._t_last} -> {t})")
         self._t_last = t
         sample = self.reference.sample(t)
-        output = self.law.step(eta, nu, sample, dt, limit_shortfall)
+        if self.modes is None:
+            output = self.law.step(eta, nu, sample, dt, limit_shortfall)
+        else:
+            sample, held = self.modes.reference(t, dt, eta, nu, sample)
+            output = self.law.step(eta, nu, sample, dt, limit_shortfall, held)
+            output.tau = self.modes.command(t, dt, output.tau)
         e = output.eta_error
         self.tracking.add(t, math.hypot(e[0], e[1]), float(e[2]))
         return ControllerStep(t, sample, output)

@@ -7,6 +7,11 @@ the sim time of the odometry they answer: the node takes its time from those
 stamps and does not follow /clock (rclpy's time source would take every /clock
 for nothing, about 3 % of a composed lockstep step).
 
+The pilot (``modes.py``): /pilot/command (geometry_msgs/Twist, REP 103 body FLU:
+linear.x surge, linear.y to port, angular.z counter-clockwise, each in [-1, 1];
+turned into the project's FRD here), the mode service ~/set_mode
+(marine_msgs/SetMode), and /allocation_capacity for the largest force of each axis.
+
 Lockstep ordering (``allocation_sync.py``): the answer to /odom at t_k needs
 the allocator's status for the command of t_{k-1}; the odometry is held until
 it arrives or ``allocation_wait_timeout`` (wall s) passes.
@@ -14,13 +19,15 @@ it arrives or ``allocation_wait_timeout`` (wall s) passes.
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import numpy as np
-from geometry_msgs.msg import Wrench
+from geometry_msgs.msg import Twist, Wrench
 from rclpy.node import Node
 from visualization_msgs.msg import Marker, MarkerArray
 
+from marine_common.finite import all_finite
 from marine_common.frames import WORLD_FRAME
 from marine_common.notices import RejectedInputError
 from marine_common.ros import publisher_watch
@@ -38,15 +45,29 @@ from marine_common.ros.parameters import (
     one_of,
     positive,
     spec_maker,
+    text,
     vector,
 )
 from marine_common.ros.runtime import main_exit
-from marine_common.ros.topics import ALLOCATION_STATUS, CONTROLLER_STATE, ODOM, TAU, VISUALIZATION
-from marine_msgs.msg import ControllerState
+from marine_common.ros.topics import (
+    ALLOCATION_CAPACITY,
+    ALLOCATION_STATUS,
+    CONTROLLER_STATE,
+    ODOM,
+    PILOT_COMMAND,
+    TAU,
+    VISUALIZATION,
+)
+from marine_msgs.msg import AllocationCapacity, ControllerState
+from marine_msgs.srv import SetMode
 from ship_controller.allocation_sync import Measurement
 from ship_controller.config import ControllerConfig
 from ship_controller.control_loop import ControlLoop, LoopStep
 from ship_controller.controller import LAWS, REFERENCES, ShipController
+from ship_controller.modes import ModeRequestError
+
+PILOT_TOPIC_STATION = "pilot_topic"  # the station of /pilot/command (rclpy does not say which publisher sent)
+RUN_MODES = ("lockstep", "realtime")
 
 _pos = vector(3, positive())
 REFERENCE_RGBA = (0.2, 0.2, 0.2, 0.8)
@@ -80,8 +101,47 @@ SPECS = [
     spec("visualization_period", non_negative()),
     spec("visualization_horizon", positive()),
     spec("allocation_wait_timeout", positive()),
+    spec("run_mode", one_of(*RUN_MODES)),
+    spec("pilot_events", text()),
+    spec("pilot_timeout_s", positive()),
+    spec("pilot_ramp_per_s", positive()),
+    spec("pilot_max_rate_hz", positive()),
+    spec("jog_speed_m_s", positive()),
+    spec("jog_yaw_rate_deg_s", positive()),
+    spec("position_ref_omega", positive()),
+    spec("position_ref_speed_m_s", positive()),
+    spec("position_ref_yaw_rate_deg_s", positive()),
+    spec("position_ref_accel_m_s2", positive()),
+    spec("position_ref_yaw_accel_deg_s2", positive()),
+    spec("rejoin_omega", positive()),
+    spec("switch_window_s", positive()),
+    spec("switch_growth", _pos),
     *publisher_watch.SPECS,
 ]
+
+
+def twist_to_command(msg: Twist) -> np.ndarray:
+    """A Twist (REP 103, FLU) -> the pilot's [surge, sway, yaw] (3,) in the project's FRD.
+    RejectedInputError when any of its six values is not finite."""
+    values = (msg.linear.x, msg.linear.y, msg.linear.z, msg.angular.x, msg.angular.y, msg.angular.z)
+    if not all_finite(values):
+        raise RejectedInputError("non-finite value in the Twist")
+    return np.array([msg.linear.x, -msg.linear.y, -msg.angular.z])
+
+
+def fill_pilot(s: ControllerState, loop: ControlLoop, done: LoopStep) -> None:
+    """The mode and the pilot's fields of /controller_state."""
+    modes = loop.modes
+    s.mode = modes.mode
+    s.commanded_by = modes.station
+    s.pilot_command = modes.pilot.used
+    s.pilot_fresh = modes.pilot.fresh(done.step.t)
+    setpoint = modes.setpoint
+    s.setpoint = setpoint if setpoint is not None else done.step.reference.eta
+    s.switch_transfer = modes.transfer.active
+    s.pilot_refused = loop.pilot_refused
+    s.pilot_ignored = loop.pilot_ignored
+    s.pilot_clamped = modes.pilot.clamped
 
 
 def fill_state(s: ControllerState, m: Measurement, done: LoopStep, law: str, rejected: int) -> None:
@@ -125,6 +185,12 @@ class ControllerNode(Node):
             self, ALLOCATION_STATUS, self._on_status, lambda why: self.health.reject("allocation_status", why)
         )
         subscribe_decoded(self, ODOM, self._on_odom, lambda why: self.health.reject("odometry", why))
+        self.create_subscription(Twist, PILOT_COMMAND.name, self._on_pilot, PILOT_COMMAND.qos())
+        self.create_subscription(
+            AllocationCapacity, ALLOCATION_CAPACITY.name, self._on_capacity, ALLOCATION_CAPACITY.qos()
+        )
+        self.create_service(SetMode, "~/set_mode", self._on_set_mode)
+        self._odom_wall_s = 0.0  # wall clock (monotonic s) when the last measurement came
         # The bounded wait for the previous step's allocation status (deadline.py: no timer cancelled or reset).
         self._wait = WallDeadline(self, self.config.allocation_wait_timeout, self._on_wait_timeout)
         self.health.extra_values = lambda: self.loop.controller.tracking.as_values()
@@ -163,6 +229,53 @@ class ControllerNode(Node):
             self._wait.disarm()
             self._process(ready)
 
+    def _pilot_time_s(self, wall_s: float) -> float:
+        """The pilot clock at wall time ``wall_s`` (control_loop.py): sim time of the last measurement,
+        plus the wall time since it came in real time."""
+        t_s = (self.loop.last_odom_ns or 0) / 1e9
+        return t_s + (wall_s - self._odom_wall_s if self.config.run_mode == "realtime" else 0.0)
+
+    def _on_pilot(self, msg: Twist) -> None:
+        wall_s = time.monotonic()
+        try:
+            command = twist_to_command(msg)
+        except RejectedInputError as exc:
+            self.loop.pilot_refused += 1
+            self.health.reject("pilot_command", str(exc))
+            return
+        try:
+            result = self.loop.take_pilot(command, self._pilot_time_s(wall_s), wall_s, PILOT_TOPIC_STATION)
+        except RejectedInputError as exc:
+            self.health.reject("pilot_command", str(exc))
+            return
+        if result == "ignored":
+            self.health.event(
+                "pilot_ignored",
+                f"/pilot/command ignored: {self.loop.modes.station or 'no station'} is in command "
+                "(hand over with ~/set_mode)",
+            )
+        elif result == "clamped":
+            self.health.event("pilot_clamped", "pilot command past +/-1: clamped")
+
+    def _on_capacity(self, msg: AllocationCapacity) -> None:
+        try:
+            self.loop.take_axis_forces(wrench_to_array(msg.axis_max), wrench_to_array(msg.axis_min))
+        except RejectedInputError as exc:
+            self.health.reject("allocation_capacity", str(exc))
+
+    def _on_set_mode(self, request: SetMode.Request, response: SetMode.Response) -> SetMode.Response:
+        """~/set_mode: the mode from the next step on, the caller's station in command."""
+        try:
+            response.reason = self.loop.request_mode(request.mode, request.station or PILOT_TOPIC_STATION)
+        except ModeRequestError as exc:
+            response.accepted, response.reason = False, str(exc)
+            self.health.reject("mode_request", str(exc))
+        else:
+            response.accepted = True
+            self.get_logger().info(response.reason)
+        response.mode = self.loop.modes.pending_or_mode
+        return response
+
     def _on_odom(self, msg: Decoded) -> None:
         try:
             eta, nu = odometry_to_state(msg)
@@ -170,6 +283,7 @@ class ControllerNode(Node):
         except ValueError as exc:  # RejectedInputError, or odometry that does not convert
             self.health.reject("odometry", str(exc))
             return
+        self._odom_wall_s = time.monotonic()
         if superseded:
             self._wait.disarm()
             self.health.event("superseded_odometry")
@@ -195,7 +309,9 @@ class ControllerNode(Node):
             self.health.event("non_finite_command", "law produced a non-finite command: law reset, zero force sent")
         fill_wrench(self._tau, done.step.output.tau)
         self._tau_pub.publish(self._tau)
+        self.health.tell(self.loop.script_notices)
         fill_state(self._state, m, done, self.loop.controller.law.law, self.health.rejected_total)
+        fill_pilot(self._state, self.loop, done)
         self._state_pub.publish(self._state)
         period = self.config.visualization_period
         if period > 0.0 and m.stamp_ns >= self._next_markers_ns:

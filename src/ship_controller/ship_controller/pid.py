@@ -16,7 +16,7 @@ import numpy as np
 
 from marine_common.frames import body_to_earth, earth_to_body, wrap_angle
 from ship_controller.anti_windup import box_limit, limit_delta_tau
-from ship_controller.backstepping import LawOutput
+from ship_controller.backstepping import NONE_HELD, LawOutput
 from ship_controller.config import ControllerConfig
 from ship_controller.references import ReferenceSample
 
@@ -49,8 +49,15 @@ class NonlinearPid:
         self._last_raw = None
 
     def step(
-        self, eta: np.ndarray, nu: np.ndarray, ref: ReferenceSample, dt: float, limit_shortfall: np.ndarray | None
+        self,
+        eta: np.ndarray,
+        nu: np.ndarray,
+        ref: ReferenceSample,
+        dt: float,
+        limit_shortfall: np.ndarray | None,
+        held: tuple[bool, bool, bool] = NONE_HELD,
     ) -> LawOutput:
+        """One step; ``held``: the axes a pilot commands keep their integrator (``modes.py``)."""
         psi = float(eta[2])
         eta_error = eta - ref.eta
         eta_error[2] = wrap_angle(eta_error[2])
@@ -64,6 +71,8 @@ class NonlinearPid:
                 # Integrating e pushes the command toward -sign(e) * ki; freeze when that is into the limit.
                 pushing = np.sign(-self.ki * e_body) == np.sign(self._last_raw)
                 grow = np.where(limited & pushing, 0.0, grow)
+            if any(held):
+                grow = np.where(held, 0.0, grow)
             self.integral += grow
         tau_raw = -self.kp * e_body - self.kd * nu_tilde - self.ki * self.integral
         tau = np.array(box_limit(tau_raw, self.force_limits))

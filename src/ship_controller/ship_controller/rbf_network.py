@@ -65,14 +65,23 @@ class RbfNetwork:
         """W^T r, eq. (1) without the approximation error; shape (p,)."""
         return self._wt @ r
 
-    def update(self, r: np.ndarray, error: np.ndarray, dt: float, gamma: float, k_omega: float) -> None:
+    def update(
+        self, r: np.ndarray, error: np.ndarray, dt: float, gamma: float, k_omega: float, held: tuple[bool, ...] = ()
+    ) -> None:
         """One explicit Euler step of eq. (20), W_dot = Gamma (r e^T - K_omega W), Gamma = gamma I,
-        K_omega = k_omega I, over ``dt`` seconds."""
+        K_omega = k_omega I, over ``dt`` seconds. The outputs j with ``held[j]`` true keep their
+        weights (neither learn nor forget: a pilot holds that axis)."""
         wt = self._wt
-        wt *= 1.0 - dt * gamma * k_omega
-        gain = dt * gamma
+        decay, gain = 1.0 - dt * gamma * k_omega, dt * gamma
+        if not any(held):
+            wt *= decay
+            for j in range(self.n_outputs):
+                wt[j] += (gain * float(error[j])) * r
+            return
         for j in range(self.n_outputs):
-            wt[j] += (gain * float(error[j])) * r
+            if not held[j]:
+                wt[j] *= decay
+                wt[j] += (gain * float(error[j])) * r
 
     @property
     def weight_norm(self) -> float:

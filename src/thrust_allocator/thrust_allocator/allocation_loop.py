@@ -41,6 +41,7 @@ from typing import NamedTuple
 import numpy as np
 
 from marine_common.finite import all_finite
+from marine_common.force_capability import ForceCapability, axis_limits
 from marine_common.notices import Notices, RejectedInputError
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
@@ -70,6 +71,8 @@ class Capacity:
     degraded: bool  # some thruster failed or derated
     lower: np.ndarray  # (3,) attainable box [X, Y, N] (N, N, Nm)
     upper: np.ndarray
+    axis_min: np.ndarray  # (3,) the most negative pure force of each axis, the others zero (N, N, Nm)
+    axis_max: np.ndarray  # (3,) the largest pure force of each axis (force_capability.axis_limits)
     why: str = ""  # what changed it ("" at start)
     combinations: int = 0  # region combinations of the allocator for it
 
@@ -217,6 +220,15 @@ class AllocationLoop:
     def _capacity(self, vessel: Vessel, t_ns: int, why: str) -> Capacity:
         """The capacity of ``vessel`` (the one in force) from ``t_ns`` on."""
         lower, upper = attainable_box(vessel)
+        axis_max, axis_min = axis_limits(ForceCapability(vessel))
         return Capacity(
-            t_ns, tuple(in_use(vessel)), self.capacity.degraded, lower, upper, why, len(self.allocator.combinations)
+            t_ns,
+            tuple(in_use(vessel)),
+            self.capacity.degraded,
+            lower,
+            upper,
+            axis_min,
+            axis_max,
+            why,
+            len(self.allocator.combinations),
         )

@@ -124,6 +124,8 @@ def capacity_message(capacity: Capacity) -> AllocationCapacity:
     set_stamp(msg.header.stamp, capacity.t_ns)
     fill_wrench(msg.attainable_min, capacity.lower)
     fill_wrench(msg.attainable_max, capacity.upper)
+    fill_wrench(msg.axis_min, capacity.axis_min)
+    fill_wrench(msg.axis_max, capacity.axis_max)
     return msg
 
 

@@ -99,9 +99,9 @@ def run_confirmation(
 
     from marine_bringup.analysis.bag import read_bag, run_arrays
     from marine_bringup.capability.current_capability import current_capability
-    from marine_bringup.capability.force_capability import ForceCapability
     from marine_bringup.capability.rose import cases
     from marine_bringup.run.orchestrator import RunOptions, run_scenario
+    from marine_common.force_capability import ForceCapability
     from marine_common.vessel import load_vessel
     from marine_sim.dynamics import HullModel
 

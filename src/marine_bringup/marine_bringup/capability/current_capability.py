@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from marine_bringup.capability.force_capability import ForceCapability
+from marine_common.force_capability import ForceCapability
 from marine_common.frames import wrap_angle
 from marine_sim.dynamics import HullModel
 

@@ -16,7 +16,7 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 
 from marine_bringup.capability.current_capability import current_capability
-from marine_bringup.capability.force_capability import ForceCapability, direction
+from marine_common.force_capability import ForceCapability, direction
 from marine_common.thrust_regions import convex_hull
 from marine_common.thruster_health import with_capacity
 from marine_common.vessel import Vessel

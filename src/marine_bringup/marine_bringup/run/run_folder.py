@@ -96,6 +96,8 @@ def prepare(
         values.update(overrides.get(node, {}))
         if node == "marine_sim":
             values.update(mode=scenario.mode, duration=scenario.duration, autostart=False)
+        if node == "ship_controller":
+            values.update(run_mode=scenario.mode)
         files[node] = [copied.resolve(), _write_run_file(folder, node, values, f"applied after {copied.name}")]
     run_file = _write_run_file(folder, RECORDER, {"output": str(folder.bag.resolve()), **recorder}, "")
     files[RECORDER] = [NODES[RECORDER].params_path(), run_file]

@@ -43,6 +43,7 @@ TOP_KEYS = (
     "events",
     "current",
     "foreign_publishers",
+    "pilot",
 )
 # scenario current key -> marine_sim parameter
 CURRENT_KEYS = {
@@ -152,7 +153,10 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
     allocator: dict[str, Any] = {"actuator_dynamics": sim["actuator_dynamics"], "dt": scenario.dt}
     if data.get("events"):
         sim["fault_events"], allocator["thruster_events"] = thruster_events(data["events"])
-    derived = {"marine_sim": sim, "ship_controller": _controller_overrides(data), "thrust_allocator": allocator}
+    controller = _controller_overrides(data)
+    if data.get("pilot"):
+        controller["pilot_events"] = pilot_events(data["pilot"])
+    derived = {"marine_sim": sim, "ship_controller": controller, "thrust_allocator": allocator}
     for node in LOOP_NODES:
         derived[node].update(_foreign_overrides(data))
     _node_entries(scenario, data.get("nodes", {}) or {}, derived, base)
@@ -264,6 +268,35 @@ def _node_params_file(node: str, params_file: str | None, base: Path) -> Path | 
         raise ScenarioError(f"nodes.{node}.params_file {resolved}: not a ROS parameter file ({exc})") from None
     check_node_parameters(node, file_values, f"nodes.{node}.params_file {resolved}")
     return resolved
+
+
+def pilot_events(events: Any) -> str:
+    """A scenario's ``pilot`` list ({t, mode} or {t, command: [surge, sway, yaw]}) -> ship_controller's
+    ``pilot_events`` (ship_controller/pilot_events.py)."""
+    from ship_controller.modes import MODES
+    from ship_controller.pilot_events import parse_pilot_event
+
+    if not isinstance(events, list):
+        raise ScenarioError("'pilot' must be a list of {t, mode} or {t, command: [surge, sway, yaw]}")
+    texts = []
+    for i, event in enumerate(events):
+        where = f"pilot[{i}]"
+        if not isinstance(event, dict):
+            raise ScenarioError(f"{where} must be a mapping")
+        check_names(event, ("t", "mode", "command"), f"key in '{where}'")
+        if ("mode" in event) == ("command" in event):
+            raise ScenarioError(f"{where}: give one of mode or command")
+        command = event.get("command")
+        if command is not None and not (isinstance(command, list) and len(command) == 3):
+            raise ScenarioError(f"{where}: command is [surge, sway, yaw], each in [-1, 1]")
+        what = f"mode {event['mode']}" if "mode" in event else "command " + " ".join(str(c) for c in command)
+        text = f"{event.get('t')} {what}"
+        try:
+            parse_pilot_event(text, MODES)
+        except ValueError as exc:
+            raise ScenarioError(f"{where}: {exc}") from None
+        texts.append(text)
+    return "; ".join(texts)
 
 
 def thruster_events(events: Any) -> tuple[str, str]:

@@ -53,7 +53,7 @@ SPECS = [
 
 def watched_topics(node_name: str) -> dict[str, tuple[str, ...]]:
     """{topic the registry has ``node_name`` take: the graph nodes that publish it}."""
-    return {t.name: t.publishers for t in TOPICS if node_name in t.subscribers}
+    return {t.name: t.publishers for t in TOPICS if node_name in t.subscribers and not t.open_publishers}
 
 
 class PublisherWatch:

@@ -26,6 +26,7 @@ class Topic:
     latched: bool = False  # transient local: a reader that joins later gets the latest (status_qos)
     latched_depth: int = 10  # latched: how many of the latest a reader that joins later gets
     recorded_latched: bool = False  # the recorder also takes what was published before it matched
+    open_publishers: bool = False  # any node may publish it (a pilot's station): no stranger census there
 
     def msg_class(self) -> type:
         package, _, name = self.type_name.split("/")
@@ -57,7 +58,7 @@ ALLOCATION_CAPACITY = Topic(
     "/allocation_capacity",
     "marine_msgs/msg/AllocationCapacity",
     (ALLOCATOR,),
-    (),
+    (CONTROLLER,),  # the largest axis forces: what a joystick's full deflection asks for
     per_step=False,
     latched=True,
     latched_depth=1,
@@ -71,6 +72,12 @@ DIAGNOSTICS = Topic("/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", LOOP_
 # Hull and thrust arrows (marine_sim), the reference path (ship_controller), every visualization_period.
 VISUALIZATION = Topic("/visualization", "visualization_msgs/msg/MarkerArray", (SIM, CONTROLLER), (), per_step=False)
 
+# The pilot's command (Twist, REP 103 body FLU, each in [-1, 1]): from stations outside the graph
+# (Foxglove's Teleop panel, teleop_twist_keyboard, the console), so any publisher is expected.
+PILOT_COMMAND = Topic(
+    "/pilot/command", "geometry_msgs/msg/Twist", (), (CONTROLLER,), per_step=False, open_publishers=True
+)
+
 TOPICS: tuple[Topic, ...] = (
     CLOCK,
     ODOM,
@@ -81,6 +88,7 @@ TOPICS: tuple[Topic, ...] = (
     THRUSTER_SETPOINTS,
     THRUSTER_STATES,
     ALLOCATION_CAPACITY,
+    PILOT_COMMAND,
     DIAGNOSTICS,
     VISUALIZATION,
 )

@@ -132,6 +132,16 @@ class ForceCapability:
         return self.capability(d).lam
 
 
+def axis_limits(capability: ForceCapability) -> tuple[np.ndarray, np.ndarray]:
+    """(largest (3,), smallest (3,)): the largest pure surge, sway and yaw [X, Y, N] (N, N, Nm) the
+    vessel produces on one axis with the other two at zero, forward and backward: lambda* of +e_i
+    and -e_i (module docstring). The smallest are <= 0."""
+    eye = np.eye(3)
+    largest = np.array([capability.lam(eye[i]) for i in range(3)])
+    smallest = np.array([-capability.lam(-eye[i]) for i in range(3)]) + 0.0
+    return largest, smallest
+
+
 def direction(beta_rad: float, moment_per_n: float = 0.0) -> np.ndarray:
     """[cos beta, sin beta, m] (body frame FRD): a unit force at beta from the bow, positive to
     starboard, with a yaw moment of m Nm per N."""
