@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
-from graph_helpers import ROOT, kill_at, mcap_summary, read_with_rosbags, scenario
+from graph_helpers import ROOT, kill_at, mcap_summary, read_with_rosbags, scenario, stamp_s
 from marine_bringup.analysis.bag_recovery import recover
 from marine_bringup.run.orchestrator import EXIT_NODE_FAILED, RunOptions, run_scenario
 
@@ -22,16 +24,18 @@ def cut_run(tmp_path_factory):
     result = run_scenario(RunOptions(scenario(tmp, duration=20.0), out_dir=tmp / "run", quiet=True, plots=False))
     assert result.exit_code == 0, result.reason
     bag = result.out_dir / "bag"
+    states = read_with_rosbags(bag)["/controller_state"]
+    errors = np.array([(stamp_s(m), math.hypot(m.eta_error[0], m.eta_error[1])) for _, m in states])
     (mcap,) = bag.glob("*.mcap")
     whole = mcap.read_bytes()
     mcap.write_bytes(whole[: len(whole) // 2])
     (bag / "metadata.yaml").unlink()
     (result.out_dir / "metrics.json").unlink()
-    return result.out_dir, json.loads(json.dumps(result.metrics))
+    return result.out_dir, json.loads(json.dumps(result.metrics)), errors
 
 
 def test_plot_run_on_a_cut_bag_reports_the_part_recovered(cut_run):
-    run_dir, before = cut_run
+    run_dir, before, errors = cut_run
     done = subprocess.run(
         [sys.executable, str(ROOT / "scripts" / "plot_run.py"), str(run_dir / "bag")],
         capture_output=True,
@@ -48,12 +52,14 @@ def test_plot_run_on_a_cut_bag_reports_the_part_recovered(cut_run):
     assert metrics["messages_lost"] is None  # the nodes' last counts were cut off too
     first = metrics["windows"][0]
     assert first["t0"] == 0.0 and 5.0 < first["t1"] < 15.0  # tracking up to where the bag ends
-    assert first["rms_position_error_m"] == pytest.approx(before["windows"][0]["rms_position_error_m"], rel=0.5)
+    # the same as the whole run's over the span recovered (read from the whole bag before the cut)
+    span = errors[errors[:, 0] <= first["t1"] + 1e-9, 1]
+    assert first["rms_position_error_m"] == pytest.approx(math.sqrt(np.mean(span**2)), rel=0.02)
     assert len(list((run_dir / "plots").glob("fig*.png"))) >= 8
 
 
 def test_reindex_writes_a_closed_bag_of_what_was_recovered(cut_run, tmp_path):
-    run_dir, _ = cut_run
+    run_dir, _, _ = cut_run
     fixed = tmp_path / "fixed"
     done = subprocess.run(
         [sys.executable, str(ROOT / "scripts" / "plot_run.py"), str(run_dir / "bag"), "--reindex", str(fixed)],
