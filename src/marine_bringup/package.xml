@@ -13,6 +13,7 @@
   <exec_depend>marine_sim</exec_depend>
   <exec_depend>ship_controller</exec_depend>
   <exec_depend>thrust_allocator</exec_depend>
+  <exec_depend>marine_operator</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>

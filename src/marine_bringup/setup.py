@@ -22,7 +22,6 @@ setup(
     entry_points={
         "console_scripts": [
             "recorder = marine_bringup.nodes.recorder:main",
-            "live_view = marine_bringup.nodes.live_view:main",
             "graph_container = marine_bringup.nodes.container:console_main",
         ]
     },

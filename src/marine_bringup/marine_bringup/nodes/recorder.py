@@ -16,7 +16,6 @@ counts, current position error), ``final`` when a node's last /diagnostics
 
 from __future__ import annotations
 
-import importlib
 import json
 import math
 import shutil
@@ -43,7 +42,7 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit, wall_timer
-from marine_common.ros.topics import BY_NAME, CLOCK
+from marine_common.ros.topics import BY_NAME, CLOCK, message_class
 from marine_msgs.msg import ControllerState
 
 spec = spec_maker(RecorderConfig)  # a parameter's default and description: from the config
@@ -57,14 +56,6 @@ SPECS = [
     spec("space_check_period", positive()),
     spec("ballast_bytes", integer(0)),
 ]
-
-
-def message_class(msgtype: str) -> type:
-    """The Python class of a 'pkg/msg/Type' name."""
-    package, kind, name = msgtype.split("/")
-    if kind != "msg":
-        raise ValueError("not a message type")
-    return getattr(importlib.import_module(f"{package}.msg"), name)
 
 
 _events_pipe_open = [True]

@@ -32,8 +32,9 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
+from marine_operator.live_view.server import LOOPBACK, parse_address
+
 from marine_bringup.analysis.report import RunRecord, write_report
-from marine_bringup.live_view.server import LOOPBACK, parse_address
 from marine_bringup.run import processes
 from marine_bringup.run.domain import DomainLock
 from marine_bringup.run.monitor import Outcome, ProgressLine, RecorderEvents, to_console, watch

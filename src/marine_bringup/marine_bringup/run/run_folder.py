@@ -7,7 +7,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from marine_bringup.live_view.config import LiveViewConfig
+from marine_operator.live_view.config import LiveViewConfig
+
 from marine_bringup.nodes.recorder_config import RecorderConfig
 from marine_bringup.scenarios.scenario import Scenario, params_yaml
 from marine_common.atomic_file import write_atomically

@@ -94,10 +94,10 @@ NODES: dict[str, GraphNode] = {
         ),
         GraphNode(
             LIVE_VIEW,
-            "marine_bringup",
+            "marine_operator",
             "live_view",
-            "marine_bringup.nodes.live_view:LiveViewNode",
-            "marine_bringup.live_view.config:LiveViewConfig",
+            "marine_operator.live_view_node:LiveViewNode",
+            "marine_operator.live_view.config:LiveViewConfig",
             "config/live_view.yaml",
         ),
     )

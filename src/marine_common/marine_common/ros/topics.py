@@ -16,6 +16,14 @@ from marine_common.ros.graph_nodes import ALLOCATOR, CONTROLLER, LOOP_NODES, SIM
 from marine_common.ros.qos import control_qos, diagnostics_qos, status_qos
 
 
+def message_class(type_name: str) -> type:
+    """The Python class of a 'pkg/msg/Type' name (ValueError for another kind)."""
+    package, kind, name = type_name.split("/")
+    if kind != "msg":
+        raise ValueError("not a message type")
+    return getattr(importlib.import_module(f"{package}.msg"), name)
+
+
 @dataclass(frozen=True)
 class Topic:
     name: str
@@ -29,8 +37,7 @@ class Topic:
     open_publishers: bool = False  # any node may publish it (a pilot's station): no stranger census there
 
     def msg_class(self) -> type:
-        package, _, name = self.type_name.split("/")
-        return getattr(importlib.import_module(f"{package}.msg"), name)
+        return message_class(self.type_name)
 
     def qos(self, depth: int | None = None) -> QoSProfile:
         """The topic's QoS; ``depth`` given (a recorder's deep queue): reliable with that depth."""

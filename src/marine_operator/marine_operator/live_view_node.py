@@ -1,4 +1,4 @@
-"""live_view node: a Foxglove WebSocket server of the running graph (``marine_bringup/live_view``).
+"""live_view node: a Foxglove WebSocket server of the running graph (``marine_operator/live_view``).
 
 Subscribes raw to each served topic on a reader node that no executor
 spins: the view's pump takes from those readers in batches, in its own
@@ -19,11 +19,6 @@ from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 
-from marine_bringup.live_view.config import LiveViewConfig
-from marine_bringup.live_view.feed import LivePump, ViewFeed
-from marine_bringup.live_view.server import LOOPBACK, ServedTopic, ViewServer, served_topic
-from marine_bringup.live_view.vessel_scene import VesselScene
-from marine_bringup.nodes.recorder import message_class
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
@@ -34,8 +29,12 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit, wall_timer
-from marine_common.ros.topics import BY_NAME, CLOCK
+from marine_common.ros.topics import BY_NAME, CLOCK, message_class
 from marine_common.vessel import VesselError, load_vessel_file
+from marine_operator.live_view.config import LiveViewConfig
+from marine_operator.live_view.feed import LivePump, ViewFeed
+from marine_operator.live_view.server import LOOPBACK, ServedTopic, ViewServer, served_topic
+from marine_operator.live_view.vessel_scene import VesselScene
 
 spec = spec_maker(LiveViewConfig)  # a parameter's default and description: from the config
 SPECS = [

@@ -15,10 +15,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from marine_bringup.live_view.server import ViewServer
 from marine_common.ros.cdr import decoder
 from marine_common.ros.conversions import odometry_to_state, stamp_to_ns
 from marine_common.ros.topics import CLOCK, ODOM, THRUSTER_SETPOINTS
+from marine_operator.live_view.server import ViewServer
 
 
 class ViewFeed:

@@ -20,11 +20,11 @@ from pathlib import Path
 from foxglove.websocket import PlaybackCommand, PlaybackControlRequest, PlaybackState, PlaybackStatus
 
 from marine_bringup.analysis.bag_recovery import Recovery, recover
-from marine_bringup.live_view.config import LiveViewConfig
-from marine_bringup.live_view.feed import ViewFeed
-from marine_bringup.live_view.server import ViewServer, served_topic
-from marine_bringup.live_view.vessel_scene import VesselScene
 from marine_common.ros.topics import ODOM, THRUSTER_SETPOINTS
+from marine_operator.live_view.config import LiveViewConfig
+from marine_operator.live_view.feed import ViewFeed
+from marine_operator.live_view.server import ViewServer, served_topic
+from marine_operator.live_view.vessel_scene import VesselScene
 
 
 class BagMessages:
@@ -148,8 +148,8 @@ class BagPlayback:
 def serve_bag(bag_dir: Path, host: str, port: int, stop: threading.Event, say) -> None:
     """Serve a run's bag until ``stop`` is set; the vessel drawn is the run's (its params/), else the default."""
     from marine_bringup.analysis.report import effective_config
-    from marine_bringup.live_view.server import LOOPBACK
     from marine_common.vessel import load_vessel_file
+    from marine_operator.live_view.server import LOOPBACK
 
     bag = BagMessages(bag_dir)
     vessel = load_vessel_file(effective_config(Path(bag_dir).parent, "marine_sim").vessel_file)

@@ -29,10 +29,10 @@ from foxglove import Channel, Schema
 from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
 from foxglove.websocket import Capability, ChannelView, Client, PlaybackControlRequest, PlaybackState, ServerListener
 
-from marine_bringup.live_view.config import LiveViewConfig
-from marine_bringup.live_view.ros2_schema import ros2msg_schema
-from marine_bringup.live_view.vessel_scene import VesselScene
 from marine_common.ros.topics import BY_NAME
+from marine_operator.live_view.config import LiveViewConfig
+from marine_operator.live_view.ros2_schema import ros2msg_schema
+from marine_operator.live_view.vessel_scene import VesselScene
 
 TRANSFORMS = "/foxglove/transforms"
 STATIC_TRANSFORMS = "/foxglove/static_transforms"

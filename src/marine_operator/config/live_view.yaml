@@ -1,5 +1,5 @@
 # live_view parameters: a Foxglove WebSocket server of the graph's topics.
-# Written by scripts/write_parameter_files.py from marine_bringup.live_view.config.LiveViewConfig: edit it there.
+# Written by scripts/write_parameter_files.py from marine_operator.live_view.config.LiveViewConfig: edit it there.
 /**:
   ros__parameters:
     # Address the WebSocket server binds to (loopback: this machine only)
