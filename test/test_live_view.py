@@ -63,10 +63,9 @@ def live_run(tmp_path_factory):
 
 
 def test_a_client_gets_what_the_bag_holds(live_run):
-    from marine_operator.live_view.ros2_schema import ros2msg_schema
-
     from marine_common.frames import quaternion_to_yaw, yaw_to_quaternion
     from marine_common.ros.topics import TOPICS
+    from marine_operator.live_view.ros2_schema import ros2msg_schema
 
     result, client, _ = live_run
     assert result.exit_code == 0, result.reason

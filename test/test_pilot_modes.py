@@ -11,6 +11,8 @@ import pytest
 from graph_helpers import ROOT, read_with_rosbags, scenario, stamp_s
 from marine_bringup.run.orchestrator import RunOptions, run_scenario
 
+pytestmark = pytest.mark.graph
+
 TRANSIT = ROOT / "config" / "scenarios" / "pilot_sideways_transit.yaml"
 HIGH_Q = [10000.0, 10000.0, 100000.0]  # slack weights 100x the paper's: the asked force is delivered
 STATION = {"type": "station_keeping", "station_target": [0.0, 0.0, 0.0]}

@@ -74,6 +74,7 @@ class Vessel:
     name: str
     rigid_body: RigidBody
     thrusters: tuple[Thruster, ...]
+    scale: float = 1.0  # lambda: full-scale length over this vessel's (Froude); 1 for a full-scale vessel
 
     @property
     def positions_m(self) -> np.ndarray:
@@ -242,10 +243,14 @@ def parse_vessel(data: Any) -> Vessel:
     names = [t.name for t in parsed]
     if len(set(names)) != len(names):
         raise VesselError(f"thrusters: duplicate names {names}")
+    scale = data.get("scale", 1.0)
+    if isinstance(scale, bool) or not isinstance(scale, (int, float)) or not (math.isfinite(scale) and scale > 0):
+        raise VesselError(f"scale: expected a positive number (full-scale length / this vessel's), got {scale!r}")
     return Vessel(
         name=str(data.get("name", "vessel")),
         rigid_body=_parse_rigid_body(data.get("rigid_body")),
         thrusters=parsed,
+        scale=float(scale),
     )
 
 

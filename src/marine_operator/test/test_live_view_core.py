@@ -9,11 +9,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from marine_common.ros.topics import TOPICS
 from marine_operator.live_view.ros2_schema import SEPARATOR, ros2msg_schema
 from marine_operator.live_view.server import parse_address
 from marine_operator.live_view.vessel_scene import ROOT_FRAME, VesselScene
-
-from marine_common.ros.topics import TOPICS
 
 ROOT = Path(__file__).resolve().parents[3]
 LAYOUT = ROOT / "config" / "foxglove" / "marine_live_view.json"

@@ -176,6 +176,9 @@ def _state_arrays(state: list[tuple[float, Any]]) -> dict[str, Any]:
         arrays[f"state_{key}"] = _vec([getattr(m, key) for _, m in state])
     arrays["tau_commanded"] = _vec([_wrench3(m.tau_commanded) for _, m in state])
     arrays["weight_norm"] = _vec([m.weight_norm for _, m in state])
+    arrays["state_mode"] = [m.mode for _, m in state]
+    arrays["state_commanded_by"] = [m.commanded_by for _, m in state]
+    arrays["state_setpoint"] = _vec([m.setpoint for _, m in state])
     return arrays
 
 

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
 from marine_bringup.analysis import metrics as m
 from marine_bringup.analysis.bag import (
@@ -247,6 +248,9 @@ def compute_metrics(
     out.update(m.applied_against_planned(arrays))
     out["thrusters"] = m.thruster_metrics(arrays)
     out["setpoint_region_violation_max_n"] = m.setpoint_region_violation(arrays, vessel)
+    sheet = run_score_sheet(run_dir, arrays, messages, vessel)
+    if sheet is not None:
+        out["score_sheet"] = sheet.as_dict()
     f = true_f(arrays, sim_params, vessel)
     if f is not None:
         arrays["true_f_t"], arrays["true_f"] = f
@@ -254,6 +258,25 @@ def compute_metrics(
         _, _, idx = np.intersect1d(np.round(f[0] * 1e9).astype(np.int64), t_state, return_indices=True)
         out["nn_approximation"] = m.approximation_error(f[0], arrays["state_f_hat"][idx], f[1])
     return out, arrays
+
+
+def run_score_sheet(run_dir: Path, arrays: dict[str, Any], messages: dict[str, Any], vessel: Vessel) -> Any:
+    """The score sheet of a run (``analysis/score.py``), the limits from its scenario file."""
+    from marine_bringup.analysis.score import run_limits, score_sheet
+
+    scenario_file = run_dir / "scenario.yaml"
+    scenario = yaml.safe_load(scenario_file.read_text(encoding="utf-8")) if scenario_file.is_file() else {}
+    capacities = [
+        (stamp_to_ns(m.header.stamp) / 1e9, list(m.thrusters_in_use))
+        for _, m in messages.get(ALLOCATION_CAPACITY.name, [])
+    ]
+    return score_sheet(arrays, sorted(capacities), vessel, run_limits(scenario or {}, vessel))
+
+
+def score_lines(sheet: dict[str, Any]) -> list[str]:
+    from marine_operator.guidance.score_sheet import ScoreSheet
+
+    return ScoreSheet(**sheet).lines()
 
 
 def summary_table(metrics: dict[str, Any]) -> str:
@@ -297,6 +320,9 @@ def summary_table(metrics: dict[str, Any]) -> str:
             f"NN f_hat vs true f (t >= 30 s): relative RMS error "
             f"{metrics['nn_approximation']['relative_rms_error']:.3%}"
         )
+    if metrics.get("score_sheet"):
+        lines.append("score sheet (limits: docs/pilot.md):")
+        lines += [f"  {line}" for line in score_lines(metrics["score_sheet"])]
     lines.append(f"rejected inputs: {metrics.get('rejected_inputs')}")
     return "\n".join(lines)
 

@@ -32,8 +32,6 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from marine_operator.live_view.server import LOOPBACK, parse_address
-
 from marine_bringup.analysis.report import RunRecord, write_report
 from marine_bringup.run import processes
 from marine_bringup.run.domain import DomainLock
@@ -51,6 +49,7 @@ from marine_bringup.scenarios.scenario import (
 from marine_common.ros.executor import EXECUTORS
 from marine_common.ros.graph_nodes import RECORDER
 from marine_common.ros.runtime import stop_signals
+from marine_operator.live_view.server import LOOPBACK, parse_address
 
 # Exit codes; a signal SIG ends the run with 128 + SIG (129 for SIGHUP, 130 for SIGINT, 143 for SIGTERM).
 EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP, EXIT_RECORDING, EXIT_FOREIGN = 0, 3, 4, 5, 6, 7

@@ -7,12 +7,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from marine_operator.live_view.config import LiveViewConfig
-
 from marine_bringup.nodes.recorder_config import RecorderConfig
 from marine_bringup.scenarios.scenario import Scenario, params_yaml
 from marine_common.atomic_file import write_atomically
 from marine_common.ros.graph_nodes import LIVE_VIEW, LOOP_NODES, NODES, RECORDER
+from marine_operator.live_view.config import LiveViewConfig
 
 
 @dataclass(frozen=True)

@@ -44,6 +44,7 @@ TOP_KEYS = (
     "current",
     "foreign_publishers",
     "pilot",
+    "limits",
 )
 # scenario current key -> marine_sim parameter
 CURRENT_KEYS = {
@@ -153,6 +154,8 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
     allocator: dict[str, Any] = {"actuator_dynamics": sim["actuator_dynamics"], "dt": scenario.dt}
     if data.get("events"):
         sim["fault_events"], allocator["thruster_events"] = thruster_events(data["events"])
+    if data.get("limits") is not None:
+        _check_limits(data["limits"])
     controller = _controller_overrides(data)
     if data.get("pilot"):
         controller["pilot_events"] = pilot_events(data["pilot"])
@@ -268,6 +271,20 @@ def _node_params_file(node: str, params_file: str | None, base: Path) -> Path | 
         raise ScenarioError(f"nodes.{node}.params_file {resolved}: not a ROS parameter file ({exc})") from None
     check_node_parameters(node, file_values, f"nodes.{node}.params_file {resolved}")
     return resolved
+
+
+def _check_limits(limits: Any) -> None:
+    """ScenarioError for a ``limits`` mapping that is not OperationalLimits' (model scale, m, deg, fractions)."""
+    from marine_operator.guidance.limits import limits_with
+
+    if not isinstance(limits, dict) or not all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in limits.values()
+    ):
+        raise ScenarioError("'limits' must map limit names to numbers (docs/pilot.md)")
+    try:
+        limits_with(1.0, limits)
+    except ValueError as exc:
+        raise ScenarioError(str(exc)) from None
 
 
 def pilot_events(events: Any) -> str:

@@ -3,6 +3,9 @@
 # of it, the thrust allocator reads `thrusters`. Units: SI (kg, m, N, s).
 # Frames: body FRD (x forward, y starboard), positions relative to the CG.
 name: cybership2
+# Froude scale lambda (full-scale length / model length): Cybership II is a 1:70 model. Limits
+# and environments given at full scale are scaled by it (lengths / lambda, speeds / sqrt(lambda)).
+scale: 70.0
 
 rigid_body:
   # Paper section 4.1. M in kg, kg m, kg m^2; C(nu) is built from M (the

@@ -5,6 +5,9 @@
 # original and the six-thruster vessel by `scripts/capability.py --compare`.
 # Angles in the paper's convention (0 deg astern, 90 starboard, 180 ahead, 270 port).
 name: cybership2_azimuth
+# Froude scale lambda (full-scale length / model length): Cybership II is a 1:70 model. Limits
+# and environments given at full scale are scaled by it (lengths / lambda, speeds / sqrt(lambda)).
+scale: 70.0
 
 rigid_body:
   mass_matrix:

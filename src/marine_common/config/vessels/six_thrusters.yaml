@@ -12,6 +12,9 @@
 # 4 N: 3.33 N/s; azimuths 3 N: 2.5 N/s; propellers 8 N: 6.67 N/s), a lag of
 # 0.24 s, and 41.8 deg/s for the azimuths and the rudders.
 name: six_thrusters
+# Froude scale lambda (full-scale length / model length): Cybership II is a 1:70 model. Limits
+# and environments given at full scale are scaled by it (lengths / lambda, speeds / sqrt(lambda)).
+scale: 70.0
 
 rigid_body:
   mass_matrix:
