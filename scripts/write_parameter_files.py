@@ -36,7 +36,7 @@ def main() -> int:
     args = parser.parse_args()
     stale = []
     for path, text in expected_files().items():
-        if path.read_text(encoding="utf-8") == text:
+        if path.is_file() and path.read_text(encoding="utf-8") == text:
             continue
         stale.append(path.relative_to(ROOT))
         if not args.check:

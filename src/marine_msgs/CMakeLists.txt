@@ -15,6 +15,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/AllocationStatus.msg"
   "msg/AllocationCapacity.msg"
   "msg/ControllerState.msg"
+  "msg/GuidanceAlarm.msg"
+  "msg/Guidance.msg"
   "srv/SetThrusterState.srv"
   "srv/SetMode.srv"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs

@@ -22,6 +22,7 @@ setup(
     entry_points={
         "console_scripts": [
             "live_view = marine_operator.live_view_node:main",
+            "guidance_node = marine_operator.guidance_node:main",
         ]
     },
 )

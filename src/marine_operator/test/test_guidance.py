@@ -49,7 +49,7 @@ def test_alarms_rise_at_the_limit_and_clear_below_it_with_times():
         board.check(k * 0.1, "position", v, 0.045, 0.07)
     levels = [(a.level, a.raised_s, a.cleared_s) for a in board.history]
     assert levels[0][:2] == (WARNING, pytest.approx(0.1)) and levels[0][2] == pytest.approx(0.6)  # 0.04 < 0.95 x 0.045
-    assert levels[1][:2] == (ALARM, pytest.approx(0.3)) and levels[1][2] == pytest.approx(0.6)  # 0.068 >= 0.95 x 0.07 holds it
+    assert levels[1][:2] == (ALARM, pytest.approx(0.3)) and levels[1][2] == pytest.approx(0.6)  # 0.068 >= 0.95 x 0.07
     assert board.state() == 0 and not board.active
 
 

@@ -8,7 +8,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from marine_bringup.analysis import metrics as m
 from marine_bringup.analysis.bag import (
@@ -24,7 +23,7 @@ from marine_bringup.scenarios.scenario import read_params_file
 from marine_common.atomic_file import write_atomically
 from marine_common.configs import from_mapping
 from marine_common.ros.conversions import stamp_to_ns
-from marine_common.ros.graph_nodes import ALLOCATOR, CONTROLLER, LOOP_NODES, NODES
+from marine_common.ros.graph_nodes import ALLOCATOR, CONTROLLER, GUIDANCE, LOOP_NODES, NODES
 from marine_common.ros.health import FINAL_KEY, alarms_in
 from marine_common.ros.publisher_watch import FOREIGN_KEY, foreign_fields, other_sources
 from marine_common.ros.topics import ALLOCATION_CAPACITY, CONTROLLER_STATE, DIAGNOSTICS
@@ -261,16 +260,12 @@ def compute_metrics(
 
 
 def run_score_sheet(run_dir: Path, arrays: dict[str, Any], messages: dict[str, Any], vessel: Vessel) -> Any:
-    """The score sheet of a run (``analysis/score.py``), the limits from its scenario file."""
-    from marine_bringup.analysis.score import run_limits, score_sheet
+    """The score sheet of a run (``analysis/score.py``) with its guidance parameters."""
+    from marine_bringup.analysis.score import score_sheet
 
-    scenario_file = run_dir / "scenario.yaml"
-    scenario = yaml.safe_load(scenario_file.read_text(encoding="utf-8")) if scenario_file.is_file() else {}
-    capacities = [
-        (stamp_to_ns(m.header.stamp) / 1e9, list(m.thrusters_in_use))
-        for _, m in messages.get(ALLOCATION_CAPACITY.name, [])
-    ]
-    return score_sheet(arrays, sorted(capacities), vessel, run_limits(scenario or {}, vessel))
+    announced = messages.get(ALLOCATION_CAPACITY.name, [])
+    capacities = [(stamp_to_ns(m.header.stamp) / 1e9, list(m.thrusters_in_use)) for _, m in announced]
+    return score_sheet(arrays, sorted(capacities), vessel, effective_config(run_dir, GUIDANCE))
 
 
 def score_lines(sheet: dict[str, Any]) -> list[str]:

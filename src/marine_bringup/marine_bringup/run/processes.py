@@ -19,7 +19,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from marine_bringup.run.run_folder import RunFolder
-from marine_common.ros.graph_nodes import LIVE_VIEW, LOOP_NODES, NODES, RECORDER
+from marine_common.ros.graph_nodes import GUIDANCE, LIVE_VIEW, LOOP_NODES, NODES, RECORDER
 
 RUNTIMES = ("composed", "processes")
 COMPOSED = "graph"  # name of the composed container's process
@@ -128,14 +128,17 @@ def start_graph(
             RECORDER + ":" + ",".join(str(f) for f in files[RECORDER]),
         ]
         argv += [node + ":" + ",".join(str(f) for f in files[node]) for node in LOOP_NODES]
-        return {COMPOSED: start(COMPOSED, argv, True)}
-    if runtime != "processes":
+        children = {COMPOSED: start(COMPOSED, argv, True)}
+    elif runtime == "processes":
+        children = {RECORDER: start(RECORDER, _node_argv(RECORDER, files[RECORDER]), True)}
+        for node in LOOP_NODES:
+            argv = _node_argv(node, files[node])
+            argv += ["-p", f"executor:={executor}"]
+            children[node] = start(node, argv, False)
+    else:
         raise ValueError(f"unknown runtime {runtime!r} ({', '.join(RUNTIMES)})")
-    children = {RECORDER: start(RECORDER, _node_argv(RECORDER, files[RECORDER]), True)}
-    for node in LOOP_NODES:
-        argv = _node_argv(node, files[node])
-        argv += ["-p", f"executor:={executor}"]
-        children[node] = start(node, argv, False)
+    # Off the loop, in a process of its own in either runtime: its work never delays a step.
+    children[GUIDANCE] = start(GUIDANCE, _node_argv(GUIDANCE, files[GUIDANCE]), False)
     return children
 
 
@@ -178,10 +181,10 @@ def check_prefixes(runtime: str, prefixes: dict[str, list[str]]) -> None:
 def process_names(runtime: str) -> tuple[str, ...]:
     """The processes a runtime starts."""
     if runtime == "composed":
-        return (COMPOSED,)
+        return (COMPOSED, GUIDANCE)
     if runtime != "processes":
         raise ValueError(f"unknown runtime {runtime!r} ({', '.join(RUNTIMES)})")
-    return (RECORDER, *LOOP_NODES)
+    return (RECORDER, *LOOP_NODES, GUIDANCE)
 
 
 def stop_graph(children: dict[str, Child], finals: Callable[[], set[str]], budget_s: float = 1.5) -> list[str]:

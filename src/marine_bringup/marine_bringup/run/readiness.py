@@ -7,7 +7,7 @@ import time
 from collections.abc import Callable
 
 from marine_common.ros.conversions import status_values
-from marine_common.ros.graph_nodes import LOOP_NODES, RECORDER
+from marine_common.ros.graph_nodes import GUIDANCE, LOOP_NODES, RECORDER
 from marine_common.ros.health import MATCHED_KEY
 from marine_common.ros.topics import DIAGNOSTICS, TOPICS
 
@@ -17,7 +17,7 @@ ORCHESTRATOR_NODE = "run_scenario"
 def missing_on_graph(node) -> str | None:
     """What is not yet on the graph (a node, a publisher, a subscriber), or None."""
     names = set(node.get_node_names())
-    for wanted in (*LOOP_NODES, RECORDER):
+    for wanted in (*LOOP_NODES, RECORDER, GUIDANCE):
         if wanted not in names:
             return f"node {wanted}"
     for topic in TOPICS:

@@ -10,7 +10,7 @@ from typing import Any
 from marine_bringup.nodes.recorder_config import RecorderConfig
 from marine_bringup.scenarios.scenario import Scenario, params_yaml
 from marine_common.atomic_file import write_atomically
-from marine_common.ros.graph_nodes import LIVE_VIEW, LOOP_NODES, NODES, RECORDER
+from marine_common.ros.graph_nodes import GUIDANCE, LIVE_VIEW, LOOP_NODES, NODES, RECORDER
 from marine_operator.live_view.config import LiveViewConfig
 
 
@@ -101,8 +101,10 @@ def prepare(
         files[node] = [copied.resolve(), _write_run_file(folder, node, values, f"applied after {copied.name}")]
     run_file = _write_run_file(folder, RECORDER, {"output": str(folder.bag.resolve()), **recorder}, "")
     files[RECORDER] = [NODES[RECORDER].params_path(), run_file]
+    vessel = scenario.node_overrides("marine_sim").get("vessel_file", LiveViewConfig.vessel_file)
+    guidance = {"vessel_file": vessel, **(scenario.raw.get("limits") or {})}
+    files[GUIDANCE] = [NODES[GUIDANCE].params_path(), _write_run_file(folder, GUIDANCE, guidance, "")]
     if live_view is not None:
-        vessel = scenario.node_overrides("marine_sim").get("vessel_file", LiveViewConfig.vessel_file)
         values = {"vessel_file": vessel, **live_view}
         files[LIVE_VIEW] = [NODES[LIVE_VIEW].params_path(), _write_run_file(folder, LIVE_VIEW, values, "")]
     return folder, files

@@ -19,6 +19,7 @@ from typing import Any
 SIM, CONTROLLER, ALLOCATOR = "marine_sim", "ship_controller", "thrust_allocator"
 RECORDER = "recorder"  # the recorder node takes every topic
 LIVE_VIEW = "live_view"  # the Foxglove server of a run (--foxglove): takes every topic, publishes none
+GUIDANCE = "guidance"  # the operator's guidance: off the loop, in every run
 LOOP_NODES = (SIM, CONTROLLER, ALLOCATOR)  # the nodes of the control loop, in the loop's order
 
 
@@ -99,6 +100,14 @@ NODES: dict[str, GraphNode] = {
             "marine_operator.live_view_node:LiveViewNode",
             "marine_operator.live_view.config:LiveViewConfig",
             "config/live_view.yaml",
+        ),
+        GraphNode(
+            GUIDANCE,
+            "marine_operator",
+            "guidance_node",
+            "marine_operator.guidance_node:GuidanceNode",
+            "marine_operator.guidance.config:GuidanceConfig",
+            "config/guidance.yaml",
         ),
     )
 }

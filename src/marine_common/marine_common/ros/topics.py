@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
 from marine_common.ros.graph_nodes import ALLOCATOR, CONTROLLER, LOOP_NODES, SIM
+from marine_common.ros.graph_nodes import GUIDANCE as GUIDANCE_NODE
 from marine_common.ros.qos import control_qos, diagnostics_qos, status_qos
 
 
@@ -85,6 +86,10 @@ PILOT_COMMAND = Topic(
     "/pilot/command", "geometry_msgs/msg/Twist", (), (CONTROLLER,), per_step=False, open_publishers=True
 )
 
+# The operator's guidance (marine_operator), every 0.1 s of sim time; it reads /controller_state,
+# /thruster_setpoints and /allocation_capacity off the loop (the loop's matching does not wait for it).
+GUIDANCE = Topic("/guidance", "marine_msgs/msg/Guidance", (GUIDANCE_NODE,), (), per_step=False)
+
 TOPICS: tuple[Topic, ...] = (
     CLOCK,
     ODOM,
@@ -96,6 +101,7 @@ TOPICS: tuple[Topic, ...] = (
     THRUSTER_STATES,
     ALLOCATION_CAPACITY,
     PILOT_COMMAND,
+    GUIDANCE,
     DIAGNOSTICS,
     VISUALIZATION,
 )

@@ -1,0 +1,19 @@
+# What a DP operator reads, every period_s of sim time (marine_operator/guidance).
+#
+# header.stamp: sim time of the controller step it reads; header.frame_id: "base_link_frd".
+
+std_msgs/Header header
+string mode                          # the controller's mode (ship_controller/modes.py)
+string commanded_by                  # the station in command ("" none, "script" the scripted pilot)
+string[] thruster_names              # vessel order
+float64[] thruster_load              # |f| over the largest force of its region in f's direction (0 .. 10)
+float64[] thruster_angle_deg         # the force's direction, paper convention (0 astern, counter-clockwise)
+float64 command_utilization          # |tau| over the largest thrust in tau's direction (0 .. 10; 1: at capability)
+float64 position_deviation_m         # |[x, y] - setpoint| [m]
+float64 heading_deviation_deg        # psi - setpoint psi, wrapped [deg]
+uint8 GREEN=0
+uint8 AMBER=1
+uint8 RED=2
+uint8 limit_state                    # GREEN, AMBER (a warning active) or RED (an alarm active)
+GuidanceAlarm[] active               # alarms raised and not cleared
+GuidanceAlarm[] changed              # raised or cleared at this step
