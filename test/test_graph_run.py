@@ -88,7 +88,7 @@ def test_nothing_lost_and_an_independent_reader_agrees(lockstep_run):
     for topic in LOOP_TOPICS:
         assert counts[topic] == metrics["messages_recorded"][topic] == metrics["messages_published"][topic]
     assert metrics["setpoint_region_violation_max_n"] <= 1e-6
-    assert metrics["rejected_inputs"] == {"marine_sim": 0, "ship_controller": 0, "thrust_allocator": 0}
+    assert metrics["rejected_inputs"] == {"marine_sim": 0, "ship_controller": 0, "thrust_allocator": 0, "guidance": 0}
     for conn_topic, msgtype in TOPICS.items():
         assert conn_topic in counts, (conn_topic, msgtype)
 

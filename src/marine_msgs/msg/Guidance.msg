@@ -1,4 +1,4 @@
-# What a DP operator reads, every period_s of sim time (marine_operator/guidance).
+# What a DP operator reads, every publish_period_s of sim time (marine_operator/guidance).
 #
 # header.stamp: sim time of the controller step it reads; header.frame_id: "base_link_frd".
 

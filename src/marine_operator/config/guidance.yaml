@@ -5,7 +5,7 @@
     # Vessel description ('' the default); its scale sets the default limits
     vessel_file: ""
     # Sim seconds between two /guidance messages (a multiple of the plant's dt)
-    period_s: 0.1
+    publish_period_s: 0.1
     # Position deviation warning (m); 0: IMCA M 220's sample limit at the vessel file's scale
     # (guidance/limits.py)
     position_warning_m: 0.0

@@ -1,7 +1,7 @@
 """guidance node: /controller_state, /thruster_setpoints and /allocation_capacity in, /guidance out.
 
 Off the loop: the loop never waits for it (a process of its own, started by
-the orchestrator). Every ``period_s`` of sim time it pairs the controller
+the orchestrator). Every ``publish_period_s`` of sim time it pairs the controller
 step and the setpoints of that stamp and publishes one marine_msgs/Guidance
 (``guidance/guidance_loop.py``, ``guidance/guidance.py``), stamped with it.
 """
@@ -32,7 +32,7 @@ from marine_operator.guidance.limits import limits_with
 spec = spec_maker(GuidanceConfig)
 SPECS = [
     spec("vessel_file", text(), read_only=True),
-    spec("period_s", positive(), read_only=True),
+    spec("publish_period_s", positive(), read_only=True),
     *(
         spec(n, non_negative(), read_only=True)
         for n in (
@@ -80,7 +80,7 @@ class GuidanceNode(Node):
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None
         self.names = vessel.thruster_names
-        self.loop = GuidanceLoop(GuidanceCore(vessel, limits), config.period_s)
+        self.loop = GuidanceLoop(GuidanceCore(vessel, limits), config.publish_period_s)
         self.health = NodeHealth(self)
         self.health.stamp_ns = lambda: self._last_ns
         self._last_ns = 0
@@ -96,7 +96,7 @@ class GuidanceNode(Node):
         )
         self._pub = self.health.publisher(GUIDANCE)
         self.get_logger().info(
-            f"every {config.period_s} s of sim time; limits {limits.position_warning_m * 1e3:.1f} / "
+            f"every {config.publish_period_s} s of sim time; limits {limits.position_warning_m * 1e3:.1f} / "
             f"{limits.position_alarm_m * 1e3:.1f} mm, {limits.heading_warning_deg} / {limits.heading_alarm_deg} deg, "
             f"load {limits.thrust_load_warning} / {limits.thrust_load_alarm}"
         )
@@ -105,9 +105,11 @@ class GuidanceNode(Node):
         if frame is None:
             return
         self._pub.publish(guidance_message(frame, self.names))
-        for alarm in frame.changed:
-            log = self.get_logger().warning if alarm.active else self.get_logger().info
-            log(alarm.describe())
+        for alarm in frame.changed:  # rclpy: one call site, one severity
+            if alarm.active:
+                self.get_logger().warning(alarm.describe(), throttle_duration_sec=1.0)
+            else:
+                self.get_logger().info(alarm.describe(), throttle_duration_sec=1.0)
 
     def _on_state(self, msg: Decoded) -> None:
         t_ns = stamp_to_ns(msg.header.stamp)

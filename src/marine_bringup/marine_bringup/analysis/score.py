@@ -28,7 +28,7 @@ def score_sheet(
     if "state_t" not in arrays or "setpoint_t" not in arrays:
         return None
     limits = limits_with(vessel.scale, config.limits_given())
-    loop = GuidanceLoop(GuidanceCore(vessel, limits), config.period_s, with_utilization=False)
+    loop = GuidanceLoop(GuidanceCore(vessel, limits), config.publish_period_s, with_utilization=False)
     forces = np.stack([arrays[f"thruster_{n}"]["u"] for n in vessel.thruster_names], axis=1)  # (k, h, 2)
     setpoints = {round(t * 1e9): k for k, t in enumerate(arrays["setpoint_t"])}
     pending = list(capacities)
@@ -49,4 +49,4 @@ def score_sheet(
             frame = loop.take_forces(t_ns, forces[setpoints[t_ns]])
         if frame is not None:
             frames.append(frame)
-    return score(frames, config.period_s, limits, loop.core.alarms.history)
+    return score(frames, config.publish_period_s, limits, loop.core.alarms.history)

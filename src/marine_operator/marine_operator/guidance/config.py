@@ -14,7 +14,7 @@ class GuidanceConfig:
     """guidance parameters: the operator's guidance of the running graph (docs/pilot.md)."""
 
     vessel_file: str = param("", "Vessel description ('' the default); its scale sets the default limits")
-    period_s: float = param(0.1, "Sim seconds between two /guidance messages (a multiple of the plant's dt)")
+    publish_period_s: float = param(0.1, "Sim seconds between two /guidance messages (a multiple of the plant's dt)")
     position_warning_m: float = param(0.0, f"Position deviation warning (m); {FROM_VESSEL}")
     position_alarm_m: float = param(0.0, f"Position deviation alarm (m); {FROM_VESSEL}")
     heading_warning_deg: float = param(0.0, f"Heading deviation warning (deg); {FROM_VESSEL}")

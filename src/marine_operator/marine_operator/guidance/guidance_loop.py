@@ -19,11 +19,11 @@ KEEP_S = 2.0
 
 
 class GuidanceLoop:
-    def __init__(self, core: GuidanceCore, period_s: float, with_utilization: bool = True) -> None:
+    def __init__(self, core: GuidanceCore, publish_period_s: float, with_utilization: bool = True) -> None:
         """``with_utilization`` false: no capability LP per frame (a score sheet does not read it)."""
         self.core = core
         self.with_utilization = with_utilization
-        self.tick_ns = round(period_s * 1e9)
+        self.tick_ns = round(publish_period_s * 1e9)
         self._states: dict[int, dict[str, Any]] = {}
         self._forces: dict[int, np.ndarray] = {}
         self.frames = 0
