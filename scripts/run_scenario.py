@@ -64,6 +64,11 @@ def main() -> int:
         metavar="[HOST:]PORT",
         help="serve the run live to Foxglove (WebSocket, default 127.0.0.1:8765); docs/usage.md, 'Live view'",
     )
+    parser.add_argument(
+        "--pilot",
+        action="store_true",
+        help="let a Foxglove client steer (with --foxglove, loopback only; prints the run's token): docs/pilot.md",
+    )
     args = parser.parse_args()
     prefixes = {}
     for entry in args.prefix:
@@ -99,6 +104,7 @@ def main() -> int:
                 overrides=overrides,
                 prefixes=prefixes,
                 foxglove=args.foxglove,
+                pilot=args.pilot,
             )
         )
     except (ScenarioError, RuntimeError, ValueError) as exc:

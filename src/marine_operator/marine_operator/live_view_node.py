@@ -12,9 +12,11 @@ late still has them. It publishes nothing into the graph.
 from __future__ import annotations
 
 import sys
+import threading
 from collections.abc import Callable
 from typing import Any
 
+from geometry_msgs.msg import Twist
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
@@ -22,6 +24,7 @@ from rclpy.serialization import serialize_message
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
+    boolean,
     integer,
     positive,
     spec_maker,
@@ -29,10 +32,13 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit, wall_timer
-from marine_common.ros.topics import BY_NAME, CLOCK, message_class
+from marine_common.ros.topics import BY_NAME, CLOCK, PILOT_COMMAND, message_class
 from marine_common.vessel import VesselError, load_vessel_file
+from marine_msgs.srv import SetMode
 from marine_operator.live_view.config import LiveViewConfig
 from marine_operator.live_view.feed import LivePump, ViewFeed
+from marine_operator.live_view.pilot_gate import PilotGate
+from marine_operator.live_view.pilot_relay import SET_MODE
 from marine_operator.live_view.server import LOOPBACK, ServedTopic, ViewServer, served_topic
 from marine_operator.live_view.vessel_scene import VesselScene
 
@@ -45,7 +51,10 @@ SPECS = [
     spec("view_rate_hz", positive(), read_only=True),
     spec("reader_depth", integer(1), read_only=True),
     spec("message_backlog", integer(1), read_only=True),
+    spec("pilot", boolean(), read_only=True),
+    spec("pilot_token", text(), read_only=True),
 ]
+SET_MODE_WAIT_S = 2.0  # wall s a client's set_mode waits for the controller's reply
 REPORT_PERIOD_S = 10.0  # wall s between the log lines of what was sent
 
 
@@ -74,9 +83,12 @@ class LiveViewNode(Node):
         except (OSError, VesselError) as exc:
             raise ConfigurationError(f"vessel_file: {exc}") from None
         if p["host"] not in LOOPBACK:
+            if p["pilot"]:
+                raise ConfigurationError(f"pilot: the view must listen on loopback, not {p['host']}")
             self.get_logger().warning(
                 f"the live view listens on {p['host']}: anyone who can reach that address sees the run"
             )
+        pilot = self._pilot_gate() if p["pilot"] else None
         try:
             self.server = ViewServer(
                 topics,
@@ -84,6 +96,7 @@ class LiveViewNode(Node):
                 p["host"],
                 p["port"],
                 p["message_backlog"],
+                pilot=pilot,
             )
         except Exception as exc:  # the SDK raises its own kinds (address in use, bad host)
             raise ConfigurationError(f"cannot serve on {p['host']}:{p['port']}: {exc}") from None
@@ -105,6 +118,33 @@ class LiveViewNode(Node):
             f"Foxglove live view on ws://{p['host']}:{self.server.port} ({len(topics)} topics); "
             "open it in Foxglove: Open connection, Foxglove WebSocket"
         )
+
+    def _pilot_gate(self) -> PilotGate:
+        """The pilot path: a Twist publisher on /pilot/command and a client of the mode service."""
+        if not self.params["pilot_token"]:
+            raise ConfigurationError("pilot: a pilot_token is needed")
+        twist_pub = self.create_publisher(Twist, PILOT_COMMAND.name, PILOT_COMMAND.qos())
+        client = self.create_client(SetMode, SET_MODE)
+
+        def publish(values: tuple[float, ...]) -> None:
+            msg = Twist()
+            (msg.linear.x, msg.linear.y, msg.linear.z, msg.angular.x, msg.angular.y, msg.angular.z) = values
+            twist_pub.publish(msg)
+
+        def set_mode(mode: str, station: str) -> dict[str, Any]:
+            if not client.service_is_ready():
+                return {"accepted": False, "reason": f"{SET_MODE} is not on the graph", "mode": ""}
+            done = threading.Event()
+            future = client.call_async(SetMode.Request(mode=mode, station=station))
+            future.add_done_callback(lambda _: done.set())
+            if not done.wait(SET_MODE_WAIT_S) or future.result() is None:
+                return {"accepted": False, "reason": f"{SET_MODE}: no reply in {SET_MODE_WAIT_S} s", "mode": ""}
+            r = future.result()
+            return {"accepted": r.accepted, "reason": r.reason, "mode": r.mode}
+
+        gate = PilotGate(self.params["pilot_token"], publish, set_mode)
+        gate.log = self.get_logger().info
+        return gate
 
     @staticmethod
     def _qos(topic: str, depth: int) -> QoSProfile:

@@ -1,12 +1,16 @@
 """A Foxglove WebSocket client of its own, for the tests and the benchmark (``websockets``).
 
-It speaks the protocol as the Foxglove app does: offers the subprotocols
+It speaks the protocol (Foxglove's published WebSocket specification,
+``foxglove/ws-protocol`` docs/spec.md) as the Foxglove app does: offers the subprotocols
 ``foxglove.sdk.v1`` (foxglove-sdk 0.30) and ``foxglove.websocket.v1``
 (earlier servers), reads ``serverInfo`` and ``advertise``, subscribes to the
 topics asked for, and keeps each message's payload with its log time. It
 decodes with the schema the server advertised: CDR by the mcap ROS 2
 decoder, protobuf by the mcap protobuf decoder. ``read=False`` makes a
-client that subscribes and then never reads (a stalled viewer).
+client that subscribes and then never reads (a stalled viewer). As a pilot's
+station it advertises client channels (``advertise``), publishes on them
+(Client Message Data, binary opcode 0x01) and calls the server's services
+(Service Call Request 0x02, answered by 0x03 or a ``serviceCallFailure``).
 """
 
 from __future__ import annotations
@@ -26,8 +30,8 @@ import websockets
 from mcap.records import Schema
 
 SUBPROTOCOLS = ("foxglove.sdk.v1", "foxglove.websocket.v1")
-MESSAGE_DATA, TIME = 1, 2  # server binary opcodes
-PLAYBACK_CONTROL = 3  # client binary opcode
+MESSAGE_DATA, TIME, SERVICE_CALL_RESPONSE = 1, 2, 3  # server binary opcodes
+CLIENT_MESSAGE_DATA, SERVICE_CALL_REQUEST, PLAYBACK_CONTROL = 1, 2, 3  # client binary opcodes
 PLAY, PAUSE = 0, 1
 
 
@@ -57,6 +61,9 @@ class FoxgloveClient:
         self.times: list[int] = []
         self.texts: list[dict[str, Any]] = []
         self._subscriptions: dict[int, str] = {}  # subscription id -> topic
+        self.services: dict[str, dict[str, Any]] = {}  # service name -> its advertisement
+        self.responses: dict[int, bytes | str] = {}  # call id -> response payload, or the failure's message
+        self.statuses: list[dict[str, Any]] = []  # the server's status messages
         self._decoders: dict[str, Callable[[bytes], Any]] = {}
         self._loop: asyncio.AbstractEventLoop | None = None
         self._ws: Any = None
@@ -123,6 +130,12 @@ class FoxgloveClient:
         self.texts.append(msg)
         if msg.get("op") == "serverInfo":
             self.server_info = msg
+        elif msg.get("op") == "status":
+            self.statuses.append(msg)
+        elif msg.get("op") == "advertiseServices":
+            self.services.update({service["name"]: service for service in msg["services"]})
+        elif msg.get("op") == "serviceCallFailure":
+            self.responses[msg["callId"]] = str(msg.get("message", ""))
         elif msg.get("op") == "advertise":
             new = []
             for channel in msg["channels"]:
@@ -142,11 +155,35 @@ class FoxgloveClient:
                 self.messages[topic].append((log_ns, bytes(frame[13:])))
         elif frame[0] == TIME:
             self.times.append(struct.unpack_from("<Q", frame, 1)[0])
+        elif frame[0] == SERVICE_CALL_RESPONSE:
+            _, call_id, length = struct.unpack_from("<III", frame, 1)
+            self.responses[call_id] = bytes(frame[13 + length :])
 
     # --- from the test's thread -----------------------------------------------
     def send(self, frame: bytes | str) -> None:
         """A frame to the server, text or binary, as given."""
         asyncio.run_coroutine_threadsafe(self._ws.send(frame), self._loop).result(timeout=5.0)
+
+    def advertise(self, channel_id: int, topic: str, schema_name: str, encoding: str = "json") -> None:
+        """Client Advertise of one channel."""
+        channel = {"id": channel_id, "topic": topic, "encoding": encoding, "schemaName": schema_name}
+        self.send(json.dumps({"op": "advertise", "channels": [channel]}))
+
+    def publish(self, channel_id: int, payload: bytes) -> None:
+        """Client Message Data on an advertised channel."""
+        self.send(struct.pack("<BI", CLIENT_MESSAGE_DATA, channel_id) + payload)
+
+    def call(self, service: str, payload: bytes, encoding: str = "json", timeout_s: float = 10.0) -> bytes | str:
+        """A service call; its response payload (bytes) or a failure's message (str)."""
+        if not self.wait_for(lambda: service in self.services, timeout_s):
+            raise AssertionError(f"service {service} not advertised: {sorted(self.services)}")
+        call_id = len(self.responses) + 1000 + len(self.texts)
+        enc = encoding.encode()
+        header = struct.pack("<BIII", SERVICE_CALL_REQUEST, self.services[service]["id"], call_id, len(enc))
+        self.send(header + enc + payload)
+        if not self.wait_for(lambda: call_id in self.responses, timeout_s):
+            raise AssertionError(f"no response to {service}")
+        return self.responses[call_id]
 
     def wait_for(self, condition: Callable[[], bool], timeout_s: float) -> bool:
         end = time.monotonic() + timeout_s

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import os
+import secrets
 import signal
 import threading
 import time
@@ -85,6 +86,7 @@ class RunOptions:
     quiet: bool = False
     on_progress: Callable[[Orchestrator, dict], None] | None = None  # called from the monitor loop
     foxglove: str | None = None  # "[HOST:]PORT" of a Foxglove live view of the run (live_view node)
+    pilot: bool = False  # the live view takes a pilot (docs/pilot.md): loopback only, a token per run
 
 
 @dataclass
@@ -130,6 +132,16 @@ class Orchestrator:
         self.view_address: tuple[str, int] | None = None
         if options.foxglove is not None:
             self.view_address = parse_address(options.foxglove)
+        self.pilot_token = ""
+        if options.pilot:
+            if self.view_address is None:
+                self.view_address = parse_address("")
+            if self.view_address[0] not in LOOPBACK:
+                raise ValueError(
+                    f"--pilot: the live view must listen on loopback, not {self.view_address[0]} (Foxglove's "
+                    "protocol has no authentication; use an SSH tunnel for a remote pilot, docs/pilot.md)"
+                )
+            self.pilot_token = secrets.token_urlsafe(16)
 
     @property
     def progress(self) -> dict[str, Any]:
@@ -196,6 +208,8 @@ class Orchestrator:
     def _run_graph(self) -> tuple[RunFolder, Outcome]:
         o = self.options
         view = None if self.view_address is None else {"host": self.view_address[0], "port": self.view_address[1]}
+        if view is not None and self.pilot_token:
+            view.update(pilot=True, pilot_token=self.pilot_token)
         recorder = {"progress_period": 0.2, **o.overrides.get(RECORDER, {})}
         folder, files = prepare(self.out_dir, self.scenario, o.overrides, recorder, view)
         self._log = open(folder.log("run_scenario"), "a", encoding="utf-8")
@@ -225,8 +239,10 @@ class Orchestrator:
         host, port = self.view_address
         if host not in LOOPBACK:
             self.say(f"WARNING: the Foxglove live view listens on {host}: anyone who can reach it sees the run")
-        self.view = processes.start_live_view(folder, files, self._env())
+        self.view = processes.start_live_view(folder, files, self._env(), idle=not self.pilot_token)
         self.say(f"Foxglove live view: ws://{host}:{port} (Foxglove: Open connection, Foxglove WebSocket)")
+        if self.pilot_token:
+            self.say(f'pilot: call /pilot/take_command with {{"token": "{self.pilot_token}"}} to take command')
 
     def _view_failed(self) -> str | None:
         """Why the live view's process is gone before the run's end, or None."""

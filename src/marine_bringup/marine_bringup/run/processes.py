@@ -151,11 +151,12 @@ def _idle_priority() -> None:
         os.nice(19)
 
 
-def start_live_view(folder: RunFolder, files: dict[str, list[Path]], env: dict[str, str]) -> Child:
+def start_live_view(folder: RunFolder, files: dict[str, list[Path]], env: dict[str, str], idle: bool = True) -> Child:
     """The live view (``--foxglove``): a process of its own in either runtime, so that its sending
     never shares the graph's executor or interpreter, at the idle CPU priority: on a busy machine it
-    gets what the graph leaves (its readers then lose messages to it), never the other way round."""
-    return Child(LIVE_VIEW, _node_argv(LIVE_VIEW, files[LIVE_VIEW]), env, folder.log(LIVE_VIEW), False, idle=True)
+    gets what the graph leaves (its readers then lose messages to it), never the other way round.
+    With a pilot (``idle`` false) at the normal priority: the idle one would starve the pilot's path."""
+    return Child(LIVE_VIEW, _node_argv(LIVE_VIEW, files[LIVE_VIEW]), env, folder.log(LIVE_VIEW), False, idle=idle)
 
 
 def stop_child(child: Child, budget_s: float) -> bool:

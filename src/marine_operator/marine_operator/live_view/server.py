@@ -11,7 +11,9 @@ What it serves:
 A client that subscribes to a latched topic or to the static transforms
 gets what is in force at once (resent on the next tick to that channel's
 subscribers; for them it is the same message again). Clients cannot
-publish into the graph: the server has no client-publish capability. A
+publish into the graph unless the view runs with ``--pilot``: then the
+pilot path of ``pilot_gate.py`` adds client publish (``/pilot/command`` only)
+and the services ``/pilot/take_command`` and ``/ship_controller/set_mode``. A
 slow client is the SDK's to handle: its queue keeps ``message_backlog``
 messages and drops the oldest, never blocking the caller.
 """
@@ -27,10 +29,19 @@ import foxglove
 import numpy as np
 from foxglove import Channel, Schema
 from foxglove.channels import FrameTransformsChannel, SceneUpdateChannel
-from foxglove.websocket import Capability, ChannelView, Client, PlaybackControlRequest, PlaybackState, ServerListener
+from foxglove.websocket import (
+    Capability,
+    ChannelView,
+    Client,
+    ClientChannel,
+    PlaybackControlRequest,
+    PlaybackState,
+    ServerListener,
+)
 
 from marine_common.ros.topics import BY_NAME
 from marine_operator.live_view.config import LiveViewConfig
+from marine_operator.live_view.pilot_gate import CAPABILITIES, PilotGate
 from marine_operator.live_view.ros2_schema import ros2msg_schema
 from marine_operator.live_view.vessel_scene import VesselScene
 
@@ -55,11 +66,26 @@ def served_topic(name: str, type_name: str) -> ServedTopic:
 
 class _Listener(ServerListener):
     """The SDK's callbacks (its own threads): note a subscription to a latched channel; pass playback
-    requests on."""
+    requests on; pass a client's channels and messages to the pilot gate (with ``--pilot``)."""
 
-    def __init__(self, on_subscribe: Callable[[int], None], on_playback: Callable | None) -> None:
+    def __init__(
+        self, on_subscribe: Callable[[int], None], on_playback: Callable | None, pilot: PilotGate | None = None
+    ) -> None:
         self._on_subscribe = on_subscribe
         self._on_playback = on_playback
+        self._pilot = pilot
+
+    def on_client_advertise(self, client: Client, channel: ClientChannel) -> None:
+        if self._pilot is not None:
+            self._pilot.advertise(client.id, channel)
+
+    def on_client_unadvertise(self, client: Client, client_channel_id: int) -> None:
+        if self._pilot is not None:
+            self._pilot.unadvertise(client.id, client_channel_id)
+
+    def on_message_data(self, client: Client, client_channel_id: int, data: bytes) -> None:
+        if self._pilot is not None:
+            self._pilot.message(client.id, client_channel_id, data)
 
     def on_subscribe(self, client: Client, channel: ChannelView) -> None:
         self._on_subscribe(channel.id)
@@ -81,7 +107,9 @@ class ViewServer:
         name: str = "marine live view",
         playback_range_ns: tuple[int, int] | None = None,
         on_playback: Callable[[PlaybackControlRequest], PlaybackState | None] | None = None,
+        pilot: PilotGate | None = None,
     ) -> None:
+        """``pilot``: the pilot path (``--pilot``): client publish and the pilot's services, gated."""
         self.scene = scene
         self._lock = threading.Lock()
         self._resend: set[int] = set()
@@ -100,15 +128,21 @@ class ViewServer:
         capabilities = [Capability.Time]
         if playback_range_ns is not None:
             capabilities.append(Capability.PlaybackControl)
+        if pilot is not None:
+            capabilities.extend(CAPABILITIES)
         self.server = foxglove.start_server(
             name=name,
             host=host,
             port=port,
             capabilities=capabilities,
-            server_listener=_Listener(self._note_subscription, on_playback),
+            server_listener=_Listener(self._note_subscription, on_playback, pilot),
             playback_time_range=playback_range_ns,
             message_backlog_size=message_backlog,
+            supported_encodings=["json"] if pilot is not None else None,
+            services=pilot.services() if pilot is not None else None,
         )
+        if pilot is not None:
+            pilot.status = lambda text, level: self.server.publish_status(text, level)
         self._static.log(scene.static_transforms())
 
     @property
