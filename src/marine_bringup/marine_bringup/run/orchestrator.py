@@ -99,6 +99,18 @@ class RunResult:
     killed: list[str] = field(default_factory=list)  # processes that did not stop within the stop budget
 
 
+def pilot_address(address: tuple[str, int] | None) -> tuple[str, int]:
+    """The live view's address for a pilot (the default one when none is given); ValueError for a
+    host that is not loopback."""
+    host, port = address if address is not None else parse_address("")
+    if host not in LOOPBACK:
+        raise ValueError(
+            f"--pilot: the live view must listen on loopback, not {host} (Foxglove's protocol has no "
+            "authentication; use an SSH tunnel for a remote pilot, docs/pilot.md)"
+        )
+    return host, port
+
+
 class Orchestrator:
     """One run (see the module docstring); ``children``, ``domain_id`` and ``progress`` are for observers."""
 
@@ -134,13 +146,7 @@ class Orchestrator:
             self.view_address = parse_address(options.foxglove)
         self.pilot_token = ""
         if options.pilot:
-            if self.view_address is None:
-                self.view_address = parse_address("")
-            if self.view_address[0] not in LOOPBACK:
-                raise ValueError(
-                    f"--pilot: the live view must listen on loopback, not {self.view_address[0]} (Foxglove's "
-                    "protocol has no authentication; use an SSH tunnel for a remote pilot, docs/pilot.md)"
-                )
+            self.view_address = pilot_address(self.view_address)
             self.pilot_token = secrets.token_urlsafe(16)
 
     @property

@@ -1,0 +1,118 @@
+"""A pilot through Foxglove's WebSocket protocol, in a real-time run with --pilot: the token, the
+channels taken and ignored, the mode service, the ship moving as commanded; and nothing taken
+without --pilot."""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from graph_helpers import free_port, read_with_rosbags, scenario, stamp_s
+from marine_bringup.harness.foxglove_client import FoxgloveClient
+from marine_bringup.run.orchestrator import RunOptions, run_scenario
+
+pytestmark = pytest.mark.graph
+
+STATION = {"type": "station_keeping", "station_target": [0.0, 0.0, 0.0]}
+TWIST = "geometry_msgs/msg/Twist"
+
+
+def twist(y: float) -> bytes:
+    return json.dumps({"linear": {"x": 0.0, "y": y, "z": 0.0}, "angular": {"x": 0.0, "y": 0.0, "z": 0.0}}).encode()
+
+
+def start(tmp_path, pilot: bool, duration: float = 14.0):
+    """A real-time run in a thread; (port, thread, {"orch": the orchestrator, "r": its result})."""
+    path = scenario(
+        tmp_path,
+        name="pilot_live",
+        duration=duration,
+        mode="realtime",
+        initial_pose=[0.0, 0.0, 0.0],
+        reference=STATION,
+        nodes={"thrust_allocator": {"solver": "daqp"}},
+    )
+    port = free_port()
+    held: dict = {}
+
+    def on_progress(orch, progress) -> None:
+        held.setdefault("orch", orch)
+        held["t"] = progress.get("t") or 0.0
+
+    options = RunOptions(
+        path,
+        out_dir=tmp_path / "run",
+        quiet=True,
+        plots=False,
+        foxglove=str(port),
+        pilot=pilot,
+        on_progress=on_progress,
+    )
+    thread = threading.Thread(target=lambda: held.update(r=run_scenario(options)), daemon=True)
+    thread.start()
+    end = time.monotonic() + 60.0
+    while held.get("t", 0.0) < 1.0 and time.monotonic() < end and thread.is_alive():
+        time.sleep(0.05)
+    return port, thread, held
+
+
+def reply(raw) -> dict:
+    assert isinstance(raw, bytes), raw
+    return json.loads(raw)
+
+
+def test_a_client_with_the_token_steers_and_others_are_told_why(tmp_path):
+    port, thread, held = start(tmp_path, pilot=True)
+    client = FoxgloveClient(f"ws://127.0.0.1:{port}", topics=[]).start()
+    assert client.wait_for(lambda: client.server_info is not None, 10.0)
+    assert {"clientPublish", "services"} <= set(client.server_info["capabilities"])
+    client.advertise(1, "/pilot/command", TWIST)
+    client.advertise(2, "/tau", "geometry_msgs/msg/Wrench")
+    assert client.wait_for(lambda: any("'/tau'" in s["message"] for s in client.statuses), 5.0)
+    client.publish(1, twist(-0.5))  # no token yet
+    assert client.wait_for(lambda: any("not in command" in s["message"] for s in client.statuses), 5.0)
+    assert not reply(client.call("/pilot/take_command", json.dumps({"token": "guess"}).encode()))["accepted"]
+    token = held["orch"].pilot_token
+    assert reply(client.call("/pilot/take_command", json.dumps({"token": token}).encode()))["accepted"]
+    refused = reply(client.call("/ship_controller/set_mode", json.dumps({"mode": "sail"}).encode()))
+    assert not refused["accepted"] and "unknown mode" in refused["reason"]
+    assert reply(client.call("/ship_controller/set_mode", json.dumps({"mode": "joystick"}).encode()))["accepted"]
+    sent_from = held["t"]
+    for _ in range(60):  # 6 s at 10 Hz, to starboard (REP 103: y to port)
+        client.publish(1, twist(-0.5))
+        client.publish(2, b"{}")  # the ignored channel: never reaches the graph
+        time.sleep(0.1)
+    client.close()
+    thread.join(timeout=120.0)
+    result = held["r"]
+    assert result.exit_code == 0, result.reason
+    messages = read_with_rosbags(result.out_dir / "bag")
+    y_max = messages["/allocation_capacity"][-1][1].axis_max.force.y
+    states = [(stamp_s(m), m) for _, m in messages["/controller_state"]]
+    joy = [(t, m) for t, m in states if m.mode == "joystick" and m.pilot_fresh]
+    assert joy, "no joystick step with a fresh command"
+    steady = [m.tau_commanded.force.y for t, m in joy if t > joy[0][0] + 2.0]
+    assert np.median(steady) == pytest.approx(0.5 * y_max, rel=1e-6)
+    assert states[-1][1].eta[1] > 0.05  # the ship went to starboard
+    assert len(messages["/pilot/command"]) >= 55 and sent_from > 0.0
+    assert all(m.linear.y == -0.5 for _, m in messages["/pilot/command"])  # the /tau channel never published
+
+
+def test_without_pilot_nothing_is_taken(tmp_path):
+    port, thread, held = start(tmp_path, pilot=False, duration=6.0)
+    client = FoxgloveClient(f"ws://127.0.0.1:{port}", topics=[]).start()
+    assert client.wait_for(lambda: client.server_info is not None, 10.0)
+    assert "clientPublish" not in client.server_info["capabilities"]
+    client.advertise(1, "/pilot/command", TWIST)
+    for _ in range(20):
+        client.publish(1, twist(-0.5))
+        time.sleep(0.05)
+    client.close()
+    thread.join(timeout=120.0)
+    result = held["r"]
+    assert result.exit_code == 0, result.reason
+    assert read_with_rosbags(result.out_dir / "bag").get("/pilot/command", []) == []
