@@ -18,6 +18,6 @@
     message_backlog: 1024
     # Accept a pilot from Foxglove clients (--pilot): /pilot/command and the mode service, only for
     # the client that took command with pilot_token; loopback hosts only
-    pilot: false
+    accept_pilot: false
     # The run's token a client gives /pilot/take_command (--pilot: the orchestrator's)
     pilot_token: ""

@@ -51,7 +51,7 @@ SPECS = [
     spec("view_rate_hz", positive(), read_only=True),
     spec("reader_depth", integer(1), read_only=True),
     spec("message_backlog", integer(1), read_only=True),
-    spec("pilot", boolean(), read_only=True),
+    spec("accept_pilot", boolean(), read_only=True),
     spec("pilot_token", text(), read_only=True),
 ]
 SET_MODE_WAIT_S = 2.0  # wall s a client's set_mode waits for the controller's reply
@@ -83,12 +83,12 @@ class LiveViewNode(Node):
         except (OSError, VesselError) as exc:
             raise ConfigurationError(f"vessel_file: {exc}") from None
         if p["host"] not in LOOPBACK:
-            if p["pilot"]:
+            if p["accept_pilot"]:
                 raise ConfigurationError(f"pilot: the view must listen on loopback, not {p['host']}")
             self.get_logger().warning(
                 f"the live view listens on {p['host']}: anyone who can reach that address sees the run"
             )
-        pilot = self._pilot_gate() if p["pilot"] else None
+        pilot = self._pilot_gate() if p["accept_pilot"] else None
         try:
             self.server = ViewServer(
                 topics,

@@ -215,7 +215,7 @@ class Orchestrator:
         o = self.options
         view = None if self.view_address is None else {"host": self.view_address[0], "port": self.view_address[1]}
         if view is not None and self.pilot_token:
-            view.update(pilot=True, pilot_token=self.pilot_token)
+            view.update(accept_pilot=True, pilot_token=self.pilot_token)
         recorder = {"progress_period": 0.2, **o.overrides.get(RECORDER, {})}
         folder, files = prepare(self.out_dir, self.scenario, o.overrides, recorder, view)
         self._log = open(folder.log("run_scenario"), "a", encoding="utf-8")

@@ -27,7 +27,7 @@ class LiveViewConfig:
         "Messages a per-step topic's reader holds between two sends; beyond, the oldest are lost",
     )
     message_backlog: int = param(1024, "Messages queued per client; a slow client loses the oldest")
-    pilot: bool = param(
+    accept_pilot: bool = param(
         False,
         "Accept a pilot from Foxglove clients (--pilot): /pilot/command and the mode service, only for the client "
         "that took command with pilot_token; loopback hosts only",
