@@ -40,6 +40,7 @@ def test_reach_and_load_on_a_segment_and_a_square():
     assert reach(square, np.array([1.0, 1.0]) / math.sqrt(2.0)) == pytest.approx(math.sqrt(2.0))
     assert load(square, np.array([0.5, 0.0])) == pytest.approx(0.5)
     assert load(square, np.zeros(2)) == 0.0
+    assert load(tunnel, np.array([9.3e-26, -6.8e-21])) == 0.0  # a solver's zero, off the axis: no load
 
 
 def test_alarms_rise_at_the_limit_and_clear_below_it_with_times():

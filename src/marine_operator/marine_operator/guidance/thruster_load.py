@@ -16,6 +16,7 @@ import numpy as np
 from marine_common.thrust_regions import Region
 
 PARALLEL = 1e-9  # |a.d| below this: the row's line is parallel to the ray
+NO_FORCE_N = 1e-9  # a force below this has no direction: load 0 (a solver's 1e-20 N off a segment's axis)
 
 
 def reach(pieces: tuple[Region, ...], direction: np.ndarray) -> float:
@@ -34,7 +35,7 @@ def reach(pieces: tuple[Region, ...], direction: np.ndarray) -> float:
 def load(pieces: tuple[Region, ...], force: np.ndarray) -> float:
     """|f| over the reach in f's direction (0 for no force; inf for a force its region does not give)."""
     size = math.hypot(force[0], force[1])
-    if size == 0.0:
+    if size < NO_FORCE_N:
         return 0.0
     limit = reach(pieces, np.asarray(force, dtype=float) / size)
     return size / limit if limit > 0.0 else math.inf
