@@ -65,6 +65,29 @@ def reply(raw) -> dict:
     return json.loads(raw)
 
 
+def parameter_values(client: FoxgloveClient, request: dict, request_id: str) -> list[dict]:
+    client.send(json.dumps({**request, "id": request_id}))
+    found = lambda: [t for t in client.texts if t.get("op") == "parameterValues" and t.get("id") == request_id]  # noqa: E731
+    assert client.wait_for(lambda: bool(found()), 10.0), request
+    return found()[0]["parameters"]
+
+
+def check_parameters(client: FoxgloveClient) -> None:
+    """The nodes' parameters as foxglove_bridge names them, types kept; a bad gain refused with the reason."""
+    listed = {p["name"]: p for p in parameter_values(client, {"op": "getParameters", "parameterNames": []}, "all")}
+    assert {"/ship_controller.k_c", "/thrust_allocator.solver", "/marine_sim.dt"} <= set(listed)
+    assert listed["/ship_controller.hidden_nodes"]["value"] == 1000  # an integer stays an integer
+    assert isinstance(listed["/ship_controller.k_c"]["value"], list)
+    bad = {"op": "setParameters", "parameters": [{"name": "/ship_controller.k_c", "value": [-1.0, 15.0, 15.0]}]}
+    after = parameter_values(client, bad, "bad")
+    assert after[0]["value"] == listed["/ship_controller.k_c"]["value"]  # unchanged
+    reason = lambda: [s["message"] for s in client.statuses if "k_c refused by ship_controller" in s["message"]]  # noqa: E731
+    assert client.wait_for(lambda: bool(reason()), 5.0)
+    assert "positive" in reason()[0] or "> 0" in reason()[0], reason()
+    good = {"op": "setParameters", "parameters": [{"name": "/ship_controller.k_c", "value": [15, 15, 15]}]}
+    assert parameter_values(client, good, "good")[0]["value"] == [15.0, 15.0, 15.0]  # ints given, doubles kept
+
+
 def test_a_client_with_the_token_steers_and_others_are_told_why(tmp_path):
     port, thread, held = start(tmp_path, pilot=True)
     client = FoxgloveClient(f"ws://127.0.0.1:{port}", topics=[]).start()
@@ -78,6 +101,7 @@ def test_a_client_with_the_token_steers_and_others_are_told_why(tmp_path):
     assert not reply(client.call("/pilot/take_command", json.dumps({"token": "guess"}).encode()))["accepted"]
     token = held["orch"].pilot_token
     assert reply(client.call("/pilot/take_command", json.dumps({"token": token}).encode()))["accepted"]
+    check_parameters(client)
     refused = reply(client.call("/ship_controller/set_mode", json.dumps({"mode": "sail"}).encode()))
     assert not refused["accepted"] and "unknown mode" in refused["reason"]
     assert reply(client.call("/ship_controller/set_mode", json.dumps({"mode": "joystick"}).encode()))["accepted"]

@@ -11,6 +11,7 @@
   <exec_depend>marine_common</exec_depend>
   <exec_depend>marine_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-foxglove-sdk-pip</exec_depend>

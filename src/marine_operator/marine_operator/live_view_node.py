@@ -17,10 +17,13 @@ from collections.abc import Callable
 from typing import Any
 
 from geometry_msgs.msg import Twist
+from rcl_interfaces.msg import Parameter as RosParameter
+from rcl_interfaces.srv import GetParameters, ListParameters, SetParameters
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.serialization import serialize_message
 
+from marine_common.ros.graph_nodes import LOOP_NODES
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
@@ -37,7 +40,7 @@ from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.srv import SetMode
 from marine_operator.live_view.config import LiveViewConfig
 from marine_operator.live_view.feed import LivePump, ViewFeed
-from marine_operator.live_view.pilot_gate import PilotGate
+from marine_operator.live_view.pilot_gate import NodeParameters, PilotGate
 from marine_operator.live_view.pilot_relay import SET_MODE
 from marine_operator.live_view.server import LOOPBACK, ServedTopic, ViewServer, served_topic
 from marine_operator.live_view.vessel_scene import VesselScene
@@ -142,9 +145,42 @@ class LiveViewNode(Node):
             r = future.result()
             return {"accepted": r.accepted, "reason": r.reason, "mode": r.mode}
 
-        gate = PilotGate(self.params["pilot_token"], publish, set_mode)
+        gate = PilotGate(self.params["pilot_token"], publish, set_mode, self._node_parameters())
         gate.log = self.get_logger().info
         return gate
+
+    def _node_parameters(self) -> NodeParameters:
+        """The loop nodes' parameter services, called from the SDK's threads (this node spins them)."""
+        clients = {
+            node: (
+                self.create_client(ListParameters, f"/{node}/list_parameters"),
+                self.create_client(GetParameters, f"/{node}/get_parameters"),
+                self.create_client(SetParameters, f"/{node}/set_parameters"),
+            )
+            for node in LOOP_NODES
+        }
+
+        def call(client: Any, request: Any) -> Any:
+            if not client.service_is_ready():
+                raise RuntimeError(f"{client.srv_name} is not on the graph")
+            done = threading.Event()
+            future = client.call_async(request)
+            future.add_done_callback(lambda _: done.set())
+            if not done.wait(SET_MODE_WAIT_S) or future.result() is None:
+                raise RuntimeError(f"{client.srv_name}: no reply in {SET_MODE_WAIT_S} s")
+            return future.result()
+
+        def names(node: str) -> list[str]:
+            return list(call(clients[node][0], ListParameters.Request()).result.names)
+
+        def get(node: str, wanted: list[str]) -> list[Any]:
+            return list(call(clients[node][1], GetParameters.Request(names=wanted)).values)
+
+        def set_(node: str, values: list[tuple[str, Any]]) -> list[tuple[bool, str]]:
+            request = SetParameters.Request(parameters=[RosParameter(name=n, value=v) for n, v in values])
+            return [(r.successful, r.reason) for r in call(clients[node][2], request).results]
+
+        return NodeParameters(LOOP_NODES, names, get, set_)
 
     @staticmethod
     def _qos(topic: str, depth: int) -> QoSProfile:

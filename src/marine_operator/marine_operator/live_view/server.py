@@ -87,6 +87,12 @@ class _Listener(ServerListener):
         if self._pilot is not None:
             self._pilot.message(client.id, client_channel_id, data)
 
+    def on_get_parameters(self, client: Client, param_names: list[str], request_id: str | None = None) -> list:
+        return self._pilot.get_parameters(param_names) if self._pilot is not None else []
+
+    def on_set_parameters(self, client: Client, parameters: list, request_id: str | None = None) -> list:
+        return self._pilot.set_parameters(client.id, parameters) if self._pilot is not None else []
+
     def on_subscribe(self, client: Client, channel: ChannelView) -> None:
         self._on_subscribe(channel.id)
 
