@@ -16,7 +16,7 @@ from marine_operator.live_view.server import parse_address
 from marine_operator.live_view.vessel_scene import ROOT_FRAME, VesselScene
 
 ROOT = Path(__file__).resolve().parents[3]
-LAYOUT = ROOT / "config" / "foxglove" / "marine_live_view.json"
+LAYOUTS = (ROOT / "config" / "foxglove" / "marine_live_view.json", ROOT / "config" / "foxglove" / "marine_pilot.json")
 
 
 @pytest.mark.parametrize("topic", TOPICS, ids=lambda t: t.name)
@@ -124,16 +124,17 @@ def test_the_address_option():
             parse_address(bad)
 
 
-def test_the_layout_reads_fields_that_exist():
-    """Every message path of the Foxglove layout names a served topic and a field of its type."""
+@pytest.mark.parametrize("layout_file", LAYOUTS, ids=lambda p: p.name)
+def test_the_layout_reads_fields_that_exist(layout_file):
+    """Every message path of a Foxglove layout names a served topic and a field of its type."""
     from marine_common.frames import BODY_FRAME
 
-    layout = json.loads(LAYOUT.read_text())
+    layout = json.loads(layout_file.read_text())
     types = {t.name: t.msg_class() for t in TOPICS}
     panels = layout["configById"].values()
     paths = [p["value"] for panel in panels for p in panel.get("paths", [])]
     paths += [panel["topicPath"] for panel in panels if "topicPath" in panel]
-    assert len(paths) >= 10
+    assert len(paths) >= 9
     for path in paths:
         topic, _, fields = path.partition(".")
         cls = types[topic]
@@ -144,6 +145,11 @@ def test_the_layout_reads_fields_that_exist():
             if "/" in kind:
                 package, _, type_name = kind.partition("/")
                 cls = getattr(__import__(f"{package}.msg", fromlist=[type_name]), type_name)
-    three = layout["configById"]["3D!vessel"]
-    assert three["followTf"] == BODY_FRAME
+    if "3D!vessel" in layout["configById"]:
+        assert layout["configById"]["3D!vessel"]["followTf"] == BODY_FRAME
+    topics = [panel["topic"] for panel in panels if "topic" in panel]  # Teleop publishes there
+    services = [panel["serviceName"] for panel in panels if "serviceName" in panel]
+    assert all(t in types for t in topics) and all(
+        s in ("/pilot/take_command", "/ship_controller/set_mode") for s in services
+    )
     assert set(layout["configById"]) <= set(json.dumps(layout["layout"]).replace('"', " ").split())
