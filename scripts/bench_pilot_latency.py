@@ -30,56 +30,27 @@ GOAL_S = 2 * PERIOD_S
 FRACTIONS = (0.2, 0.4)  # of the largest sway force, alternately
 
 
-def start_run(messages: int, rate: float) -> tuple[dict, int, threading.Thread]:
-    """A real-time run with --pilot in a thread, once its time runs: ({orch, t, r}, port, thread)."""
-    from graph_helpers import free_port, scenario
-    from marine_bringup.run.orchestrator import RunOptions, run_scenario
+def start_run(messages: int, rate: float) -> tuple[int, threading.Thread, dict]:
+    """A real-time run with --pilot in a thread, once its time runs: (port, thread, {orch, t, r})."""
+    from graph_helpers import start_live_run
 
     tmp = Path(tempfile.mkdtemp(prefix="pilot_latency_"))
-    path = scenario(
-        tmp,
-        name="pilot_latency",
-        duration=messages / rate + 8.0,
-        mode="realtime",
-        initial_pose=[0.0, 0.0, 0.0],
-        reference={"type": "station_keeping", "station_target": [0.0, 0.0, 0.0]},
-        nodes={"thrust_allocator": {"solver": "daqp"}, "ship_controller": {"pilot_ramp_per_s": 1e6}},
-    )
-    held: dict = {}
-    port = free_port()
-    options = RunOptions(
-        path,
-        out_dir=tmp / "run",
-        quiet=True,
-        plots=False,
-        foxglove=str(port),
-        pilot=True,
-        on_progress=lambda orch, p: held.update(orch=orch, t=p.get("t") or 0.0),
-    )
-    runner = threading.Thread(target=lambda: held.update(r=run_scenario(options)), daemon=True)
-    runner.start()
-    while held.get("t", 0.0) < 1.0 and runner.is_alive():
-        time.sleep(0.05)
-    return held, port, runner
+    fast_ramp = {"ship_controller": {"pilot_ramp_per_s": 1e6}}
+    return start_live_run(tmp, "pilot_latency", messages / rate + 8.0, True, fast_ramp)
 
 
 class Listener:
     """A node of its own on the run's domain: every /tau with its wall arrival, and the capacity."""
 
     def __init__(self, domain_id: int) -> None:
-        import rclpy
         from geometry_msgs.msg import Wrench
-        from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
 
+        from marine_bringup.harness.stranger import join_domain
         from marine_common.ros.topics import ALLOCATION_CAPACITY, TAU
         from marine_msgs.msg import AllocationCapacity
 
-        self.context = Context()
-        rclpy.init(
-            context=self.context, domain_id=domain_id, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO
-        )
-        self.node = rclpy.create_node("pilot_latency_listener", context=self.context)
+        self.context, self.node = join_domain(domain_id, "pilot_latency_listener")
         self.taus: list[tuple[float, float]] = []
         self.capacity: list = []
         self.node.create_subscription(
@@ -93,10 +64,10 @@ class Listener:
         threading.Thread(target=self.executor.spin, daemon=True).start()
 
     def close(self) -> None:
-        import rclpy
+        from marine_bringup.harness.stranger import leave
 
         self.executor.shutdown()
-        rclpy.try_shutdown(context=self.context)
+        leave(self.context, self.node)
 
 
 def drive(port: int, token: str, y_max: float, messages: int, rate: float) -> list[tuple[float, float]]:
@@ -127,7 +98,7 @@ def main() -> int:
     parser.add_argument("--rate", type=float, default=10.0, help="messages per wall second")
     args = parser.parse_args()
     sys.path.insert(0, str(ROOT / "test"))
-    held, port, runner = start_run(args.messages, args.rate)
+    port, runner, held = start_run(args.messages, args.rate)
     listener = Listener(held["orch"].domain_id)
     end = time.monotonic() + 10.0
     while not listener.capacity and time.monotonic() < end:

@@ -164,3 +164,39 @@ def all_by_stamp(bag: Path, topic: str) -> dict[int, list[bytes]]:
     for data in raw_messages(bag, [topic])[topic]:
         out.setdefault(stamp_to_ns(store.deserialize_cdr(data, kind).header.stamp), []).append(data)
     return out
+
+
+def start_live_run(tmp_path: Path, name: str, duration: float, pilot: bool, nodes: dict | None = None):
+    """A real-time run holding station at the origin, with a live view on a free port (and ``pilot``),
+    in a thread, once its time runs: (port, thread, {"orch": the orchestrator, "t": sim s, "r": result})."""
+    import threading
+    import time
+
+    from marine_bringup.run.orchestrator import RunOptions, run_scenario
+
+    path = scenario(
+        tmp_path,
+        name=name,
+        duration=duration,
+        mode="realtime",
+        initial_pose=[0.0, 0.0, 0.0],
+        reference={"type": "station_keeping", "station_target": [0.0, 0.0, 0.0]},
+        nodes={"thrust_allocator": {"solver": "daqp"}, **(nodes or {})},
+    )
+    port = free_port()
+    held: dict = {}
+    options = RunOptions(
+        path,
+        out_dir=tmp_path / "run",
+        quiet=True,
+        plots=False,
+        foxglove=str(port),
+        pilot=pilot,
+        on_progress=lambda orch, p: held.update(orch=orch, t=p.get("t") or 0.0),
+    )
+    thread = threading.Thread(target=lambda: held.update(r=run_scenario(options)), daemon=True)
+    thread.start()
+    end = time.monotonic() + 60.0
+    while held.get("t", 0.0) < 1.0 and time.monotonic() < end and thread.is_alive():
+        time.sleep(0.05)
+    return port, thread, held

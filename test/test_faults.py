@@ -178,19 +178,14 @@ class Fuzzer:
     """Publishes malformed and extreme messages into a running graph from a context of its own."""
 
     def __init__(self, domain_id: int) -> None:
-        import rclpy
         from geometry_msgs.msg import Wrench
         from nav_msgs.msg import Odometry
-        from rclpy.context import Context
 
+        from marine_bringup.harness.stranger import join_domain
         from marine_common.ros.qos import control_qos
         from marine_msgs.msg import ThrusterSetpoints
 
-        self.context = Context()
-        rclpy.init(
-            context=self.context, domain_id=domain_id, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO
-        )
-        self.node = rclpy.create_node("fuzzer", context=self.context)
+        self.context, self.node = join_domain(domain_id, "fuzzer")
         self.pubs = {
             "/odom": self.node.create_publisher(Odometry, "/odom", control_qos()),
             "/tau": self.node.create_publisher(Wrench, "/tau", control_qos()),
@@ -271,12 +266,11 @@ class Fuzzer:
             time.sleep(0.002)
 
     def close(self) -> None:
-        import rclpy
+        from marine_bringup.harness.stranger import leave
 
         for pub in self.pubs.values():
             pub.wait_for_all_acked()
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
+        leave(self.context, self.node)
 
 
 def test_fuzzed_inputs_are_rejected_counted_and_contained(tmp_path):

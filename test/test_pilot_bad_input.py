@@ -28,17 +28,11 @@ class BadPilot:
     """A node on the run's domain: a station that asks for another, then sends bad and good input."""
 
     def __init__(self, domain_id: int) -> None:
-        import rclpy
-        from rclpy.context import Context
-
+        from marine_bringup.harness.stranger import join_domain
         from marine_common.ros.topics import PILOT_COMMAND
         from marine_msgs.srv import SetMode
 
-        self.context = Context()
-        rclpy.init(
-            context=self.context, domain_id=domain_id, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO
-        )
-        self.node = rclpy.create_node("bad_pilot", context=self.context)
+        self.context, self.node = join_domain(domain_id, "bad_pilot")
         self.pub = self.node.create_publisher(Twist, PILOT_COMMAND.name, PILOT_COMMAND.qos())
         self.client = self.node.create_client(SetMode, "/ship_controller/set_mode")
         self.SetMode = SetMode
@@ -63,10 +57,9 @@ class BadPilot:
             time.sleep(gap_s)
 
     def close(self) -> None:
-        import rclpy
+        from marine_bringup.harness.stranger import leave
 
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
+        leave(self.context, self.node)
 
 
 def test_bad_pilot_input_changes_nothing(tmp_path):

@@ -5,15 +5,13 @@ without --pilot."""
 from __future__ import annotations
 
 import json
-import threading
 import time
 
 import numpy as np
 import pytest
 
-from graph_helpers import free_port, read_with_rosbags, scenario, stamp_s
+from graph_helpers import read_with_rosbags, stamp_s, start_live_run
 from marine_bringup.harness.foxglove_client import FoxgloveClient
-from marine_bringup.run.orchestrator import RunOptions, run_scenario
 
 pytestmark = pytest.mark.graph
 
@@ -26,38 +24,7 @@ def twist(y: float) -> bytes:
 
 
 def start(tmp_path, pilot: bool, duration: float = 14.0):
-    """A real-time run in a thread; (port, thread, {"orch": the orchestrator, "r": its result})."""
-    path = scenario(
-        tmp_path,
-        name="pilot_live",
-        duration=duration,
-        mode="realtime",
-        initial_pose=[0.0, 0.0, 0.0],
-        reference=STATION,
-        nodes={"thrust_allocator": {"solver": "daqp"}},
-    )
-    port = free_port()
-    held: dict = {}
-
-    def on_progress(orch, progress) -> None:
-        held.setdefault("orch", orch)
-        held["t"] = progress.get("t") or 0.0
-
-    options = RunOptions(
-        path,
-        out_dir=tmp_path / "run",
-        quiet=True,
-        plots=False,
-        foxglove=str(port),
-        pilot=pilot,
-        on_progress=on_progress,
-    )
-    thread = threading.Thread(target=lambda: held.update(r=run_scenario(options)), daemon=True)
-    thread.start()
-    end = time.monotonic() + 60.0
-    while held.get("t", 0.0) < 1.0 and time.monotonic() < end and thread.is_alive():
-        time.sleep(0.05)
-    return port, thread, held
+    return start_live_run(tmp_path, "pilot_live", duration, pilot)
 
 
 def reply(raw) -> dict:

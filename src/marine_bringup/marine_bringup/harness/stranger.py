@@ -8,21 +8,32 @@ import time
 from typing import Any
 
 
+def join_domain(domain_id: int, name: str) -> tuple[Any, Any]:
+    """(a context of its own on domain ``domain_id``, a node ``name`` in it): a visitor to a running
+    graph from the test's or the script's process. ``leave`` ends both."""
+    import rclpy
+    from rclpy.context import Context
+
+    context = Context()
+    rclpy.init(context=context, domain_id=domain_id, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    return context, rclpy.create_node(name, context=context)
+
+
+def leave(context: Any, node: Any) -> None:
+    import rclpy
+
+    node.destroy_node()
+    rclpy.try_shutdown(context=context)
+
+
 class Stranger:
     """Joins domain ``domain_id`` as node ``name`` and publishes ``msg`` (the topic's type; default:
     an empty one) on ``topic`` every ``1 / rate_hz`` wall s until :meth:`close`."""
 
     def __init__(self, domain_id: int, name: str, topic: str, msg: Any = None, rate_hz: float = 200.0) -> None:
-        import rclpy
-        from rclpy.context import Context
-
         from marine_common.ros.topics import BY_NAME
 
-        self.context = Context()
-        rclpy.init(
-            context=self.context, domain_id=domain_id, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO
-        )
-        self.node = rclpy.create_node(name, context=self.context)
+        self.context, self.node = join_domain(domain_id, name)
         entry = BY_NAME[topic]
         self.publisher = self.node.create_publisher(entry.msg_class(), topic, entry.qos())
         self.created_wall = time.time()  # Unix s: on the graph from here
@@ -40,9 +51,6 @@ class Stranger:
 
     def close(self) -> None:
         """Stop publishing and leave the graph."""
-        import rclpy
-
         self._stop.set()
         self._thread.join(timeout=5)
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
+        leave(self.context, self.node)
