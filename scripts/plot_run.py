@@ -115,7 +115,7 @@ def serve(bag: Path, address: str) -> int:
 
     try:
         from marine_bringup.analysis.bag_recovery import BagError
-        from marine_operator.live_view.playback import serve_bag
+        from marine_bringup.analysis.playback import serve_bag
         from marine_operator.live_view.server import parse_address
     except ImportError as exc:
         print(f"plot_run: {exc}; run scripts/bootstrap.sh, then source scripts/env.sh", file=sys.stderr)
