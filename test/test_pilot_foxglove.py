@@ -23,7 +23,7 @@ def twist(y: float) -> bytes:
     return json.dumps({"linear": {"x": 0.0, "y": y, "z": 0.0}, "angular": {"x": 0.0, "y": 0.0, "z": 0.0}}).encode()
 
 
-def start(tmp_path, pilot: bool, duration: float = 14.0):
+def start(tmp_path, pilot: bool, duration: float = 18.0):
     return start_live_run(tmp_path, "pilot_live", duration, pilot)
 
 
@@ -89,6 +89,12 @@ def test_a_client_with_the_token_steers_and_others_are_told_why(tmp_path):
     steady = [m.tau_commanded.force.y for t, m in joy if t > joy[0][0] + 2.0]
     assert np.median(steady) == pytest.approx(0.5 * y_max, rel=1e-6)
     assert states[-1][1].eta[1] > 0.05  # the ship went to starboard
+    # The dead man on the wall clock: the client stops at its close; 1.5 s later the command is stale,
+    # and the pilot's force is gone after the ramp (0.5 at 2 per s) and a step.
+    fresh = [(t, m.pilot_fresh, m.tau_commanded.force.y) for t, m in states if m.mode == "joystick"]
+    stale_at = next(t for (t, f, _), (_, before, _) in zip(fresh[1:], fresh, strict=False) if before and not f)
+    assert stale_at < states[-1][0] - 0.5, "the run ended before the dead man let go"
+    assert all(y == 0.0 for t, _, y in fresh if t >= stale_at + 0.25 + 0.011)
     assert len(messages["/pilot/command"]) >= 55 and sent_from > 0.0
     assert all(m.linear.y == -0.5 for _, m in messages["/pilot/command"])  # the /tau channel never published
 
