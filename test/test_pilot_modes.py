@@ -93,9 +93,7 @@ def test_sideways_transit_in_auto_heading_then_auto_position(tmp_path, actuators
     assert set(s["mode"][in_heading]) == {"auto_heading"}
     moved = s["eta"][np.searchsorted(t, 50.0), 1] - s["eta"][np.searchsorted(t, 40.0), 1]
     assert 0.9 < moved < 1.1  # about 1 m to starboard
-    heading_rms_deg = math.degrees(math.sqrt(np.mean(heading_error[in_heading] ** 2)))
-    # With thruster dynamics the goal of 0.05 deg is missed (0.128 deg measured, docs/pilot.md): held at 0.2.
-    assert heading_rms_deg <= (0.05 if actuators == "none" else 0.2)
+    assert math.degrees(math.sqrt(np.mean(heading_error[in_heading] ** 2))) <= 0.05
     hold = (t >= 60.0) & (t < 90.0)  # from 10 s after the transit, 30 s
     e = s["error"][hold]
     assert math.sqrt(np.mean(e[:, 0] ** 2 + e[:, 1] ** 2)) <= 1e-3

@@ -8,6 +8,9 @@
 # FRD [surge, sway, yaw], each a fraction of that axis's largest force.
 # The allocator's slack weights are 100x the paper's so that the force asked on
 # a pilot's axis is delivered (the paper's weights leave about 2 % of it as slack).
+# The pilot moves the stick at half a deflection per second: with the thrusters'
+# dynamics (actuators: vessel) the default 2 per second reverses the sway force
+# faster than the thrusters turn, and the heading dips by 0.3 deg.
 name: pilot_sideways_transit
 description: Sideways transit of about 1 m in auto_heading, then auto_position, in the paper's Delta(t)
 duration: 100.0          # s
@@ -26,6 +29,9 @@ pilot:
   - {t: 48.9, command: [0.0, 0.0, 0.0]}
   - {t: 50.0, mode: auto_position}
 nodes:
+  ship_controller:
+    overrides:
+      pilot_ramp_per_s: 0.5
   thrust_allocator:
     overrides:
       solver: daqp
