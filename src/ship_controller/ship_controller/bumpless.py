@@ -25,13 +25,14 @@ class SwitchTransfer:
     def __init__(self, window_s: float, growth: np.ndarray) -> None:
         self.window_s = float(window_s)
         self.growth = np.asarray(growth, dtype=float)
-        self._changes: deque[tuple[float, float, float, float]] = deque()  # (t, |dX|, |dY|, |dN|)
+        # The commands sent (t, (3,)) from the last one before the window on: the window's step changes
+        # are taken from them only at a switch, not on every step.
+        self._sent: deque[tuple[float, np.ndarray]] = deque()
         self._last: np.ndarray | None = None
         self._pending = False
         self._offset: np.ndarray | None = None  # (3,) o (N, N, Nm); None: no transfer
         self._limit0 = np.zeros(3)
         self._t_switch = 0.0
-        self.transfers = 0  # switches that needed a transfer
 
     @property
     def active(self) -> bool:
@@ -47,11 +48,10 @@ class SwitchTransfer:
         if self._pending:
             self._pending = False
             if self._last is not None:
-                recent = np.array([c[1:] for c in self._changes]) if self._changes else np.zeros((1, 3))
-                self._limit0 = recent.max(axis=0)
+                sent = np.array([u for _, u in self._sent])
+                self._limit0 = np.abs(np.diff(sent, axis=0)).max(axis=0) if len(sent) > 1 else np.zeros(3)
                 self._offset = self._last - command
                 self._t_switch = t
-                self.transfers += 1
                 out = self._last.copy()
         elif self._offset is not None:
             limit = self._limit0 + self.growth * ((t - self._t_switch) * dt)
@@ -59,10 +59,8 @@ class SwitchTransfer:
             out = command + self._offset
             if not np.any(self._offset):
                 self._offset = None
-        if self._last is not None:
-            d = np.abs(out - self._last)
-            self._changes.append((t, float(d[0]), float(d[1]), float(d[2])))
-            while self._changes and self._changes[0][0] <= t - self.window_s:
-                self._changes.popleft()
+        self._sent.append((t, out))
+        while len(self._sent) > 1 and self._sent[1][0] <= t - self.window_s:
+            self._sent.popleft()
         self._last = out
         return out

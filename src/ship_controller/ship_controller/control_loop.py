@@ -46,6 +46,7 @@ from ship_controller.controller import (
 )
 from ship_controller.modes import MODES, AxisForces, PilotModes
 from ship_controller.pilot_events import SCRIPT_STATION, parse_pilot_events
+from ship_controller.pilot_input import twist_command
 
 
 @dataclass
@@ -83,6 +84,15 @@ class ControlLoop:
         except ValueError:
             self.pilot_refused += 1
             raise
+
+    def take_twist(self, linear: tuple, angular: tuple, t_s: float, arrival_s: float, station: str) -> str:
+        """A Twist from ``station`` (REP 103, ``pilot_input.twist_command``), as :meth:`take_pilot`."""
+        try:
+            command = twist_command(linear, angular)
+        except ValueError:
+            self.pilot_refused += 1
+            raise
+        return self.take_pilot(command, t_s, arrival_s, station)
 
     def take_pilot(self, command: np.ndarray, t_s: float, arrival_s: float | None, station: str) -> str:
         """A pilot command (3,) body frame FRD from ``station`` at pilot time ``t_s`` (s): "used",

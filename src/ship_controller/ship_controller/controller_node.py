@@ -27,7 +27,6 @@ from geometry_msgs.msg import Twist, Wrench
 from rclpy.node import Node
 from visualization_msgs.msg import Marker, MarkerArray
 
-from marine_common.finite import all_finite
 from marine_common.frames import WORLD_FRAME
 from marine_common.notices import RejectedInputError
 from marine_common.ros import publisher_watch
@@ -118,15 +117,6 @@ SPECS = [
     spec("switch_growth", _pos),
     *publisher_watch.SPECS,
 ]
-
-
-def twist_to_command(msg: Twist) -> np.ndarray:
-    """A Twist (REP 103, FLU) -> the pilot's [surge, sway, yaw] (3,) in the project's FRD.
-    RejectedInputError when any of its six values is not finite."""
-    values = (msg.linear.x, msg.linear.y, msg.linear.z, msg.angular.x, msg.angular.y, msg.angular.z)
-    if not all_finite(values):
-        raise RejectedInputError("non-finite value in the Twist")
-    return np.array([msg.linear.x, -msg.linear.y, -msg.angular.z])
 
 
 def fill_pilot(s: ControllerState, loop: ControlLoop, done: LoopStep) -> None:
@@ -237,14 +227,9 @@ class ControllerNode(Node):
 
     def _on_pilot(self, msg: Twist) -> None:
         wall_s = time.monotonic()
+        linear, angular = (msg.linear.x, msg.linear.y, msg.linear.z), (msg.angular.x, msg.angular.y, msg.angular.z)
         try:
-            command = twist_to_command(msg)
-        except RejectedInputError as exc:
-            self.loop.pilot_refused += 1
-            self.health.reject("pilot_command", str(exc))
-            return
-        try:
-            result = self.loop.take_pilot(command, self._pilot_time_s(wall_s), wall_s, PILOT_TOPIC_STATION)
+            result = self.loop.take_twist(linear, angular, self._pilot_time_s(wall_s), wall_s, PILOT_TOPIC_STATION)
         except RejectedInputError as exc:
             self.health.reject("pilot_command", str(exc))
             return

@@ -86,7 +86,6 @@ class PilotModes:
         self.pilot = PilotInput(config.pilot_timeout_s, config.pilot_ramp_per_s, config.pilot_max_rate_hz)
         self.transfer = SwitchTransfer(config.switch_window_s, np.array(config.switch_growth))
         self.axis_forces: AxisForces | None = None
-        self.switches = 0
         self._pending: str | None = None
         self._position: PositionSetpoint | None = None
         self._heading = 0.0
@@ -121,7 +120,6 @@ class PilotModes:
         if mode == self.mode:
             return
         self.mode = mode
-        self.switches += 1
         self.transfer.switch()
         self._position = PositionSetpoint(eta, eta_dot, setpoint_limits(self.config)) if mode == AUTO_POSITION else None
         self._heading = float(eta[2])

@@ -19,6 +19,14 @@ from marine_common.notices import RejectedInputError
 FULL = 1.0  # full deflection
 
 
+def twist_command(linear: tuple[float, float, float], angular: tuple[float, float, float]) -> np.ndarray:
+    """A Twist's linear and angular parts (REP 103, body FLU) -> the pilot's [surge, sway, yaw] (3,) in
+    the project's FRD: [x, -y, -z]. RejectedInputError when any of the six values is not finite."""
+    if not all_finite((*linear, *angular)):
+        raise RejectedInputError("non-finite value in the Twist")
+    return np.array([linear[0], -linear[1], -angular[2]], dtype=float)
+
+
 class PilotInput:
     """The last accepted command, with the dead man and a slew-rate ramp on what is used."""
 
