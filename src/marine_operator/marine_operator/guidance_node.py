@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from rclpy.node import Node
 
+from marine_common.finite import all_finite
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import set_stamp, stamp_to_ns, wrench_to_array
@@ -27,23 +28,13 @@ from marine_operator.guidance.alarms import Alarm
 from marine_operator.guidance.config import GuidanceConfig
 from marine_operator.guidance.guidance import GuidanceCore, GuidanceFrame
 from marine_operator.guidance.guidance_loop import GuidanceLoop
-from marine_operator.guidance.limits import limits_with
+from marine_operator.guidance.limits import LIMIT_NAMES, limits_with
 
 spec = spec_maker(GuidanceConfig)
 SPECS = [
     spec("vessel_file", text(), read_only=True),
     spec("publish_period_s", positive(), read_only=True),
-    *(
-        spec(n, non_negative(), read_only=True)
-        for n in (
-            "position_warning_m",
-            "position_alarm_m",
-            "heading_warning_deg",
-            "heading_alarm_deg",
-            "thrust_load_warning",
-            "thrust_load_alarm",
-        )
-    ),
+    *(spec(n, non_negative(), read_only=True) for n in LIMIT_NAMES),
 ]
 
 
@@ -121,7 +112,7 @@ class GuidanceNode(Node):
             "setpoint": np.asarray(msg.setpoint, dtype=float),
             "tau": wrench_to_array(msg.tau_commanded),
         }
-        if not all(np.all(np.isfinite(state[k])) for k in ("eta", "setpoint", "tau")):
+        if not all(all_finite(state[k]) for k in ("eta", "setpoint", "tau")):
             self.health.reject("controller_state", "non-finite pose, setpoint or command")
             return
         self._publish(self.loop.take_state(t_ns, **state))
@@ -133,7 +124,7 @@ class GuidanceNode(Node):
             )
             return
         forces = np.array([[sp.force_surge_n, sp.force_sway_n] for sp in msg.thrusters])
-        if not np.all(np.isfinite(forces)):
+        if not all_finite(forces):
             self.health.reject("thruster_setpoints", "non-finite force")
             return
         self._publish(self.loop.take_forces(stamp_to_ns(msg.header.stamp), forces))

@@ -57,7 +57,7 @@ SPECS = [
     spec("accept_pilot", boolean(), read_only=True),
     spec("pilot_token", text(), read_only=True),
 ]
-SET_MODE_WAIT_S = 2.0  # wall s a client's set_mode waits for the controller's reply
+SERVICE_WAIT_S = 2.0  # wall s a client's call (set_mode, parameters) waits for the node's reply
 REPORT_PERIOD_S = 10.0  # wall s between the log lines of what was sent
 
 
@@ -91,7 +91,7 @@ class LiveViewNode(Node):
             self.get_logger().warning(
                 f"the live view listens on {p['host']}: anyone who can reach that address sees the run"
             )
-        pilot = self._pilot_gate() if p["accept_pilot"] else None
+        self.pilot = pilot = self._pilot_gate() if p["accept_pilot"] else None
         try:
             self.server = ViewServer(
                 topics,
@@ -135,14 +135,10 @@ class LiveViewNode(Node):
             twist_pub.publish(msg)
 
         def set_mode(mode: str, station: str) -> dict[str, Any]:
-            if not client.service_is_ready():
-                return {"accepted": False, "reason": f"{SET_MODE} is not on the graph", "mode": ""}
-            done = threading.Event()
-            future = client.call_async(SetMode.Request(mode=mode, station=station))
-            future.add_done_callback(lambda _: done.set())
-            if not done.wait(SET_MODE_WAIT_S) or future.result() is None:
-                return {"accepted": False, "reason": f"{SET_MODE}: no reply in {SET_MODE_WAIT_S} s", "mode": ""}
-            r = future.result()
+            try:
+                r = call_service(client, SetMode.Request(mode=mode, station=station))
+            except RuntimeError as exc:
+                return {"accepted": False, "reason": str(exc), "mode": ""}
             return {"accepted": r.accepted, "reason": r.reason, "mode": r.mode}
 
         gate = PilotGate(self.params["pilot_token"], publish, set_mode, self._node_parameters())
@@ -160,25 +156,15 @@ class LiveViewNode(Node):
             for node in LOOP_NODES
         }
 
-        def call(client: Any, request: Any) -> Any:
-            if not client.service_is_ready():
-                raise RuntimeError(f"{client.srv_name} is not on the graph")
-            done = threading.Event()
-            future = client.call_async(request)
-            future.add_done_callback(lambda _: done.set())
-            if not done.wait(SET_MODE_WAIT_S) or future.result() is None:
-                raise RuntimeError(f"{client.srv_name}: no reply in {SET_MODE_WAIT_S} s")
-            return future.result()
-
         def names(node: str) -> list[str]:
-            return list(call(clients[node][0], ListParameters.Request()).result.names)
+            return list(call_service(clients[node][0], ListParameters.Request()).result.names)
 
         def get(node: str, wanted: list[str]) -> list[Any]:
-            return list(call(clients[node][1], GetParameters.Request(names=wanted)).values)
+            return list(call_service(clients[node][1], GetParameters.Request(names=wanted)).values)
 
         def set_(node: str, values: list[tuple[str, Any]]) -> list[tuple[bool, str]]:
             request = SetParameters.Request(parameters=[RosParameter(name=n, value=v) for n, v in values])
-            return [(r.successful, r.reason) for r in call(clients[node][2], request).results]
+            return [(r.successful, r.reason) for r in call_service(clients[node][2], request).results]
 
         return NodeParameters(LOOP_NODES, names, get, set_)
 
@@ -194,13 +180,29 @@ class LiveViewNode(Node):
 
     def _report(self) -> None:
         pump = self.pump
-        self.get_logger().info(f"sent {pump.sent} messages in {pump.ticks} ticks, {pump.feed.undecodable} undecodable")
+        pilot = f"; pilot: {dict(self.pilot.relay.counts)}" if self.pilot is not None else ""
+        self.get_logger().info(
+            f"sent {pump.sent} messages in {pump.ticks} ticks, {pump.feed.undecodable} undecodable{pilot}"
+        )
 
     def on_shutdown(self) -> None:
         self.pump.stop()
         self.server.stop()
         self._readers.destroy_node()
         self._report()
+
+
+def call_service(client: Any, request: Any) -> Any:
+    """A ROS service's reply, from a thread that is not the executor's (the SDK's): RuntimeError when
+    the service is not on the graph or does not answer within ``SERVICE_WAIT_S``."""
+    if not client.service_is_ready():
+        raise RuntimeError(f"{client.srv_name} is not on the graph")
+    done = threading.Event()
+    future = client.call_async(request)
+    future.add_done_callback(lambda _: done.set())
+    if not done.wait(SERVICE_WAIT_S) or future.result() is None:
+        raise RuntimeError(f"{client.srv_name}: no reply in {SERVICE_WAIT_S} s")
+    return future.result()
 
 
 def taker(sub) -> Callable[[], bytes | None]:

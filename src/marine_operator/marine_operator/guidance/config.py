@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from marine_common.configs import param
+from marine_operator.guidance.limits import LIMIT_NAMES
 
 FROM_VESSEL = "0: IMCA M 220's sample limit at the vessel file's scale (guidance/limits.py)"
 
@@ -24,6 +25,4 @@ class GuidanceConfig:
 
     def limits_given(self) -> dict[str, float]:
         """The limits set (non-zero), by name."""
-        names = ("position_warning_m", "position_alarm_m", "heading_warning_deg", "heading_alarm_deg")
-        names += ("thrust_load_warning", "thrust_load_alarm")
-        return {n: getattr(self, n) for n in names if getattr(self, n) != 0.0}
+        return {n: getattr(self, n) for n in LIMIT_NAMES if getattr(self, n) != 0.0}

@@ -10,8 +10,9 @@ load fractions do not scale.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
+
+from marine_common.finite import all_finite
 
 IMCA_M220_FULL_SCALE = {  # IMCA M 220's sample limits, full scale
     "position_warning_m": 3.0,
@@ -22,6 +23,13 @@ IMCA_M220_FULL_SCALE = {  # IMCA M 220's sample limits, full scale
     "thrust_load_alarm": 0.50,
 }
 LENGTHS = ("position_warning_m", "position_alarm_m")
+LIMIT_NAMES = tuple(IMCA_M220_FULL_SCALE)  # every limit, by the name scenarios and parameters use
+# (what, its warning, its alarm)
+PAIRS = (
+    ("position", "position_warning_m", "position_alarm_m"),
+    ("heading", "heading_warning_deg", "heading_alarm_deg"),
+    ("thrust_load", "thrust_load_warning", "thrust_load_alarm"),
+)
 
 
 @dataclass(frozen=True)
@@ -34,10 +42,9 @@ class OperationalLimits:
     thrust_load_alarm: float
 
     def __post_init__(self) -> None:
-        for name in ("position", "heading", "thrust_load"):
-            unit = "" if name == "thrust_load" else ("_m" if name == "position" else "_deg")
-            warning, alarm = getattr(self, f"{name}_warning{unit}"), getattr(self, f"{name}_alarm{unit}")
-            if not (math.isfinite(warning) and math.isfinite(alarm) and 0.0 < warning <= alarm):
+        for name, warning_name, alarm_name in PAIRS:
+            warning, alarm = getattr(self, warning_name), getattr(self, alarm_name)
+            if not (all_finite((warning, alarm)) and 0.0 < warning <= alarm):
                 raise ValueError(f"limits: need 0 < {name} warning <= alarm, got {warning} and {alarm}")
 
 
@@ -49,7 +56,7 @@ def imca_defaults(scale: float) -> OperationalLimits:
 def limits_with(scale: float, given: dict[str, float]) -> OperationalLimits:
     """The defaults of ``scale`` with the values ``given`` (model scale, as a scenario's ``limits``);
     ValueError naming an unknown key or a bad value."""
-    names = {f.name for f in fields(OperationalLimits)}
+    names = set(LIMIT_NAMES)
     unknown = sorted(set(given) - names)
     if unknown:
         raise ValueError(f"limits: unknown key(s) {unknown} (known: {', '.join(sorted(names))})")

@@ -17,9 +17,10 @@ from __future__ import annotations
 
 import hmac
 import json
-import math
 from collections import Counter
 from dataclasses import dataclass, field
+
+from marine_common.finite import all_finite
 
 PILOT_TOPIC = "/pilot/command"
 TWIST = "geometry_msgs/msg/Twist"
@@ -91,7 +92,7 @@ class PilotRelay:
         except (UnicodeDecodeError, ValueError, TypeError, AttributeError):
             self.counts["bad_message"] += 1
             raise RelayRefusedError(f"client {client}: not a JSON {TWIST}") from None
-        if not all(math.isfinite(v) for v in values):
+        if not all_finite(values):
             self.counts["bad_message"] += 1
             raise RelayRefusedError(f"client {client}: non-finite value in the Twist")
         self.counts["taken"] += 1
