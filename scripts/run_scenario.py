@@ -5,7 +5,7 @@
                             [--runtime composed|processes] [--executor events|single_threaded]
                             [--duration S] [--domain-id N] [--no-plots]
                             [--set NODE.PARAM=VALUE ...] [--prefix PROCESS=COMMAND ...]
-                            [--foxglove [HOST:]PORT]
+                            [--foxglove [HOST:]PORT] [--pilot [--console-port PORT]]
 
 Needs the workspace environment (source scripts/env.sh). The run folder
 (default runs/<scenario>-<timestamp>/) holds bag/ (rosbag2, MCAP),
@@ -24,7 +24,9 @@ scenario's (VALUE is read as YAML: 1.5, true, [1, 2, 3]); repeat for more.
 command before it, as a launch file's ``prefix`` (a debugger, a network
 namespace); docs/usage.md, "Across hosts".
 ``--foxglove`` serves the run to Foxglove over its WebSocket protocol while it
-runs (127.0.0.1:8765 unless given); docs/usage.md, "Live view".
+runs (127.0.0.1:8765 unless given); docs/usage.md, "Live view". ``--pilot``
+lets a person steer, from Foxglove or the console page (served on
+``--console-port``, 8766 unless given); docs/pilot.md.
 """
 
 from __future__ import annotations
@@ -67,7 +69,15 @@ def main() -> int:
     parser.add_argument(
         "--pilot",
         action="store_true",
-        help="let a Foxglove client steer (with --foxglove, loopback only; prints the run's token): docs/pilot.md",
+        help="let a person steer from Foxglove or the console page (loopback only; prints the run's token "
+        "and the console's URL): docs/pilot.md",
+    )
+    parser.add_argument(
+        "--console-port",
+        type=int,
+        default=None,
+        metavar="PORT",
+        help="with --pilot: the console page's port on the view's host (default 8766)",
     )
     args = parser.parse_args()
     prefixes = {}
@@ -105,6 +115,7 @@ def main() -> int:
                 prefixes=prefixes,
                 foxglove=args.foxglove,
                 pilot=args.pilot,
+                console_port=args.console_port,
             )
         )
     except (ScenarioError, RuntimeError, ValueError) as exc:

@@ -166,15 +166,24 @@ def all_by_stamp(bag: Path, topic: str) -> dict[int, list[bytes]]:
     return out
 
 
-def start_live_run(tmp_path: Path, name: str, duration: float, pilot: bool, nodes: dict | None = None):
-    """A real-time run holding station at the origin, with a live view on a free port (and ``pilot``),
-    in a thread, once its time runs: (port, thread, {"orch": the orchestrator, "t": sim s, "r": result})."""
+def start_live_run(
+    tmp_path: Path,
+    name: str,
+    duration: float,
+    pilot: bool,
+    nodes: dict | None = None,
+    console_port: int | None = None,
+    path: Path | None = None,
+):
+    """A real-time run holding station at the origin (or of scenario ``path``), with a live view on a
+    free port (and ``pilot``, its console on ``console_port``), in a thread, once its time runs:
+    (port, thread, {"orch": the orchestrator, "t": sim s, "r": result})."""
     import threading
     import time
 
     from marine_bringup.run.orchestrator import RunOptions, run_scenario
 
-    path = scenario(
+    path = path or scenario(
         tmp_path,
         name=name,
         duration=duration,
@@ -192,6 +201,9 @@ def start_live_run(tmp_path: Path, name: str, duration: float, pilot: bool, node
         plots=False,
         foxglove=str(port),
         pilot=pilot,
+        console_port=console_port,
+        mode="realtime",
+        duration=duration,
         on_progress=lambda orch, p: held.update(orch=orch, t=p.get("t") or 0.0),
     )
     thread = threading.Thread(target=lambda: held.update(r=run_scenario(options)), daemon=True)

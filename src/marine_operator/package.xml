@@ -3,7 +3,7 @@
 <package format="3">
   <name>marine_operator</name>
   <version>0.1.0</version>
-  <description>The operator's side of the marine control graph: the live view (a Foxglove WebSocket server of the running graph) and the guidance a DP operator reads.</description>
+  <description>The operator's side of the marine control graph: the live view (a Foxglove WebSocket server of the running graph), the console page and the guidance a DP operator reads.</description>
   <maintainer email="maintainers@marine-control.org">Marine control maintainers</maintainer>
   <license>Apache-2.0</license>
 

@@ -12,12 +12,13 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
+        (f"share/{PACKAGE}/console", glob("console/*")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
     maintainer="Marine control maintainers",
     maintainer_email="maintainers@marine-control.org",
-    description="The operator's side of the marine control graph: live view and guidance.",
+    description="The operator's side of the marine control graph: live view, console and guidance.",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [

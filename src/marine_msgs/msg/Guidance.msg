@@ -15,5 +15,12 @@ uint8 GREEN=0
 uint8 AMBER=1
 uint8 RED=2
 uint8 limit_state                    # GREEN, AMBER (a warning active) or RED (an alarm active)
+# The operational limits in force (model scale; guidance/limits.py), for a display's scales.
+float64 position_warning_m
+float64 position_alarm_m
+float64 heading_warning_deg
+float64 heading_alarm_deg
+float64 thrust_load_warning          # fraction of a thruster's largest force in its direction
+float64 thrust_load_alarm
 GuidanceAlarm[] active               # alarms raised and not cleared
 GuidanceAlarm[] changed              # raised or cleared at this step

@@ -19,5 +19,7 @@
     # Accept a pilot from Foxglove clients (--pilot): /pilot/command and the mode service, only for
     # the client that took command with pilot_token; loopback hosts only
     accept_pilot: false
+    # TCP port of the console page's HTTP server, on host, with accept_pilot (0: any free port)
+    console_port: 8766
     # The run's token a client gives /pilot/take_command (--pilot: the orchestrator's)
     pilot_token: ""

@@ -28,7 +28,7 @@ from marine_operator.guidance.alarms import Alarm
 from marine_operator.guidance.config import GuidanceConfig
 from marine_operator.guidance.guidance import GuidanceCore, GuidanceFrame
 from marine_operator.guidance.guidance_loop import GuidanceLoop
-from marine_operator.guidance.limits import LIMIT_NAMES, limits_with
+from marine_operator.guidance.limits import LIMIT_NAMES, OperationalLimits, limits_with
 
 spec = spec_maker(GuidanceConfig)
 SPECS = [
@@ -45,8 +45,10 @@ def alarm_message(a: Alarm) -> GuidanceAlarm:
     )
 
 
-def guidance_message(f: GuidanceFrame, names: tuple[str, ...]) -> Guidance:
+def guidance_message(f: GuidanceFrame, names: tuple[str, ...], limits: OperationalLimits) -> Guidance:
     msg = Guidance(mode=f.mode, commanded_by=f.station, thruster_names=list(names))
+    for name in LIMIT_NAMES:
+        setattr(msg, name, float(getattr(limits, name)))
     msg.header.frame_id = BODY_FRAME
     set_stamp(msg.header.stamp, round(f.t_s * 1e9))
     msg.thruster_load = f.loads.tolist()
@@ -71,6 +73,7 @@ class GuidanceNode(Node):
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None
         self.names = vessel.thruster_names
+        self.limits = limits
         self.loop = GuidanceLoop(GuidanceCore(vessel, limits), config.publish_period_s)
         self.health = NodeHealth(self)
         self.health.stamp_ns = lambda: self._last_ns
@@ -95,7 +98,7 @@ class GuidanceNode(Node):
     def _publish(self, frame: GuidanceFrame | None) -> None:
         if frame is None:
             return
-        self._pub.publish(guidance_message(frame, self.names))
+        self._pub.publish(guidance_message(frame, self.names, self.limits))
         for alarm in frame.changed:  # rclpy: one call site, one severity
             if alarm.active:
                 self.get_logger().warning(alarm.describe(), throttle_duration_sec=1.0)

@@ -6,7 +6,9 @@ thread, and sends (``live_view/feed.py``), so no executor callback does the
 view's work and a fast lockstep run costs no wake-up per message. The
 per-step topics are taken best effort, so the graph's writers never wait
 for this reader; latched topics with their own QoS, so a view that starts
-late still has them. It publishes nothing into the graph.
+late still has them. Without ``--pilot`` it publishes nothing into the
+graph; with it, the pilot path (``live_view/pilot_gate.py``) and the console
+page's server (``live_view/console_site.py``) start beside the view.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from __future__ import annotations
 import sys
 import threading
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 from geometry_msgs.msg import Twist
@@ -39,6 +42,7 @@ from marine_common.ros.topics import BY_NAME, CLOCK, PILOT_COMMAND, message_clas
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.srv import SetMode
 from marine_operator.live_view.config import LiveViewConfig
+from marine_operator.live_view.console_site import ConsoleSite
 from marine_operator.live_view.feed import LivePump, ViewFeed
 from marine_operator.live_view.pilot_gate import NodeParameters, PilotGate
 from marine_operator.live_view.pilot_relay import SET_MODE
@@ -55,6 +59,7 @@ SPECS = [
     spec("reader_depth", integer(1), read_only=True),
     spec("message_backlog", integer(1), read_only=True),
     spec("accept_pilot", boolean(), read_only=True),
+    spec("console_port", integer(0, 65535), read_only=True),
     spec("pilot_token", text(), read_only=True),
 ]
 SERVICE_WAIT_S = 2.0  # wall s a client's call (set_mode, parameters) waits for the node's reply
@@ -115,6 +120,7 @@ class LiveViewNode(Node):
         feed = ViewFeed(self.server)
         feed.warm_up({name: serialize_message(BY_NAME[name].msg_class()()) for name in feed.decode})
         self.pump = LivePump(feed, sources, p["view_rate_hz"])
+        self.console = self._console_site() if pilot is not None else None
         self.pump.start()
         wall_timer(self, REPORT_PERIOD_S, self._report)
         self.get_logger().info(
@@ -144,6 +150,25 @@ class LiveViewNode(Node):
         gate = PilotGate(self.params["pilot_token"], publish, set_mode, self._node_parameters())
         gate.log = self.get_logger().info
         return gate
+
+    def _console_site(self) -> ConsoleSite:
+        """The console page, served beside the pilot path (loopback only, as the view)."""
+        from ament_index_python.packages import get_package_share_directory
+
+        root = Path(get_package_share_directory("marine_operator")) / "console"
+        p, log = self.params, self.get_logger()
+        try:
+            site = ConsoleSite(
+                root,
+                p["host"],
+                p["console_port"],
+                self.server.port,
+                lambda text: log.warning(text, throttle_duration_sec=1.0),
+            )
+        except OSError as exc:
+            raise ConfigurationError(f"console: cannot serve on {p['host']}:{p['console_port']}: {exc}") from None
+        log.info(f"console page on http://{url_host(p['host'])}:{site.port}/ (the token goes in the URL's #token=)")
+        return site
 
     def _node_parameters(self) -> NodeParameters:
         """The loop nodes' parameter services, called from the SDK's threads (this node spins them)."""
@@ -187,6 +212,8 @@ class LiveViewNode(Node):
 
     def on_shutdown(self) -> None:
         self.pump.stop()
+        if self.console is not None:
+            self.console.stop()
         self.server.stop()
         self._readers.destroy_node()
         self._report()
@@ -203,6 +230,11 @@ def call_service(client: Any, request: Any) -> Any:
     if not done.wait(SERVICE_WAIT_S) or future.result() is None:
         raise RuntimeError(f"{client.srv_name}: no reply in {SERVICE_WAIT_S} s")
     return future.result()
+
+
+def url_host(host: str) -> str:
+    """A host as a URL writes it (an IPv6 address in brackets)."""
+    return f"[{host}]" if ":" in host else host
 
 
 def taker(sub) -> Callable[[], bytes | None]:

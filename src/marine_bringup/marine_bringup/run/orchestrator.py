@@ -50,6 +50,7 @@ from marine_bringup.scenarios.scenario import (
 from marine_common.ros.executor import EXECUTORS
 from marine_common.ros.graph_nodes import RECORDER
 from marine_common.ros.runtime import stop_signals
+from marine_operator.live_view.config import LiveViewConfig
 from marine_operator.live_view.server import LOOPBACK, parse_address
 
 # Exit codes; a signal SIG ends the run with 128 + SIG (129 for SIGHUP, 130 for SIGINT, 143 for SIGTERM).
@@ -87,6 +88,7 @@ class RunOptions:
     on_progress: Callable[[Orchestrator, dict], None] | None = None  # called from the monitor loop
     foxglove: str | None = None  # "[HOST:]PORT" of a Foxglove live view of the run (live_view node)
     pilot: bool = False  # the live view takes a pilot (docs/pilot.md): loopback only, a token per run
+    console_port: int | None = None  # with pilot: the console page's port (None: the live view's default)
 
 
 @dataclass
@@ -99,9 +101,11 @@ class RunResult:
     killed: list[str] = field(default_factory=list)  # processes that did not stop within the stop budget
 
 
-def pilot_address(address: tuple[str, int] | None) -> tuple[str, int]:
+def pilot_address(address: tuple[str, int] | None, console_port: int) -> tuple[str, int]:
     """The live view's address for a pilot (the default one when none is given); ValueError for a
-    host that is not loopback."""
+    host that is not loopback, or a console port outside 1-65535."""
+    if not 0 < console_port <= 65535:
+        raise ValueError(f"--console-port: expected 1-65535, got {console_port}")
     host, port = address if address is not None else parse_address("")
     if host not in LOOPBACK:
         raise ValueError(
@@ -145,9 +149,18 @@ class Orchestrator:
         if options.foxglove is not None:
             self.view_address = parse_address(options.foxglove)
         self.pilot_token = ""
+        self.console_port = LiveViewConfig.console_port if options.console_port is None else options.console_port
         if options.pilot:
-            self.view_address = pilot_address(self.view_address)
+            self.view_address = pilot_address(self.view_address, self.console_port)
             self.pilot_token = secrets.token_urlsafe(16)
+
+    @property
+    def console_url(self) -> str:
+        """The console page's address with the view's port and the run's token (in the fragment, which
+        the browser never sends to a server)."""
+        host, port = self.view_address or parse_address("")
+        host = f"[{host}]" if ":" in host else host
+        return f"http://{host}:{self.console_port}/?ws={port}#token={self.pilot_token}"
 
     @property
     def progress(self) -> dict[str, Any]:
@@ -215,7 +228,7 @@ class Orchestrator:
         o = self.options
         view = None if self.view_address is None else {"host": self.view_address[0], "port": self.view_address[1]}
         if view is not None and self.pilot_token:
-            view.update(accept_pilot=True, pilot_token=self.pilot_token)
+            view.update(accept_pilot=True, pilot_token=self.pilot_token, console_port=self.console_port)
         recorder = {"progress_period": 0.2, **o.overrides.get(RECORDER, {})}
         folder, files = prepare(self.out_dir, self.scenario, o.overrides, recorder, view)
         self._log = open(folder.log("run_scenario"), "a", encoding="utf-8")
@@ -249,6 +262,7 @@ class Orchestrator:
         self.say(f"Foxglove live view: ws://{host}:{port} (Foxglove: Open connection, Foxglove WebSocket)")
         if self.pilot_token:
             self.say(f'pilot: call /pilot/take_command with {{"token": "{self.pilot_token}"}} to take command')
+            self.say(f"console: {self.console_url}")
 
     def _view_failed(self) -> str | None:
         """Why the live view's process is gone before the run's end, or None."""

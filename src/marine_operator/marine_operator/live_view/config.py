@@ -32,4 +32,7 @@ class LiveViewConfig:
         "Accept a pilot from Foxglove clients (--pilot): /pilot/command and the mode service, only for the client "
         "that took command with pilot_token; loopback hosts only",
     )
+    console_port: int = param(
+        8766, "TCP port of the console page's HTTP server, on host, with accept_pilot (0: any free port)"
+    )
     pilot_token: str = param("", "The run's token a client gives /pilot/take_command (--pilot: the orchestrator's)")

@@ -9,6 +9,7 @@ readers hold and sends it; no executor callback does any of it.
 
 from __future__ import annotations
 
+import json
 import threading
 import time
 from collections.abc import Callable
@@ -17,7 +18,8 @@ import numpy as np
 
 from marine_common.ros.cdr import decoder
 from marine_common.ros.conversions import odometry_to_state, stamp_to_ns
-from marine_common.ros.topics import CLOCK, ODOM, THRUSTER_SETPOINTS
+from marine_common.ros.topics import CLOCK, CONTROLLER_STATE, GUIDANCE, ODOM, THRUSTER_SETPOINTS
+from marine_operator.live_view.console_channels import CONSOLE_GUIDANCE, CONSOLE_STATE, guidance_json, state_json
 from marine_operator.live_view.server import ViewServer
 
 
@@ -27,8 +29,11 @@ class ViewFeed:
     def __init__(self, server: ViewServer) -> None:
         self.server = server
         self._names = server.scene.names
-        # The registry's decoders (ValueError on bytes that do not decode) of the three topics the view reads.
-        self.decode = {t.name: decoder(t) for t in (CLOCK, ODOM, THRUSTER_SETPOINTS)}
+        # The registry's decoders (ValueError on bytes that do not decode) of the topics the view reads;
+        # with the console, also those it transcodes to JSON.
+        read = (CLOCK, ODOM, THRUSTER_SETPOINTS) + ((GUIDANCE, CONTROLLER_STATE) if server.console else ())
+        self.decode = {t.name: decoder(t) for t in read}
+        self._state: tuple[bytes, int] | None = None  # the latest /controller_state and its log time
         self._odom: bytes | None = None
         self._setpoints: bytes | None = None
         self._forces: np.ndarray | None = None
@@ -49,14 +54,32 @@ class ViewFeed:
             self._odom = data
         elif topic == THRUSTER_SETPOINTS.name:
             self._setpoints = data
+        elif self.server.console:
+            if topic == GUIDANCE.name:
+                self._transcode(CONSOLE_GUIDANCE, guidance_json, topic, data, log_ns)
+            elif topic == CONTROLLER_STATE.name:
+                self._state = (data, log_ns)
+
+    def _transcode(self, channel: str, to_json, topic: str, data: bytes, log_ns: int) -> None:
+        try:
+            payload = json.dumps(to_json(self.decode[topic](data)), allow_nan=False).encode()
+        except ValueError:  # undecodable bytes, or a non-finite value JSON cannot carry
+            self.undecodable += 1
+            return
+        self.server.forward(channel, payload, log_ns)
 
     def forget(self) -> None:
         """Nothing drawn yet (a playback's seek)."""
         self._odom = self._setpoints = None
         self._forces = None
+        self._state = None
 
     def draw_latest(self) -> None:
-        """The transform and scene of the latest /odom since the last call, if any."""
+        """The transform and scene of the latest /odom since the last call, if any; the console's
+        state of the latest /controller_state."""
+        if self._state is not None:
+            (data, log_ns), self._state = self._state, None
+            self._transcode(CONSOLE_STATE, state_json, CONTROLLER_STATE.name, data, log_ns)
         if self._setpoints is not None:
             try:
                 self._forces = self._thrusts(self.decode[THRUSTER_SETPOINTS.name](self._setpoints))

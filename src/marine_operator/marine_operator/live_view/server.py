@@ -4,6 +4,8 @@ What it serves:
 
 - each of the graph's topics as it was on the wire: CDR, with the ``ros2msg``
   schema of its type (``ros2_schema.py``), never decoded and encoded again;
+- with ``--pilot``, the console page's JSON channels ``/console/guidance`` and
+  ``/console/state`` (``console_channels.py``, transcoded by the feed);
 - ``/foxglove/transforms`` (world_ned -> base_link_frd of each drawn /odom),
   ``/foxglove/static_transforms`` and ``/foxglove/vessel`` (hull and thrust
   arrows), in Foxglove's own schemas (``vessel_scene.py``).
@@ -20,6 +22,7 @@ messages and drops the oldest, never blocking the caller.
 
 from __future__ import annotations
 
+import json
 import threading
 from collections import deque
 from collections.abc import Callable, Sequence
@@ -41,6 +44,7 @@ from foxglove.websocket import (
 
 from marine_common.ros.topics import BY_NAME
 from marine_operator.live_view.config import LiveViewConfig
+from marine_operator.live_view.console_channels import CONSOLE_GUIDANCE, CONSOLE_STATE, GUIDANCE_SCHEMA, STATE_SCHEMA
 from marine_operator.live_view.pilot_gate import CAPABILITIES, PilotGate
 from marine_operator.live_view.ros2_schema import ros2msg_schema
 from marine_operator.live_view.vessel_scene import VesselScene
@@ -126,6 +130,12 @@ class ViewServer:
             self._channels[topic.name] = Channel(topic.name, message_encoding="cdr", schema=schema)
             if topic.latched:
                 self._latched[topic.name] = deque(maxlen=topic.latched)
+        self.console = pilot is not None  # the console page's JSON channels (console_channels.py)
+        if self.console:
+            for topic, body in ((CONSOLE_GUIDANCE, GUIDANCE_SCHEMA), (CONSOLE_STATE, STATE_SCHEMA)):
+                schema = Schema(name=body["title"], encoding="jsonschema", data=json.dumps(body).encode())
+                self._channels[topic] = Channel(topic, message_encoding="json", schema=schema)
+            self._latched[CONSOLE_GUIDANCE] = deque(maxlen=1)  # a page that opens late has the last at once
         self._by_id = {c.id(): name for name, c in self._channels.items()}
         self._transforms = FrameTransformsChannel(TRANSFORMS)
         self._static = FrameTransformsChannel(STATIC_TRANSFORMS)
