@@ -4,6 +4,8 @@
     scripts/capability.py VESSEL.yaml [--directions 36] [--lever M] [--out DIR]
         [--compare VESSEL.yaml ...]
         [--confirm CASE BETA_DEG FRACTION ...] [--duration S] [--bench]
+    scripts/capability.py VESSEL.yaml --environment wind [--directions 36] [--dynamic-factor F]
+        [--confirm CASE BETA_DEG FRACTION ...] [--duration S] [--out DIR]
 
 For every direction off the bow, intact, after each single thruster failure
 and with each thruster derated to 0.5: the largest thrust the thrusters
@@ -28,6 +30,14 @@ one 120 s station-keeping run through the graph, in this one invocation.
 Differences from DNV-ST-0111: model scale; the environment is a current
 through the hull model only (no wind or wave drift load models); no dynamic
 allowance is kept back.
+
+``--environment wind`` gives instead, per direction and case (intact and each
+single failure), the largest full-scale mean wind the vessel holds at rest,
+with the waves and current DNV-ST-0111 Table 2-1 ties to that wind, all three
+co-linear (``marine_bringup/capability/wind_capability.py``, which states the
+differences from the standard), and writes DIR/wind_capability.png and .json.
+Its ``--confirm`` runs the graph in that sea at FRACTION x the predicted wind
+(mean loads: no gusts, the waves' mean drift; docs/sea.md).
 """
 
 from __future__ import annotations
@@ -87,15 +97,24 @@ def main() -> int:
     parser.add_argument("--confirm", nargs=3, action="append", default=[], metavar=("CASE", "BETA_DEG", "FRACTION"))
     parser.add_argument("--duration", type=float, default=120.0, help="sim s of each confirmation run")
     parser.add_argument("--bench", action="store_true")
+    parser.add_argument("--environment", choices=("current", "wind"), default="current")
+    parser.add_argument("--dynamic-factor", type=float, default=1.0, help="wind: the load's factor (DNV L1: 1.25)")
     args = parser.parse_args()
     if args.directions < 4:
         parser.error("--directions must be at least 4")
     from marine_bringup.capability.confirm import run_confirmation
     from marine_bringup.capability.figures import write_comparison, write_rose
-    from marine_bringup.capability.rose import failure_cases
-    from marine_common.vessel import VesselError
+    from marine_bringup.capability.rose import case_name, failure_cases
+    from marine_common.vessel import VesselError, load_vessel
 
+    try:  # before the rose: a misspelt case is told at once
+        named = load_vessel(args.vessel)
+        confirms = [(case_name(named, case), float(beta), float(fraction)) for case, beta, fraction in args.confirm]
+    except (VesselError, ValueError) as exc:
+        parser.error(f"--confirm: {exc}")
     args.out.mkdir(parents=True, exist_ok=True)
+    if args.environment == "wind":
+        return wind_main(args, named, confirms)
     try:
         started = time.perf_counter()
         vessel, points = compute(args.vessel, args.directions, args.lever)
@@ -113,8 +132,8 @@ def main() -> int:
             roses[other_vessel.name] = other_points
         write_comparison(roses, args.out / "comparison.png")
         print(f"comparison: {args.out / 'comparison.png'}")
-    for case, beta, fraction in args.confirm:
-        row = run_confirmation(args.vessel, case, float(beta), float(fraction), args.duration, args.out)
+    for case, beta, fraction in confirms:
+        row = run_confirmation(args.vessel, case, beta, fraction, args.duration, args.out)
         print(json.dumps(row))
     if args.bench:
         from marine_bringup.capability import rose as r
@@ -129,6 +148,42 @@ def main() -> int:
             f"{rose_s:.2f} s; one 120 s station-keeping run {run['wall_s']:.1f} s, so the "
             f"{36 * (1 + len(failure_cases(vessel)))} runs it replaces {runs_s:.0f} s: ratio 1/{runs_s / rose_s:.0f}"
         )
+    return 0
+
+
+def wind_main(args, vessel, confirms) -> int:
+    """``--environment wind``: the capability in wind speed, its figure and its confirmations."""
+    from marine_bringup.capability.confirm import run_confirmation
+    from marine_bringup.capability.figures import write_wind_rose
+    from marine_bringup.capability.rose import INTACT, failure_cases
+    from marine_bringup.capability.wind_capability import wind_rose, wind_summary
+
+    try:
+        started = time.perf_counter()
+        points = wind_rose(vessel, args.directions, [INTACT, *failure_cases(vessel)], args.dynamic_factor)
+        elapsed = time.perf_counter() - started
+    except ValueError as exc:
+        print(f"capability: {args.vessel}: {exc}", file=sys.stderr)
+        return 2
+    summary = wind_summary(points)
+    rows = [p.__dict__ for p in points]
+    (args.out / "wind_capability.json").write_text(json.dumps({"summary": summary, "points": rows}, indent=1))
+    print(
+        f"{vessel.name}: least mean wind held (m/s full scale, DP capability number), dynamic factor "
+        f"{args.dynamic_factor:g}: within +/-30 deg of the bow and over 360 deg"
+    )
+    for case, row in summary.items():
+        print(
+            f"  {case:>22}: {row['wind_min_bow_m_s']:6.2f} (BF {row['beaufort_bow']}) near the bow, "
+            f"{row['wind_min_m_s']:6.2f} (BF {row['beaufort_min']}) from {row['wind_min_from_deg']:g} deg"
+        )
+    print(f"({len(points)} points in {elapsed:.2f} s)")
+    write_wind_rose(
+        points, failure_cases(vessel), f"{vessel.name}: capability in wind", args.out / "wind_capability.png"
+    )
+    for case, beta, fraction in confirms:
+        row = run_confirmation(args.vessel, case, beta, fraction, args.duration, args.out, environment="wind")
+        print(json.dumps(row))
     return 0
 
 

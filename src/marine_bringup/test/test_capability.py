@@ -160,3 +160,28 @@ def test_switching_pieces_hold_at_least_as_much_and_the_hull_is_one_piece():
     assert all(len(t.regions) == 1 for t in hulls_of(vessel).thrusters)
     for p in rose(vessel, 12, names=[INTACT, "main_port failed"]):
         assert p.current_switching_m_s >= p.current_m_s - SPEED_TOL_M_S
+
+
+@pytest.mark.parametrize(
+    ("typed", "case"),
+    [
+        ("tunnel", "tunnel failed"),
+        ("tunnel_failed", "tunnel failed"),
+        ("tunnel failed", "tunnel failed"),
+        ("main_port", "main_port failed"),
+        ("main_port_failed", "main_port failed"),
+        ("tunnel_at_0.5", "tunnel at 0.5"),
+        (" intact ", "intact"),
+    ],
+)
+def test_a_case_is_taken_as_a_user_types_it(typed, case):
+    from marine_bringup.capability.rose import case_name
+
+    assert case_name(load_vessel(vessel_path("cybership2")), typed) == case
+
+
+def test_an_unknown_case_names_the_valid_ones():
+    from marine_bringup.capability.rose import case_name
+
+    with pytest.raises(ValueError, match=r"'tunnel failed'.*or a thruster's name"):
+        case_name(load_vessel(vessel_path("cybership2")), "tunel")

@@ -27,6 +27,8 @@ from marine_common.thrust_regions import (
     sector_vertices,
 )
 from marine_common.thruster_geometry import configuration_matrix
+from marine_common.wave_drift import Waterline
+from marine_common.wind_load import WindArea
 
 THRUSTER_TYPES = ("fixed", "rotatable", "propeller_rudder")
 
@@ -75,6 +77,8 @@ class Vessel:
     rigid_body: RigidBody
     thrusters: tuple[Thruster, ...]
     scale: float = 1.0  # lambda: full-scale length over this vessel's (Froude); 1 for a full-scale vessel
+    wind: WindArea | None = None  # projected areas and wind coefficients; None: the file gives none
+    waterline: Waterline | None = None  # the waterline polygon, for wave drift; None: the file gives none
 
     @property
     def positions_m(self) -> np.ndarray:
@@ -251,7 +255,44 @@ def parse_vessel(data: Any) -> Vessel:
         rigid_body=_parse_rigid_body(data.get("rigid_body")),
         thrusters=parsed,
         scale=float(scale),
+        wind=_parse_wind(data.get("wind")),
+        waterline=_parse_waterline(data.get("waterline")),
     )
+
+
+def _parse_waterline(given: Any) -> Waterline | None:
+    """The optional ``waterline``: a list of [x, y] points (m, FRD about the CG)."""
+    if given is None:
+        return None
+    try:
+        points = np.array(given, dtype=float)
+        return Waterline(points)
+    except (TypeError, ValueError) as exc:
+        raise VesselError(f"waterline: {exc}") from None
+
+
+WIND_KEYS = tuple(f.name for f in fields(WindArea))
+
+
+def _parse_wind(given: Any) -> WindArea | None:
+    """The optional ``wind`` section (keys ``WIND_KEYS``, all needed)."""
+    if given is None:
+        return None
+    if not isinstance(given, dict):
+        raise VesselError(f"wind: expected a mapping with {', '.join(WIND_KEYS)}")
+    unknown, missing = sorted(set(given) - set(WIND_KEYS)), [k for k in WIND_KEYS if k not in given]
+    if unknown or missing:
+        raise VesselError(f"wind: unknown key(s) {unknown}, missing {missing} (keys: {', '.join(WIND_KEYS)})")
+    values = {}
+    for key in WIND_KEYS:
+        value = given[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise VesselError(f"wind.{key}: expected a number, got {value!r}")
+        values[key] = float(value)
+    try:
+        return WindArea(**values)
+    except ValueError as exc:
+        raise VesselError(str(exc)) from None
 
 
 def load_vessel(path: str | Path) -> Vessel:

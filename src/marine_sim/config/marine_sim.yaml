@@ -31,9 +31,9 @@
     # Thrusters follow their commands by the vessel file's dynamics (lag, force and turn rates);
     # false: at once, as in the paper
     actuator_dynamics: false
-    # Ocean current: none (the paper), constant or gauss_markov (current.py)
+    # Ocean current: none (the paper), constant, gauss_markov or ramp (current.py)
     current: "none"
-    # Current speed (m/s); gauss_markov: its mean
+    # Current speed (m/s); gauss_markov: its mean; ramp: its final speed
     current_speed: 0.0
     # Direction the water flows toward (rad from north, clockwise); gauss_markov: its mean
     current_direction: 0.0
@@ -45,6 +45,33 @@
     current_time_constant: 300.0
     # gauss_markov: random seed
     current_seed: 0
+    # ramp: sim time the current starts to build (s)
+    current_ramp_start: 0.0
+    # ramp: time from still water to current_speed (s)
+    current_ramp_duration: 60.0
+    # Wind: full-scale 1-hour mean at 10 m (m/s), Froude-scaled to the vessel (sea.py); 0: no wind
+    wind_speed: 0.0
+    # Wind: where it comes from (deg from north, clockwise)
+    wind_direction: 0.0
+    # Wind gusts: npd (ISO 19901-1's spectrum, wind.py) or none
+    wind_gust: "npd"
+    # Wind gusts: random seed
+    wind_seed: 0
+    # Waves: full-scale significant height (m), Froude-scaled (sea.py); 0: no waves
+    waves_hs: 0.0
+    # Waves: full-scale JONSWAP peak period (s)
+    waves_tp: 8.0
+    # Waves: JONSWAP peak enhancement (1-7)
+    waves_gamma: 3.3
+    # Waves: where they come from (deg from north, clockwise)
+    waves_direction: 0.0
+    # Waves: random seed of the phases
+    waves_seed: 0
+    # Wind and waves build linearly from nothing over this model-scale time (s); 0: at full strength
+    # at once
+    sea_ramp_duration: 0.0
+    # Waves: newman (mean and slowly varying drift, Newman's approximation) or mean (its mean only)
+    waves_drift: "newman"
     # Sim seconds between /visualization markers (hull, thrust arrows); 0: none
     visualization_period: 0.5
     # Thruster faults 'T THRUSTER FAULT [ARGS]' separated by ';': stuck_zero, stuck_at FORCE_N

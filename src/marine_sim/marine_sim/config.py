@@ -44,8 +44,8 @@ class SimConfig(ForeignPublisherConfig):
         "Thrusters follow their commands by the vessel file's dynamics (lag, force and turn rates); false: at "
         "once, as in the paper",
     )
-    current: str = param("none", "Ocean current: none (the paper), constant or gauss_markov (current.py)")
-    current_speed: float = param(0.0, "Current speed (m/s); gauss_markov: its mean")
+    current: str = param("none", "Ocean current: none (the paper), constant, gauss_markov or ramp (current.py)")
+    current_speed: float = param(0.0, "Current speed (m/s); gauss_markov: its mean; ramp: its final speed")
     current_direction: float = param(
         0.0,
         "Direction the water flows toward (rad from north, clockwise); gauss_markov: its mean",
@@ -54,6 +54,25 @@ class SimConfig(ForeignPublisherConfig):
     current_direction_sigma: float = param(0.0, "gauss_markov: direction std deviation (rad)")
     current_time_constant: float = param(300.0, "gauss_markov: correlation time (s)")
     current_seed: int = param(0, "gauss_markov: random seed")
+    current_ramp_start: float = param(0.0, "ramp: sim time the current starts to build (s)")
+    current_ramp_duration: float = param(60.0, "ramp: time from still water to current_speed (s)")
+    wind_speed: float = param(
+        0.0, "Wind: full-scale 1-hour mean at 10 m (m/s), Froude-scaled to the vessel (sea.py); 0: no wind"
+    )
+    wind_direction: float = param(0.0, "Wind: where it comes from (deg from north, clockwise)")
+    wind_gust: str = param("npd", "Wind gusts: npd (ISO 19901-1's spectrum, wind.py) or none")
+    wind_seed: int = param(0, "Wind gusts: random seed")
+    waves_hs: float = param(0.0, "Waves: full-scale significant height (m), Froude-scaled (sea.py); 0: no waves")
+    waves_tp: float = param(8.0, "Waves: full-scale JONSWAP peak period (s)")
+    waves_gamma: float = param(3.3, "Waves: JONSWAP peak enhancement (1-7)")
+    waves_direction: float = param(0.0, "Waves: where they come from (deg from north, clockwise)")
+    waves_seed: int = param(0, "Waves: random seed of the phases")
+    sea_ramp_duration: float = param(
+        0.0, "Wind and waves build linearly from nothing over this model-scale time (s); 0: at full strength at once"
+    )
+    waves_drift: str = param(
+        "newman", "Waves: newman (mean and slowly varying drift, Newman's approximation) or mean (its mean only)"
+    )
     visualization_period: float = param(
         0.5,
         "Sim seconds between /visualization markers (hull, thrust arrows); 0: none",

@@ -8,6 +8,9 @@
   exactly at the plant step: x_{k+1} = mean + (x_k - mean) a + sigma sqrt(1 - a^2) n_k,
   a = exp(-dt / T), n_k ~ N(0, 1) from a seeded generator, so that a run is
   repeatable and sigma is the stationary standard deviation.
+* :class:`RampCurrent`: still water until a start time, then a speed that
+  builds linearly to its final value over a duration, toward a fixed
+  direction (a current that rises while the ship works).
 
 The hull sees it through the relative velocity nu_r = nu - nu_c
 (``dynamics.py``); the controller is not told.
@@ -83,7 +86,26 @@ class GaussMarkovCurrent(ConstantCurrent):
         )
 
 
-CURRENTS = ("none", "constant", "gauss_markov")
+class RampCurrent(ConstantCurrent):
+    name = "ramp"
+
+    def __init__(self, speed_m_s: float, direction_rad: float, start_s: float, duration_s: float) -> None:
+        super().__init__(speed_m_s, direction_rad)
+        if not (math.isfinite(start_s) and start_s >= 0.0 and math.isfinite(duration_s) and duration_s > 0.0):
+            raise ValueError(f"current: ramp start must be >= 0 and duration > 0 (s), got {start_s}, {duration_s}")
+        self.final_speed_m_s, self._start_s, self._duration_s = self.speed_m_s, float(start_s), float(duration_s)
+        self._t_s = 0.0
+        self.speed_m_s = self._speed_at(0.0)
+
+    def _speed_at(self, t_s: float) -> float:
+        return self.final_speed_m_s * min(max((t_s - self._start_s) / self._duration_s, 0.0), 1.0)
+
+    def advance(self, dt: float) -> None:
+        self._t_s += dt
+        self.speed_m_s = self._speed_at(self._t_s)
+
+
+CURRENTS = ("none", "constant", "gauss_markov", "ramp")
 
 
 def make_current(
@@ -94,6 +116,8 @@ def make_current(
     direction_sigma_rad: float = SimConfig.current_direction_sigma,
     time_constant_s: float = SimConfig.current_time_constant,
     seed: int = SimConfig.current_seed,
+    ramp_start_s: float = SimConfig.current_ramp_start,
+    ramp_duration_s: float = SimConfig.current_ramp_duration,
 ) -> NoCurrent:
     """A current of ``kind`` (one of :data:`CURRENTS`); raises ValueError with a reason."""
     if kind == "none":
@@ -102,4 +126,6 @@ def make_current(
         return ConstantCurrent(speed_m_s, direction_rad)
     if kind == "gauss_markov":
         return GaussMarkovCurrent(speed_m_s, direction_rad, speed_sigma_m_s, direction_sigma_rad, time_constant_s, seed)
+    if kind == "ramp":
+        return RampCurrent(speed_m_s, direction_rad, ramp_start_s, ramp_duration_s)
     raise ValueError(f"unknown current {kind!r} ({', '.join(CURRENTS)})")

@@ -1,4 +1,4 @@
-"""The plant: hull, disturbance, ocean current and thrusters integrated together with RK4.
+"""The plant: hull, disturbance, ocean current, the sea and thrusters integrated together with RK4.
 
 Time is an integer step count k (t = k dt), so that stamps are exact and two
 runs of the same scenario give the same numbers. The heading is integrated
@@ -21,6 +21,7 @@ from marine_sim.current import NoCurrent, make_current
 from marine_sim.disturbance import Disturbance, PaperDisturbance, make_disturbance
 from marine_sim.dynamics import HullModel
 from marine_sim.integrator import rk4_step
+from marine_sim.sea import SeaLoads, WaveSpec, WindSpec
 
 # A model ship beyond these is a numerical failure, not a manoeuvre.
 MAX_SPEED_M_S = 50.0
@@ -44,6 +45,7 @@ class Plant:
         disturbance: Disturbance | None = None,
         actuator_dynamics: ThrusterDynamics | Sequence[ThrusterDynamics] | None = None,
         current: NoCurrent | None = None,
+        sea: SeaLoads | None = None,
     ) -> None:
         if not (math.isfinite(dt) and dt > 0.0):
             raise ValueError(f"dt must be a positive finite number of seconds, got {dt}")
@@ -53,6 +55,7 @@ class Plant:
         self.thrusters = ThrusterBank(vessel, actuator_dynamics)
         self.disturbance = disturbance if disturbance is not None else PaperDisturbance()
         self.current = current if current is not None else NoCurrent()
+        self.sea = sea  # None: no wind (the paper)
         self.eta0 = np.array(eta0, dtype=float)
         self.nu0 = np.array(nu0, dtype=float)
         if self.eta0.shape != (3,) or self.nu0.shape != (3,):
@@ -109,6 +112,14 @@ class Plant:
         tau_t = (float(tau[0]), float(tau[1]), float(tau[2]))
         hull, disturbance = self.hull, self.disturbance
         current = self.current.velocity_ned()  # held over the step
+        if self.sea is not None:  # the sea's load at the step's start, held over it
+            sea = self.sea.load(self.t, float(self.state[2]), self.state[3:])
+            paper = disturbance
+
+            def disturbance(t: float) -> tuple[float, float, float]:
+                # Delta opposes the thrust (M nu_dot + C nu + D nu + Delta = tau, paper eq. (3)); a load pushes.
+                d = paper(t)
+                return (d[0] - sea[0], d[1] - sea[1], d[2] - sea[2])
 
         def f(t: float, s: list[float]) -> tuple[float, ...]:
             return hull.derivative_values(s, tau_t, disturbance(t), current)
@@ -134,7 +145,20 @@ def build_plant(config: SimConfig, vessel: Vessel) -> Plant:
         disturbance=make_disturbance(config.disturbance, np.array(config.disturbance_constant)),
         actuator_dynamics=vessel_dynamics(vessel) if config.actuator_dynamics else None,
         current=current_of(config),
+        sea=sea_of(config, vessel),
     )
+
+
+def sea_of(config: SimConfig, vessel: Vessel) -> SeaLoads | None:
+    """The sea of ``config`` (None: no wind and no waves, the paper's plant); ValueError with a reason."""
+    wind = waves = None
+    if config.wind_speed != 0.0:
+        wind = WindSpec(config.wind_speed, config.wind_direction, config.wind_gust, config.wind_seed)
+    if config.waves_hs != 0.0:
+        waves = WaveSpec(
+            config.waves_hs, config.waves_tp, config.waves_gamma, config.waves_direction, config.waves_seed
+        )
+    return None if wind is None and waves is None else SeaLoads(vessel, wind, waves, config.sea_ramp_duration)
 
 
 def current_of(config: SimConfig):
@@ -147,4 +171,6 @@ def current_of(config: SimConfig):
         config.current_direction_sigma,
         config.current_time_constant,
         config.current_seed,
+        config.current_ramp_start,
+        config.current_ramp_duration,
     )

@@ -123,7 +123,19 @@ class SimLoop:
         c = self.config
         return (
             f"vessel '{self.vessel.name}' with thrusters {', '.join(self.vessel.thruster_names)}; mode {c.mode}, "
-            f"dt {c.dt} s, disturbance {c.disturbance}, eta0 {list(c.initial_pose)}"
+            f"dt {c.dt} s, disturbance {c.disturbance}, current {c.current}, "
+            + (
+                f"wind {c.wind_speed} m/s full scale from {c.wind_direction} deg (gusts {c.wind_gust}), "
+                if c.wind_speed > 0.0
+                else "no wind, "
+            )
+            + (
+                f"waves Hs {c.waves_hs} m Tp {c.waves_tp} s gamma {c.waves_gamma} full scale from "
+                f"{c.waves_direction} deg, "
+                if c.waves_hs > 0.0
+                else "no waves, "
+            )
+            + f"eta0 {list(c.initial_pose)}"
         )
 
     def markers_due(self) -> bool:

@@ -66,6 +66,7 @@ from marine_msgs.msg import ThrusterState, ThrusterStates
 from marine_sim.config import SimConfig
 from marine_sim.current import CURRENTS
 from marine_sim.plant import Plant, PlantDivergedError
+from marine_sim.sea import DRIFTS, GUSTS
 from marine_sim.sim_loop import SimLoop, StepReport, shortest_wait_s
 
 spec = spec_maker(SimConfig)  # a parameter's default and description: from the config
@@ -95,6 +96,19 @@ SPECS = [
     spec("current_direction_sigma", non_negative(), read_only=True),
     spec("current_time_constant", positive(), read_only=True),
     spec("current_seed", integer(0), read_only=True),
+    spec("current_ramp_start", non_negative(), read_only=True),
+    spec("current_ramp_duration", positive(), read_only=True),
+    spec("wind_speed", non_negative(), read_only=True),
+    spec("wind_direction", real(), read_only=True),
+    spec("wind_gust", one_of(*GUSTS), read_only=True),
+    spec("wind_seed", integer(0), read_only=True),
+    spec("waves_hs", non_negative(), read_only=True),
+    spec("waves_tp", positive(), read_only=True),
+    spec("waves_gamma", positive(), read_only=True),
+    spec("waves_direction", real(), read_only=True),
+    spec("waves_seed", integer(0), read_only=True),
+    spec("waves_drift", one_of(*DRIFTS), read_only=True),
+    spec("sea_ramp_duration", non_negative(), read_only=True),
     spec("visualization_period", non_negative()),
     spec("fault_events", text()),
     *publisher_watch.SPECS,

@@ -77,3 +77,19 @@ def test_plant_in_a_constant_current_drifts_to_the_water_speed_and_bad_currents_
             make_current(*args)
     with pytest.raises(ValueError, match="time constant"):
         make_current("gauss_markov", 0.05, 0.0, 0.01, 0.1, 0.0)
+
+
+def test_a_ramp_current_builds_linearly_from_its_start_to_its_final_speed():
+    ramp = make_current("ramp", 0.06, math.pi / 2, ramp_start_s=10.0, ramp_duration_s=30.0)
+    speeds = []
+    for _ in range(5000):  # 50 s at 0.01 s
+        speeds.append(ramp.velocity_ned())
+        ramp.advance(0.01)
+    north, east = np.array(speeds).T
+    assert np.all(np.abs(north) < 1e-17)  # toward the east only
+    assert np.all(east[:1001] == 0.0)  # still water to t = 10 s
+    assert east[2500] == pytest.approx(0.06 * 15.0 / 30.0, rel=1e-9)  # t = 25 s: half way
+    assert np.all(np.diff(east) >= 0.0) and east[4000] == pytest.approx(0.06) and east[-1] == pytest.approx(0.06)
+    for start, duration in ((-1.0, 10.0), (0.0, 0.0), (0.0, math.inf)):
+        with pytest.raises(ValueError, match="ramp"):
+            make_current("ramp", 0.06, 0.0, ramp_start_s=start, ramp_duration_s=duration)

@@ -277,5 +277,5 @@ def test_a_new_disturbance_kind_alone_rebuilds_it():
 def test_the_start_up_line_names_the_vessel_and_the_run():
     assert loop().describe() == (
         "vessel 'cybership2' with thrusters tunnel, main_port, main_starboard; mode lockstep, dt 0.01 s, "
-        "disturbance none, eta0 [0.0, 0.0, 1.0471975511965976]"
+        "disturbance none, current none, no wind, no waves, eta0 [0.0, 0.0, 1.0471975511965976]"
     )

@@ -32,6 +32,7 @@ from marine_common.vessel import Vessel, load_vessel_file
 from marine_sim.config import SimConfig
 from marine_sim.disturbance import make_disturbance
 from marine_sim.dynamics import HullModel
+from marine_sim.plant import sea_of
 from thrust_allocator.supervision.delivery import PLAN_NOT_DELIVERED, UNDELIVERED_STEPS
 
 
@@ -66,8 +67,9 @@ def current_series(sim_params: dict[str, Any], steps: int) -> np.ndarray:
 
 
 def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -> tuple[np.ndarray, np.ndarray] | None:
-    """(t, f) of paper eq. (15) from the recorded state, with marine_sim's model, disturbance and
-    current (as the added disturbance ``HullModel.current_force``)."""
+    """(t, f) of paper eq. (15) from the recorded state, with marine_sim's model, disturbance,
+    current (as the added disturbance ``HullModel.current_force``) and the sea's load (``sea.py``,
+    taken at each step's start as the plant takes it)."""
     if "state_t" not in arrays or "odom_t" not in arrays:
         return None
     config = from_mapping(SimConfig, sim_params)
@@ -77,6 +79,7 @@ def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -
     t_state = np.round(arrays["state_t"] * 1e9).astype(np.int64)
     common, i_odom, i_state = np.intersect1d(t_odom, t_state, return_indices=True)
     still = config.current == "none"
+    sea = sea_of(config, vessel)
     if not still:
         dt_ns = round(config.dt * 1e9)
         step_of = common // dt_ns  # the plant's step that starts at each stamp
@@ -87,6 +90,8 @@ def true_f(arrays: dict[str, Any], sim_params: dict[str, Any], vessel: Vessel) -
         delta = np.array(disturbance(common[k] / 1e9))
         if not still:
             delta = delta + hull.current_force(eta[2], nu, tuple(water[step_of[k]]))
+        if sea is not None:  # a load pushes; Delta opposes (paper eq. (3))
+            delta = delta - sea.load(common[k] / 1e9, eta[2], nu)
         f[k] = hull.true_f(arrays["state_eta_c_dot"][is_], arrays["state_eta_c_ddot"][is_], eta[2], nu[2], nu, delta)
     return common / 1e9, f
 

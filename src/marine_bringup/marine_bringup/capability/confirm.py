@@ -41,30 +41,56 @@ def case_events(case: str) -> list[dict[str, Any]]:
 
 
 def station_scenario(
-    vessel_file: Path, case: str, beta_from_deg: float, speed_m_s: float, duration_s: float
+    vessel_file: Path,
+    case: str,
+    beta_from_deg: float,
+    speed_m_s: float,
+    duration_s: float,
+    environment: str = "current",
 ) -> dict[str, Any]:
     """A scenario mapping: station keeping at the origin, heading north, at rest at t = 0, in a
-    constant current of ``speed_m_s`` from ``beta_from_deg`` off the bow; the case's fault at 0."""
+    constant current of ``speed_m_s`` (model scale) from ``beta_from_deg`` off the bow, or
+    (``environment`` wind) in a full-scale mean wind of ``speed_m_s`` with its waves and current
+    (DNV-ST-0111 Table 2-1), co-linear, as mean loads (no gusts, the mean drift); the case's fault at 0."""
     heading = 0.0
+    what = "m/s full-scale wind" if environment == "wind" else "m/s current"
     data: dict[str, Any] = {
-        "name": f"capability_{case.replace(' ', '_')}_{beta_from_deg:g}deg_{speed_m_s:.4f}",
-        "description": f"{case}: station keeping in {speed_m_s:.4f} m/s from {beta_from_deg:g} deg off the bow",
+        "name": f"capability_{environment}_{case.replace(' ', '_')}_{beta_from_deg:g}deg_{speed_m_s:.4f}",
+        "description": f"{case}: station keeping in {speed_m_s:.4f} {what} from {beta_from_deg:g} deg off the bow",
         "duration": float(duration_s),
         "mode": "lockstep",
         "initial_pose": [0.0, 0.0, heading],
         "initial_velocity": [0.0, 0.0, 0.0],
         "disturbance": "none",
-        "current": {
-            "type": "constant",
-            "speed": float(speed_m_s),
-            "direction": flows_to_direction(math.radians(beta_from_deg), heading),
-        },
         "reference": {"type": "station_keeping", "station_target": [0.0, 0.0, heading]},
         "vessel_file": str(Path(vessel_file).resolve()),
     }
+    if environment == "wind":
+        data["sea"] = wind_sea(speed_m_s, math.degrees(heading) + beta_from_deg)
+    else:
+        data["current"] = {
+            "type": "constant",
+            "speed": float(speed_m_s),
+            "direction": flows_to_direction(math.radians(beta_from_deg), heading),
+        }
     if events := case_events(case):
         data["events"] = events
     return data
+
+
+def wind_sea(wind_m_s: float, from_deg: float) -> dict[str, Any]:
+    """A scenario's ``sea``: the full-scale mean wind and Table 2-1's waves and current, as mean loads."""
+    from marine_bringup.capability.wind_capability import sea_of_wind
+    from marine_sim.wind import NPD_MAX_MEAN_M_S
+
+    sea = sea_of_wind(wind_m_s, beyond_m_s=NPD_MAX_MEAN_M_S)  # 1.1 x a capability near Beaufort 11
+    out: dict[str, Any] = {
+        "wind": {"speed": float(wind_m_s), "direction": from_deg, "gust": "none"},
+        "current": {"speed": sea.current_m_s, "direction": from_deg},
+    }
+    if sea.hs_m > 0.0:
+        out["waves"] = {"hs": sea.hs_m, "tp": sea.tp_s, "gamma": 3.3, "direction": from_deg, "drift": "mean"}
+    return out
 
 
 def verdict(arrays: dict[str, Any]) -> dict[str, Any]:
@@ -88,27 +114,44 @@ def verdict(arrays: dict[str, Any]) -> dict[str, Any]:
 
 
 def run_confirmation(
-    vessel_file: Path, case: str, beta_from_deg: float, fraction: float, duration_s: float, out: Path
+    vessel_file: Path,
+    case: str,
+    beta_from_deg: float,
+    fraction: float,
+    duration_s: float,
+    out: Path,
+    environment: str = "current",
 ) -> dict[str, Any]:
-    """Predict the case's current capability from ``beta_from_deg``, write the station-keeping
-    scenario at ``fraction`` of it to ``out/scenarios/``, run it through the graph (lockstep,
-    composed, the controller's defaults) into ``out/runs/`` and give its verdict."""
+    """Predict the case's current (or wind) capability from ``beta_from_deg``, write the
+    station-keeping scenario at ``fraction`` of it to ``out/scenarios/``, run it through the graph
+    (lockstep, composed, the controller's defaults) into ``out/runs/`` and give its verdict."""
     import time
 
     import yaml
 
     from marine_bringup.analysis.bag import read_bag, run_arrays
     from marine_bringup.capability.current_capability import current_capability
-    from marine_bringup.capability.rose import cases
+    from marine_bringup.capability.rose import case_name, cases
     from marine_bringup.run.orchestrator import RunOptions, run_scenario
     from marine_common.force_capability import ForceCapability
     from marine_common.vessel import load_vessel
     from marine_sim.dynamics import HullModel
 
     vessel = load_vessel(vessel_file)
+    case = case_name(vessel, case)
     force = ForceCapability(cases(vessel)[case])
-    predicted = current_capability(force, HullModel(vessel.rigid_body), math.radians(beta_from_deg)).speed_m_s
-    data = station_scenario(vessel_file, case, beta_from_deg, fraction * predicted, duration_s)
+    hull = HullModel(vessel.rigid_body)
+    if environment == "wind":
+        from marine_bringup.capability.wind_capability import wind_capability
+
+        predicted = wind_capability(force, vessel, hull, math.radians(beta_from_deg)).wind_m_s
+    else:
+        predicted = current_capability(force, hull, math.radians(beta_from_deg)).speed_m_s
+    if not math.isfinite(predicted):
+        raise ValueError(
+            f"{case} from {beta_from_deg:g} deg holds every {environment} the model has: nothing to confirm"
+        )
+    data = station_scenario(vessel_file, case, beta_from_deg, fraction * predicted, duration_s, environment)
     (out / "scenarios").mkdir(parents=True, exist_ok=True)
     path = out / "scenarios" / f"{data['name']}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))

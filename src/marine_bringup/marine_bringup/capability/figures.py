@@ -82,3 +82,27 @@ def write_comparison(roses: dict[str, list[RosePoint]], path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def write_wind_rose(points, failures: list[str], title: str, path: Path) -> None:
+    """Capability in full-scale wind speed (``wind_capability.WindPoint``), intact and each failure."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(subplot_kw={"projection": "polar"}, figsize=(7.5, 6.2))
+    for case in failures:
+        ax.plot(*_curve(points, case, "wind_m_s"), lw=0.9, label=case)
+    ax.plot(*_curve(points, INTACT, "wind_m_s"), color="k", lw=2.0, label=INTACT)
+    _polar(ax)
+    ax.set_title(
+        "largest mean wind held at rest (m/s, full scale), by direction it comes from off the bow;\n"
+        "waves and current of that wind (DNV-ST-0111 Table 2-1), co-linear",
+        fontsize=9,
+    )
+    ax.legend(loc="upper left", bbox_to_anchor=(1.05, 1.0), fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -36,6 +36,21 @@ def cases(vessel: Vessel) -> dict[str, Vessel]:
     return out
 
 
+def case_name(vessel: Vessel, typed: str) -> str:
+    """The case a user means: "intact", "tunnel", "tunnel failed", "tunnel_failed", "tunnel at 0.5"
+    or "tunnel_at_0.5" (a thruster's name alone: it failed). ValueError naming the valid cases."""
+    words = typed.strip().replace("_at_", " at ").split()
+    if len(words) == 1 and words[0].endswith("_failed"):
+        words = [words[0][: -len("_failed")], "failed"]
+    if len(words) == 1 and words[0] in vessel.thruster_names:
+        words.append("failed")
+    name = " ".join(words)
+    if name not in cases(vessel):
+        valid = ", ".join(repr(c) for c in cases(vessel))
+        raise ValueError(f"unknown case {typed!r} for {vessel.name}: give one of {valid} (or a thruster's name)")
+    return name
+
+
 def hulls_of(vessel: Vessel) -> Vessel:
     """The vessel with each thruster's region replaced by its convex hull (one piece)."""
     return replace(vessel, thrusters=tuple(replace(t, regions=(convex_hull(t.regions),)) for t in vessel.thrusters))

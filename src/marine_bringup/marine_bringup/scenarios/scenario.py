@@ -42,6 +42,7 @@ TOP_KEYS = (
     "vessel_file",
     "events",
     "current",
+    "sea",
     "foreign_publishers",
     "pilot",
     "limits",
@@ -55,6 +56,8 @@ CURRENT_KEYS = {
     "direction_sigma": "current_direction_sigma",
     "time_constant": "current_time_constant",
     "seed": "current_seed",
+    "ramp_start": "current_ramp_start",
+    "ramp_duration": "current_ramp_duration",
 }
 EVENT_KEYS = ("t", "thruster", "fault", "force", "angle", "factor", "announce")
 # 'actuators': none (ideal thrusters, the paper) or vessel (each thruster's dynamics from the vessel
@@ -170,7 +173,23 @@ def parse_scenario(data: Any, path: Path | None = None) -> Scenario:
             raise ScenarioError(f"vessel_file: no file {resolved}")
         scenario.overrides["marine_sim"]["vessel_file"] = str(resolved)
         scenario.overrides["thrust_allocator"]["vessel_file"] = str(resolved)
+    if data.get("sea") is not None:
+        scenario.overrides["marine_sim"].update(_sea_overrides(data, resolved if vessel is not None else None))
     return scenario
+
+
+def _sea_overrides(data: dict, vessel_file: Path | None) -> dict[str, Any]:
+    """marine_sim's parameters of the scenario's full-scale ``sea``, at its vessel's scale."""
+    from marine_bringup.scenarios.sea import SeaError, sea_parameters
+    from marine_common.vessel import VesselError, load_vessel_file
+
+    if data.get("current") is not None and (data["sea"] or {}).get("current") is not None:
+        raise ScenarioError("give the current once: 'current' (model scale) or 'sea.current' (full scale)")
+    try:
+        scale = load_vessel_file(vessel_file or "").scale
+        return sea_parameters(data["sea"], scale)
+    except (SeaError, VesselError) as exc:
+        raise ScenarioError(str(exc)) from None
 
 
 def _plant_overrides(data: dict, dt: float) -> dict[str, Any]:
@@ -197,7 +216,7 @@ def _plant_overrides(data: dict, dt: float) -> dict[str, Any]:
     current = data.get("current")
     if current is not None:
         if not isinstance(current, dict) or "type" not in current:
-            raise ScenarioError("'current' must be a mapping with a type (none, constant, gauss_markov)")
+            raise ScenarioError("'current' must be a mapping with a type (none, constant, gauss_markov, ramp)")
         check_names(current, CURRENT_KEYS, "key in 'current'")
         sim.update({CURRENT_KEYS[k]: v for k, v in current.items()})
     return sim

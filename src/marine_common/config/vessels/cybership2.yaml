@@ -24,6 +24,39 @@ rigid_body:
     d32: [-0.1052, -5.0437, -0.13]
     d33: [1.9, -0.08, 0.75]
 
+# Wind (marine_common/wind_load.py; used only when a scenario has wind). Model scale.
+#  - Coefficients: Blendermann (1994), J. Wind Eng. Ind. Aerodyn. 51, 339-351, the row of an
+#    offshore supply vessel in his table (as Fossen 2021, Handbook of Marine Craft Hydrodynamics
+#    and Motion Control, section 10.1, reprints it): CDt 0.90, CDl_AF 0.55 head wind and 0.80
+#    stern wind, delta 0.55 (kappa 1.2 is for roll: not used in 3 DOF).
+#  - Areas: ASSUMPTION. No projected areas of Cybership II above water are published. They are
+#    estimated for the full-scale supply vessel it models (1.255 m x 70 = 88 m long, 0.29 m x 70 =
+#    20.3 m wide): frontal 300 m^2 (the beam times 15 m of hull and superstructure above water),
+#    lateral 850 m^2 (the length times 9.7 m on average), the lateral centroid 8 m ahead of midships
+#    (a supply vessel's superstructure is forward). Froude-scaled: areas / 70^2, lengths / 70.
+wind:
+  frontal_area_m2: 0.0612       # 300 m^2 / 70^2
+  lateral_area_m2: 0.1735       # 850 m^2 / 70^2
+  length_overall_m: 1.255
+  lateral_centroid_m: 0.114     # 8 m / 70
+  cd_t: 0.90
+  cd_l_af_bow: 0.55
+  cd_l_af_stern: 0.80
+  delta: 0.55
+
+# Waterline (marine_common/wave_drift.py; used only when a scenario has waves): a polygon of
+# [x forward, y starboard] (m) about the CG. ASSUMPTION: no waterline of Cybership II is published.
+# It is 1.255 m by 0.29 m (L and B), midships 0.046 m aft of the CG (xg); a square stern, parallel
+# sides to 0.10 m ahead of the CG, then a bow that closes to a point at the fore end.
+waterline:
+  - [-0.6735, -0.145]
+  - [0.10, -0.145]
+  - [0.40, -0.10]
+  - [0.5815, 0.0]
+  - [0.40, 0.10]
+  - [0.10, 0.145]
+  - [-0.6735, 0.145]
+
 # Thruster dynamics (marine_common/actuator_model.py), used when a run asks for them (scenario
 # `actuators: vessel`; the paper has none). Full-scale practice Froude-scaled to this 1:70 model
 # (times / sqrt(70) = / 8.37, angular rates x 8.37):

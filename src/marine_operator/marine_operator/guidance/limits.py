@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from marine_common.finite import all_finite
+from marine_common.froude import FroudeScale
 
 IMCA_M220_FULL_SCALE = {  # IMCA M 220's sample limits, full scale
     "position_warning_m": 3.0,
@@ -50,7 +51,8 @@ class OperationalLimits:
 
 def imca_defaults(scale: float) -> OperationalLimits:
     """IMCA M 220's sample limits for a vessel at Froude scale ``scale`` (lambda)."""
-    return OperationalLimits(**{k: v / scale if k in LENGTHS else v for k, v in IMCA_M220_FULL_SCALE.items()})
+    froude = FroudeScale(scale)
+    return OperationalLimits(**{k: froude.length_m(v) if k in LENGTHS else v for k, v in IMCA_M220_FULL_SCALE.items()})
 
 
 def limits_with(scale: float, given: dict[str, float]) -> OperationalLimits:
