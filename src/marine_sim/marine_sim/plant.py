@@ -156,7 +156,12 @@ def sea_of(config: SimConfig, vessel: Vessel) -> SeaLoads | None:
         wind = WindSpec(config.wind_speed, config.wind_direction, config.wind_gust, config.wind_seed)
     if config.waves_hs != 0.0:
         waves = WaveSpec(
-            config.waves_hs, config.waves_tp, config.waves_gamma, config.waves_direction, config.waves_seed
+            config.waves_hs,
+            config.waves_tp,
+            config.waves_gamma,
+            config.waves_direction,
+            config.waves_seed,
+            config.waves_drift,
         )
     return None if wind is None and waves is None else SeaLoads(vessel, wind, waves, config.sea_ramp_duration)
 

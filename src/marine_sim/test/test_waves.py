@@ -128,3 +128,19 @@ def test_a_vessel_without_a_waterline_cannot_have_waves():
     for bad in ([[0.0, 0.0], [1.0, 0.0]], [[0, 0], [1, 0], [2, 0]], "a box", [[0, 0, 0], [1, 0, 0], [0, 1, 0]]):
         with pytest.raises(VesselError, match="waterline"):
             parse_vessel({**data, "waterline": bad})
+
+
+def test_the_plant_takes_the_drift_it_is_given():
+    from marine_sim.config import SimConfig
+    from marine_sim.plant import build_plant
+
+    config = replace(SimConfig(), disturbance="none", waves_hs=3.1, waves_tp=8.5, waves_direction=270.0)
+    newman = build_plant(config, VESSEL).sea
+    mean = build_plant(replace(config, waves_drift="mean"), VESSEL).sea
+    assert mean.waves.drift == "mean" and newman.waves.drift == "newman"
+    loads = [mean.load(t, 0.0, np.zeros(3)) for t in (0.0, 1.3, 17.0)]
+    expected = VESSEL.waterline.drift_coefficients(math.pi / 2) * FroudeScale(VESSEL.scale).length_m(3.1) ** 2 / 8
+    for load in loads:
+        np.testing.assert_allclose(load, loads[0], rtol=1e-12)  # constant: the mean alone
+        np.testing.assert_allclose(load, expected, rtol=0.02)  # D Hs^2 / 8, to the harmonics' sum
+    assert len({round(float(newman.load(t, 0.0, np.zeros(3))[1]), 12) for t in (0.0, 1.3, 17.0)}) == 3
