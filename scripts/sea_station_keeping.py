@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import tempfile
 from pathlib import Path
@@ -32,6 +31,7 @@ HULLS = {"paper": "", "skjetne": "_skjetne"}
 def run_one(scenario: Path, seed: int, duration: float, after: float, out: Path) -> dict:
     from marine_bringup.analysis.bag import read_bag
     from marine_bringup.run.orchestrator import RunOptions, run_scenario
+    from marine_common.frames import wrap_angles
     from marine_common.ros.conversions import stamp_to_ns
 
     data = yaml.safe_load(scenario.read_text())
@@ -50,7 +50,7 @@ def run_one(scenario: Path, seed: int, duration: float, after: float, out: Path)
     eta = np.array([m.eta for m in kept])
     target = np.array(data["reference"]["station_target"])
     position_mm = 1e3 * np.hypot(eta[:, 0] - target[0], eta[:, 1] - target[1])
-    heading_deg = np.degrees([math.remainder(e - target[2], 2.0 * math.pi) for e in eta[:, 2]])
+    heading_deg = np.degrees(wrap_angles(eta[:, 2] - target[2]))
     guidance = [m for _, m in messages["/guidance"] if stamp_to_ns(m.header.stamp) * 1e-9 >= after]
     loads = np.array([m.thruster_load for m in guidance])
     names = list(guidance[0].thruster_names)

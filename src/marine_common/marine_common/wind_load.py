@@ -53,8 +53,8 @@ class WindArea:
 
     def coefficients(self, gamma_rad: float) -> tuple[float, float, float]:
         """(CX, CY, CN) at relative angle ``gamma_rad`` (0: from ahead; + from port), Blendermann (1994)."""
-        g = abs(math.remainder(gamma_rad, 2.0 * math.pi))
-        side = 1.0 if math.remainder(gamma_rad, 2.0 * math.pi) >= 0.0 else -1.0
+        wrapped = math.remainder(gamma_rad, 2.0 * math.pi)
+        g, side = abs(wrapped), 1.0 if wrapped >= 0.0 else -1.0
         cd_l_af = self.cd_l_af_bow if g <= math.pi / 2 else self.cd_l_af_stern
         cd_l = cd_l_af * self.frontal_area_m2 / self.lateral_area_m2
         den = 1.0 - 0.5 * self.delta * (1.0 - cd_l / self.cd_t) * math.sin(2.0 * g) ** 2

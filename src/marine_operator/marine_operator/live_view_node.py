@@ -46,7 +46,7 @@ from marine_operator.live_view.console_site import ConsoleSite
 from marine_operator.live_view.feed import LivePump, ViewFeed
 from marine_operator.live_view.pilot_gate import NodeParameters, PilotGate
 from marine_operator.live_view.pilot_relay import SET_MODE
-from marine_operator.live_view.server import LOOPBACK, ServedTopic, ViewServer, served_topic
+from marine_operator.live_view.server import LOOPBACK, ServedTopic, ViewServer, served_topic, url_host
 from marine_operator.live_view.vessel_scene import VesselScene
 
 spec = spec_maker(LiveViewConfig)  # a parameter's default and description: from the config
@@ -230,11 +230,6 @@ def call_service(client: Any, request: Any) -> Any:
     if not done.wait(SERVICE_WAIT_S) or future.result() is None:
         raise RuntimeError(f"{client.srv_name}: no reply in {SERVICE_WAIT_S} s")
     return future.result()
-
-
-def url_host(host: str) -> str:
-    """A host as a URL writes it (an IPv6 address in brackets)."""
-    return f"[{host}]" if ":" in host else host
 
 
 def taker(sub) -> Callable[[], bytes | None]:

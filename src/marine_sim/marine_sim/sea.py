@@ -23,8 +23,8 @@ import numpy as np
 from marine_common.froude import FroudeScale
 from marine_common.vessel import Vessel
 from marine_sim.config import SimConfig
-from marine_sim.waves import JonswapSea, check_sea
-from marine_sim.wind import NPD_MAX_MEAN_M_S, NpdGust
+from marine_sim.waves import JonswapSea
+from marine_sim.wind import NpdGust, check_mean
 
 GUSTS = ("npd", "none")
 DRIFTS = ("newman", "mean")  # the waves' drift: mean and slowly varying, or the mean alone
@@ -72,8 +72,7 @@ class SeaLoads:
                 raise ValueError(
                     f"wind: the vessel file of {vessel.name!r} has no 'wind' section (areas and coefficients)"
                 )
-            if not (math.isfinite(wind.speed_m_s) and 0.0 <= wind.speed_m_s <= NPD_MAX_MEAN_M_S):
-                raise ValueError(f"wind: speed must be 0-{NPD_MAX_MEAN_M_S:g} m/s full scale, got {wind.speed_m_s}")
+            check_mean(wind.speed_m_s)
             self._wind_from = _check_direction("wind", wind.from_deg)
             if wind.gust not in GUSTS:
                 raise ValueError(f"wind: unknown gust {wind.gust!r} ({', '.join(GUSTS)})")
@@ -82,7 +81,6 @@ class SeaLoads:
         if waves is not None:
             if vessel.waterline is None:
                 raise ValueError(f"waves: the vessel file of {vessel.name!r} has no 'waterline' polygon")
-            check_sea(waves.hs_m, waves.tp_s, waves.gamma)
             if waves.drift not in DRIFTS:
                 raise ValueError(f"waves: unknown drift {waves.drift!r} ({', '.join(DRIFTS)})")
             self._toward = _check_direction("waves", waves.from_deg) + math.pi

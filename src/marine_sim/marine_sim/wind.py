@@ -34,6 +34,14 @@ NPD_MAX_MEAN_M_S = 40.0  # full scale: past Beaufort 12's 32.7 m/s, beyond any D
 REFERENCE_HEIGHT_M = 10.0
 
 
+def check_mean(mean_m_s: float) -> None:
+    """ValueError unless a full-scale mean wind is within the NPD spectrum's range."""
+    if not (math.isfinite(mean_m_s) and 0.0 <= mean_m_s <= NPD_MAX_MEAN_M_S):
+        raise ValueError(
+            f"wind: mean speed must be 0-{NPD_MAX_MEAN_M_S:g} m/s full scale (the NPD spectrum's range), got {mean_m_s}"
+        )
+
+
 def npd_spectrum(f_hz: np.ndarray, mean_m_s: float, height_m: float = REFERENCE_HEIGHT_M) -> np.ndarray:
     """NPD spectrum S(f) (m^2/s^2/Hz) of the along-wind gust at ``height_m``, 1-hour mean
     ``mean_m_s`` at 10 m, both full scale (ISO 19901-1)."""
@@ -47,11 +55,7 @@ class NpdGust:
     NPD spectrum with seeded random phases and frequencies (module docstring)."""
 
     def __init__(self, mean_m_s: float, seed: int, components: int = GUST_COMPONENTS) -> None:
-        if not (math.isfinite(mean_m_s) and 0.0 <= mean_m_s <= NPD_MAX_MEAN_M_S):
-            raise ValueError(
-                f"wind: mean speed must be 0-{NPD_MAX_MEAN_M_S:g} m/s full scale (the NPD spectrum's range), "
-                f"got {mean_m_s}"
-            )
+        check_mean(mean_m_s)
         rng = np.random.default_rng(seed)
         edges = np.geomspace(*GUST_BAND_HZ, components + 1)
         self.f_hz = edges[:-1] + rng.random(components) * np.diff(edges)

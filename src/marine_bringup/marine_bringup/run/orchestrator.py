@@ -51,7 +51,7 @@ from marine_common.ros.executor import EXECUTORS
 from marine_common.ros.graph_nodes import RECORDER
 from marine_common.ros.runtime import stop_signals
 from marine_operator.live_view.config import LiveViewConfig
-from marine_operator.live_view.server import LOOPBACK, parse_address
+from marine_operator.live_view.server import LOOPBACK, parse_address, url_host
 
 # Exit codes; a signal SIG ends the run with 128 + SIG (129 for SIGHUP, 130 for SIGINT, 143 for SIGTERM).
 EXIT_OK, EXIT_NODE_FAILED, EXIT_STALLED, EXIT_STARTUP, EXIT_RECORDING, EXIT_FOREIGN = 0, 3, 4, 5, 6, 7
@@ -159,8 +159,7 @@ class Orchestrator:
         """The console page's address with the view's port and the run's token (in the fragment, which
         the browser never sends to a server)."""
         host, port = self.view_address or parse_address("")
-        host = f"[{host}]" if ":" in host else host
-        return f"http://{host}:{self.console_port}/?ws={port}#token={self.pilot_token}"
+        return f"http://{url_host(host)}:{self.console_port}/?ws={port}#token={self.pilot_token}"
 
     @property
     def progress(self) -> dict[str, Any]:

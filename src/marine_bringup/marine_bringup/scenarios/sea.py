@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from marine_common.frames import wrap_angle
 from marine_common.froude import FroudeScale
 
 WIND_KEYS = {"speed": "wind_speed", "direction": "wind_direction", "gust": "wind_gust", "seed": "wind_seed"}
@@ -97,7 +98,7 @@ def _current(current: dict, froude: FroudeScale) -> dict[str, Any]:
     out: dict[str, Any] = {
         "current": kind,
         "current_speed": froude.speed_m_s(speed),
-        "current_direction": math.remainder(math.radians(coming_from) + math.pi, 2.0 * math.pi),  # toward
+        "current_direction": wrap_angle(math.radians(coming_from) + math.pi),  # toward
     }
     for key in ("ramp_start", "ramp_duration"):
         if key in current:

@@ -22,9 +22,11 @@ from dataclasses import dataclass
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
+from marine_operator.live_view.server import LOOPBACK, url_host
+
 FILES = {"/": "index.html", "/index.html": "index.html", "/console.js": "console.js", "/console.css": "console.css"}
 TYPES = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8", ".css": "text/css"}
-LOOPBACK_NAMES = ("127.0.0.1", "localhost", "[::1]")
+LOOPBACK_NAMES = tuple(url_host(h) for h in LOOPBACK)  # as a Host header writes them
 
 
 @dataclass(frozen=True)

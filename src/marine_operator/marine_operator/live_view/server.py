@@ -207,6 +207,11 @@ class ViewServer:
         self.server.stop()
 
 
+def url_host(host: str) -> str:
+    """A host as a URL writes it (an IPv6 address in brackets)."""
+    return f"[{host}]" if ":" in host else host
+
+
 def parse_address(text: str) -> tuple[str, int]:
     """'[HOST:]PORT' -> (host, port), '' -> the live view's defaults; raises ValueError naming what is wrong."""
     if text == "":
