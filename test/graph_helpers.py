@@ -9,7 +9,8 @@ import numpy as np
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
-PAPER = ROOT / "config" / "scenarios" / "paper_ellipse.yaml"
+SCENARIOS = ROOT / "config" / "scenarios"
+PAPER = SCENARIOS / "paper_ellipse.yaml"
 
 
 def scenario(tmp_path: Path, name: str = "short", **changes) -> Path:
@@ -27,6 +28,40 @@ def scenario(tmp_path: Path, name: str = "short", **changes) -> Path:
     path = tmp_path / f"{name}.yaml"
     path.write_text(yaml.safe_dump(data))
     return path
+
+
+def variant(
+    tmp_path: Path, base: str, duration: float, changes: dict, solver: str | None = None, name: str | None = None
+) -> Path:
+    """``base`` with ``changes`` (node overrides under ``nodes``), written beside the scenarios' own
+    parameter files (its paths are relative to them)."""
+    data = yaml.safe_load((SCENARIOS / base).read_text())
+    changes = dict(changes)
+    for node, overrides in changes.pop("nodes", {}).items():
+        data.setdefault("nodes", {}).setdefault(node, {}).setdefault("overrides", {}).update(overrides)
+    if solver is not None:
+        data.setdefault("nodes", {}).setdefault("thrust_allocator", {}).setdefault("overrides", {})["solver"] = solver
+    name = name or f"variant_{Path(base).stem}"
+    data.update(changes, duration=duration, name=name)
+    for entry in data.get("nodes", {}).values():
+        if "params_file" in entry:
+            entry["params_file"] = str((SCENARIOS / entry["params_file"]).resolve())
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def graph_poses(bag: Path) -> np.ndarray:
+    """(stamp s, x m, y m, heading rad) of every /odom of a bag, the heading back from its
+    quaternion as the controller reads it; shape (n, 4)."""
+    from marine_bringup.analysis.bag import read_bag
+    from marine_common.frames import quaternion_to_yaw
+
+    rows = []
+    for _, m in read_bag(bag, ("/odom",))["/odom"]:
+        p, q = m.pose.pose.position, m.pose.pose.orientation
+        rows.append((stamp_s(m), p.x, p.y, quaternion_to_yaw(q.x, q.y, q.z, q.w)))
+    return np.array(rows)
 
 
 def read_with_rosbags(bag: Path) -> dict[str, list]:

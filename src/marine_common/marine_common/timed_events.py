@@ -79,6 +79,11 @@ class EventSchedule:
         due, self._pending = self._pending[:count], self._pending[count:]
         return due
 
+    def add(self, event: TimedEvent) -> None:
+        """One more event, in its time order (after those of the same time)."""
+        at = sum(1 for e in self._pending if e.t_s <= event.t_s)
+        self._pending.insert(at, event)
+
     @property
     def pending(self) -> tuple[TimedEvent, ...]:
         return tuple(self._pending)

@@ -79,6 +79,8 @@ class Vessel:
     scale: float = 1.0  # lambda: full-scale length over this vessel's (Froude); 1 for a full-scale vessel
     wind: WindArea | None = None  # projected areas and wind coefficients; None: the file gives none
     waterline: Waterline | None = None  # the waterline polygon, for wave drift; None: the file gives none
+    # a single failure that takes out several thrusters at once (a switchboard, a bus): name -> thruster names
+    failure_groups: tuple[tuple[str, tuple[str, ...]], ...] = ()
 
     @property
     def positions_m(self) -> np.ndarray:
@@ -257,7 +259,30 @@ def parse_vessel(data: Any) -> Vessel:
         scale=float(scale),
         wind=_parse_wind(data.get("wind")),
         waterline=_parse_waterline(data.get("waterline")),
+        failure_groups=_parse_failure_groups(data.get("failure_groups"), names),
     )
+
+
+def _parse_failure_groups(given: Any, names: list[str]) -> tuple[tuple[str, tuple[str, ...]], ...]:
+    """The optional ``failure_groups``: a mapping of group name to the thrusters it feeds."""
+    if given is None:
+        return ()
+    if not isinstance(given, dict):
+        raise VesselError("failure_groups: expected a mapping of group name to a list of thruster names")
+    groups = []
+    for group, members in given.items():
+        if not isinstance(members, list) or len(members) < 2 or not all(isinstance(m, str) for m in members):
+            raise VesselError(f"failure_groups.{group}: expected a list of two or more thruster names")
+        unknown = sorted(set(members) - set(names))
+        if unknown or len(set(members)) != len(members):
+            raise VesselError(
+                f"failure_groups.{group}: unknown or repeated thruster(s) {unknown or members} "
+                f"(vessel has {', '.join(names)})"
+            )
+        if str(group) in names:
+            raise VesselError(f"failure_groups.{group}: a group may not take a thruster's name")
+        groups.append((str(group), tuple(members)))
+    return tuple(groups)
 
 
 def _parse_waterline(given: Any) -> Waterline | None:

@@ -75,3 +75,10 @@ class FaultSchedule:
             i = self._index[event.thruster]
             set_fault(i, fault_from_event(event, self._vessel.thrusters[i].regions))
         return due
+
+    def inject(self, t_s: float, thruster: str) -> None:
+        """A ``stuck_zero`` of ``thruster`` at ``t_s`` beside the events set (a consequence analysis's
+        failure); ValueError for an unknown thruster."""
+        if thruster not in self._index:
+            raise ValueError(f"unknown thruster {thruster!r} ({', '.join(self._index)})")
+        self._schedule.add(TimedEvent(t_s, thruster, "stuck_zero"))

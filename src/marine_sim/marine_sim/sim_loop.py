@@ -27,6 +27,7 @@ import numpy as np
 
 from marine_common.configs import changed_fields
 from marine_common.notices import Notices, RejectedInputError
+from marine_common.snapshot import LoopSnapshot, check_snapshot, restored, take_snapshot
 from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
 from marine_common.timed_events import TimedEvent
 from marine_common.vessel import load_vessel_file
@@ -93,6 +94,10 @@ class ConfigChange:
 
 
 class SimLoop:
+    # the parameters travel beside the state; the vessel is the file's (docs/consequence.md)
+    SNAPSHOT_SKIP = ("config", "vessel")
+    FINITE = (".plant.state", ".plant.thrusters.actual")  # the physical state: never restored non-finite
+
     def __init__(self, config: SimConfig) -> None:
         """From the node's config (raises VesselError or ValueError with a reason)."""
         self.config = config
@@ -275,3 +280,14 @@ class SimLoop:
     def _steps_between_markers(self, config: SimConfig) -> int:
         """Plant steps between /visualization markers (0: none), once per parameter change."""
         return round(config.visualization_period / self.plant.dt)
+
+    def snapshot(self, step_ns: int) -> LoopSnapshot:
+        """The loop at the cut after step ``step_ns`` (docs/consequence.md): the plant at the next
+        step's time, its state out."""
+        return take_snapshot(self, "marine_sim", step_ns)
+
+    @classmethod
+    def from_snapshot(cls, snapshot: LoopSnapshot) -> SimLoop:
+        """A new loop in the snapshot's state (SnapshotError with the reason: refused)."""
+        check_snapshot(snapshot, "marine_sim", cls.FINITE)
+        return restored(cls, SimConfig, snapshot)

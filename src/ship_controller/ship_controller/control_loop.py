@@ -23,13 +23,14 @@ plus the wall time since it came, so the dead man runs on wall time there.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from marine_common.configs import changed_fields
 from marine_common.finite import all_finite
 from marine_common.notices import Notices, RejectedInputError
+from marine_common.snapshot import LoopSnapshot, check_snapshot, restored, take_snapshot
 from marine_common.timed_events import EventSchedule
 from ship_controller.allocation_sync import AllocationSync, Measurement
 from ship_controller.config import ControllerConfig
@@ -63,6 +64,9 @@ class ConfigChange:
 
 
 class ControlLoop:
+    SNAPSHOT_SKIP = ("config",)  # the parameters travel beside the state (docs/consequence.md)
+    FINITE = (".network", ".controller")  # weights and the law's states: never restored non-finite
+
     def __init__(self, config: ControllerConfig) -> None:
         """From the node's config (raises ValueError with a reason)."""
         self.config = config
@@ -175,3 +179,21 @@ class ControlLoop:
             step.output.tau = np.zeros(3)
         self.sync.commanded(m.stamp_ns)
         return LoopStep(step, shortfall, reset)
+
+    def snapshot(self, step_ns: int) -> LoopSnapshot:
+        """The loop at the cut after step ``step_ns`` (docs/consequence.md): that step's command and
+        its status taken, the next measurement not. One that came early (held for that status) is
+        left out: the plant's state of the cut is that measurement."""
+        snap = take_snapshot(self, "ship_controller", step_ns)
+        if self.sync.pending is not None:
+            state = {k: v for k, v in snap.state.items() if not k.startswith(".sync.pending")}
+            state[".sync.pending"] = None
+            state[".last_odom_ns"] = self.sync.last_command_ns
+            snap = replace(snap, state=state)
+        return snap
+
+    @classmethod
+    def from_snapshot(cls, snapshot: LoopSnapshot) -> ControlLoop:
+        """A new loop in the snapshot's state (SnapshotError with the reason: refused)."""
+        check_snapshot(snapshot, "ship_controller", cls.FINITE)
+        return restored(cls, ControllerConfig, snapshot)

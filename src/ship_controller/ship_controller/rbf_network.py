@@ -18,6 +18,9 @@ from ship_controller.config import ControllerConfig
 class RbfNetwork:
     """Gaussian RBF network with a weight matrix W (n, p) that starts at zero."""
 
+    # drawn from the seed at construction, never changed: a restore target has them (marine_common.snapshot)
+    SNAPSHOT_SKIP = ("centers", "_centers_2k", "_mu_sq_k", "_r")
+
     def __init__(
         self,
         n_hidden: int = ControllerConfig.hidden_nodes,

@@ -43,6 +43,7 @@ import numpy as np
 from marine_common.finite import all_finite
 from marine_common.force_capability import ForceCapability, axis_limits
 from marine_common.notices import Notices, RejectedInputError
+from marine_common.snapshot import LoopSnapshot, check_snapshot, leaf_value, restored, take_snapshot
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
 from marine_common.vessel import Vessel, load_vessel_file
@@ -90,6 +91,10 @@ def status_notices(result: AllocationResult) -> Notices:
 
 
 class AllocationLoop:
+    # the parameters travel beside the state; the vessel is the file's (docs/consequence.md)
+    SNAPSHOT_SKIP = ("config", "vessel")
+    FINITE = (".allocator.actual.actual", ".allocator._previous")  # the forces: never non-finite
+
     def __init__(self, config: AllocatorConfig) -> None:
         """From the node's config (raises VesselError or ValueError with a reason)."""
         self.config = config
@@ -232,3 +237,43 @@ class AllocationLoop:
             why,
             len(self.allocator.combinations),
         )
+
+    def start_fault_detection(self) -> None:
+        """Fault detection from now on with the config's threshold and steps, if it is off."""
+        if self.detector is None:
+            self.detector = FaultDetector(
+                self.vessel, self.config.fault_detection_threshold, self.config.fault_detection_steps
+            )
+
+    def snapshot(self, step_ns: int) -> LoopSnapshot:
+        """The loop at the cut after step ``step_ns`` (docs/consequence.md): the wrench applied over
+        that step taken, the next step's command not."""
+        return take_snapshot(self, "thrust_allocator", step_ns, solver_workspaces())
+
+    @property
+    def answered_ns(self) -> int | None:
+        """The latest step answered (its plan awaits the applied wrench), or None."""
+        return max(self._sent) if self._sent else None
+
+    @classmethod
+    def from_snapshot(cls, snapshot: LoopSnapshot) -> AllocationLoop:
+        """A new loop in the snapshot's state (SnapshotError with the reason: refused): the capacity
+        in force first (a failed thruster changes the allocator's structure), then the state."""
+        check_snapshot(snapshot, "thrust_allocator", cls.FINITE)
+
+        def reconfigure(loop: AllocationLoop, snap: LoopSnapshot) -> None:
+            factors = leaf_value(snap, ".capacity.factors")
+            if factors:
+                loop.capacity.factors.update(factors)
+                loop._reconfigure(snap.t_ns, "restored")
+
+        return restored(cls, AllocatorConfig, snapshot, solver_workspaces(), reconfigure)
+
+
+def solver_workspaces() -> tuple[type, ...]:
+    """The solvers' C workspaces: left out of a snapshot, their owners state what matters (``qp/solvers.py``)."""
+    import daqp
+    import highspy
+    import osqp
+
+    return (osqp.OSQP, daqp.Model, highspy.Highs)

@@ -113,6 +113,9 @@ class ThrustAllocator:
     Combinations are 0-based indices k inside; the paper's numbering is ``Combination.number``.
     """
 
+    # a cache: each robust solve loads its rows and bounds from its primary first (``_solve``)
+    SNAPSHOT_SKIP = ("_robust",)
+
     def __init__(
         self,
         vessel: Vessel,

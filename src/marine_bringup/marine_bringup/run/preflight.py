@@ -34,6 +34,13 @@ class Cores:
     vessel: Any  # marine_common.vessel.Vessel (the allocator's)
 
 
+@dataclass
+class Loops:
+    sim: Any  # marine_sim.sim_loop.SimLoop
+    control: Any  # ship_controller.control_loop.ControlLoop
+    allocation: Any  # thrust_allocator.allocation_loop.AllocationLoop
+
+
 def node_values(scenario: Scenario, node: str, overrides: dict[str, dict[str, Any]] | None = None) -> dict[str, Any]:
     """The node's parameters for the run: its parameter file, the scenario's overrides, the run's."""
     return {
@@ -71,9 +78,7 @@ def build_cores(
     from thrust_allocator.config import AllocatorConfig
     from thrust_allocator.supervision.capacity import CapacitySchedule
 
-    values = {node: checked_values(node, node_values(scenario, node, overrides)) for node in LOOP_NODES}
-    if solver is not None:
-        values["thrust_allocator"]["solver"] = solver
+    values = loop_values(scenario, overrides, solver)
     node = "marine_sim"
     try:
         sim = from_mapping(SimConfig, values[node])
@@ -89,3 +94,41 @@ def build_cores(
     except (VesselError, ValueError, OSError) as exc:
         raise StartupRefusedError(node, str(exc)) from None
     return Cores(plant, controller, allocator, vessel)
+
+
+def loop_values(
+    scenario: Scenario, overrides: dict[str, dict[str, Any]] | None = None, solver: str | None = None
+) -> dict[str, dict[str, Any]]:
+    """Each loop node's checked parameters for the run (StartupRefusedError naming a bad one)."""
+    values = {node: checked_values(node, node_values(scenario, node, overrides)) for node in LOOP_NODES}
+    if solver is not None:
+        values["thrust_allocator"]["solver"] = solver
+    return values
+
+
+def build_loops(
+    scenario: Scenario, overrides: dict[str, dict[str, Any]] | None = None, solver: str | None = None
+) -> Loops:
+    """The three nodes' loops (``SimLoop``, ``ControlLoop``, ``AllocationLoop``) of the run, as the
+    nodes build them (StartupRefusedError naming the node that would not start)."""
+    from marine_common.configs import from_mapping
+    from marine_common.vessel import VesselError
+    from marine_sim.config import SimConfig
+    from marine_sim.sim_loop import SimLoop
+    from ship_controller.config import ControllerConfig
+    from ship_controller.control_loop import ControlLoop
+    from thrust_allocator.allocation_loop import AllocationLoop
+    from thrust_allocator.config import AllocatorConfig
+
+    values = loop_values(scenario, overrides, solver)
+    built = []
+    for node, config_class, loop_class in (
+        ("marine_sim", SimConfig, SimLoop),
+        ("ship_controller", ControllerConfig, ControlLoop),
+        ("thrust_allocator", AllocatorConfig, AllocationLoop),
+    ):
+        try:
+            built.append(loop_class(from_mapping(config_class, values[node])))
+        except (VesselError, ValueError, OSError) as exc:
+            raise StartupRefusedError(node, str(exc)) from None
+    return Loops(*built)

@@ -58,6 +58,11 @@ def _bound_rows(lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, np.nd
 
 
 class OsqpQp:
+    """OSQP behind the interface. Its warm start (the last iterate and the step size rho it adapted)
+    lives in its C workspace: ``snapshot_extra`` states it as the last solve left it (the solution
+    and multipliers OSQP returned, its rho estimate) and ``restore_extra`` sets it again
+    (``marine_common.snapshot``)."""
+
     name = "osqp"
 
     def __init__(self, form: QpForm, settings: OsqpSettings = OsqpSettings()) -> None:
@@ -73,6 +78,7 @@ class OsqpQp:
         lower, upper = self._lower, self._upper
         self._zero_x, self._zero_y = np.zeros(form.n), np.zeros(lower.size)
         self._rho0 = 0.1  # OSQP's default initial rho
+        self._warm: tuple[np.ndarray, np.ndarray, float] | None = None  # (x, y, rho) after the last solve
         constraints = sparse.csc_matrix(form.constraints)
         self._dense = form.constraints.copy()  # for row updates: the CSC data in its own order
         coo = constraints.tocoo()
@@ -91,6 +97,23 @@ class OsqpQp:
             polishing=settings.polishing,
             warm_starting=settings.warm_starting,
         )
+
+    SNAPSHOT_SKIP = ("_warm",)  # stated by snapshot_extra
+
+    def snapshot_extra(self) -> dict:
+        if self._warm is None:
+            return {}
+        x, y, rho = self._warm
+        return {"x": x, "y": y, "rho": rho}
+
+    def restore_extra(self, extra: dict) -> None:
+        """The constraint rows and bounds restored into the arrays go to the workspace, then the warm start."""
+        self._solver.update(Ax=self._dense[self._data_rows, self._data_cols], l=self._lower, u=self._upper)
+        if "x" in extra:
+            x, y, rho = np.asarray(extra["x"]), np.asarray(extra["y"]), float(extra["rho"])
+            self._warm = (x.copy(), y.copy(), rho)
+            self._solver.update_settings(rho=rho)
+            self._solver.warm_start(x=x, y=y)
 
     def set_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
         """Every row's bounds (m,) for the next solves (the tau rows are set by each solve)."""
@@ -122,6 +145,8 @@ class OsqpQp:
             result = self._solver.solve(raise_error=False)
             iterations += result.info.iter
         info = result.info
+        if result.x is not None and result.y is not None:
+            self._warm = (result.x.copy(), result.y.copy(), float(info.rho_estimate))
         ok = info.status_val == self._solved and result.x is not None and all_finite(result.x)
         status = info.status
         if ok and self._polishing and info.status_polish != 1:
@@ -132,6 +157,11 @@ class OsqpQp:
 
 
 class DaqpQp:
+    """DAQP behind the interface. Its working set lives in its C workspace, which its Python
+    interface does not expose: a restored DaqpQp (``marine_common.snapshot``) takes the restored rows
+    and bounds and starts its next solve cold. These QPs are strictly convex, so the optimum is
+    the same; only the path to it (iterations) differs."""
+
     name = "daqp"
 
     def __init__(self, form: QpForm, workspace: bool = True) -> None:
@@ -152,6 +182,10 @@ class DaqpQp:
         if workspace:
             self._model = daqp.Model()
             self._model.setup(*self._matrices, self._upper, self._lower, self._sense)
+
+    def restore_extra(self, _extra: dict) -> None:
+        if hasattr(self, "_model"):
+            self._model.update(A=self._matrices[2], bupper=self._upper, blower=self._lower)
 
     def set_bounds(self, lower: np.ndarray, upper: np.ndarray) -> None:
         """Every row's bounds (m,) for the next solves (infinite ones as DAQP's 1e30)."""

@@ -60,6 +60,13 @@ class CapacitySchedule:
         else:
             self.factors[event.thruster] = factor
 
+    def announce(self, t_s: float, thruster: str) -> None:
+        """``thruster`` failed from ``t_s`` on, beside the events set (a consequence analysis's
+        announced failure); ValueError for an unknown thruster."""
+        if thruster not in self.base.thruster_names:
+            raise ValueError(f"unknown thruster {thruster!r} ({', '.join(self.base.thruster_names)})")
+        self._schedule.add(TimedEvent(t_s, thruster, "failed"))
+
     def set_state(self, thruster: str, state: str, factor: float = 0.0) -> None:
         """Set ``thruster`` failed, derated by ``factor`` or ok now (a detected fault, a service
         call), whatever the events say. Raises ValueError with the reason."""
