@@ -6,6 +6,7 @@
                             [--duration S] [--domain-id N] [--no-plots]
                             [--set NODE.PARAM=VALUE ...] [--prefix PROCESS=COMMAND ...]
                             [--foxglove [HOST:]PORT] [--pilot [--console-port PORT]]
+                            [--consequence [--scheduler tcp://HOST:PORT]]
 
 Needs the workspace environment (source scripts/env.sh). The run folder
 (default runs/<scenario>-<timestamp>/) holds bag/ (rosbag2, MCAP),
@@ -26,7 +27,9 @@ namespace); docs/usage.md, "Across hosts".
 ``--foxglove`` serves the run to Foxglove over its WebSocket protocol while it
 runs (127.0.0.1:8765 unless given); docs/usage.md, "Live view". ``--pilot``
 lets a person steer, from Foxglove or the console page (served on
-``--console-port``, 8766 unless given); docs/pilot.md.
+``--console-port``, 8766 unless given); docs/pilot.md. ``--consequence`` runs
+the online consequence analysis beside the graph (its dynamic runs on a local
+pool, or on the Dask cluster of ``--scheduler``); docs/consequence.md.
 """
 
 from __future__ import annotations
@@ -79,7 +82,20 @@ def main() -> int:
         metavar="PORT",
         help="with --pilot: the console page's port on the view's host (default 8766)",
     )
+    parser.add_argument(
+        "--consequence",
+        action="store_true",
+        help="run the online consequence analysis beside the graph (/consequence): docs/consequence.md",
+    )
+    parser.add_argument(
+        "--scheduler",
+        default="",
+        metavar="tcp://HOST:PORT",
+        help="with --consequence: a Dask scheduler for the dynamic runs (default: local worker processes)",
+    )
     args = parser.parse_args()
+    if args.scheduler and not args.consequence:
+        parser.error("--scheduler needs --consequence")
     prefixes = {}
     for entry in args.prefix:
         process, sep, command = entry.partition("=")
@@ -116,6 +132,8 @@ def main() -> int:
                 foxglove=args.foxglove,
                 pilot=args.pilot,
                 console_port=args.console_port,
+                consequence=args.consequence,
+                scheduler=args.scheduler,
             )
         )
     except (ScenarioError, RuntimeError, ValueError) as exc:

@@ -23,6 +23,7 @@ setup(
         "console_scripts": [
             "recorder = marine_bringup.nodes.recorder:main",
             "graph_container = marine_bringup.nodes.container:console_main",
+            "consequence_analysis = marine_bringup.nodes.consequence_node:main",
         ]
     },
 )

@@ -17,6 +17,9 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ControllerState.msg"
   "msg/GuidanceAlarm.msg"
   "msg/Guidance.msg"
+  "msg/LoopSnapshot.msg"
+  "msg/ConsequenceCase.msg"
+  "msg/ConsequenceAnalysis.msg"
   "srv/SetThrusterState.srv"
   "srv/SetMode.srv"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs

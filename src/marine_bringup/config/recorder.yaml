@@ -5,7 +5,7 @@
     # Bag directory to create (must not exist); required
     output: ""
     # topic:type entries to record
-    topics: ["/clock:rosgraph_msgs/msg/Clock", "/odom:nav_msgs/msg/Odometry", "/applied_wrench:geometry_msgs/msg/WrenchStamped", "/tau:geometry_msgs/msg/Wrench", "/controller_state:marine_msgs/msg/ControllerState", "/allocation_status:marine_msgs/msg/AllocationStatus", "/thruster_setpoints:marine_msgs/msg/ThrusterSetpoints", "/thruster_states:marine_msgs/msg/ThrusterStates", "/allocation_capacity:marine_msgs/msg/AllocationCapacity", "/pilot/command:geometry_msgs/msg/Twist", "/guidance:marine_msgs/msg/Guidance", "/diagnostics:diagnostic_msgs/msg/DiagnosticArray", "/visualization:visualization_msgs/msg/MarkerArray"]
+    topics: ["/clock:rosgraph_msgs/msg/Clock", "/odom:nav_msgs/msg/Odometry", "/applied_wrench:geometry_msgs/msg/WrenchStamped", "/tau:geometry_msgs/msg/Wrench", "/controller_state:marine_msgs/msg/ControllerState", "/allocation_status:marine_msgs/msg/AllocationStatus", "/thruster_setpoints:marine_msgs/msg/ThrusterSetpoints", "/thruster_states:marine_msgs/msg/ThrusterStates", "/allocation_capacity:marine_msgs/msg/AllocationCapacity", "/pilot/command:geometry_msgs/msg/Twist", "/guidance:marine_msgs/msg/Guidance", "/snapshot/marine_sim:marine_msgs/msg/LoopSnapshot", "/snapshot/ship_controller:marine_msgs/msg/LoopSnapshot", "/snapshot/thrust_allocator:marine_msgs/msg/LoopSnapshot", "/consequence:marine_msgs/msg/ConsequenceAnalysis", "/diagnostics:diagnostic_msgs/msg/DiagnosticArray", "/visualization:visualization_msgs/msg/MarkerArray"]
     # Wall seconds between progress lines
     progress_period: 1.0
     # Wall seconds without messages that end the drain at shutdown

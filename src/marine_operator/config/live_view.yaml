@@ -7,7 +7,7 @@
     # TCP port of the server (Foxglove's default; 0: any free port)
     port: 8765
     # topic:type entries to serve
-    topics: ["/clock:rosgraph_msgs/msg/Clock", "/odom:nav_msgs/msg/Odometry", "/applied_wrench:geometry_msgs/msg/WrenchStamped", "/tau:geometry_msgs/msg/Wrench", "/controller_state:marine_msgs/msg/ControllerState", "/allocation_status:marine_msgs/msg/AllocationStatus", "/thruster_setpoints:marine_msgs/msg/ThrusterSetpoints", "/thruster_states:marine_msgs/msg/ThrusterStates", "/allocation_capacity:marine_msgs/msg/AllocationCapacity", "/pilot/command:geometry_msgs/msg/Twist", "/guidance:marine_msgs/msg/Guidance", "/diagnostics:diagnostic_msgs/msg/DiagnosticArray", "/visualization:visualization_msgs/msg/MarkerArray"]
+    topics: ["/clock:rosgraph_msgs/msg/Clock", "/odom:nav_msgs/msg/Odometry", "/applied_wrench:geometry_msgs/msg/WrenchStamped", "/tau:geometry_msgs/msg/Wrench", "/controller_state:marine_msgs/msg/ControllerState", "/allocation_status:marine_msgs/msg/AllocationStatus", "/thruster_setpoints:marine_msgs/msg/ThrusterSetpoints", "/thruster_states:marine_msgs/msg/ThrusterStates", "/allocation_capacity:marine_msgs/msg/AllocationCapacity", "/pilot/command:geometry_msgs/msg/Twist", "/guidance:marine_msgs/msg/Guidance", "/consequence:marine_msgs/msg/ConsequenceAnalysis", "/diagnostics:diagnostic_msgs/msg/DiagnosticArray", "/visualization:visualization_msgs/msg/MarkerArray"]
     # Vessel description drawn ('' the default)
     vessel_file: ""
     # Wall Hz of the transforms, the scene and the sending

@@ -72,6 +72,9 @@
     sea_ramp_duration: 0.0
     # Waves: newman (mean and slowly varying drift, Newman's approximation) or mean (its mean only)
     waves_drift: "newman"
+    # Sim seconds between snapshots of the loop on /snapshot/NODE for the consequence analysis
+    # (docs/consequence.md); 0: none
+    snapshot_period_s: 0.0
     # Sim seconds between /visualization markers (hull, thrust arrows); 0: none
     visualization_period: 0.5
     # Thruster faults 'T THRUSTER FAULT [ARGS]' separated by ';': stuck_zero, stuck_at FORCE_N

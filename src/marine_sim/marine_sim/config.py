@@ -73,6 +73,11 @@ class SimConfig(ForeignPublisherConfig):
     waves_drift: str = param(
         "newman", "Waves: newman (mean and slowly varying drift, Newman's approximation) or mean (its mean only)"
     )
+    snapshot_period_s: float = param(
+        0.0,
+        "Sim seconds between snapshots of the loop on /snapshot/NODE for the consequence analysis "
+        "(docs/consequence.md); 0: none",
+    )
     visualization_period: float = param(
         0.5,
         "Sim seconds between /visualization markers (hull, thrust arrows); 0: none",

@@ -53,10 +53,12 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import NodeFatalError, main_exit, wall_timer
+from marine_common.ros.snapshot_msg import SnapshotPublisher
 from marine_common.ros.topics import (
     APPLIED_WRENCH,
     CLOCK,
     ODOM,
+    SNAPSHOTS,
     THRUSTER_SETPOINTS,
     THRUSTER_STATES,
     VISUALIZATION,
@@ -110,6 +112,7 @@ SPECS = [
     spec("waves_drift", one_of(*DRIFTS), read_only=True),
     spec("sea_ramp_duration", non_negative(), read_only=True),
     spec("visualization_period", non_negative()),
+    spec("snapshot_period_s", non_negative()),
     spec("fault_events", text()),
     *publisher_watch.SPECS,
 ]
@@ -159,6 +162,9 @@ class SimNode(Node):
         self._wrench_pub = self.health.publisher(APPLIED_WRENCH)
         self._states_pub = self.health.publisher(THRUSTER_STATES)
         self._markers_pub = self.health.publisher(VISUALIZATION)
+        self._snapshots = SnapshotPublisher(
+            self, self.health, SNAPSHOTS["marine_sim"], self.loop.config.snapshot_period_s
+        )
         subscribe_decoded(
             self, THRUSTER_SETPOINTS, self._on_setpoints, lambda why: self.health.reject("setpoints", why)
         )
@@ -250,6 +256,7 @@ class SimNode(Node):
         set_stamp(self._wrench.header.stamp, self.plant.t_ns - self.plant.dt_ns)
         fill_wrench(self._wrench.wrench, self.plant.applied_tau)
         self._wrench_pub.publish(self._wrench)
+        self._snapshots.publish(self.plant.t_ns - self.plant.dt_ns, self.loop.snapshot)  # the cut after that step
         self.health.tell(report.notices)
         if not report.finished and self.loop.gate.lockstep:
             self._arm()

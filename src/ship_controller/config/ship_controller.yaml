@@ -90,6 +90,9 @@
     switch_growth: [2.0, 2.0, 1.0]
     # Wall s to hold odometry for the previous step's allocation status
     allocation_wait_timeout: 0.5
+    # Sim seconds between snapshots of the loop on /snapshot/NODE for the consequence analysis
+    # (docs/consequence.md); 0: none
+    snapshot_period_s: 0.0
     # Sim seconds between /visualization markers of the reference path; 0: none
     visualization_period: 1.0
     # Sim seconds of reference path drawn

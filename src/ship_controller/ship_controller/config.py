@@ -100,6 +100,11 @@ class ControllerConfig(ForeignPublisherConfig):
         "(N/s^2, N/s^2, Nm/s^2), bumpless.py",
     )
     allocation_wait_timeout: float = param(0.5, "Wall s to hold odometry for the previous step's allocation status")
+    snapshot_period_s: float = param(
+        0.0,
+        "Sim seconds between snapshots of the loop on /snapshot/NODE for the consequence analysis "
+        "(docs/consequence.md); 0: none",
+    )
     visualization_period: float = param(
         1.0,
         "Sim seconds between /visualization markers of the reference path; 0: none",

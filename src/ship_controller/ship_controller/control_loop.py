@@ -30,7 +30,7 @@ import numpy as np
 from marine_common.configs import changed_fields
 from marine_common.finite import all_finite
 from marine_common.notices import Notices, RejectedInputError
-from marine_common.snapshot import LoopSnapshot, check_snapshot, restored, take_snapshot
+from marine_common.snapshot import LoopSnapshot, SnapshotError, check_snapshot, restored, take_snapshot
 from marine_common.timed_events import EventSchedule
 from ship_controller.allocation_sync import AllocationSync, Measurement
 from ship_controller.config import ControllerConfig
@@ -184,6 +184,10 @@ class ControlLoop:
         """The loop at the cut after step ``step_ns`` (docs/consequence.md): that step's command and
         its status taken, the next measurement not. One that came early (held for that status) is
         left out: the plant's state of the cut is that measurement."""
+        if self.sync.last_command_ns != step_ns:
+            raise SnapshotError(
+                f"past the cut after t = {step_ns / 1e9:.3f} s (last command {self.sync.last_command_ns})"
+            )
         snap = take_snapshot(self, "ship_controller", step_ns)
         if self.sync.pending is not None:
             state = {k: v for k, v in snap.state.items() if not k.startswith(".sync.pending")}

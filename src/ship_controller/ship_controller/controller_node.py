@@ -48,12 +48,14 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit
+from marine_common.ros.snapshot_msg import SnapshotPublisher
 from marine_common.ros.topics import (
     ALLOCATION_CAPACITY,
     ALLOCATION_STATUS,
     CONTROLLER_STATE,
     ODOM,
     PILOT_COMMAND,
+    SNAPSHOTS,
     TAU,
     VISUALIZATION,
 )
@@ -98,6 +100,7 @@ SPECS = [
     spec("pid_ki", vector(3, non_negative())),
     spec("pid_kd", vector(3, non_negative())),
     spec("visualization_period", non_negative()),
+    spec("snapshot_period_s", non_negative()),
     spec("visualization_horizon", positive()),
     spec("allocation_wait_timeout", positive()),
     spec("run_mode", one_of(*RUN_MODES)),
@@ -169,6 +172,9 @@ class ControllerNode(Node):
         self._tau_pub = self.health.publisher(TAU)
         self._state_pub = self.health.publisher(CONTROLLER_STATE)
         self._markers_pub = self.health.publisher(VISUALIZATION)
+        self._snapshots = SnapshotPublisher(
+            self, self.health, SNAPSHOTS["ship_controller"], self.config.snapshot_period_s
+        )
         self._next_markers_ns = 0
         # Status first: when both are ready at once, the status is taken first.
         subscribe_decoded(
@@ -208,11 +214,13 @@ class ControllerNode(Node):
             self._wait.set_shortest_timeout(self.config.allocation_wait_timeout)
 
     def _on_status(self, msg: Decoded) -> None:
+        stamp = stamp_to_ns(msg.header.stamp)
         try:
-            ready, back = self.loop.take_status(stamp_to_ns(msg.header.stamp), wrench_to_array(msg.limit_shortfall))
+            ready, back = self.loop.take_status(stamp, wrench_to_array(msg.limit_shortfall))
         except RejectedInputError as exc:
             self.health.reject("allocation_status", str(exc))
             return
+        self._snapshots.publish(stamp, self.loop.snapshot)  # the cut after that step: before the next
         if back:
             self.get_logger().info("allocation statuses are back")
         if ready is not None:

@@ -58,6 +58,9 @@
     rate_limits: true
     # One allocation step (s): the plant's step
     dt: 0.01
+    # Sim seconds between snapshots of the loop on /snapshot/NODE for the consequence analysis
+    # (docs/consequence.md); 0: none
+    snapshot_period_s: 0.0
     # A publisher the topic registry does not know on a topic this node takes: stop (the
     # orchestrator ends the run) or warn (the run goes on, its results marked contaminated)
     foreign_publisher_policy: "stop"

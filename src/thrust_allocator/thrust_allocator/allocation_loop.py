@@ -43,7 +43,14 @@ import numpy as np
 from marine_common.finite import all_finite
 from marine_common.force_capability import ForceCapability, axis_limits
 from marine_common.notices import Notices, RejectedInputError
-from marine_common.snapshot import LoopSnapshot, check_snapshot, leaf_value, restored, take_snapshot
+from marine_common.snapshot import (
+    LoopSnapshot,
+    SnapshotError,
+    check_snapshot,
+    leaf_value,
+    restored,
+    take_snapshot,
+)
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
 from marine_common.vessel import Vessel, load_vessel_file
@@ -248,6 +255,10 @@ class AllocationLoop:
     def snapshot(self, step_ns: int) -> LoopSnapshot:
         """The loop at the cut after step ``step_ns`` (docs/consequence.md): the wrench applied over
         that step taken, the next step's command not."""
+        if self.answered_ns is not None and self.answered_ns > step_ns:
+            raise SnapshotError(
+                f"past the cut after t = {step_ns / 1e9:.3f} s (answered {self.answered_ns / 1e9:.3f} s)"
+            )
         return take_snapshot(self, "thrust_allocator", step_ns, solver_workspaces())
 
     @property

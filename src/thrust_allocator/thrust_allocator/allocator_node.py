@@ -43,11 +43,13 @@ from marine_common.ros.parameters import (
     vector,
 )
 from marine_common.ros.runtime import main_exit
+from marine_common.ros.snapshot_msg import SnapshotPublisher
 from marine_common.ros.topics import (
     ALLOCATION_CAPACITY,
     ALLOCATION_STATUS,
     APPLIED_WRENCH,
     CLOCK,
+    SNAPSHOTS,
     TAU,
     THRUSTER_SETPOINTS,
     THRUSTER_STATES,
@@ -84,6 +86,7 @@ SPECS = [
     spec("actuator_dynamics", boolean()),
     spec("rate_limits", boolean()),
     spec("dt", positive()),
+    spec("snapshot_period_s", non_negative()),
     spec("thruster_events", text()),
     *publisher_watch.SPECS,
 ]
@@ -145,6 +148,9 @@ class AllocatorNode(Node):
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
         self._capacity_pub = self.health.publisher(ALLOCATION_CAPACITY)
+        self._snapshots = SnapshotPublisher(
+            self, self.health, SNAPSHOTS["thrust_allocator"], self.loop.config.snapshot_period_s
+        )
         subscribe_decoded(self, TAU, self._on_tau, lambda why: self.health.reject("tau", why))
         subscribe_decoded(self, CLOCK, self._on_clock, lambda why: self.health.reject("clock", why))
         # The bounded wait of a /tau for its /clock tick (deadline.py: no timer cancelled or reset).
@@ -217,6 +223,7 @@ class AllocatorNode(Node):
         if capacity is not None:
             self.health.event("detected_faults")
             self._announce(capacity)
+        self._snapshots.publish(stamp_to_ns(msg.header.stamp), self.loop.snapshot)  # the cut after that step
 
     def _on_tau(self, msg: Decoded) -> None:
         command, stamp = self.loop.take_tau(wrench_to_array(msg))

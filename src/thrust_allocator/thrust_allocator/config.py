@@ -83,3 +83,8 @@ class AllocatorConfig(ForeignPublisherConfig):
         "force and turn rates); false: the paper's QP",
     )
     dt: float = param(PAPER_STEP_S, "One allocation step (s): the plant's step")
+    snapshot_period_s: float = param(
+        0.0,
+        "Sim seconds between snapshots of the loop on /snapshot/NODE for the consequence analysis "
+        "(docs/consequence.md); 0: none",
+    )

@@ -37,7 +37,7 @@ from marine_bringup.analysis.report import RunRecord, write_report
 from marine_bringup.run import processes
 from marine_bringup.run.domain import DomainLock
 from marine_bringup.run.monitor import Outcome, ProgressLine, RecorderEvents, to_console, watch
-from marine_bringup.run.preflight import StartupRefusedError, build_cores
+from marine_bringup.run.preflight import StartupRefusedError, build_cores, node_values
 from marine_bringup.run.readiness import start_when_ready
 from marine_bringup.run.run_folder import NoRoomError, RunFolder, check_free, check_space, prepare
 from marine_bringup.scenarios.scenario import (
@@ -48,7 +48,7 @@ from marine_bringup.scenarios.scenario import (
     load_scenario,
 )
 from marine_common.ros.executor import EXECUTORS
-from marine_common.ros.graph_nodes import RECORDER
+from marine_common.ros.graph_nodes import ALLOCATOR, CONSEQUENCE, RECORDER
 from marine_common.ros.runtime import stop_signals
 from marine_operator.live_view.config import LiveViewConfig
 from marine_operator.live_view.server import LOOPBACK, parse_address, url_host
@@ -89,6 +89,8 @@ class RunOptions:
     foxglove: str | None = None  # "[HOST:]PORT" of a Foxglove live view of the run (live_view node)
     pilot: bool = False  # the live view takes a pilot (docs/pilot.md): loopback only, a token per run
     console_port: int | None = None  # with pilot: the console page's port (None: the live view's default)
+    consequence: bool = False  # run the online consequence analysis beside the graph (docs/consequence.md)
+    scheduler: str = ""  # with consequence: a Dask scheduler for its dynamic runs (tcp://HOST:PORT); "" local
 
 
 @dataclass
@@ -229,7 +231,7 @@ class Orchestrator:
         if view is not None and self.pilot_token:
             view.update(accept_pilot=True, pilot_token=self.pilot_token, console_port=self.console_port)
         recorder = {"progress_period": 0.2, **o.overrides.get(RECORDER, {})}
-        folder, files = prepare(self.out_dir, self.scenario, o.overrides, recorder, view)
+        folder, files = prepare(self.out_dir, self.scenario, o.overrides, recorder, view, self._consequence())
         self._log = open(folder.log("run_scenario"), "a", encoding="utf-8")
         self.say(
             f"{self.scenario.name}: {self.scenario.duration:.1f} s, {self.scenario.mode}, {o.runtime}, "
@@ -252,6 +254,18 @@ class Orchestrator:
         if killed:
             self.say(f"killed after the stop budget: {', '.join(killed)} (the bag may be incomplete)")
         return folder, outcome
+
+    def _consequence(self) -> dict[str, Any] | None:
+        """The consequence analysis's parameters (None: not asked for): the allocator's vessel, the
+        scenario's limits, the scheduler, then the run's own settings of it."""
+        o = self.options
+        if not o.consequence:
+            return None
+        vessel = node_values(self.scenario, ALLOCATOR, o.overrides).get("vessel_file", "")
+        values = {"vessel_file": vessel, **(self.scenario.raw.get("limits") or {})}
+        if o.scheduler:
+            values["scheduler"] = o.scheduler
+        return {**values, **o.overrides.get(CONSEQUENCE, {})}
 
     def _start_view(self, folder: RunFolder, files: dict) -> None:
         host, port = self.view_address

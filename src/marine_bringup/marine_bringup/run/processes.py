@@ -19,7 +19,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from marine_bringup.run.run_folder import RunFolder
-from marine_common.ros.graph_nodes import GUIDANCE, LIVE_VIEW, LOOP_NODES, NODES, RECORDER
+from marine_common.ros.graph_nodes import CONSEQUENCE, GUIDANCE, LIVE_VIEW, LOOP_NODES, NODES, RECORDER
 
 RUNTIMES = ("composed", "processes")
 COMPOSED = "graph"  # name of the composed container's process
@@ -139,6 +139,10 @@ def start_graph(
         raise ValueError(f"unknown runtime {runtime!r} ({', '.join(RUNTIMES)})")
     # Off the loop, in a process of its own in either runtime: its work never delays a step.
     children[GUIDANCE] = start(GUIDANCE, _node_argv(GUIDANCE, files[GUIDANCE]), False)
+    if CONSEQUENCE in files:
+        # At the idle CPU priority, which its worker processes inherit: the loop never waits for them.
+        argv = prefixes.get(CONSEQUENCE, []) + _node_argv(CONSEQUENCE, files[CONSEQUENCE])
+        children[CONSEQUENCE] = Child(CONSEQUENCE, argv, env, folder.log(CONSEQUENCE), False, idle=True)
     return children
 
 

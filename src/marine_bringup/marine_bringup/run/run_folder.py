@@ -7,10 +7,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from marine_bringup.consequence.config import ConsequenceConfig
 from marine_bringup.nodes.recorder_config import RecorderConfig
 from marine_bringup.scenarios.scenario import Scenario, params_yaml
 from marine_common.atomic_file import write_atomically
-from marine_common.ros.graph_nodes import GUIDANCE, LIVE_VIEW, LOOP_NODES, NODES, RECORDER
+from marine_common.ros.graph_nodes import CONSEQUENCE, GUIDANCE, LIVE_VIEW, LOOP_NODES, NODES, RECORDER
 from marine_operator.live_view.config import LiveViewConfig
 
 
@@ -76,11 +77,13 @@ def prepare(
     overrides: dict[str, dict[str, Any]],
     recorder: dict[str, Any],
     live_view: dict[str, Any] | None = None,
+    consequence: dict[str, Any] | None = None,
 ) -> tuple[RunFolder, dict[str, list[Path]]]:
     """Make the folder and write, per node, its base parameter file and the run's overrides.
 
     Returns the folder and {node: [parameter files in the order they apply]}, the recorder included,
-    and the live view's when ``live_view`` (its parameters) is given.
+    the live view's when ``live_view`` (its parameters) is given, and the consequence analysis's
+    when ``consequence`` (its parameters) is: the loop nodes then take snapshots on its period.
     """
     check_free(out_dir)
     folder = RunFolder(out_dir)
@@ -98,12 +101,17 @@ def prepare(
             values.update(mode=scenario.mode, duration=scenario.duration, autostart=False)
         if node == "ship_controller":
             values.update(run_mode=scenario.mode)
+        if consequence is not None:
+            period = consequence.get("dynamic_period_s", ConsequenceConfig.dynamic_period_s)
+            values.setdefault("snapshot_period_s", period)
         files[node] = [copied.resolve(), _write_run_file(folder, node, values, f"applied after {copied.name}")]
     run_file = _write_run_file(folder, RECORDER, {"output": str(folder.bag.resolve()), **recorder}, "")
     files[RECORDER] = [NODES[RECORDER].params_path(), run_file]
     vessel = scenario.node_overrides("marine_sim").get("vessel_file", LiveViewConfig.vessel_file)
     guidance = {"vessel_file": vessel, **(scenario.raw.get("limits") or {})}
     files[GUIDANCE] = [NODES[GUIDANCE].params_path(), _write_run_file(folder, GUIDANCE, guidance, "")]
+    if consequence is not None:
+        files[CONSEQUENCE] = [NODES[CONSEQUENCE].params_path(), _write_run_file(folder, CONSEQUENCE, consequence, "")]
     if live_view is not None:
         values = {"vessel_file": vessel, **live_view}
         files[LIVE_VIEW] = [NODES[LIVE_VIEW].params_path(), _write_run_file(folder, LIVE_VIEW, values, "")]

@@ -20,6 +20,7 @@ SIM, CONTROLLER, ALLOCATOR = "marine_sim", "ship_controller", "thrust_allocator"
 RECORDER = "recorder"  # the recorder node takes every topic
 LIVE_VIEW = "live_view"  # the Foxglove server of a run (--foxglove): takes every topic, publishes none
 GUIDANCE = "guidance"  # the operator's guidance: off the loop, in every run
+CONSEQUENCE = "consequence_analysis"  # the online consequence analysis: off the loop, with --consequence
 LOOP_NODES = (SIM, CONTROLLER, ALLOCATOR)  # the nodes of the control loop, in the loop's order
 
 
@@ -108,6 +109,14 @@ NODES: dict[str, GraphNode] = {
             "marine_operator.guidance_node:GuidanceNode",
             "marine_operator.guidance.config:GuidanceConfig",
             "config/guidance.yaml",
+        ),
+        GraphNode(
+            CONSEQUENCE,
+            "marine_bringup",
+            "consequence_analysis",
+            "marine_bringup.nodes.consequence_node:ConsequenceNode",
+            "marine_bringup.consequence.config:ConsequenceConfig",
+            "config/consequence_analysis.yaml",
         ),
     )
 }

@@ -25,6 +25,7 @@ from marine_common.ros.topics import DIAGNOSTICS, Topic
 
 MATCHED_KEY = "endpoints_matched"  # /diagnostics key: every loop topic's graph peers matched (matching.py)
 ALARM_PREFIX = "alarm."  # /diagnostics keys of the alarms in force, each with what is wrong
+WARNING_PREFIX = "warning."  # /diagnostics keys of the warnings in force (a WARN status while any holds)
 FINAL_KEY = "final"  # /diagnostics key, "true" on the counts a node publishes at shutdown (its last)
 FINAL_HOLD_S = 1.0  # wall s a node waits, at most, for its final counts to be acknowledged or released
 ACK_SLICE_S = 0.01  # wall s of one wait for the acknowledgement, between looks at the release
@@ -63,6 +64,7 @@ class NodeHealth:
         self._match_timer = wall_timer(node, MATCH_CHECK_S, self._check_matched)
         self.watch: PublisherWatch | None = None
         self.alarms: dict[str, str] = {}  # kind -> what is wrong now: the status is an ERROR while any holds
+        self.warnings: dict[str, str] = {}  # kind -> what to watch now: at least a WARN while any holds
 
     def watch_publishers(self, config: ForeignPublisherConfig) -> None:
         """Watch who publishes the topics this node takes (``publisher_watch.py``), with the node's
@@ -134,12 +136,19 @@ class NodeHealth:
 
     def set_alarm(self, kind: str, text: str | None) -> None:
         """An alarm of ``kind`` in force (``text``) or over (None); a change is on /diagnostics at once."""
-        if self.alarms.get(kind) == text:
+        self._set(self.alarms, kind, text)
+
+    def set_warning(self, kind: str, text: str | None) -> None:
+        """A warning of ``kind`` in force (``text``) or over (None), as :meth:`set_alarm`."""
+        self._set(self.warnings, kind, text)
+
+    def _set(self, held: dict[str, str], kind: str, text: str | None) -> None:
+        if held.get(kind) == text:
             return
         if text is None:
-            del self.alarms[kind]
+            del held[kind]
         else:
-            self.alarms[kind] = text
+            held[kind] = text
         self.publish()
 
     def publisher(self, topic: Topic) -> CountingPublisher:
@@ -193,6 +202,10 @@ class NodeHealth:
             values.append(KeyValue(key=FINAL_KEY, value="true"))
         if self.extra_values is not None:
             values += [KeyValue(key=k, value=v) for k, v in self.extra_values().items()]
+        if self.warnings:
+            status.level = max(status.level, DiagnosticStatus.WARN)
+            status.message += "; " + "; ".join(self.warnings.values())
+            values += [KeyValue(key=f"{WARNING_PREFIX}{k}", value=v) for k, v in sorted(self.warnings.items())]
         if self.alarms:
             status.level = DiagnosticStatus.ERROR
             status.message += "; " + "; ".join(self.alarms.values())

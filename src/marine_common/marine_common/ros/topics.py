@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from rclpy.qos import DurabilityPolicy, QoSProfile
 
 from marine_common.ros.graph_nodes import ALLOCATOR, CONTROLLER, LOOP_NODES, SIM
+from marine_common.ros.graph_nodes import CONSEQUENCE as CONSEQUENCE_NODE
 from marine_common.ros.graph_nodes import GUIDANCE as GUIDANCE_NODE
 from marine_common.ros.qos import control_qos, diagnostics_qos, status_qos
 
@@ -90,6 +91,13 @@ PILOT_COMMAND = Topic(
 # /thruster_setpoints and /allocation_capacity off the loop (the loop's matching does not wait for it).
 GUIDANCE = Topic("/guidance", "marine_msgs/msg/Guidance", (GUIDANCE_NODE,), (), per_step=False)
 
+# Each loop node's snapshot at the cuts on its snapshot_period_s grid (marine_msgs/LoopSnapshot), and the
+# consequence analysis they feed (docs/consequence.md); both off the loop.
+SNAPSHOTS = {
+    node: Topic(f"/snapshot/{node}", "marine_msgs/msg/LoopSnapshot", (node,), (), per_step=False) for node in LOOP_NODES
+}
+CONSEQUENCE = Topic("/consequence", "marine_msgs/msg/ConsequenceAnalysis", (CONSEQUENCE_NODE,), (), per_step=False)
+
 TOPICS: tuple[Topic, ...] = (
     CLOCK,
     ODOM,
@@ -102,6 +110,8 @@ TOPICS: tuple[Topic, ...] = (
     ALLOCATION_CAPACITY,
     PILOT_COMMAND,
     GUIDANCE,
+    *SNAPSHOTS.values(),
+    CONSEQUENCE,
     DIAGNOSTICS,
     VISUALIZATION,
 )

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from marine_common.configs import param
-from marine_common.ros.topics import TOPICS
+from marine_common.ros.topics import SNAPSHOTS, TOPICS
 
 
 @dataclass(frozen=True)
@@ -19,7 +19,10 @@ class LiveViewConfig:
 
     host: str = param("127.0.0.1", "Address the WebSocket server binds to (loopback: this machine only)")
     port: int = param(8765, "TCP port of the server (Foxglove's default; 0: any free port)")
-    topics: tuple[str, ...] = param(tuple(f"{t.name}:{t.type_name}" for t in TOPICS), "topic:type entries to serve")
+    topics: tuple[str, ...] = param(
+        tuple(f"{t.name}:{t.type_name}" for t in TOPICS if t not in SNAPSHOTS.values()),  # state for machines
+        "topic:type entries to serve",
+    )
     vessel_file: str = param("", "Vessel description drawn ('' the default)")
     view_rate_hz: float = param(25.0, "Wall Hz of the transforms, the scene and the sending")
     reader_depth: int = param(

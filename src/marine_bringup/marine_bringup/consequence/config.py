@@ -1,0 +1,46 @@
+"""consequence_analysis's configuration: every parameter with its default, written once (``marine_common.configs``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from marine_common.configs import param
+from marine_operator.guidance.limits import LIMIT_NAMES
+
+FROM_VESSEL = "0: IMCA M 220's sample limit at the vessel file's scale (marine_operator guidance/limits.py)"
+
+
+@dataclass(frozen=True)
+class ConsequenceConfig:
+    """consequence_analysis parameters: what the worst single failure would do now (docs/consequence.md)."""
+
+    vessel_file: str = param("", "The allocator's vessel description ('' the default): thrusters, hull model, groups")
+    static_period_s: float = param(1.0, "Sim seconds between two static checks (one /consequence each)")
+    load_window_s: float = param(10.0, "Time constant of the load estimate's low-pass filter (s)")
+    static_margin: float = param(1.0, "A case alarms when its lambda* is below this multiple of the load")
+    min_load_fraction: float = param(
+        0.001, "A load below this fraction of the intact vessel's capability in its direction has no direction"
+    )
+    dynamic_period_s: float = param(
+        10.0, "Sim seconds between the loop's snapshots, so between two dynamic updates; 0: no dynamic check"
+    )
+    horizon_s: float = param(60.0, "Sim seconds each dynamic run looks ahead")
+    detections: str = param(
+        "announced detected", "How the allocator learns of the failure: announced, detected or both"
+    )
+    workers: int = param(2, "Local worker processes for the dynamic runs (when no scheduler is given)")
+    scheduler: str = param("", "A Dask scheduler's address (tcp://HOST:PORT) for the dynamic runs; '': local pool")
+    max_cut_age_s: float = param(30.0, "A cut further than this behind the newest measurement is refused as stale (s)")
+    position_warning_m: float = param(0.0, f"Position deviation warning (m); {FROM_VESSEL}")
+    position_alarm_m: float = param(0.0, f"Position deviation alarm (m); {FROM_VESSEL}")
+    heading_warning_deg: float = param(0.0, f"Heading deviation warning (deg); {FROM_VESSEL}")
+    heading_alarm_deg: float = param(0.0, f"Heading deviation alarm (deg); {FROM_VESSEL}")
+    thrust_load_warning: float = param(0.0, f"Thruster load warning (fraction, unused here); {FROM_VESSEL}")
+    thrust_load_alarm: float = param(0.0, f"Thruster load alarm (fraction, unused here); {FROM_VESSEL}")
+
+    def limits_given(self) -> dict[str, float]:
+        """The limits set (non-zero), by name."""
+        return {n: getattr(self, n) for n in LIMIT_NAMES if getattr(self, n) != 0.0}
+
+    def detection_list(self) -> tuple[str, ...]:
+        return tuple(self.detections.split())

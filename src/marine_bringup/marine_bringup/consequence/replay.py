@@ -1,0 +1,116 @@
+"""Every consequence analysis of a recorded run done again from its bag (``scripts/consequence.py``).
+
+The bag holds the loop nodes' snapshots (/snapshot/*), the motion the load
+estimate takes (/odom, /controller_state), and what the node said
+(/consequence). Each complete cut is analysed again: with the load the node's
+runs held where it analysed that cut (``dynamic_load``), so the redone
+verdicts must equal the node's to the digit; with the load estimated from the
+bag's motion up to the cut where it did not (a cut it skipped).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from marine_bringup.consequence.cuts import LOOP_NODES, Cut
+from marine_bringup.consequence.dynamic_check import Limits, Prediction, predict
+from marine_bringup.consequence.load_estimate import LoadEstimate
+from marine_bringup.consequence.static_check import StaticCheck, StaticResult
+from marine_common.ros.conversions import stamp_to_ns
+from marine_common.ros.snapshot_msg import snapshot_of
+from marine_common.thruster_health import with_capacity
+from marine_common.vessel import Vessel
+
+TOPICS = ("/odom", "/controller_state", "/allocation_capacity", "/consequence", *(f"/snapshot/{n}" for n in LOOP_NODES))
+
+
+@dataclass
+class RedoneCut:
+    t_s: float  # the step the cut follows (s)
+    load: np.ndarray  # (3,) the load held (N, N, Nm)
+    load_source: str  # "recorded" (the node's runs held it) or "estimated" (from the bag's motion)
+    static: StaticResult
+    predictions: list[Prediction]
+    recorded: dict[str, Any]  # the node's verdicts of this cut by case (marine_msgs/ConsequenceCase), if any
+
+
+def complete_cuts(messages: dict[str, list]) -> list[Cut]:
+    """The bag's cuts with every loop node's snapshot, in time order."""
+    cuts: dict[int, Cut] = {}
+    for node in LOOP_NODES:
+        for _, msg in messages.get(f"/snapshot/{node}", []):
+            snap = snapshot_of(msg)
+            cuts.setdefault(snap.t_ns, Cut(snap.t_ns)).snapshots[node] = snap
+    return [cuts[t] for t in sorted(cuts) if cuts[t].complete]
+
+
+def motion_loads(messages: dict[str, list], vessel: Vessel, window_s: float, at_ns: list[int]) -> dict[int, np.ndarray]:
+    """The load estimate (``load_estimate.py``) fed the bag's motion as the node takes it, read at
+    the first controller step at or after each time of ``at_ns``."""
+    nu_by_stamp = {
+        stamp_to_ns(m.header.stamp): np.array([m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.angular.z])
+        for _, m in messages.get("/odom", [])
+    }
+    estimate, out, pending = LoadEstimate(vessel, window_s), {}, sorted(at_ns)
+    for _, m in messages.get("/controller_state", []):
+        t_ns = stamp_to_ns(m.header.stamp)
+        nu = nu_by_stamp.get(t_ns)
+        if nu is None:
+            continue
+        w = m.tau_commanded
+        estimate.update(t_ns / 1e9, np.array([w.force.x, w.force.y, w.torque.z]), nu)
+        while pending and t_ns >= pending[0]:
+            out[pending.pop(0)] = estimate.load.copy()
+    return out
+
+
+def in_use_at(messages: dict[str, list], t_ns: int, names: tuple[str, ...]) -> list[str]:
+    """The thrusters in use at ``t_ns`` by the bag's /allocation_capacity."""
+    now = list(names)
+    for _, m in messages.get("/allocation_capacity", []):
+        if stamp_to_ns(m.header.stamp) <= t_ns:
+            now = list(m.thrusters_in_use)
+    return now
+
+
+def redo(
+    messages: dict[str, list],
+    vessel: Vessel,
+    config: Any,
+    limits: Limits,
+    run: Callable[..., list[Prediction]] | None = None,
+) -> list[RedoneCut]:
+    """Every complete cut of ``messages`` (read_bag of ``TOPICS``) analysed again (module docstring).
+    ``run(tasks)`` runs the prediction tasks (``predict``'s arguments each; default: here, in turn)."""
+    cuts = complete_cuts(messages)
+    recorded: dict[int, Any] = {}
+    for _, m in messages.get("/consequence", []):
+        if m.dynamic_cut_s >= 0.0 and m.dynamic_state == "verdict":
+            recorded.setdefault(round(m.dynamic_cut_s * 1e9), m)
+    estimated = motion_loads(messages, vessel, config.load_window_s, [c.t_ns for c in cuts])
+    run = run or (lambda tasks: [predict(*t) for t in tasks])
+    out = []
+    for cut in cuts:
+        node_msg = recorded.get(cut.t_ns)
+        if node_msg is not None:
+            load, source = np.array(node_msg.dynamic_load, dtype=float), "recorded"
+        elif cut.t_ns in estimated:
+            load, source = estimated[cut.t_ns], "estimated"
+        else:
+            continue  # after the last controller step: no load
+        failed = {
+            t: 0.0 for t in vessel.thruster_names if t not in in_use_at(messages, cut.t_ns, vessel.thruster_names)
+        }
+        check = StaticCheck(with_capacity(vessel, failed), config.static_margin, config.min_load_fraction)
+        tasks = [
+            (cut.snapshots, case, detection, config.horizon_s, limits, load)
+            for case in check.cases
+            for detection in config.detection_list()
+        ]
+        cases = {c.name: c for c in node_msg.cases} if node_msg is not None else {}
+        out.append(RedoneCut(cut.t_ns / 1e9, load, source, check.check(load), run(tasks), cases))
+    return out
