@@ -1,10 +1,16 @@
-"""The environmental load the thrusters hold now, estimated from the command and the motion.
+"""The environmental load the thrusters hold now, estimated from their thrust and the motion.
 
 The hull obeys M nu_dot + C(nu) nu + D(nu) nu = tau + tau_env (paper eq. (3)
 with every environmental force in tau_env, the current's included). The
 thrust that holds the environment is then
 
     L = -tau_env = tau - (M nu_dot + C(nu) nu + D(nu) nu)     (N, N, Nm, body frame FRD)
+
+with tau the wrench the thrusters applied (/applied_wrench), not the
+controller's command: the two differ by the allocation's slack and the
+thrusters' lag, and a command the thrusters do not give holds nothing
+(measured in station keeping in a 0.1 m/s current: the command 3.2 % above
+what held the ship).
 
 estimated through one first-order low-pass filter F of time constant T
 (``load_window_s``) applied to every term: F(tau) - M F(nu_dot) - F(C nu + D nu).
@@ -42,7 +48,7 @@ class LoadEstimate:
         return (self.hull.coriolis(nu) + self.hull.damping(nu)) @ nu
 
     def update(self, t_s: float, tau: np.ndarray, nu: np.ndarray) -> None:
-        """One sample: the command ``tau`` (3,) (N, N, Nm) in force at ``t_s`` and the velocity ``nu``
+        """One sample: the thrust ``tau`` (3,) (N, N, Nm) applied from ``t_s`` and the velocity ``nu``
         (3,) (m/s, m/s, rad/s) measured then. A sample not after the last is ignored."""
         if self._t0_s is None:
             self._t0_s = self._t_s = t_s

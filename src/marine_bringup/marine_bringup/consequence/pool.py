@@ -27,6 +27,7 @@ class AnalysisPool:
         self._client: Any = None
         self._executor: ProcessPoolExecutor | None = None
         self.recreated = 0
+        self._current: set[Future] = set()  # the futures of the local pool in use
         if scheduler:
             from distributed import Client
 
@@ -48,10 +49,12 @@ class AnalysisPool:
         if self._client is not None:
             return self._client.submit(function, *args, pure=False)
         try:
-            return self._executor.submit(function, *args)
+            future = self._executor.submit(function, *args)
         except BrokenProcessPool:
             self.renew()
-            return self._executor.submit(function, *args)
+            future = self._executor.submit(function, *args)
+        self._current.add(future)
+        return future
 
     def failed(self, future: Any) -> str | None:
         """None when ``future`` (done) has a result; else why not. A broken local pool is renewed."""
@@ -60,7 +63,8 @@ class AnalysisPool:
             if exc is None:
                 return None
             if isinstance(exc, BrokenProcessPool):
-                self.renew()
+                if future in self._current:  # the pool in use broke: once anew, for all its futures
+                    self.renew()
                 return f"a worker process died ({exc}); the pool was made anew"
             return f"{type(exc).__name__}: {exc}"
         if future.status == "finished":
@@ -72,6 +76,7 @@ class AnalysisPool:
         return None
 
     def renew(self) -> None:
+        self._current = set()
         if self._executor is not None:
             self._executor.shutdown(wait=False, cancel_futures=True)
             self._executor = self._new_executor()

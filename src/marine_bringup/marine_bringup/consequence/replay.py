@@ -1,7 +1,7 @@
 """Every consequence analysis of a recorded run done again from its bag (``scripts/consequence.py``).
 
 The bag holds the loop nodes' snapshots (/snapshot/*), the motion the load
-estimate takes (/odom, /controller_state), and what the node said
+estimate takes (/odom, /applied_wrench), and what the node said
 (/consequence). Each complete cut is analysed again: with the load the node's
 runs held where it analysed that cut (``dynamic_load``), so the redone
 verdicts must equal the node's to the digit; with the load estimated from the
@@ -25,7 +25,7 @@ from marine_common.ros.snapshot_msg import snapshot_of
 from marine_common.thruster_health import with_capacity
 from marine_common.vessel import Vessel
 
-TOPICS = ("/odom", "/controller_state", "/allocation_capacity", "/consequence", *(f"/snapshot/{n}" for n in LOOP_NODES))
+TOPICS = ("/odom", "/applied_wrench", "/allocation_capacity", "/consequence", *(f"/snapshot/{n}" for n in LOOP_NODES))
 
 
 @dataclass
@@ -50,18 +50,18 @@ def complete_cuts(messages: dict[str, list]) -> list[Cut]:
 
 def motion_loads(messages: dict[str, list], vessel: Vessel, window_s: float, at_ns: list[int]) -> dict[int, np.ndarray]:
     """The load estimate (``load_estimate.py``) fed the bag's motion as the node takes it, read at
-    the first controller step at or after each time of ``at_ns``."""
+    the first step at or after each time of ``at_ns``."""
     nu_by_stamp = {
         stamp_to_ns(m.header.stamp): np.array([m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.angular.z])
         for _, m in messages.get("/odom", [])
     }
     estimate, out, pending = LoadEstimate(vessel, window_s), {}, sorted(at_ns)
-    for _, m in messages.get("/controller_state", []):
+    for _, m in messages.get("/applied_wrench", []):
         t_ns = stamp_to_ns(m.header.stamp)
         nu = nu_by_stamp.get(t_ns)
         if nu is None:
             continue
-        w = m.tau_commanded
+        w = m.wrench
         estimate.update(t_ns / 1e9, np.array([w.force.x, w.force.y, w.torque.z]), nu)
         while pending and t_ns >= pending[0]:
             out[pending.pop(0)] = estimate.load.copy()

@@ -1,4 +1,4 @@
-"""consequence_analysis node: /odom, /controller_state, /allocation_capacity and the loop nodes'
+"""consequence_analysis node: /odom, /applied_wrench, /allocation_capacity and the loop nodes'
 /snapshot/* in; /consequence and /diagnostics out (docs/consequence.md).
 
 Off the loop: a process of its own, at the idle CPU priority, whose dynamic
@@ -38,7 +38,7 @@ from marine_common.ros.parameters import (
 )
 from marine_common.ros.runtime import main_exit
 from marine_common.ros.snapshot_msg import snapshot_of
-from marine_common.ros.topics import ALLOCATION_CAPACITY, CONSEQUENCE, CONTROLLER_STATE, ODOM, SNAPSHOTS
+from marine_common.ros.topics import ALLOCATION_CAPACITY, APPLIED_WRENCH, CONSEQUENCE, ODOM, SNAPSHOTS
 from marine_common.snapshot import vessel_file_hash
 from marine_common.vessel import VesselError, load_vessel_file
 from marine_msgs.msg import AllocationCapacity, ConsequenceCase, LoopSnapshot
@@ -106,9 +106,7 @@ class ConsequenceNode(Node):
         self.health.stamp_ns = lambda: self.analysis.newest_ns
         self._nu: dict[int, np.ndarray] = {}  # the last few /odom velocities by stamp (ns)
         subscribe_decoded(self, ODOM, self._on_odom, lambda why: self.health.reject("odometry", why))
-        subscribe_decoded(
-            self, CONTROLLER_STATE, self._on_state, lambda why: self.health.reject("controller_state", why)
-        )
+        subscribe_decoded(self, APPLIED_WRENCH, self._on_applied, lambda why: self.health.reject("applied_wrench", why))
         self.create_subscription(
             AllocationCapacity, ALLOCATION_CAPACITY.name, self._on_capacity, ALLOCATION_CAPACITY.qos()
         )
@@ -136,14 +134,14 @@ class ConsequenceNode(Node):
         while len(self._nu) > 8:
             del self._nu[min(self._nu)]
 
-    def _on_state(self, msg: Decoded) -> None:
-        t_ns = stamp_to_ns(msg.header.stamp)
+    def _on_applied(self, msg: Decoded) -> None:
+        t_ns = stamp_to_ns(msg.header.stamp)  # the step's start: the velocity of that state
         nu = self._nu.pop(t_ns, None)
         if nu is None:
             return  # its /odom not in: the filter takes the next step
-        tau = wrench_to_array(msg.tau_commanded)
+        tau = wrench_to_array(msg.wrench)
         if not all_finite(tau):
-            self.health.reject("controller_state", "non-finite command")
+            self.health.reject("applied_wrench", "non-finite wrench")
             return
         result = self.analysis.take_motion(t_ns, tau, nu)
         if result is not None:

@@ -53,8 +53,10 @@ class StepRecord:
 
     t_s: float  # sim time of the state the controller answered (s)
     eta: np.ndarray  # (3,) that state's pose as /odom carries it [x, y, psi] (m, m, rad)
+    nu: np.ndarray  # (3,) its velocity [u, v, r] (m/s, m/s, rad/s)
     controller: Any  # ship_controller.control_loop.LoopStep, or None: no measurement processed
     allocation: Any  # thrust_allocator.allocator.AllocationResult
+    applied: np.ndarray  # (3,) the wrench the thrusters applied over the step (N, N, Nm), /applied_wrench
 
 
 class ClosedLoop:
@@ -113,8 +115,8 @@ class ClosedLoop:
         bank = plant.thrusters
         self.allocation.take_states(t_ns, force_pairs(self.names, bank.actual, bank.pieces))
         self.allocation.take_clock(t_ns)
-        eta = odom_pose(plant.eta)
-        ready, _ = self.control.take_measurement(t_ns, eta, plant.nu.copy())
+        eta, nu = odom_pose(plant.eta), plant.nu.copy()
+        ready, _ = self.control.take_measurement(t_ns, eta, nu)
         done = self.control.step(ready) if ready is not None else None
         result = None
         if done is not None:
@@ -127,7 +129,7 @@ class ClosedLoop:
         self.sim.advance()
         capacity, _ = self.allocation.take_applied(t_ns, plant.applied_tau)
         self._tell_capacity(capacity)
-        return StepRecord(t_ns / 1e9, eta, done, result)
+        return StepRecord(t_ns / 1e9, eta, nu, done, result, plant.applied_tau.copy())
 
 
 @dataclass

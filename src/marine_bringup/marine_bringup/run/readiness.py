@@ -23,7 +23,7 @@ def missing_on_graph(node) -> str | None:
     for topic in TOPICS:
         have_pubs = {i.node_name for i in node.get_publishers_info_by_topic(topic.name)}
         have_subs = {i.node_name for i in node.get_subscriptions_info_by_topic(topic.name)}
-        if missing := set(topic.publishers) - have_pubs:
+        if not topic.optional and (missing := set(topic.publishers) - have_pubs):
             return f"publishers of {topic.name}: {sorted(missing)}"
         if missing := {*topic.subscribers, RECORDER} - have_subs:
             return f"subscribers of {topic.name}: {sorted(missing)}"

@@ -28,6 +28,11 @@ rigid_body:
     d32: [-0.1052, -5.0437, -0.13]
     d33: [1.9, -0.08, 0.75]
 
+# A single failure that takes several thrusters: the two tunnels share one switchboard (an
+# assumption of this made-up layout, for the consequence analysis: docs/consequence.md).
+failure_groups:
+  bow_switchboard: [tunnel_fore, tunnel_aft]
+
 thrusters:
   - name: tunnel_fore
     type: fixed

@@ -37,6 +37,7 @@ class Topic:
     latched_depth: int = 10  # latched: how many of the latest a reader that joins later gets
     recorded_latched: bool = False  # the recorder also takes what was published before it matched
     open_publishers: bool = False  # any node may publish it (a pilot's station): no stranger census there
+    optional: bool = False  # published only when a run asks for it: the start does not wait for its publishers
 
     def msg_class(self) -> type:
         return message_class(self.type_name)
@@ -94,9 +95,12 @@ GUIDANCE = Topic("/guidance", "marine_msgs/msg/Guidance", (GUIDANCE_NODE,), (), 
 # Each loop node's snapshot at the cuts on its snapshot_period_s grid (marine_msgs/LoopSnapshot), and the
 # consequence analysis they feed (docs/consequence.md); both off the loop.
 SNAPSHOTS = {
-    node: Topic(f"/snapshot/{node}", "marine_msgs/msg/LoopSnapshot", (node,), (), per_step=False) for node in LOOP_NODES
+    node: Topic(f"/snapshot/{node}", "marine_msgs/msg/LoopSnapshot", (node,), (), per_step=False, optional=True)
+    for node in LOOP_NODES
 }
-CONSEQUENCE = Topic("/consequence", "marine_msgs/msg/ConsequenceAnalysis", (CONSEQUENCE_NODE,), (), per_step=False)
+CONSEQUENCE = Topic(
+    "/consequence", "marine_msgs/msg/ConsequenceAnalysis", (CONSEQUENCE_NODE,), (), per_step=False, optional=True
+)
 
 TOPICS: tuple[Topic, ...] = (
     CLOCK,
