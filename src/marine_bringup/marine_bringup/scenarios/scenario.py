@@ -17,10 +17,10 @@ from typing import Any
 import yaml
 
 from marine_common.finite import all_finite
-from marine_common.ros.graph_nodes import LOOP_NODES, NODES, RECORDER
+from marine_common.ros.graph_nodes import CONSEQUENCE, LOOP_NODES, NODES, RECORDER
 from marine_sim.config import SimConfig
 
-SETTABLE_NODES = (*LOOP_NODES, RECORDER)  # the nodes whose parameters a run may set (--set)
+SETTABLE_NODES = (*LOOP_NODES, RECORDER, CONSEQUENCE)  # the nodes whose parameters a run may set (--set)
 
 
 class ScenarioError(ValueError):

@@ -147,14 +147,16 @@ class SnapshotPublisher:
         self._pub = health.publisher(topic) if period_s > 0.0 else None
         self.period_ns = round(period_s * 1e9)
         self._msg = LoopSnapshotMsg()
+        self._last_ns = -1  # the last cut published: a step answered twice (a repeated status) is one cut
 
     def due(self, step_ns: int) -> bool:
-        return self._pub is not None and step_ns >= 0 and step_ns % self.period_ns == 0
+        return self._pub is not None and step_ns > self._last_ns and step_ns >= 0 and step_ns % self.period_ns == 0
 
     def publish(self, step_ns: int, take: Any) -> None:
         """``take(step_ns)``'s snapshot out, if the cut after ``step_ns`` is on the grid."""
         if not self.due(step_ns):
             return
+        self._last_ns = step_ns
         try:
             self._pub.publish(fill_snapshot(self._msg, take(step_ns)))
         except ValueError as exc:  # SnapshotError or a leaf the message cannot carry
