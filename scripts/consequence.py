@@ -21,20 +21,6 @@ import sys
 from pathlib import Path
 
 
-def _config(run_folder: Path):
-    """The consequence node's parameters of the run (its files, applied in order), with its limits."""
-    from marine_bringup.consequence.config import ConsequenceConfig
-    from marine_bringup.scenarios.scenario import read_params_file
-    from marine_common.configs import from_mapping
-
-    values: dict = {}
-    for name in ("consequence_analysis.yaml", "consequence_analysis.run.yaml"):
-        path = run_folder / "params" / name
-        if path.is_file():
-            values.update(read_params_file(path))
-    return from_mapping(ConsequenceConfig, values)
-
-
 def _runner(pool):
     """The prediction tasks run on ``pool``, results in order."""
     from marine_bringup.consequence.dynamic_check import predict
@@ -99,13 +85,14 @@ def main() -> int:
     if not any(bag.glob("*.mcap")):
         parser.error(f"{bag}: no MCAP bag there")
     from marine_bringup.analysis.bag import read_bag
+    from marine_bringup.analysis.report import effective_config
     from marine_bringup.consequence.dynamic_check import Limits
     from marine_bringup.consequence.pool import AnalysisPool
     from marine_bringup.consequence.replay import TOPICS, redo
     from marine_common.vessel import VesselError, load_vessel_file
     from marine_operator.guidance.limits import limits_with
 
-    config = _config(folder)
+    config = effective_config(folder, "consequence_analysis")  # the run's own parameters, else the defaults
     try:
         vessel = load_vessel_file(config.vessel_file)
         given = limits_with(vessel.scale, config.limits_given())

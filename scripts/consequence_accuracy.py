@@ -2,11 +2,14 @@
 """How right the dynamic consequence check is: each single failure injected in the graph at three
 moments of station keeping in a current, against what the check predicted from the cut just before.
 
-    scripts/consequence_accuracy.py [--speed M_S] [--at 60 120 180] [--actuators] [--out DIR]
+    scripts/consequence_accuracy.py [--speed M_S] [--direction RAD] [--wandering] [--at 60 120 180]
+                                    [--actuators] [--out DIR]
 
 Each failure run is a lockstep graph run (three nodes, DDS, a bag) of
-``station_keeping_current.yaml`` (its current's speed set to ``--speed``)
-with the failure announced at time T. The prediction starts from the
+``station_keeping_current.yaml`` with its current constant at ``--speed``
+toward ``--direction`` (default 0.15 m/s toward east: on the beam; with
+``--wandering`` the scenario's own Gauss-Markov wander about them) and the
+failure announced at time T. The prediction starts from the
 cut before T (the fast-time loop, which is the lockstep graph to the bit:
 test/test_closed_loop_graph.py) with the load estimated from the bag's
 motion up to T (what the node knows, not the plant's environment), 60 s
@@ -32,9 +35,12 @@ BASE = ROOT / "config" / "scenarios" / "station_keeping_current.yaml"
 HORIZON_S = 60.0
 
 
-def scenario_file(folder: Path, speed: float, actuators: bool, event: dict | None, duration: float) -> Path:
+def scenario_file(folder: Path, args: argparse.Namespace, event: dict | None, duration: float) -> Path:
     data = yaml.safe_load(BASE.read_text())
-    data["current"]["speed"] = speed
+    data["current"].update(speed=args.speed, direction=args.direction)
+    if not args.wandering:
+        data["current"] = {"type": "constant", "speed": args.speed, "direction": args.direction}
+    actuators = args.actuators
     data["duration"] = duration
     data["events"] = [event] if event else []
     if actuators:
@@ -64,7 +70,9 @@ def graph_peak(bag: Path, t0: float) -> tuple[float, float]:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--speed", type=float, default=0.05, help="the current's mean speed (m/s)")
+    parser.add_argument("--speed", type=float, default=0.15, help="the current's speed (m/s)")
+    parser.add_argument("--direction", type=float, default=math.pi / 2, help="where it flows to (rad from north)")
+    parser.add_argument("--wandering", action="store_true", help="the scenario's Gauss-Markov wander about it")
     parser.add_argument("--at", type=float, nargs="+", default=[60.0, 120.0, 180.0], help="failure times (s)")
     parser.add_argument("--actuators", action="store_true", help="thruster dynamics (rate-aware allocation)")
     parser.add_argument("--out", type=Path, default=None, help="keep the runs here")
@@ -87,7 +95,11 @@ def main() -> int:
     )
     folder = args.out or Path(tempfile.mkdtemp(prefix="consequence_accuracy_"))
     folder.mkdir(parents=True, exist_ok=True)
-    print(f"current {args.speed} m/s, thrusters {'with dynamics' if args.actuators else 'ideal'}; runs in {folder}")
+    kind = "wandering" if args.wandering else "constant"
+    print(
+        f"current {args.speed} m/s toward {args.direction:.2f} rad ({kind}), thrusters "
+        f"{'with dynamics' if args.actuators else 'ideal'}; runs in {folder}"
+    )
     print(
         f"{'case':>15} {'at s':>6} {'graph mm':>9} {'pred mm':>8} {'err %':>6} {'graph s':>8} {'pred s':>7} {'ok':>3}"
     )
@@ -95,7 +107,7 @@ def main() -> int:
     for case in failure_cases(vessel):
         for t0 in args.at:
             event = {"t": t0, "thruster": case.thrusters[0], "fault": "stuck_zero", "announce": True}
-            path = scenario_file(folder, args.speed, args.actuators, event, t0 + HORIZON_S)
+            path = scenario_file(folder, args, event, t0 + HORIZON_S)
             result = run_scenario(RunOptions(path, out_dir=folder / path.stem, quiet=True, plots=False, overrides={}))
             if result.exit_code != 0:
                 print(f"{case.name} at {t0}: the graph run failed: {result.reason}", file=sys.stderr)

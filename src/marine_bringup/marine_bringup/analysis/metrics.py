@@ -256,3 +256,52 @@ def allocation_metrics(arrays: dict[str, Any]) -> dict[str, Any]:
         out["limit_binding_fraction"] = float(np.mean(binding))
         out["limit_binding_last_s"] = float(arrays["alloc_t"][binding][-1]) if binding.any() else None
     return out
+
+
+def consequence_metrics(analyses: list[Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(metrics, timeline) of a run's /consequence messages (docs/consequence.md): each case's static
+    margin and dynamic verdict over time, the first alarm of each check, the cuts analysed."""
+    from marine_common.ros.conversions import stamp_to_ns
+
+    static: dict[str, list] = {}
+    dynamic: dict[str, list] = {}
+    first_static = first_dynamic = None
+    seen_cuts: set[float] = set()
+    for msg in analyses:
+        t = stamp_to_ns(msg.header.stamp) / 1e9
+        if msg.static_alarm and first_static is None:
+            first_static = t
+        if msg.dynamic_alarm and first_dynamic is None:
+            first_dynamic = t
+        new_cut = msg.dynamic_state == "verdict" and msg.dynamic_cut_s not in seen_cuts
+        if new_cut:
+            seen_cuts.add(msg.dynamic_cut_s)
+        for case in msg.cases:
+            static.setdefault(case.name, []).append([t, _finite_or_none(case.static_margin), bool(case.static_holds)])
+            if new_cut and case.dynamic_known:
+                dynamic.setdefault(case.name, []).append(
+                    [msg.dynamic_cut_s, t, case.verdict, case.peak_position_m, case.peak_heading_deg, case.detection]
+                )
+    last = analyses[-1] if analyses else None
+    metrics = {
+        "first_static_alarm_s": first_static,
+        "first_dynamic_alarm_s": first_dynamic,
+        "cuts_analysed": int(last.cuts_analysed) if last else 0,
+        "cuts_skipped": int(last.cuts_skipped) if last else 0,
+        "cuts_refused": int(last.cuts_refused) if last else 0,
+        "static_alarm_s": {n: _alarm_time(rows) for n, rows in static.items()},
+        # per case: [cut s, reported s, verdict, peak position m, peak heading deg, detection] per update
+        "dynamic_verdicts": dynamic,
+    }
+    return metrics, {"static": static, "dynamic": dynamic}
+
+
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def _alarm_time(rows: list) -> float:
+    """Seconds a case spent failing the static check (the messages come one static period apart)."""
+    times = [r[0] for r in rows]
+    period = float(np.median(np.diff(times))) if len(times) > 1 else 0.0
+    return period * sum(1 for r in rows if not r[2])

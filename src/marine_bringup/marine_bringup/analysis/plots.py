@@ -162,6 +162,8 @@ def write_figures(a: dict[str, Any], out: Path, title: str = "") -> list[Path]:
         written.append(fig_combination(a, out / "fig10_combination.png", title))
     for number, name in enumerate(a.get("thruster_names", []), start=1):
         written.append(fig_thruster(a, name, number, out / f"fig{10 + number}_thruster{number}_{name}.png", title))
+    if "consequence" in a:
+        written.append(fig_consequence(a["consequence"], a["consequence_limit_m"], out / "consequence.png", title))
     return written
 
 
@@ -175,4 +177,27 @@ def fig_compare_position_error(series: list[tuple[str, np.ndarray, np.ndarray]],
     ax.grid(alpha=0.3, which="both")
     ax.legend(loc="best")
     ax.set_title(title)
+    return _save(fig, path)
+
+
+def fig_consequence(timeline: dict[str, Any], limit_m: float, path: Path, title: str) -> Path:
+    """The consequence analysis over the run: each case's predicted peak position deviation per cut
+    against the alarm limit (top), its static margin against 1 (bottom)."""
+    import matplotlib.pyplot as plt
+
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for name, rows in timeline["dynamic"].items():
+        top.plot([r[0] for r in rows], [r[3] * 1e3 for r in rows], "o-", label=name)
+    top.axhline(limit_m * 1e3, color="red", linestyle="--", label="alarm limit")
+    top.set_ylabel("predicted peak deviation [mm]")
+    top.set_title(f"{title}: consequence of each single failure" if title else "consequence of each single failure")
+    top.legend(loc="upper left", fontsize=8)
+    for name, rows in timeline["static"].items():
+        bottom.plot([r[0] for r in rows], [np.nan if r[1] is None else r[1] for r in rows], label=name)
+    bottom.axhline(1.0, color="red", linestyle="--", label="holds the load exactly")
+    bottom.set_yscale("symlog", linthresh=1.0)
+    bottom.set_ylim(bottom=0.0)
+    bottom.set_ylabel("static margin lambda*/|load|")
+    bottom.set_xlabel("t [s] (cut of the prediction; static: its time)")
+    bottom.legend(loc="upper left", fontsize=8)
     return _save(fig, path)

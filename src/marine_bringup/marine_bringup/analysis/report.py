@@ -24,11 +24,13 @@ from marine_common.atomic_file import write_atomically
 from marine_common.configs import from_mapping
 from marine_common.ros.conversions import stamp_to_ns
 from marine_common.ros.graph_nodes import ALLOCATOR, CONTROLLER, GUIDANCE, LOOP_NODES, NODES
+from marine_common.ros.graph_nodes import CONSEQUENCE as CONSEQUENCE_NODE
 from marine_common.ros.health import FINAL_KEY, alarms_in
 from marine_common.ros.publisher_watch import FOREIGN_KEY, foreign_fields, other_sources
-from marine_common.ros.topics import ALLOCATION_CAPACITY, CONTROLLER_STATE, DIAGNOSTICS
+from marine_common.ros.topics import ALLOCATION_CAPACITY, CONSEQUENCE, CONTROLLER_STATE, DIAGNOSTICS
 from marine_common.tracking_windows import windows_from_values
 from marine_common.vessel import Vessel, load_vessel_file
+from marine_operator.guidance.limits import limits_with
 from marine_sim.config import SimConfig
 from marine_sim.disturbance import make_disturbance
 from marine_sim.dynamics import HullModel
@@ -255,6 +257,7 @@ def compute_metrics(
     sheet = run_score_sheet(run_dir, arrays, messages, vessel)
     if sheet is not None:
         out["score_sheet"] = sheet.as_dict()
+    consequence_report(out, arrays, messages, run_dir, vessel)
     f = true_f(arrays, sim_params, vessel)
     if f is not None:
         arrays["true_f_t"], arrays["true_f"] = f
@@ -262,6 +265,16 @@ def compute_metrics(
         _, _, idx = np.intersect1d(np.round(f[0] * 1e9).astype(np.int64), t_state, return_indices=True)
         out["nn_approximation"] = m.approximation_error(f[0], arrays["state_f_hat"][idx], f[1])
     return out, arrays
+
+
+def consequence_report(out: dict, arrays: dict, messages: dict, run_dir: Path, vessel: Vessel) -> None:
+    """The consequence analysis's metrics and figure data, when the run had one (--consequence)."""
+    if not messages.get(CONSEQUENCE.name):
+        return
+    analyses = [msg for _, msg in messages[CONSEQUENCE.name]]
+    out["consequence"], arrays["consequence"] = m.consequence_metrics(analyses)
+    limits = effective_config(run_dir, CONSEQUENCE_NODE)
+    arrays["consequence_limit_m"] = limits_with(vessel.scale, limits.limits_given()).position_alarm_m
 
 
 def run_score_sheet(run_dir: Path, arrays: dict[str, Any], messages: dict[str, Any], vessel: Vessel) -> Any:

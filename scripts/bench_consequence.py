@@ -1,0 +1,262 @@
+#!/usr/bin/env python3
+"""Speed of the consequence analysis, measured side by side in one invocation (docs/consequence.md).
+
+    scripts/bench_consequence.py [--part static dynamic dask realtime lockstep] [--duration S]
+
+- static: one static update (every case's exact capability in the load's
+  direction), median of 200 loads near one another (goal <= 10 ms);
+- dynamic: one dynamic update of Cybership II with thruster dynamics
+  (rate-aware allocation), every single failure, 60 s ahead, announced
+  only and announced and detected, in this process and on the local pool of
+  1 and 2 processes (goal <= 5 s with the local pool);
+- dask: the same update on an externally started Dask scheduler with 1,
+  then 2 workers (``dask scheduler``, ``dask worker``), the speed-up;
+- realtime: the graph at 1x with and without the analysis: the fraction of
+  dynamic updates done before the next cut came (goal >= 95 %) and the
+  plant's steps taken late (goal: no more than without);
+- lockstep: the graph's real-time factor with and without the analysis
+  (goal >= 0.9x) and the fraction of cuts analysed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+SCENARIO = ROOT / "config" / "scenarios" / "station_keeping_current.yaml"
+HORIZON_S = 60.0
+
+
+def limits():
+    from marine_bringup.consequence.dynamic_check import Limits
+    from marine_common.vessel import load_vessel_file
+    from marine_operator.guidance.limits import imca_defaults
+
+    given = imca_defaults(load_vessel_file("").scale)
+    return Limits(given.position_warning_m, given.position_alarm_m, given.heading_warning_deg, given.heading_alarm_deg)
+
+
+def bench_static() -> None:
+    from marine_bringup.consequence.static_check import StaticCheck
+    from marine_common.vessel import load_vessel_file
+
+    check = StaticCheck(load_vessel_file(""), 1.0, 0.001)
+    rng = np.random.default_rng(1)
+    base = np.array([0.3, 0.2, 0.02])
+    loads = [base + rng.normal(scale=0.01, size=3) for _ in range(200)]
+    check.check(base)
+    times = []
+    for load in loads:
+        t = time.perf_counter()
+        check.check(load)
+        times.append(time.perf_counter() - t)
+    print(
+        f"static update, {len(check.cases)} cases: median {statistics.median(times) * 1e3:.2f} ms, "
+        f"max {max(times) * 1e3:.2f} ms (goal <= 10 ms)"
+    )
+
+
+def cut_with_dynamics():
+    """A cut of station keeping in the current with thruster dynamics (rate-aware allocation), at 30 s."""
+    import yaml
+
+    from marine_bringup.run.closed_loop import ClosedLoop
+    from marine_bringup.run.preflight import build_loops
+    from marine_bringup.scenarios.scenario import parse_scenario
+
+    data = yaml.safe_load(SCENARIO.read_text())
+    data["actuators"] = "vessel"
+    loop = ClosedLoop(build_loops(parse_scenario(data, SCENARIO)))
+    for _ in range(3000):
+        loop.step()
+    return loop
+
+
+def tasks(loop, detections: tuple[str, ...]) -> list[tuple]:
+    from marine_bringup.consequence.failure_cases import failure_cases
+
+    cut, load = loop.snapshots(), np.array([-0.04, 0.02, -0.002])
+    return [(cut, c, d, HORIZON_S, limits(), load) for c in failure_cases(loop.sim.vessel) for d in detections]
+
+
+def timed_update(submit, work: list[tuple]) -> float:
+    from marine_bringup.consequence.dynamic_check import predict
+
+    started = time.perf_counter()
+    futures = [submit(predict, *t) for t in work]
+    for f in futures:
+        f.result()
+    return time.perf_counter() - started
+
+
+def bench_dynamic() -> None:
+    from concurrent.futures import Future
+
+    from marine_bringup.consequence.pool import AnalysisPool
+
+    loop = cut_with_dynamics()
+
+    def here(function, *args):
+        f: Future = Future()
+        f.set_result(function(*args))
+        return f
+
+    for detections in (("announced",), ("announced", "detected")):
+        work = tasks(loop, detections)
+        serial = timed_update(here, work)
+        row = [f"in this process {serial:.2f} s"]
+        for workers in (1, 2):
+            pool = AnalysisPool(workers)
+            try:
+                timed_update(pool.submit, work[:workers])  # the workers' imports, before the clock
+                wall = timed_update(pool.submit, work)
+            finally:
+                pool.close()
+            row.append(f"pool of {workers}: {wall:.2f} s ({serial / wall:.2f}x)")
+        print(f"dynamic update, {len(work)} runs of {HORIZON_S:g} s, rate-aware: " + "; ".join(row) + " (goal <= 5 s)")
+
+
+def dask_submit(client):
+    def submit(function, *args):
+        return client.submit(function, *args, pure=False)
+
+    return submit
+
+
+def bench_dask() -> None:
+    from distributed import Client
+
+    loop = cut_with_dynamics()
+    work = tasks(loop, ("announced", "detected"))
+    with tempfile.TemporaryDirectory() as folder:
+        port = 8786 + int(time.time()) % 500
+        address = f"tcp://127.0.0.1:{port}"
+        scheduler = subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "distributed.cli.dask_scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                str(port),
+                "--no-dashboard",
+            ],
+            cwd=folder,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        workers: list[subprocess.Popen] = []
+        try:
+            results = {}
+            for count in (1, 2):
+                while len(workers) < count:
+                    workers.append(
+                        subprocess.Popen(
+                            [
+                                sys.executable,
+                                "-m",
+                                "distributed.cli.dask_worker",
+                                address,
+                                "--nthreads",
+                                "1",
+                                "--no-dashboard",
+                            ],
+                            cwd=folder,
+                            stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL,
+                        )
+                    )
+                client = Client(address, timeout="30s")
+                client.wait_for_workers(count, timeout=60)
+                submit = dask_submit(client)
+                timed_update(submit, work[:count])  # the workers' imports first
+                results[count] = timed_update(submit, work)
+                client.close()
+            print(
+                f"dynamic update on Dask ({len(work)} runs): 1 worker {results[1]:.2f} s, 2 workers "
+                f"{results[2]:.2f} s: speed-up {results[1] / results[2]:.2f}x"
+            )
+        finally:
+            for p in (*workers, scheduler):
+                p.terminate()
+                p.wait(timeout=30)
+
+
+def graph_run(mode: str, duration: float, consequence: bool, out: Path):
+    from marine_bringup.run.orchestrator import RunOptions, run_scenario
+
+    result = run_scenario(
+        RunOptions(
+            SCENARIO, out_dir=out, mode=mode, duration=duration, quiet=True, plots=False, consequence=consequence
+        )
+    )
+    if result.exit_code != 0:
+        raise SystemExit(f"the {mode} run failed: {result.reason}")
+    return result
+
+
+def dynamic_updates(bag: Path) -> tuple[int, int, int]:
+    """(updates done, of them done before the next cut came, cuts) from the bag's /consequence."""
+    from marine_bringup.analysis.bag import read_bag
+
+    analyses = [m for _, m in read_bag(bag, ("/consequence",))["/consequence"]]
+    cuts = {round(m.dynamic_cut_s, 3) for m in analyses if m.dynamic_state == "verdict"}
+    on_time = {round(m.dynamic_cut_s, 3) for m in analyses if m.dynamic_state == "verdict" and not m.dynamic_late}
+    last = analyses[-1] if analyses else None
+    total = (last.cuts_analysed + last.cuts_skipped) if last else 0
+    return len(cuts), len(on_time), total
+
+
+def bench_graph(mode: str, duration: float) -> None:
+    with tempfile.TemporaryDirectory() as folder:
+        without = graph_run(mode, duration, False, Path(folder) / "without").metrics
+        with_it = graph_run(mode, duration, True, Path(folder) / "with")
+        sim_without = without["node_events"].get("marine_sim", {})
+        sim_with = with_it.metrics["node_events"].get("marine_sim", {})
+        done, on_time, cuts = dynamic_updates(with_it.out_dir / "bag")
+        if mode == "realtime":
+            print(
+                f"real time 1x, {duration:g} s: updates on time {on_time}/{done} "
+                f"({100 * on_time / max(done, 1):.0f} %, goal >= 95 %); steps late > 1 period: without "
+                f"{sim_without.get('steps_late_one_period', 0)}, with {sim_with.get('steps_late_one_period', 0)}; "
+                f"answered late: without {sim_without.get('steps_answered_late', 0)}, with "
+                f"{sim_with.get('steps_answered_late', 0)}"
+            )
+        else:
+            a, b = without["real_time_factor"], with_it.metrics["real_time_factor"]
+            print(
+                f"lockstep, {duration:g} s: RTF without {a:.1f}x, with {b:.1f}x ({b / a:.2f}, goal >= 0.9); "
+                f"cuts analysed {done} of {cuts}"
+            )
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parts = ("static", "dynamic", "dask", "realtime", "lockstep")
+    parser.add_argument("--part", nargs="+", choices=parts, default=list(parts))
+    parser.add_argument("--duration", type=float, default=120.0, help="sim s of each graph run")
+    args = parser.parse_args()
+    if "static" in args.part:
+        bench_static()
+    if "dynamic" in args.part:
+        bench_dynamic()
+    if "dask" in args.part:
+        bench_dask()
+    if "realtime" in args.part:
+        bench_graph("realtime", args.duration)
+    if "lockstep" in args.part:
+        bench_graph("lockstep", args.duration)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
