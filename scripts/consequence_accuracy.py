@@ -15,8 +15,10 @@ test/test_closed_loop_graph.py) with the load estimated from the bag's
 motion up to T (what the node knows, not the plant's environment), 60 s
 ahead. The table gives the peak position deviation (from the controller's
 reference, /controller_state) and its time after T, graph against
-prediction. Goal (docs/consequence.md): within 20 % or 5 mm, peak time
-within 5 s. Exit status 1 when a row misses it.
+prediction, with the static margin of the same load beside (below 1:
+the static check alarms) and the prediction's verdict. Goal
+(docs/consequence.md): within 20 % or 5 mm, peak time within 5 s. Exit
+status 1 when a row misses it.
 """
 
 from __future__ import annotations
@@ -27,7 +29,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
 import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -68,6 +69,41 @@ def graph_peak(bag: Path, t0: float) -> tuple[float, float]:
     return e, t - t0
 
 
+def failure_row(case, t0: float, args, folder: Path, limits, static) -> tuple[str, bool]:
+    """One failure run through the graph and its prediction: the table's line, whether it meets the goal."""
+    from marine_bringup.analysis.bag import read_bag
+    from marine_bringup.consequence.config import ConsequenceConfig
+    from marine_bringup.consequence.dynamic_check import predict
+    from marine_bringup.consequence.replay import TOPICS, motion_loads
+    from marine_bringup.run.closed_loop import ClosedLoop
+    from marine_bringup.run.orchestrator import RunOptions, run_scenario
+    from marine_bringup.run.preflight import build_loops
+    from marine_bringup.scenarios.scenario import load_scenario
+
+    event = {"t": t0, "thruster": case.thrusters[0], "fault": "stuck_zero", "announce": True}
+    path = scenario_file(folder, args, event, t0 + HORIZON_S)
+    result = run_scenario(RunOptions(path, out_dir=folder / path.stem, quiet=True, plots=False))
+    if result.exit_code != 0:
+        raise SystemExit(f"{case.name} at {t0}: the graph run failed: {result.reason}")
+    bag = result.out_dir / "bag"
+    loop = ClosedLoop(build_loops(load_scenario(path)))
+    while loop.t_ns < round(t0 * 1e9):
+        loop.step()
+    at_ns = loop.t_ns - loop.sim.plant.dt_ns  # the last step before the cut, as the node takes it
+    estimate = motion_loads(read_bag(bag, TOPICS), static.vessel, ConsequenceConfig.load_window_s, [at_ns])[at_ns]
+    p = predict(loop.snapshots(), case, "announced", HORIZON_S, limits, estimate)
+    margin = {m.case.name: m.margin for m in static.check(estimate).cases}[case.name]
+    peak, at = graph_peak(bag, t0)
+    error = abs(p.peak_position_m - peak)
+    ok = (error <= 0.2 * peak or error <= 0.005) and abs(p.peak_position_after_s - at) <= 5.0
+    line = (
+        f"{case.name:>15} {t0:6.0f} {margin:7.2f} {peak * 1e3:9.2f} {p.peak_position_m * 1e3:8.2f} "
+        f"{100 * error / peak if peak > 0 else 0.0:6.1f} {at:8.2f} {p.peak_position_after_s:7.2f} "
+        f"{p.verdict:>7} {'yes' if ok else 'NO':>3}"
+    )
+    return line, ok
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--speed", type=float, default=0.15, help="the current's speed (m/s)")
@@ -78,13 +114,9 @@ def main() -> int:
     parser.add_argument("--out", type=Path, default=None, help="keep the runs here")
     args = parser.parse_args()
     from marine_bringup.consequence.config import ConsequenceConfig
-    from marine_bringup.consequence.dynamic_check import Limits, predict
+    from marine_bringup.consequence.dynamic_check import Limits
     from marine_bringup.consequence.failure_cases import failure_cases
-    from marine_bringup.consequence.replay import motion_loads
-    from marine_bringup.run.closed_loop import ClosedLoop
-    from marine_bringup.run.orchestrator import RunOptions, run_scenario
-    from marine_bringup.run.preflight import build_loops
-    from marine_bringup.scenarios.scenario import load_scenario
+    from marine_bringup.consequence.static_check import StaticCheck
     from marine_common.vessel import load_vessel_file
     from marine_operator.guidance.limits import imca_defaults
 
@@ -101,38 +133,16 @@ def main() -> int:
         f"{'with dynamics' if args.actuators else 'ideal'}; runs in {folder}"
     )
     print(
-        f"{'case':>15} {'at s':>6} {'graph mm':>9} {'pred mm':>8} {'err %':>6} {'graph s':>8} {'pred s':>7} {'ok':>3}"
+        f"{'case':>15} {'at s':>6} {'static':>7} {'graph mm':>9} {'pred mm':>8} {'err %':>6} {'graph s':>8} "
+        f"{'pred s':>7} {'verdict':>7} {'ok':>3}"
     )
+    static = StaticCheck(vessel, ConsequenceConfig.static_margin, ConsequenceConfig.min_load_fraction)
     missed = 0
     for case in failure_cases(vessel):
         for t0 in args.at:
-            event = {"t": t0, "thruster": case.thrusters[0], "fault": "stuck_zero", "announce": True}
-            path = scenario_file(folder, args, event, t0 + HORIZON_S)
-            result = run_scenario(RunOptions(path, out_dir=folder / path.stem, quiet=True, plots=False, overrides={}))
-            if result.exit_code != 0:
-                print(f"{case.name} at {t0}: the graph run failed: {result.reason}", file=sys.stderr)
-                return 2
-            bag = result.out_dir / "bag"
-            loop = ClosedLoop(build_loops(load_scenario(path)))
-            while loop.t_ns < round(t0 * 1e9):
-                loop.step()
-            from marine_bringup.analysis.bag import read_bag
-            from marine_bringup.consequence.replay import TOPICS
-
-            at_ns = loop.t_ns - loop.sim.plant.dt_ns  # the last step before the cut, as the node takes it
-            load = motion_loads(read_bag(bag, TOPICS), vessel, ConsequenceConfig.load_window_s, [at_ns])
-            estimate = next(iter(load.values()))
-            p = predict(loop.snapshots(), case, "announced", HORIZON_S, limits, estimate)
-            peak, at = graph_peak(bag, t0)
-            error = abs(p.peak_position_m - peak)
-            ok = (error <= 0.2 * peak or error <= 0.005) and abs(p.peak_position_after_s - at) <= 5.0
+            line, ok = failure_row(case, t0, args, folder, limits, static)
+            print(line, flush=True)
             missed += not ok
-            print(
-                f"{case.name:>15} {t0:6.0f} {peak * 1e3:9.2f} {p.peak_position_m * 1e3:8.2f} "
-                f"{100 * error / peak if peak > 0 else 0.0:6.1f} {at:8.2f} {p.peak_position_after_s:7.2f} "
-                f"{'yes' if ok else 'NO':>3}"
-            )
-    np.set_printoptions(precision=4)
     print(f"{missed} of {len(failure_cases(vessel)) * len(args.at)} rows miss the goal")
     return 1 if missed else 0
 

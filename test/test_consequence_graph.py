@@ -51,6 +51,9 @@ def test_the_analysis_says_each_cases_margin_and_a_verdict_from_the_fast_time_ru
     verdicts = [m for m in analyses if m.dynamic_state == "verdict"]
     assert verdicts, [m.dynamic_state for m in analyses]
     assert all(c.dynamic_known and c.verdict in ("ok", "warning", "alarm") for c in verdicts[-1].cases)
+    # each run had its own failure: a main propeller out moves the ship more than the tunnel out
+    peaks = {c.name: c.peak_position_m for c in verdicts[-1].cases}
+    assert peaks["main_port"] > peaks["tunnel"] and peaks["main_starboard"] > peaks["tunnel"], peaks
     # Cybership II cannot make an astern load's sway and moment exactly with a main propeller out:
     # a static failure (/diagnostics ERROR, the run's alarm) while the fast-time runs hold the ship.
     assert last.static_alarm and last.static_worst in ("main_port", "main_starboard")

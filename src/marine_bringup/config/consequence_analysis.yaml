@@ -25,20 +25,20 @@
     # A cut further than this behind the newest measurement is refused as stale (s)
     max_cut_age_s: 30.0
     # Position deviation warning (m); 0: IMCA M 220's sample limit at the vessel file's scale
-    # (marine_operator guidance/limits.py)
+    # (guidance/limits.py)
     position_warning_m: 0.0
     # Position deviation alarm (m); 0: IMCA M 220's sample limit at the vessel file's scale
-    # (marine_operator guidance/limits.py)
+    # (guidance/limits.py)
     position_alarm_m: 0.0
     # Heading deviation warning (deg); 0: IMCA M 220's sample limit at the vessel file's scale
-    # (marine_operator guidance/limits.py)
+    # (guidance/limits.py)
     heading_warning_deg: 0.0
     # Heading deviation alarm (deg); 0: IMCA M 220's sample limit at the vessel file's scale
-    # (marine_operator guidance/limits.py)
+    # (guidance/limits.py)
     heading_alarm_deg: 0.0
-    # Thruster load warning (fraction, unused here); 0: IMCA M 220's sample limit at the vessel
-    # file's scale (marine_operator guidance/limits.py)
+    # Thruster load warning (fraction); 0: IMCA M 220's sample limit at the vessel file's scale
+    # (guidance/limits.py)
     thrust_load_warning: 0.0
-    # Thruster load alarm (fraction, unused here); 0: IMCA M 220's sample limit at the vessel file's
-    # scale (marine_operator guidance/limits.py)
+    # Thruster load alarm (fraction); 0: IMCA M 220's sample limit at the vessel file's scale
+    # (guidance/limits.py)
     thrust_load_alarm: 0.0

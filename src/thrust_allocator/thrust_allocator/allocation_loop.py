@@ -35,7 +35,7 @@ counted too (``thruster_states_corrected``).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -253,13 +253,24 @@ class AllocationLoop:
             )
 
     def snapshot(self, step_ns: int) -> LoopSnapshot:
-        """The loop at the cut after step ``step_ns`` (docs/consequence.md): the wrench applied over
-        that step taken, the next step's command not."""
+        """The loop at the cut after step ``step_ns`` (docs/consequence.md): the next step's command
+        not answered; the wrench applied over that step taken, or still awaited (``awaits_applied``)."""
         if self.answered_ns is not None and self.answered_ns > step_ns:
             raise SnapshotError(
                 f"past the cut after t = {step_ns / 1e9:.3f} s (answered {self.answered_ns / 1e9:.3f} s)"
             )
-        return take_snapshot(self, "thrust_allocator", step_ns, solver_workspaces())
+        snap = take_snapshot(self, "thrust_allocator", step_ns, solver_workspaces())
+        if (self._stamps.answered_ns is not None and self._stamps.answered_ns > step_ns) or self._stamps.pending:
+            # The next step's /tau came (its answer is what the snapshot is taken before): not in the cut.
+            state = {k: v for k, v in snap.state.items() if not k.startswith("._stamps.pending")}
+            state["._stamps.pending"] = None
+            state["._stamps.answered_ns"] = min(self._stamps.answered_ns, step_ns)
+            snap = replace(snap, state=state)
+        return snap
+
+    def awaits_applied(self, step_ns: int) -> bool:
+        """The plan of step ``step_ns`` still waits for the wrench applied over it."""
+        return step_ns in self._sent
 
     @property
     def answered_ns(self) -> int | None:

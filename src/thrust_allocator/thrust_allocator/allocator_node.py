@@ -148,6 +148,7 @@ class AllocatorNode(Node):
         self._status_pub = self.health.publisher(ALLOCATION_STATUS)
         self._setpoints_pub = self.health.publisher(THRUSTER_SETPOINTS)
         self._capacity_pub = self.health.publisher(ALLOCATION_CAPACITY)
+        self._dt_ns = round(self.loop.config.dt * 1e9)
         self._snapshots = SnapshotPublisher(
             self, self.health, SNAPSHOTS["thrust_allocator"], self.loop.config.snapshot_period_s
         )
@@ -253,6 +254,9 @@ class AllocatorNode(Node):
 
     def _answer(self, command: Command, now_ns: int) -> None:
         """Allocate and publish the setpoints and the status stamped ``now_ns`` (the step answered)."""
+        # The cut after the step before, if the wrench applied over it has not come yet (real time:
+        # this /tau overtook it); the restore then takes that wrench from the plant's snapshot.
+        self._snapshots.publish(now_ns - self._dt_ns, self.loop.snapshot)
         result, capacity, notices = self.loop.answer(command, now_ns)
         if capacity is not None:
             self._announce(capacity)

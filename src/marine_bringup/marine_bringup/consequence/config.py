@@ -5,13 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from marine_common.configs import param
-from marine_operator.guidance.limits import LIMIT_NAMES
-
-FROM_VESSEL = "0: IMCA M 220's sample limit at the vessel file's scale (marine_operator guidance/limits.py)"
+from marine_operator.guidance.config import LimitParameters
 
 
 @dataclass(frozen=True)
-class ConsequenceConfig:
+class ConsequenceConfig(LimitParameters):
     """consequence_analysis parameters: what the worst single failure would do now (docs/consequence.md)."""
 
     vessel_file: str = param("", "The allocator's vessel description ('' the default): thrusters, hull model, groups")
@@ -31,16 +29,6 @@ class ConsequenceConfig:
     workers: int = param(2, "Local worker processes for the dynamic runs (when no scheduler is given)")
     scheduler: str = param("", "A Dask scheduler's address (tcp://HOST:PORT) for the dynamic runs; '': local pool")
     max_cut_age_s: float = param(30.0, "A cut further than this behind the newest measurement is refused as stale (s)")
-    position_warning_m: float = param(0.0, f"Position deviation warning (m); {FROM_VESSEL}")
-    position_alarm_m: float = param(0.0, f"Position deviation alarm (m); {FROM_VESSEL}")
-    heading_warning_deg: float = param(0.0, f"Heading deviation warning (deg); {FROM_VESSEL}")
-    heading_alarm_deg: float = param(0.0, f"Heading deviation alarm (deg); {FROM_VESSEL}")
-    thrust_load_warning: float = param(0.0, f"Thruster load warning (fraction, unused here); {FROM_VESSEL}")
-    thrust_load_alarm: float = param(0.0, f"Thruster load alarm (fraction, unused here); {FROM_VESSEL}")
-
-    def limits_given(self) -> dict[str, float]:
-        """The limits set (non-zero), by name."""
-        return {n: getattr(self, n) for n in LIMIT_NAMES if getattr(self, n) != 0.0}
 
     def detection_list(self) -> tuple[str, ...]:
         return tuple(self.detections.split())

@@ -100,13 +100,18 @@ class ClosedLoop:
         steps = {s.t_ns for s in snapshots.values()}
         if len(steps) != 1:
             raise SnapshotError(f"the snapshots are of different steps ({sorted(steps)} ns): not one cut")
-        return cls(
+        loop = cls(
             Loops(
                 SimLoop.from_snapshot(snapshots["marine_sim"]),
                 ControlLoop.from_snapshot(snapshots["ship_controller"]),
                 AllocationLoop.from_snapshot(snapshots["thrust_allocator"]),
             )
         )
+        done_ns = steps.pop()
+        if loop.allocation.awaits_applied(done_ns):  # its snapshot came before that wrench: the plant has it
+            capacity, _ = loop.allocation.take_applied(done_ns, loop.sim.plant.applied_tau)
+            loop._tell_capacity(capacity)
+        return loop
 
     def step(self) -> StepRecord:
         """One lockstep step (module docstring)."""

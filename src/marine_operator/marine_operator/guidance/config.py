@@ -11,11 +11,9 @@ FROM_VESSEL = "0: IMCA M 220's sample limit at the vessel file's scale (guidance
 
 
 @dataclass(frozen=True)
-class GuidanceConfig:
-    """guidance parameters: the operator's guidance of the running graph (docs/pilot.md)."""
+class LimitParameters:
+    """The operational limits as parameters (guidance/limits.py), for every node that judges by them."""
 
-    vessel_file: str = param("", "Vessel description ('' the default); its scale sets the default limits")
-    publish_period_s: float = param(0.1, "Sim seconds between two /guidance messages (a multiple of the plant's dt)")
     position_warning_m: float = param(0.0, f"Position deviation warning (m); {FROM_VESSEL}")
     position_alarm_m: float = param(0.0, f"Position deviation alarm (m); {FROM_VESSEL}")
     heading_warning_deg: float = param(0.0, f"Heading deviation warning (deg); {FROM_VESSEL}")
@@ -26,3 +24,11 @@ class GuidanceConfig:
     def limits_given(self) -> dict[str, float]:
         """The limits set (non-zero), by name."""
         return {n: getattr(self, n) for n in LIMIT_NAMES if getattr(self, n) != 0.0}
+
+
+@dataclass(frozen=True)
+class GuidanceConfig(LimitParameters):
+    """guidance parameters: the operator's guidance of the running graph (docs/pilot.md)."""
+
+    vessel_file: str = param("", "Vessel description ('' the default); its scale sets the default limits")
+    publish_period_s: float = param(0.1, "Sim seconds between two /guidance messages (a multiple of the plant's dt)")
