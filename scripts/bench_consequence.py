@@ -30,9 +30,10 @@ from pathlib import Path
 
 import numpy as np
 
+from marine_bringup.consequence.config import ConsequenceConfig
+
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = ROOT / "config" / "scenarios" / "station_keeping_current.yaml"
-HORIZON_S = 60.0
 
 
 def limits():
@@ -84,7 +85,11 @@ def tasks(loop, detections: tuple[str, ...]) -> list[tuple]:
     from marine_bringup.consequence.failure_cases import failure_cases
 
     cut, load = loop.snapshots(), np.array([-0.04, 0.02, -0.002])
-    return [(cut, c, d, HORIZON_S, limits(), load) for c in failure_cases(loop.sim.vessel) for d in detections]
+    return [
+        (cut, c, d, ConsequenceConfig.horizon_s, limits(), load)
+        for c in failure_cases(loop.sim.vessel)
+        for d in detections
+    ]
 
 
 def timed_update(submit, work: list[tuple]) -> float:
@@ -121,7 +126,11 @@ def bench_dynamic() -> None:
             finally:
                 pool.close()
             row.append(f"pool of {workers}: {wall:.2f} s ({serial / wall:.2f}x)")
-        print(f"dynamic update, {len(work)} runs of {HORIZON_S:g} s, rate-aware: " + "; ".join(row) + " (goal <= 5 s)")
+        print(
+            f"dynamic update, {len(work)} runs of {ConsequenceConfig.horizon_s:g} s, rate-aware: "
+            + "; ".join(row)
+            + " (goal <= 5 s)"
+        )
 
 
 def dask_submit(client):

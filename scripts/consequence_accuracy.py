@@ -31,9 +31,10 @@ from pathlib import Path
 
 import yaml
 
+from marine_bringup.consequence.config import ConsequenceConfig
+
 ROOT = Path(__file__).resolve().parent.parent
 BASE = ROOT / "config" / "scenarios" / "station_keeping_current.yaml"
-HORIZON_S = 60.0
 
 
 def scenario_file(folder: Path, args: argparse.Namespace, event: dict | None, duration: float) -> Path:
@@ -64,7 +65,7 @@ def graph_peak(bag: Path, t0: float) -> tuple[float, float]:
         (stamp_to_ns(m.header.stamp) / 1e9, math.hypot(m.eta_error[0], m.eta_error[1]))
         for _, m in read_bag(bag, ("/controller_state",))["/controller_state"]
     ]
-    window = [(t, e) for t, e in rows if t0 <= t < t0 + HORIZON_S - 1e-9]
+    window = [(t, e) for t, e in rows if t0 <= t < t0 + ConsequenceConfig.horizon_s - 1e-9]
     t, e = max(window, key=lambda r: r[1])
     return e, t - t0
 
@@ -72,7 +73,6 @@ def graph_peak(bag: Path, t0: float) -> tuple[float, float]:
 def failure_row(case, t0: float, args, folder: Path, limits, static) -> tuple[str, bool]:
     """One failure run through the graph and its prediction: the table's line, whether it meets the goal."""
     from marine_bringup.analysis.bag import read_bag
-    from marine_bringup.consequence.config import ConsequenceConfig
     from marine_bringup.consequence.dynamic_check import predict
     from marine_bringup.consequence.replay import TOPICS, motion_loads
     from marine_bringup.run.closed_loop import ClosedLoop
@@ -81,7 +81,7 @@ def failure_row(case, t0: float, args, folder: Path, limits, static) -> tuple[st
     from marine_bringup.scenarios.scenario import load_scenario
 
     event = {"t": t0, "thruster": case.thrusters[0], "fault": "stuck_zero", "announce": True}
-    path = scenario_file(folder, args, event, t0 + HORIZON_S)
+    path = scenario_file(folder, args, event, t0 + ConsequenceConfig.horizon_s)
     result = run_scenario(RunOptions(path, out_dir=folder / path.stem, quiet=True, plots=False))
     if result.exit_code != 0:
         raise SystemExit(f"{case.name} at {t0}: the graph run failed: {result.reason}")
@@ -91,7 +91,7 @@ def failure_row(case, t0: float, args, folder: Path, limits, static) -> tuple[st
         loop.step()
     at_ns = loop.t_ns - loop.sim.plant.dt_ns  # the last step before the cut, as the node takes it
     estimate = motion_loads(read_bag(bag, TOPICS), static.vessel, ConsequenceConfig.load_window_s, [at_ns])[at_ns]
-    p = predict(loop.snapshots(), case, "announced", HORIZON_S, limits, estimate)
+    p = predict(loop.snapshots(), case, "announced", ConsequenceConfig.horizon_s, limits, estimate)
     margin = {m.case.name: m.margin for m in static.check(estimate).cases}[case.name]
     peak, at = graph_peak(bag, t0)
     error = abs(p.peak_position_m - peak)
@@ -113,7 +113,6 @@ def main() -> int:
     parser.add_argument("--actuators", action="store_true", help="thruster dynamics (rate-aware allocation)")
     parser.add_argument("--out", type=Path, default=None, help="keep the runs here")
     args = parser.parse_args()
-    from marine_bringup.consequence.config import ConsequenceConfig
     from marine_bringup.consequence.dynamic_check import Limits
     from marine_bringup.consequence.failure_cases import failure_cases
     from marine_bringup.consequence.static_check import StaticCheck

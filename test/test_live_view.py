@@ -64,7 +64,7 @@ def live_run(tmp_path_factory):
 
 def test_a_client_gets_what_the_bag_holds(live_run):
     from marine_common.frames import quaternion_to_yaw, yaw_to_quaternion
-    from marine_common.ros.topics import TOPICS
+    from marine_common.ros.topics import SNAPSHOTS, TOPICS
     from marine_operator.live_view.ros2_schema import ros2msg_schema
 
     result, client, _ = live_run
@@ -73,7 +73,8 @@ def test_a_client_gets_what_the_bag_holds(live_run):
     assert client.subprotocol in ("foxglove.sdk.v1", "foxglove.websocket.v1")
     assert "clientPublish" not in client.server_info["capabilities"]
     advertised = {c["topic"]: c for c in client.channels.values()}
-    for topic in TOPICS:  # every topic of the registry, as on the wire, with its installed definition
+    served = [t for t in TOPICS if t not in SNAPSHOTS.values()]  # a loop's state is for machines, not a view
+    for topic in served:  # every topic served, as on the wire, with its installed definition
         channel = advertised[topic.name]
         assert (channel["encoding"], channel["schemaEncoding"], channel["schemaName"]) == (
             "cdr",

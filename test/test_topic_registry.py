@@ -21,5 +21,6 @@ def test_each_loop_node_publishes_and_takes_what_the_registry_says(ros, name):
     node = ros.add(NODES[name].load_class())
     published = {p.topic_name for p in node.publishers} & REGISTERED
     taken = {s.topic_name for s in node.subscriptions} & REGISTERED
-    assert published == {t.name for t in TOPICS if name in t.publishers}
+    # an optional topic (a snapshot: snapshot_period_s is 0 by default) is published only when asked for
+    assert published == {t.name for t in TOPICS if name in t.publishers and not t.optional}
     assert taken == {t.name for t in TOPICS if name in t.subscribers}

@@ -366,7 +366,7 @@ def check_snapshot(snapshot: LoopSnapshot, node: str, finite: tuple[str, ...]) -
 
 def _check_vessel(snapshot: LoopSnapshot, node: str) -> None:
     try:
-        now = vessel_file_hash(str(snapshot.parameters.get("vessel_file", "")))
+        now = vessel_file_hash(str(snapshot.parameters["vessel_file"]))
     except OSError as exc:
         raise SnapshotError(f"{node}: vessel file not readable: {exc}") from None
     if now != snapshot.vessel_hash:

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 from marine_common.configs import param
 from marine_operator.guidance.config import LimitParameters
 
+DETECTIONS = ("announced", "detected")  # how the allocator may learn of a failure (dynamic_check.py)
+
 
 @dataclass(frozen=True)
 class ConsequenceConfig(LimitParameters):
@@ -24,7 +26,7 @@ class ConsequenceConfig(LimitParameters):
     )
     horizon_s: float = param(60.0, "Sim seconds each dynamic run looks ahead")
     detections: str = param(
-        "announced detected", "How the allocator learns of the failure: announced, detected or both"
+        " ".join(DETECTIONS), "How the allocator learns of the failure: announced, detected or both"
     )
     workers: int = param(2, "Local worker processes for the dynamic runs (when no scheduler is given)")
     scheduler: str = param("", "A Dask scheduler's address (tcp://HOST:PORT) for the dynamic runs; '': local pool")

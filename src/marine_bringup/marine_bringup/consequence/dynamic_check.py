@@ -31,10 +31,10 @@ from typing import Any
 
 import numpy as np
 
+from marine_bringup.consequence.config import DETECTIONS
 from marine_bringup.consequence.failure_cases import FailureCase
 from marine_bringup.run.closed_loop import ClosedLoop
 
-DETECTIONS = ("announced", "detected")
 VERDICTS = ("ok", "warning", "alarm")
 
 

@@ -15,11 +15,13 @@ from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
+from marine_bringup.consequence.config import ConsequenceConfig
+
 
 class AnalysisPool:
     """``submit`` a function and its arguments; ``failed(future)`` says why a finished one gave nothing."""
 
-    def __init__(self, workers: int, scheduler: str = "") -> None:
+    def __init__(self, workers: int, scheduler: str = ConsequenceConfig.scheduler) -> None:
         if workers < 1:
             raise ValueError(f"workers must be >= 1, got {workers}")
         self.workers = workers

@@ -18,8 +18,8 @@ import numpy as np
 from rclpy.node import Node
 
 from marine_bringup.consequence.analysis import VERDICT, ConsequenceAnalysis
-from marine_bringup.consequence.config import ConsequenceConfig
-from marine_bringup.consequence.dynamic_check import DETECTIONS, Limits
+from marine_bringup.consequence.config import DETECTIONS, ConsequenceConfig
+from marine_bringup.consequence.dynamic_check import Limits
 from marine_bringup.consequence.pool import AnalysisPool
 from marine_bringup.consequence.static_check import StaticResult
 from marine_common.finite import all_finite

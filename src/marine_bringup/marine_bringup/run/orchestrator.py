@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from marine_bringup.analysis.report import RunRecord, write_report
+from marine_bringup.consequence.config import ConsequenceConfig
 from marine_bringup.run import processes
 from marine_bringup.run.domain import DomainLock
 from marine_bringup.run.monitor import Outcome, ProgressLine, RecorderEvents, to_console, watch
@@ -90,7 +91,9 @@ class RunOptions:
     pilot: bool = False  # the live view takes a pilot (docs/pilot.md): loopback only, a token per run
     console_port: int | None = None  # with pilot: the console page's port (None: the live view's default)
     consequence: bool = False  # run the online consequence analysis beside the graph (docs/consequence.md)
-    scheduler: str = ""  # with consequence: a Dask scheduler for its dynamic runs (tcp://HOST:PORT); "" local
+    scheduler: str = (
+        ConsequenceConfig.scheduler
+    )  # with consequence: a Dask scheduler for its dynamic runs (tcp://HOST:PORT); "" local
 
 
 @dataclass
@@ -261,7 +264,7 @@ class Orchestrator:
         o = self.options
         if not o.consequence:
             return None
-        vessel = node_values(self.scenario, ALLOCATOR, o.overrides).get("vessel_file", "")
+        vessel = node_values(self.scenario, ALLOCATOR, o.overrides).get("vessel_file", ConsequenceConfig.vessel_file)
         values = {"vessel_file": vessel, **(self.scenario.raw.get("limits") or {})}
         if o.scheduler:
             values["scheduler"] = o.scheduler
