@@ -66,9 +66,11 @@ def bench_static() -> None:
 
 
 def cut_with_dynamics():
-    """A cut of station keeping in the current with thruster dynamics (rate-aware allocation), at 30 s."""
+    """(a cut of station keeping in the current with thruster dynamics (rate-aware allocation) at 30 s,
+    the load the analysis estimates then)."""
     import yaml
 
+    from marine_bringup.consequence.load_estimate import LoadEstimate
     from marine_bringup.run.closed_loop import ClosedLoop
     from marine_bringup.run.preflight import build_loops
     from marine_bringup.scenarios.scenario import parse_scenario
@@ -76,20 +78,20 @@ def cut_with_dynamics():
     data = yaml.safe_load(SCENARIO.read_text())
     data["actuators"] = "vessel"
     loop = ClosedLoop(build_loops(parse_scenario(data, SCENARIO)))
+    estimate = LoadEstimate(loop.sim.vessel, ConsequenceConfig.load_window_s)
     for _ in range(3000):
-        loop.step()
-    return loop
+        record = loop.step()
+        estimate.update(record.t_s, record.applied, record.nu)
+    return loop, estimate.load
 
 
-def tasks(loop, detections: tuple[str, ...]) -> list[tuple]:
+def tasks(cut_and_load, detections: tuple[str, ...]) -> list[tuple]:
     from marine_bringup.consequence.failure_cases import failure_cases
 
-    cut, load = loop.snapshots(), np.array([-0.04, 0.02, -0.002])
-    return [
-        (cut, c, d, ConsequenceConfig.horizon_s, limits(), load)
-        for c in failure_cases(loop.sim.vessel)
-        for d in detections
-    ]
+    loop, load = cut_and_load
+    cut = loop.snapshots()
+    horizon = ConsequenceConfig.horizon_s
+    return [(cut, c, d, horizon, limits(), load) for c in failure_cases(loop.sim.vessel) for d in detections]
 
 
 def timed_update(submit, work: list[tuple]) -> float:
