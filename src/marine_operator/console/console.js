@@ -71,7 +71,7 @@ function onText(msg) {
     case "advertise": {
       const subscribe = [];
       for (const ch of msg.channels) {
-        if (ch.topic === "/console/guidance" || ch.topic === "/console/state") {
+        if (["/console/guidance", "/console/state", "/console/consequence"].includes(ch.topic)) {
           const id = link.subscriptions.size + 1;
           link.subscriptions.set(id, ch.topic);
           subscribe.push({id, channelId: ch.id});
@@ -103,6 +103,7 @@ function onBinary(view) {
     const body = JSON.parse(new TextDecoder().decode(new Uint8Array(view.buffer, 13)));
     if (topic === "/console/guidance") showGuidance(body);
     else if (topic === "/console/state") showState(body);
+    else if (topic === "/console/consequence") showConsequence(body);
   } else if (op === SERVICE_CALL_RESPONSE) {
     const callId = view.getUint32(5, true);
     const encodingLength = view.getUint32(9, true);
@@ -205,6 +206,9 @@ function padPointer(event) {
 function setupStick() {
   const pad = el("pad");
   pad.addEventListener("pointerdown", (event) => {
+    // No text selection from the drag: a second drag that starts on a selection becomes the
+    // browser's drag-and-drop, and the pointer is cancelled under it (the stick then reads zero).
+    event.preventDefault();
     stick.dragging = true;
     pad.setPointerCapture(event.pointerId);
     padPointer(event);
@@ -343,6 +347,27 @@ function showAlarms(g) {
     for (const v of [a.raised_s.toFixed(1), a.name, LEVEL_NAMES[a.level] || a.level,
       `${a.value.toFixed(digits)} ${unit(a.name)}`, `${a.limit.toFixed(digits)} ${unit(a.name)}`,
       a.cleared_s < 0 ? "active" : a.cleared_s.toFixed(1)]) {
+      row.insertCell().textContent = v;
+    }
+  }
+}
+
+// The online consequence analysis (a run with --consequence): per single failure, whether the
+// thrusters left hold the load exactly (static) and what the fast-time run predicts (dynamic).
+function showConsequence(c) {
+  el("consequence-panel").hidden = false;
+  text("consequence-t", c.t_s.toFixed(1));
+  text("consequence-state", c.dynamic_state === "verdict" ? `dynamic from the cut at ${c.dynamic_cut_s.toFixed(0)} s`
+    : c.dynamic_state);
+  const body = el("consequence").tBodies[0];
+  body.replaceChildren();
+  for (const k of c.cases) {
+    const row = body.insertRow();
+    row.className = k.verdict === "alarm" ? "alarm active" : k.verdict === "warning" ? "warning active" : "";
+    const margin = k.static_margin === null ? "no load" : k.static_margin.toFixed(2);
+    const peak = k.peak_position_m === null ? "-" : `${(k.peak_position_m * 1000).toFixed(1)} mm`;
+    const at = k.peak_position_after_s === null ? "-" : `${k.peak_position_after_s.toFixed(1)} s`;
+    for (const v of [k.name, margin, k.static_holds ? "holds" : "fails", peak, at, k.verdict || "-"]) {
       row.insertCell().textContent = v;
     }
   }

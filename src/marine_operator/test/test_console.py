@@ -112,3 +112,30 @@ def test_a_non_finite_value_is_not_sent_as_json():
     msg.position_deviation_m = math.nan
     with pytest.raises(ValueError):
         json.dumps(guidance_json(decoder(GUIDANCE)(serialize_message(msg))), allow_nan=False)
+
+
+def test_the_consequence_reaches_the_page_each_case_with_nothing_json_cannot_carry():
+    from marine_common.ros.topics import CONSEQUENCE
+    from marine_msgs.msg import ConsequenceAnalysis, ConsequenceCase
+    from marine_operator.live_view.console_channels import CONSEQUENCE_SCHEMA, consequence_json
+
+    msg = ConsequenceAnalysis(static_alarm=True, dynamic_state="verdict", dynamic_cut_s=20.0)
+    msg.header.stamp.sec = 21
+    held = ConsequenceCase(name="tunnel", static_margin=2.5, static_holds=True, dynamic_known=True, verdict="ok")
+    held.peak_position_m, held.peak_position_after_s, held.recovery_s = 0.004, 1.5, math.inf
+    lost = ConsequenceCase(name="main_port", static_margin=math.nan, static_holds=True, dynamic_known=False)
+    lost.peak_position_m = math.nan
+    msg.cases = [held, lost]
+    body = consequence_json(decoder(CONSEQUENCE)(serialize_message(msg)))
+    assert set(body) == set(CONSEQUENCE_SCHEMA["properties"])
+    assert body["t_s"] == 21.0 and body["static_alarm"] and body["dynamic_state"] == "verdict"
+    assert body["cases"][0] == {
+        "name": "tunnel",
+        "static_margin": 2.5,
+        "static_holds": True,
+        "verdict": "ok",
+        "peak_position_m": 0.004,
+        "peak_position_after_s": 1.5,
+    }
+    assert body["cases"][1]["static_margin"] is None and body["cases"][1]["peak_position_m"] is None
+    assert json.loads(json.dumps(body, allow_nan=False)) == body

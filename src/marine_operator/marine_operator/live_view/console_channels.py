@@ -6,13 +6,16 @@ message encoding ``json`` with a JSON Schema each:
 - ``/console/guidance``: each /guidance message (10 Hz of sim time), its
   fields as the .msg names them, the stamp as ``t_s`` (sim s);
 - ``/console/state``: the latest /controller_state of the view's tick
-  (the mode, who commands, the pose and the pilot's counters).
+  (the mode, who commands, the pose and the pilot's counters);
+- ``/console/consequence``: each /consequence (a run with ``--consequence``):
+  per single failure its static margin and its predicted peak and verdict.
 
 A decoded message here is one of rosbags' typestore (``marine_common.ros.cdr``).
 """
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from marine_common.ros.conversions import stamp_to_ns
@@ -20,6 +23,7 @@ from marine_operator.guidance.limits import LIMIT_NAMES
 
 CONSOLE_GUIDANCE = "/console/guidance"
 CONSOLE_STATE = "/console/state"
+CONSOLE_CONSEQUENCE = "/console/consequence"
 
 _NUMBER = {"type": "number"}
 _TEXT = {"type": "string"}
@@ -74,6 +78,62 @@ STATE_SCHEMA = {
         "pilot_clamped": {"type": "integer"},
     },
 }
+
+
+_MAYBE = {"type": ["number", "null"], "description": "null: not known (no load direction, no verdict)"}
+CONSEQUENCE_SCHEMA = {
+    "title": "marine_console/Consequence",
+    "description": "Part of marine_msgs/msg/ConsequenceAnalysis as JSON; t_s: its stamp (sim s)",
+    "type": "object",
+    "properties": {
+        "t_s": _NUMBER,
+        "static_alarm": {"type": "boolean"},
+        "dynamic_alarm": {"type": "boolean"},
+        "dynamic_state": _TEXT,
+        "dynamic_cut_s": _NUMBER,
+        "cases": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "properties": {
+                    "name": _TEXT,
+                    "static_margin": _MAYBE,
+                    "static_holds": {"type": "boolean"},
+                    "verdict": _TEXT,
+                    "peak_position_m": _MAYBE,
+                    "peak_position_after_s": _MAYBE,
+                },
+            },
+        },
+    },
+}
+
+
+def _maybe(x: float) -> float | None:
+    """JSON carries no NaN or infinity: null."""
+    return float(x) if math.isfinite(x) else None
+
+
+def consequence_json(msg: Any) -> dict[str, Any]:
+    """A decoded marine_msgs/ConsequenceAnalysis -> the ``/console/consequence`` object."""
+    return {
+        "t_s": _t_s(msg),
+        "static_alarm": bool(msg.static_alarm),
+        "dynamic_alarm": bool(msg.dynamic_alarm),
+        "dynamic_state": msg.dynamic_state,
+        "dynamic_cut_s": float(msg.dynamic_cut_s),
+        "cases": [
+            {
+                "name": c.name,
+                "static_margin": _maybe(c.static_margin),
+                "static_holds": bool(c.static_holds),
+                "verdict": c.verdict if c.dynamic_known else "",
+                "peak_position_m": _maybe(c.peak_position_m) if c.dynamic_known else None,
+                "peak_position_after_s": _maybe(c.peak_position_after_s) if c.dynamic_known else None,
+            }
+            for c in msg.cases
+        ],
+    }
 
 
 def _t_s(msg: Any) -> float:

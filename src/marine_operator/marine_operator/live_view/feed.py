@@ -18,8 +18,15 @@ import numpy as np
 
 from marine_common.ros.cdr import decoder
 from marine_common.ros.conversions import odometry_to_state, stamp_to_ns
-from marine_common.ros.topics import CLOCK, CONTROLLER_STATE, GUIDANCE, ODOM, THRUSTER_SETPOINTS
-from marine_operator.live_view.console_channels import CONSOLE_GUIDANCE, CONSOLE_STATE, guidance_json, state_json
+from marine_common.ros.topics import CLOCK, CONSEQUENCE, CONTROLLER_STATE, GUIDANCE, ODOM, THRUSTER_SETPOINTS
+from marine_operator.live_view.console_channels import (
+    CONSOLE_CONSEQUENCE,
+    CONSOLE_GUIDANCE,
+    CONSOLE_STATE,
+    consequence_json,
+    guidance_json,
+    state_json,
+)
 from marine_operator.live_view.server import ViewServer
 
 
@@ -31,7 +38,7 @@ class ViewFeed:
         self._names = server.scene.names
         # The registry's decoders (ValueError on bytes that do not decode) of the topics the view reads;
         # with the console, also those it transcodes to JSON.
-        read = (CLOCK, ODOM, THRUSTER_SETPOINTS) + ((GUIDANCE, CONTROLLER_STATE) if server.console else ())
+        read = (CLOCK, ODOM, THRUSTER_SETPOINTS) + ((GUIDANCE, CONTROLLER_STATE, CONSEQUENCE) if server.console else ())
         self.decode = {t.name: decoder(t) for t in read}
         self._state: tuple[bytes, int] | None = None  # the latest /controller_state and its log time
         self._odom: bytes | None = None
@@ -59,6 +66,8 @@ class ViewFeed:
                 self._transcode(CONSOLE_GUIDANCE, guidance_json, topic, data, log_ns)
             elif topic == CONTROLLER_STATE.name:
                 self._state = (data, log_ns)
+            elif topic == CONSEQUENCE.name:
+                self._transcode(CONSOLE_CONSEQUENCE, consequence_json, topic, data, log_ns)
 
     def _transcode(self, channel: str, to_json, topic: str, data: bytes, log_ns: int) -> None:
         try:

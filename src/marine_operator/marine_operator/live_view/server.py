@@ -44,7 +44,14 @@ from foxglove.websocket import (
 
 from marine_common.ros.topics import BY_NAME
 from marine_operator.live_view.config import LiveViewConfig
-from marine_operator.live_view.console_channels import CONSOLE_GUIDANCE, CONSOLE_STATE, GUIDANCE_SCHEMA, STATE_SCHEMA
+from marine_operator.live_view.console_channels import (
+    CONSEQUENCE_SCHEMA,
+    CONSOLE_CONSEQUENCE,
+    CONSOLE_GUIDANCE,
+    CONSOLE_STATE,
+    GUIDANCE_SCHEMA,
+    STATE_SCHEMA,
+)
 from marine_operator.live_view.pilot_gate import CAPABILITIES, PilotGate
 from marine_operator.live_view.ros2_schema import ros2msg_schema
 from marine_operator.live_view.vessel_scene import VesselScene
@@ -132,10 +139,16 @@ class ViewServer:
                 self._latched[topic.name] = deque(maxlen=topic.latched)
         self.console = pilot is not None  # the console page's JSON channels (console_channels.py)
         if self.console:
-            for topic, body in ((CONSOLE_GUIDANCE, GUIDANCE_SCHEMA), (CONSOLE_STATE, STATE_SCHEMA)):
+            channels = (
+                (CONSOLE_GUIDANCE, GUIDANCE_SCHEMA),
+                (CONSOLE_STATE, STATE_SCHEMA),
+                (CONSOLE_CONSEQUENCE, CONSEQUENCE_SCHEMA),
+            )
+            for topic, body in channels:
                 schema = Schema(name=body["title"], encoding="jsonschema", data=json.dumps(body).encode())
                 self._channels[topic] = Channel(topic, message_encoding="json", schema=schema)
-            self._latched[CONSOLE_GUIDANCE] = deque(maxlen=1)  # a page that opens late has the last at once
+            for latest in (CONSOLE_GUIDANCE, CONSOLE_CONSEQUENCE):  # a page that opens late has the last at once
+                self._latched[latest] = deque(maxlen=1)
         self._by_id = {c.id(): name for name, c in self._channels.items()}
         self._transforms = FrameTransformsChannel(TRANSFORMS)
         self._static = FrameTransformsChannel(STATIC_TRANSFORMS)
