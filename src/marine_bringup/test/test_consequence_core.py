@@ -184,6 +184,15 @@ def test_a_worker_killed_mid_analysis_gives_no_verdict_and_the_next_cut_is_analy
         for snap in cut_of(loop).values():
             analysis.take_snapshot(snap)
         assert analysis.busy
+        # two more cuts while it runs: the older waits and is skipped for the newer
+        waiting = []
+        for _ in range(2):
+            warmed(analysis, loop, 10)
+            waiting.append(loop.t_ns - loop.sim.plant.dt_ns)
+            for snap in cut_of(loop).values():
+                analysis.take_snapshot(snap)
+        assert analysis.skipped == 1 and analysis.skipped_ns == waiting[0] and analysis.dynamic.late
+        analysis.config = replace(analysis.config, horizon_s=2.0)  # the waiting cut's update: short
         deadline = time.monotonic() + 60.0
         while not pool.worker_pids() and time.monotonic() < deadline:
             time.sleep(0.05)
@@ -193,13 +202,10 @@ def test_a_worker_killed_mid_analysis_gives_no_verdict_and_the_next_cut_is_analy
             time.sleep(0.05)
         assert analysis.dynamic.state.startswith("no verdict") and "worker process died" in analysis.dynamic.state
         assert analysis.dynamic.worst is None and pool.recreated == 1
-        analysis.config = replace(analysis.config, horizon_s=2.0)
-        warmed(analysis, loop, 10)
-        for snap in cut_of(loop).values():
-            analysis.take_snapshot(snap)
+        assert analysis.busy  # the newest cut's update started on the pool made anew
         while not analysis.poll() and time.monotonic() < deadline:
             time.sleep(0.05)
-        assert analysis.dynamic.state == VERDICT
+        assert analysis.dynamic.state == VERDICT and analysis.dynamic.cut_ns == waiting[1]
     finally:
         pool.close()
 

@@ -92,6 +92,7 @@ class ConsequenceAnalysis:
         self._waiting: Cut | None = None
         self.analysed = 0
         self.skipped = 0
+        self.skipped_ns: int | None = None  # the last cut skipped (an update was running, a newer came)
         self.newest_ns = 0
         self._next_static_ns = 0
         self.static_result: StaticResult | None = None
@@ -126,6 +127,7 @@ class ConsequenceAnalysis:
         if self._job is not None:
             if self._waiting is not None:
                 self.skipped += 1
+                self.skipped_ns = self._waiting.t_ns
             self._waiting = cut
             self.dynamic.late = True
             return
@@ -177,8 +179,11 @@ class ConsequenceAnalysis:
                 job.load,
             )
         if self._waiting is not None:
+            said = self.dynamic
             waiting, self._waiting = self._waiting, None
             self._start(waiting)
+            if reasons:
+                self.dynamic = said  # why the last update gave nothing, until the next one does
         return True
 
     def _expire(self) -> bool:

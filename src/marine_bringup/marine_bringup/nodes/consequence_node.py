@@ -156,10 +156,16 @@ class ConsequenceNode(Node):
         except ValueError as exc:
             self.health.reject("snapshot", f"malformed snapshot: {exc}")
             return
-        refused = self.analysis.cuts.refused
+        refused, skipped = self.analysis.cuts.refused, self.analysis.skipped
         self.analysis.take_snapshot(snap)
         if self.analysis.cuts.refused != refused:
             self.health.reject("snapshot", self.analysis.cuts.why)
+        if self.analysis.skipped != skipped:
+            self.health.event(
+                "cuts_skipped",
+                f"the cut after t = {self.analysis.skipped_ns / 1e9:.3f} s skipped: an update was running and a "
+                "newer cut came",
+            )
 
     def _poll(self) -> None:
         if self.analysis.poll():
