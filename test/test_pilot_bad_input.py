@@ -66,7 +66,9 @@ def test_bad_pilot_input_changes_nothing(tmp_path):
     path = scenario(
         tmp_path,
         name="bad_pilot",
-        duration=20.0,
+        # Long enough that the run outlasts the injection (two service calls and 0.42 s of bursts, in wall
+        # time): at 20 s a fast lockstep run could end before the last command was taken.
+        duration=60.0,
         initial_pose=[0.0, 0.0, 0.0],
         reference=STATION,
         nodes={"thrust_allocator": {"solver": "daqp"}},
