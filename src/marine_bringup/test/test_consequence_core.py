@@ -153,6 +153,10 @@ def test_a_cut_gives_a_verdict_per_case_and_a_bad_snapshot_no_verdict_never_an_o
         analysis.take_snapshot(snap)
     analysis.poll()
     assert analysis.dynamic.state == VERDICT
+    # the next cut's first snapshots, a cut not yet whole, leave that verdict in force
+    warmed(analysis, loop, 10)
+    analysis.take_snapshot(cut_of(loop)["marine_sim"])
+    assert analysis.dynamic.state == VERDICT
 
 
 def test_a_verdict_older_than_the_age_limit_goes():

@@ -119,9 +119,10 @@ class ConsequenceAnalysis:
             self.static = StaticCheck(with_capacity(self.vessel, failed), c.static_margin, c.min_load_fraction)
 
     def take_snapshot(self, snap: LoopSnapshot) -> None:
+        refused = self.cuts.refused
         cut = self.cuts.take(snap, self.newest_ns)
         if cut is None:
-            if self.cuts.why and self.cuts.refused and self.dynamic.state != f"no verdict: {self.cuts.why}":
+            if self.cuts.refused != refused:  # this snapshot was refused (not merely a cut still incomplete)
                 self._no_verdict(self.cuts.why)
             return
         if self._job is not None:
