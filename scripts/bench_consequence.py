@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -86,12 +85,12 @@ def cut_with_dynamics():
 
 
 def tasks(cut_and_load, detections: tuple[str, ...]) -> list[tuple]:
+    from marine_bringup.consequence.dynamic_check import update_tasks
     from marine_bringup.consequence.failure_cases import failure_cases
 
     loop, load = cut_and_load
-    cut = loop.snapshots()
-    horizon = ConsequenceConfig.horizon_s
-    return [(cut, c, d, horizon, limits(), load) for c in failure_cases(loop.sim.vessel) for d in detections]
+    cases = failure_cases(loop.sim.vessel)
+    return update_tasks(loop.snapshots(), cases, detections, ConsequenceConfig.horizon_s, limits(), load)
 
 
 def timed_update(submit, work: list[tuple]) -> float:
@@ -145,61 +144,24 @@ def dask_submit(client):
 def bench_dask() -> None:
     from distributed import Client
 
+    from marine_bringup.harness.dask_cluster import LocalDaskCluster
+
     loop = cut_with_dynamics()
     work = tasks(loop, ("announced", "detected"))
-    with tempfile.TemporaryDirectory() as folder:
-        port = 8786 + int(time.time()) % 500
-        address = f"tcp://127.0.0.1:{port}"
-        scheduler = subprocess.Popen(
-            [
-                sys.executable,
-                "-m",
-                "distributed.cli.dask_scheduler",
-                "--host",
-                "127.0.0.1",
-                "--port",
-                str(port),
-                "--no-dashboard",
-            ],
-            cwd=folder,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-        workers: list[subprocess.Popen] = []
-        try:
-            results = {}
-            for count in (1, 2):
-                while len(workers) < count:
-                    workers.append(
-                        subprocess.Popen(
-                            [
-                                sys.executable,
-                                "-m",
-                                "distributed.cli.dask_worker",
-                                address,
-                                "--nthreads",
-                                "1",
-                                "--no-dashboard",
-                            ],
-                            cwd=folder,
-                            stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL,
-                        )
-                    )
-                client = Client(address, timeout="30s")
-                client.wait_for_workers(count, timeout=60)
-                submit = dask_submit(client)
-                timed_update(submit, work[:count])  # the workers' imports first
-                results[count] = timed_update(submit, work)
-                client.close()
-            print(
-                f"dynamic update on Dask ({len(work)} runs): 1 worker {results[1]:.2f} s, 2 workers "
-                f"{results[2]:.2f} s: speed-up {results[1] / results[2]:.2f}x"
-            )
-        finally:
-            for p in (*workers, scheduler):
-                p.terminate()
-                p.wait(timeout=30)
+    with LocalDaskCluster() as cluster:
+        results = {}
+        for count in (1, 2):
+            cluster.add_worker()
+            client = Client(cluster.address, timeout="30s")
+            client.wait_for_workers(count, timeout=60)
+            submit = dask_submit(client)
+            timed_update(submit, work[:count])  # the workers' imports first
+            results[count] = timed_update(submit, work)
+            client.close()
+    print(
+        f"dynamic update on Dask ({len(work)} runs): 1 worker {results[1]:.2f} s, 2 workers "
+        f"{results[2]:.2f} s: speed-up {results[1] / results[2]:.2f}x"
+    )
 
 
 def graph_run(mode: str, duration: float, consequence: bool, out: Path):

@@ -38,7 +38,7 @@ def _same(a: float, b: float) -> bool:
 
 def _print_table(redone) -> int:
     """One line per cut, case and detection; returns how many redone verdicts differ from the node's."""
-    from marine_bringup.consequence.analysis import worse
+    from marine_bringup.consequence.analysis import worst_by_case
 
     print(
         f"{'cut s':>7} {'load [N, N, Nm]':>24} {'case':>15} {'static':>7} {'detection':>9} {'peak mm':>8} {'at s':>6} "
@@ -47,9 +47,7 @@ def _print_table(redone) -> int:
     differ = 0
     for cut in redone:
         margins = {m.case.name: m for m in cut.static.cases}
-        worst: dict = {}
-        for p in cut.predictions:
-            worst[p.case] = worse(worst[p.case], p) if p.case in worst else p
+        worst = worst_by_case(cut.predictions)
         for p in cut.predictions:
             m = margins[p.case]
             static = "no load" if math.isnan(m.margin) else f"{m.margin:.2f}"

@@ -225,77 +225,44 @@ def test_a_prediction_from_the_true_environment_holds_and_a_failure_deviates():
     assert tunnel.peak_position_m > calm.peak_position_m
 
 
-def test_a_dask_worker_killed_mid_analysis_gives_a_late_verdict_never_a_wrong_one(tmp_path):
-    import socket
-    import subprocess
-    import sys
-
+def test_a_dask_worker_killed_mid_analysis_gives_a_late_verdict_never_a_wrong_one():
     from distributed import Client
 
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    address = f"tcp://127.0.0.1:{port}"
-    cli = [sys.executable, "-m", "distributed.cli"]
-    started = [
-        subprocess.Popen(
-            [*cli[:2], "distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-            cwd=tmp_path,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-    ]
+    from marine_bringup.harness.dask_cluster import LocalDaskCluster
+
     pool = None
-    try:
-        for _ in range(2):  # no nanny: the process started is the worker itself, and a killed one stays dead
-            started.append(
-                subprocess.Popen(
-                    [
-                        *cli[:2],
-                        "distributed.cli.dask_worker",
-                        address,
-                        "--nthreads",
-                        "1",
-                        "--no-nanny",
-                        "--no-dashboard",
-                    ],
-                    cwd=tmp_path,
-                    stdout=subprocess.DEVNULL,
-                    stderr=subprocess.DEVNULL,
-                )
-            )
-        watcher = Client(address, timeout="60s")
-        watcher.wait_for_workers(2, timeout=60)
-        pool = AnalysisPool(1, address)
-        config = ConsequenceConfig(horizon_s=120.0, detections="announced", load_window_s=1.0, max_cut_age_s=1e6)
-        analysis = analysis_with(pool.submit, pool.failed, config)
-        loop = station_loop()
-        warmed(analysis, loop, 150)
-        cut = cut_of(loop)
-        for snap in cut.values():
-            analysis.take_snapshot(snap)
-        deadline = time.monotonic() + 120.0
-        busy = {}
-        while not busy and time.monotonic() < deadline:  # a worker has a run in hand
-            busy = {w: tasks for w, tasks in watcher.processing().items() if tasks}
-            time.sleep(0.05)
-        time.sleep(0.5)
-        victim = watcher.run(os.getpid)[next(iter(busy))]
-        os.kill(victim, signal.SIGKILL)
-        while not analysis.poll() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        assert time.monotonic() < deadline, "no update after the kill"
-        if analysis.dynamic.state == VERDICT:  # run again on the other worker: the same as here
-            for case in analysis.static.cases:
-                here = predict(cut, case, "announced", config.horizon_s, LIMITS, analysis.dynamic.load)
-                there = analysis.dynamic.worst_by_case[case.name]
-                assert (there.peak_position_m, there.verdict) == (here.peak_position_m, here.verdict)
-        else:
-            assert analysis.dynamic.state.startswith("no verdict") and analysis.dynamic.worst is None
-        watcher.close()
-    finally:
-        if pool is not None:
-            pool.close()
-        for p in reversed(started):
-            p.terminate()
-            p.wait(timeout=30)
+    with LocalDaskCluster(nanny=False) as cluster:  # no nanny: a killed worker stays dead
+        try:
+            for _ in range(2):
+                cluster.add_worker()
+            watcher = Client(cluster.address, timeout="60s")
+            watcher.wait_for_workers(2, timeout=60)
+            pool = AnalysisPool(1, cluster.address)
+            config = ConsequenceConfig(horizon_s=120.0, detections="announced", load_window_s=1.0, max_cut_age_s=1e6)
+            analysis = analysis_with(pool.submit, pool.failed, config)
+            loop = station_loop()
+            warmed(analysis, loop, 150)
+            cut = cut_of(loop)
+            for snap in cut.values():
+                analysis.take_snapshot(snap)
+            deadline = time.monotonic() + 120.0
+            busy = {}
+            while not busy and time.monotonic() < deadline:  # a worker has a run in hand
+                busy = {w: tasks for w, tasks in watcher.processing().items() if tasks}
+                time.sleep(0.05)
+            time.sleep(0.5)
+            os.kill(watcher.run(os.getpid)[next(iter(busy))], signal.SIGKILL)
+            while not analysis.poll() and time.monotonic() < deadline:
+                time.sleep(0.1)
+            assert time.monotonic() < deadline, "no update after the kill"
+            if analysis.dynamic.state == VERDICT:  # run again on the other worker: the same as here
+                for case in analysis.static.cases:
+                    here = predict(cut, case, "announced", config.horizon_s, LIMITS, analysis.dynamic.load)
+                    there = analysis.dynamic.worst_by_case[case.name]
+                    assert (there.peak_position_m, there.verdict) == (here.peak_position_m, here.verdict)
+            else:
+                assert analysis.dynamic.state.startswith("no verdict") and analysis.dynamic.worst is None
+            watcher.close()
+        finally:
+            if pool is not None:
+                pool.close()

@@ -391,6 +391,14 @@ def restored(cls: type, config_class: type, snapshot: LoopSnapshot, opaque: tupl
     return loop
 
 
+def with_leaves(snapshot: LoopSnapshot, values: dict[str, Leaf]) -> LoopSnapshot:
+    """``snapshot`` with each path of ``values`` set to that leaf, what was under it before dropped
+    (a held message made None: its fields go)."""
+    under = tuple(p + mark for p in values for mark in (".", "[", "{"))
+    state = {k: v for k, v in snapshot.state.items() if k not in values and not k.startswith(under)}
+    return dataclasses.replace(snapshot, state={**state, **values})
+
+
 def leaf_value(snapshot: LoopSnapshot, path: str) -> Any:
     """The value at ``path`` of the snapshot's state, rebuilt from its leaves."""
     return _rebuild(path, _Leaves(snapshot.state))

@@ -23,14 +23,21 @@ plus the wall time since it came, so the dead man runs on wall time there.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from marine_common.configs import changed_fields
 from marine_common.finite import all_finite
 from marine_common.notices import Notices, RejectedInputError
-from marine_common.snapshot import LoopSnapshot, SnapshotError, check_snapshot, restored, take_snapshot
+from marine_common.snapshot import (
+    LoopSnapshot,
+    SnapshotError,
+    check_snapshot,
+    restored,
+    take_snapshot,
+    with_leaves,
+)
 from marine_common.timed_events import EventSchedule
 from ship_controller.allocation_sync import AllocationSync, Measurement
 from ship_controller.config import ControllerConfig
@@ -190,10 +197,7 @@ class ControlLoop:
             )
         snap = take_snapshot(self, "ship_controller", step_ns)
         if self.sync.pending is not None:
-            state = {k: v for k, v in snap.state.items() if not k.startswith(".sync.pending")}
-            state[".sync.pending"] = None
-            state[".last_odom_ns"] = self.sync.last_command_ns
-            snap = replace(snap, state=state)
+            snap = with_leaves(snap, {".sync.pending": None, ".last_odom_ns": self.sync.last_command_ns})
         return snap
 
     @classmethod

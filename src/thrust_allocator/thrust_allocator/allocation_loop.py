@@ -35,7 +35,7 @@ counted too (``thruster_states_corrected``).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -50,6 +50,7 @@ from marine_common.snapshot import (
     leaf_value,
     restored,
     take_snapshot,
+    with_leaves,
 )
 from marine_common.thruster_health import attainable_box, in_use
 from marine_common.thruster_pairs import Pair, pairs_in_vessel_order
@@ -262,10 +263,8 @@ class AllocationLoop:
         snap = take_snapshot(self, "thrust_allocator", step_ns, solver_workspaces())
         if (self._stamps.answered_ns is not None and self._stamps.answered_ns > step_ns) or self._stamps.pending:
             # The next step's /tau came (its answer is what the snapshot is taken before): not in the cut.
-            state = {k: v for k, v in snap.state.items() if not k.startswith("._stamps.pending")}
-            state["._stamps.pending"] = None
-            state["._stamps.answered_ns"] = min(self._stamps.answered_ns, step_ns)
-            snap = replace(snap, state=state)
+            answered = min(self._stamps.answered_ns, step_ns)
+            snap = with_leaves(snap, {"._stamps.pending": None, "._stamps.answered_ns": answered})
         return snap
 
     def awaits_applied(self, step_ns: int) -> bool:

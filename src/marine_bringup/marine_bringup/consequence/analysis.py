@@ -22,11 +22,11 @@ import numpy as np
 
 from marine_bringup.consequence.config import ConsequenceConfig
 from marine_bringup.consequence.cuts import Cut, CutAssembler
-from marine_bringup.consequence.dynamic_check import Limits, Prediction, predict
+from marine_bringup.consequence.dynamic_check import VERDICTS, Limits, Prediction, predict, update_tasks
+from marine_bringup.consequence.failure_cases import in_use_only
 from marine_bringup.consequence.load_estimate import LoadEstimate
 from marine_bringup.consequence.static_check import StaticCheck, StaticResult
 from marine_common.snapshot import LoopSnapshot
-from marine_common.thruster_health import with_capacity
 from marine_common.vessel import Vessel
 
 VERDICT = "verdict"
@@ -38,7 +38,6 @@ class DynamicUpdate:
 
     cut_ns: int | None = None
     worst_by_case: dict[str, Prediction] = field(default_factory=dict)  # each case's worse detection
-    predictions: list[Prediction] = field(default_factory=list)  # every case and detection
     state: str = "no verdict: no cut yet"
     late: bool = False
     wall_s: float = 0.0  # the last update's wall time, submission to result (s)
@@ -63,10 +62,16 @@ class _Job:
     load: np.ndarray
 
 
-def worse(a: Prediction, b: Prediction) -> Prediction:
-    """The worse of two predictions of one case: the higher verdict, then the larger position peak."""
-    rank = {"ok": 0, "warning": 1, "alarm": 2}
-    return max(a, b, key=lambda p: (rank[p.verdict], p.peak_position_m))
+def worst_by_case(predictions: list[Prediction]) -> dict[str, Prediction]:
+    """Each case's worse detection: the higher verdict (``VERDICTS``' order), then the larger position peak."""
+    out: dict[str, Prediction] = {}
+    for p in predictions:
+        if p.case not in out or (VERDICTS.index(p.verdict), p.peak_position_m) > (
+            VERDICTS.index(out[p.case].verdict),
+            out[p.case].peak_position_m,
+        ):
+            out[p.case] = p
+    return out
 
 
 class ConsequenceAnalysis:
@@ -96,7 +101,7 @@ class ConsequenceAnalysis:
         self.newest_ns = 0
         self._next_static_ns = 0
         self.static_result: StaticResult | None = None
-        self._failed_now: dict[str, float] = {}
+        self._in_use = sorted(vessel.thruster_names)
 
     # --- inputs -----------------------------------------------------------------
     def take_motion(self, t_ns: int, tau: np.ndarray, nu: np.ndarray) -> StaticResult | None:
@@ -112,11 +117,10 @@ class ConsequenceAnalysis:
 
     def set_in_use(self, names: list[str]) -> None:
         """The thrusters the allocator uses now: the cases are the failures of one more."""
-        failed = {t: 0.0 for t in self.vessel.thruster_names if t not in names}
-        if failed != self._failed_now:
-            self._failed_now = failed
+        if sorted(names) != self._in_use:
+            self._in_use = sorted(names)
             c = self.config
-            self.static = StaticCheck(with_capacity(self.vessel, failed), c.static_margin, c.min_load_fraction)
+            self.static = StaticCheck(in_use_only(self.vessel, names), c.static_margin, c.min_load_fraction)
 
     def take_snapshot(self, snap: LoopSnapshot) -> None:
         refused = self.cuts.refused
@@ -145,11 +149,10 @@ class ConsequenceAnalysis:
             self._no_verdict("the load estimate is not ready (one load window from the start)")
             return
         load = self.load.load.copy()
-        futures = [
-            self._submit(predict, cut.snapshots, case, detection, self.config.horizon_s, self.limits, load)
-            for case in self.static.cases
-            for detection in self.config.detection_list()
-        ]
+        tasks = update_tasks(
+            cut.snapshots, self.static.cases, self.config.detection_list(), self.config.horizon_s, self.limits, load
+        )
+        futures = [self._submit(predict, *task) for task in tasks]
         self._job = _Job(cut, futures, time.monotonic(), load)
         if self.dynamic.state != VERDICT:
             self._no_verdict(f"the update of the cut after t = {cut.t_ns / 1e9:.3f} s is running")
@@ -166,14 +169,9 @@ class ConsequenceAnalysis:
         if reasons:
             self._no_verdict(f"the update of the cut after t = {job.cut.t_ns / 1e9:.3f} s failed: {reasons[0]}")
         else:
-            predictions = [f.result() for f in job.futures]
-            by_case: dict[str, Prediction] = {}
-            for p in predictions:
-                by_case[p.case] = worse(by_case[p.case], p) if p.case in by_case else p
             self.dynamic = DynamicUpdate(
                 job.cut.t_ns,
-                by_case,
-                predictions,
+                worst_by_case([f.result() for f in job.futures]),
                 VERDICT,
                 self._waiting is not None,
                 time.monotonic() - job.started_s,

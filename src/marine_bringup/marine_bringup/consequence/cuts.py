@@ -10,9 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from marine_common.ros.graph_nodes import LOOP_NODES
 from marine_common.snapshot import LoopSnapshot, SnapshotError, check_snapshot
-
-LOOP_NODES = ("marine_sim", "ship_controller", "thrust_allocator")
 
 
 @dataclass

@@ -140,6 +140,18 @@ def predict(
     return judged(case, detection, run, limits, time.perf_counter() - started)
 
 
+def update_tasks(
+    snapshots: dict[str, Any],
+    cases: tuple[FailureCase, ...],
+    detections: tuple[str, ...],
+    horizon_s: float,
+    limits: Limits,
+    load: np.ndarray,
+) -> list[tuple]:
+    """One dynamic update's runs: ``predict``'s arguments for each case and detection, in that order."""
+    return [(snapshots, case, detection, horizon_s, limits, load) for case in cases for detection in detections]
+
+
 def judged(case: FailureCase | None, detection: str, run: Trajectory, limits: Limits, wall_s: float) -> Prediction:
     """The prediction of a run's deviations against ``limits`` (module docstring)."""
     position, heading, times = run.position_m, run.heading_deg, run.after_s

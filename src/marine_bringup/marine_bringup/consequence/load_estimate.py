@@ -71,10 +71,6 @@ class LoadEstimate:
         return self._t0_s is not None and self._t_s - self._t0_s >= self.window_s
 
     @property
-    def t_s(self) -> float:
-        return self._t_s
-
-    @property
     def load(self) -> np.ndarray:
         """L (3,) (N, N, Nm): the thrust that holds the environment now."""
         return self._tau - self.hull.mass_matrix @ self._accel - self._hull_terms

@@ -16,13 +16,14 @@ from typing import Any
 
 import numpy as np
 
-from marine_bringup.consequence.cuts import LOOP_NODES, Cut
-from marine_bringup.consequence.dynamic_check import Limits, Prediction, predict
+from marine_bringup.consequence.cuts import Cut
+from marine_bringup.consequence.dynamic_check import Limits, Prediction, predict, update_tasks
+from marine_bringup.consequence.failure_cases import in_use_only
 from marine_bringup.consequence.load_estimate import LoadEstimate
 from marine_bringup.consequence.static_check import StaticCheck, StaticResult
 from marine_common.ros.conversions import stamp_to_ns
+from marine_common.ros.graph_nodes import LOOP_NODES
 from marine_common.ros.snapshot_msg import snapshot_of
-from marine_common.thruster_health import with_capacity
 from marine_common.vessel import Vessel
 
 TOPICS = ("/odom", "/applied_wrench", "/allocation_capacity", "/consequence", *(f"/snapshot/{n}" for n in LOOP_NODES))
@@ -102,15 +103,9 @@ def redo(
             load, source = estimated[cut.t_ns], "estimated"
         else:
             continue  # after the last controller step: no load
-        failed = {
-            t: 0.0 for t in vessel.thruster_names if t not in in_use_at(messages, cut.t_ns, vessel.thruster_names)
-        }
-        check = StaticCheck(with_capacity(vessel, failed), config.static_margin, config.min_load_fraction)
-        tasks = [
-            (cut.snapshots, case, detection, config.horizon_s, limits, load)
-            for case in check.cases
-            for detection in config.detection_list()
-        ]
+        now = in_use_only(vessel, in_use_at(messages, cut.t_ns, vessel.thruster_names))
+        check = StaticCheck(now, config.static_margin, config.min_load_fraction)
+        tasks = update_tasks(cut.snapshots, check.cases, config.detection_list(), config.horizon_s, limits, load)
         cases = {c.name: c for c in node_msg.cases} if node_msg is not None else {}
         out.append(RedoneCut(cut.t_ns / 1e9, load, source, check.check(load), run(tasks), cases))
     return out

@@ -32,6 +32,7 @@ import numpy as np
 
 from marine_bringup.scenarios.scenario import Scenario
 from marine_common.frames import quaternion_to_yaw, wrap_angle, yaw_to_quaternion
+from marine_common.ros.graph_nodes import LOOP_NODES
 from marine_common.thruster_pairs import Pair
 
 
@@ -94,7 +95,7 @@ class ClosedLoop:
         from ship_controller.control_loop import ControlLoop
         from thrust_allocator.allocation_loop import AllocationLoop
 
-        missing = sorted({"marine_sim", "ship_controller", "thrust_allocator"} - set(snapshots))
+        missing = sorted(set(LOOP_NODES) - set(snapshots))
         if missing:
             raise SnapshotError(f"no snapshot of {', '.join(missing)}")
         steps = {s.t_ns for s in snapshots.values()}
