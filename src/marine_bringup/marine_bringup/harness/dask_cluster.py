@@ -14,7 +14,9 @@ import sys
 import tempfile
 from pathlib import Path
 
-HOST = "127.0.0.1"
+from marine_operator.live_view.server import LOOPBACK
+
+HOST = LOOPBACK[0]  # IPv4 loopback: the cluster reaches no other host
 
 
 class LocalDaskCluster:
