@@ -209,9 +209,11 @@ def start_live_run(
     nodes: dict | None = None,
     console_port: int | None = None,
     path: Path | None = None,
+    consequence: bool = False,
 ):
     """A real-time run holding station at the origin (or of scenario ``path``), with a live view on a
-    free port (and ``pilot``, its console on ``console_port``), in a thread, once its time runs:
+    free port (and ``pilot``, its console on ``console_port``; ``consequence``: the online
+    consequence analysis), in a thread, once its time runs:
     (port, thread, {"orch": the orchestrator, "t": sim s, "r": result})."""
     import threading
     import time
@@ -239,6 +241,7 @@ def start_live_run(
         console_port=console_port,
         mode="realtime",
         duration=duration,
+        consequence=consequence,
         on_progress=lambda orch, p: held.update(orch=orch, t=p.get("t") or 0.0),
     )
     thread = threading.Thread(target=lambda: held.update(r=run_scenario(options)), daemon=True)

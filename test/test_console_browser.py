@@ -2,19 +2,22 @@
 
 It presses a mode button and the bag shows the mode change; it drags the pad
 and the force follows the drag; a page without the token is refused; the
-values the page shows equal /guidance to the displayed digit. Run by
-``scripts/check_console.sh`` (``-m browser``); the main suite deselects it.
+values the page shows equal /guidance to the displayed digit. On a run with
+the online consequence analysis, its panel shows /consequence to the digit,
+and its alarms are in the alarm list. Run by ``scripts/check_console.sh``
+(``-m browser``); the main suite deselects it.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from decimal import ROUND_HALF_UP, Decimal
 
 import numpy as np
 import pytest
 
-from graph_helpers import free_port, read_with_rosbags, stamp_s, start_live_run
+from graph_helpers import free_port, read_with_rosbags, scenario, stamp_s, start_live_run
 from marine_bringup.harness.browser import headless_chromium, page_errors
 
 pytestmark = [pytest.mark.graph, pytest.mark.browser]
@@ -26,6 +29,15 @@ return {
   utilization: text("utilization"),
   rows: Array.from(document.querySelectorAll("#thrusters tbody tr"))
     .map((r) => [r.dataset.name, r.cells[1].textContent, r.cells[3].textContent]),
+};
+"""
+CONSEQUENCE = """
+const text = (id) => document.getElementById(id).textContent;
+return {
+  t: text("consequence-t"), state: text("consequence-state"),
+  rows: Array.from(document.querySelectorAll("#consequence tbody tr"))
+    .map((r) => Array.from(r.cells).map((c) => c.textContent)),
+  alarms: Array.from(document.querySelectorAll("#alarms tbody tr")).map((r) => r.cells[1].textContent),
 };
 """
 DRAG_PX = 70  # from the pad's centre; the pad is 220 px: 0.64 of full deflection
@@ -148,3 +160,50 @@ def check_bag(result, shown: list[dict], pressed_at: float) -> None:
             for name, load, angle in zip(g.thruster_names, g.thruster_load, g.thruster_angle_deg, strict=True)
         ]
         assert snap["rows"] == expected
+
+
+def test_the_console_shows_the_consequence_analysis_as_published(tmp_path):
+    """A run with --consequence in a current the worst failure cannot balance: the panel's rows are
+    /consequence's of the time shown, and the static alarm is in the alarm list."""
+    console_port = free_port()
+    path = scenario(
+        tmp_path,
+        name="console_consequence",
+        duration=50.0,
+        mode="realtime",
+        initial_pose=[0.0, 0.0, 0.0],
+        reference={"type": "station_keeping", "station_target": [0.0, 0.0, 0.0]},
+        disturbance="none",
+        current={"type": "constant", "speed": 0.15, "direction": math.pi / 2},
+        nodes={"thrust_allocator": {"solver": "daqp"}},
+    )
+    port, thread, held = start_live_run(
+        tmp_path, "console_consequence", 50.0, pilot=True, console_port=console_port, path=path, consequence=True
+    )
+    browser = headless_chromium()
+    try:
+        browser.get(held["orch"].console_url)
+        wait_text(browser, "consequence-state", lambda v: v.startswith("dynamic from the cut"), timeout_s=60.0)
+        shown = [browser.execute_script(CONSEQUENCE) for _ in range(3)]
+        assert page_errors(browser) == []
+    finally:
+        browser.quit()
+    thread.join(timeout=120.0)
+    result = held["r"]
+    assert result.exit_code == 0, result.reason
+    messages = read_with_rosbags(result.out_dir / "bag")
+    analyses = {js_fixed(stamp_s(m), 1): m for _, m in messages["/consequence"]}
+    for snap in shown:
+        a = analyses[snap["t"]]
+        assert snap["state"] == f"dynamic from the cut at {js_fixed(a.dynamic_cut_s, 0)} s"
+        expected = []
+        for c in a.cases:
+            margin = "no load" if math.isnan(c.static_margin) else js_fixed(c.static_margin, 2)
+            peak = f"{js_fixed(c.peak_position_m * 1000, 1)} mm" if c.dynamic_known else "-"
+            at = f"{js_fixed(c.peak_position_after_s, 1)} s" if c.dynamic_known else "-"
+            verdict = c.verdict if c.dynamic_known else "-"
+            expected.append([c.name, margin, "holds" if c.static_holds else "fails", peak, at, verdict])
+        assert snap["rows"] == expected
+        if a.static_alarm:
+            assert "consequence_static" in snap["alarms"]
+    assert any(a.static_alarm for a in analyses.values())  # the beam current: a main out cannot balance it

@@ -22,5 +22,10 @@ float64 heading_warning_deg
 float64 heading_alarm_deg
 float64 thrust_load_warning          # fraction of a thruster's largest force in its direction
 float64 thrust_load_alarm
+# The online consequence analysis's latest answer (a run with --consequence; docs/consequence.md).
+string consequence_static_worst      # the single failure that leaves the least thrust ("" no analysis)
+float64 consequence_static_margin    # multiples of the load the thrusters hold after it (NaN: none, or no direction)
+string consequence_dynamic_worst     # the failure predicted to move the ship most ("" no verdict)
+float64 consequence_peak_position_m  # its predicted largest position deviation [m] (NaN: no verdict)
 GuidanceAlarm[] active               # alarms raised and not cleared
 GuidanceAlarm[] changed              # raised or cleared at this step

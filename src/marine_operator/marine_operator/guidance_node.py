@@ -1,4 +1,5 @@
-"""guidance node: /controller_state, /thruster_setpoints and /allocation_capacity in, /guidance out.
+"""guidance node: /controller_state, /thruster_setpoints, /allocation_capacity and (with the online
+consequence analysis) /consequence in, /guidance out.
 
 Off the loop: the loop never waits for it (a process of its own, started by
 the orchestrator). Every ``publish_period_s`` of sim time it pairs the controller
@@ -21,11 +22,12 @@ from marine_common.ros.conversions import set_stamp, stamp_to_ns, wrench_to_arra
 from marine_common.ros.health import NodeHealth
 from marine_common.ros.parameters import ConfigurationError, ParameterSet, non_negative, positive, spec_maker, text
 from marine_common.ros.runtime import main_exit
-from marine_common.ros.topics import ALLOCATION_CAPACITY, CONTROLLER_STATE, GUIDANCE, THRUSTER_SETPOINTS
+from marine_common.ros.topics import ALLOCATION_CAPACITY, CONSEQUENCE, CONTROLLER_STATE, GUIDANCE, THRUSTER_SETPOINTS
 from marine_common.vessel import VesselError, load_vessel_file
-from marine_msgs.msg import AllocationCapacity, Guidance, GuidanceAlarm
+from marine_msgs.msg import AllocationCapacity, ConsequenceAnalysis, Guidance, GuidanceAlarm
 from marine_operator.guidance.alarms import Alarm
 from marine_operator.guidance.config import GuidanceConfig
+from marine_operator.guidance.consequence_reading import reading_of
 from marine_operator.guidance.guidance import GuidanceCore, GuidanceFrame
 from marine_operator.guidance.guidance_loop import GuidanceLoop
 from marine_operator.guidance.limits import LIMIT_NAMES, OperationalLimits, limits_with
@@ -57,6 +59,11 @@ def guidance_message(f: GuidanceFrame, names: tuple[str, ...], limits: Operation
     msg.position_deviation_m = f.position_deviation_m
     msg.heading_deviation_deg = f.heading_deviation_deg
     msg.limit_state = f.state
+    c = f.consequence
+    msg.consequence_static_margin = msg.consequence_peak_position_m = math.nan
+    if c is not None:
+        msg.consequence_static_worst, msg.consequence_static_margin = c.static_worst, c.static_margin
+        msg.consequence_dynamic_worst, msg.consequence_peak_position_m = c.dynamic_worst, c.dynamic_peak_position_m
     msg.active = [alarm_message(a) for a in f.active]
     msg.changed = [alarm_message(a) for a in f.changed]
     return msg
@@ -88,6 +95,7 @@ class GuidanceNode(Node):
         self.create_subscription(
             AllocationCapacity, ALLOCATION_CAPACITY.name, self._on_capacity, ALLOCATION_CAPACITY.qos()
         )
+        self.create_subscription(ConsequenceAnalysis, CONSEQUENCE.name, self._on_consequence, CONSEQUENCE.qos())
         self._pub = self.health.publisher(GUIDANCE)
         self.get_logger().info(
             f"every {config.publish_period_s} s of sim time; limits {limits.position_warning_m * 1e3:.1f} / "
@@ -134,6 +142,9 @@ class GuidanceNode(Node):
 
     def _on_capacity(self, msg: AllocationCapacity) -> None:
         self.loop.core.set_in_use(list(msg.thrusters_in_use))
+
+    def _on_consequence(self, msg: ConsequenceAnalysis) -> None:
+        self.loop.core.take_consequence(reading_of(msg, stamp_to_ns(msg.header.stamp) / 1e9))
 
     def on_shutdown(self) -> None:
         self.health.finish()

@@ -10,6 +10,7 @@ import pytest
 from marine_common.thrust_regions import PolygonRegion, SegmentRegion
 from marine_common.vessel import load_vessel, vessel_path
 from marine_operator.guidance.alarms import ALARM, WARNING, AlarmBoard
+from marine_operator.guidance.consequence_reading import ConsequenceReading
 from marine_operator.guidance.guidance import GuidanceCore, GuidanceInput
 from marine_operator.guidance.limits import imca_defaults, limits_with
 from marine_operator.guidance.score_sheet import score
@@ -72,3 +73,29 @@ def test_a_frame_and_its_score_sheet():
     sheet = score([core.frame(still), frame], 0.1, limits, core.alarms.history)
     assert sheet.green_s == pytest.approx(0.1) and sheet.amber_s == pytest.approx(0.1)
     assert sheet.max_position_deviation_m == pytest.approx(0.05) and len(sheet.alarms) == 1
+
+
+def test_the_consequence_analysis_holds_its_alarms_apart_from_the_limit_state():
+    vessel = load_vessel(vessel_path("cybership2"))
+    limits = imca_defaults(vessel.scale)
+    core = GuidanceCore(vessel, limits)
+    still = GuidanceInput(0.0, "auto_position", "script", np.zeros(3), np.zeros(3), np.zeros(3), np.zeros((3, 2)))
+    assert core.frame(still).consequence is None
+    failing = ConsequenceReading(1.0, "main_port", 0.4, 1.0, True, "main_port", 0.09, True)
+    core.take_consequence(failing)
+    frame = core.frame(still)
+    assert frame.state == 0  # the ship itself is inside its limits
+    assert frame.consequence == failing
+    raised = {(a.name, a.level, a.raised_s) for a in frame.changed}
+    assert raised == {("consequence_static", ALARM, 1.0), ("consequence_dynamic", WARNING, 1.0)}
+    assert {a.name for a in frame.active} == {"consequence_static", "consequence_dynamic"}
+    static = next(a for a in frame.active if a.name == "consequence_static")
+    assert "(0.4 < 1)" in static.describe()
+    core.take_consequence(failing)  # the same answer again: nothing new
+    assert core.frame(still).changed == []
+    core.take_consequence(ConsequenceReading(2.0, "main_port", 1.3, 1.0, False, "tunnel", 0.01, False))
+    frame = core.frame(still)
+    assert {(a.name, a.cleared_s) for a in frame.changed} == {("consequence_static", 2.0), ("consequence_dynamic", 2.0)}
+    assert frame.active == []
+    sheet = score([frame], 0.1, limits, core.history)
+    assert len(sheet.alarms) == 2 and all("cleared at 2.00 s" in a for a in sheet.alarms)

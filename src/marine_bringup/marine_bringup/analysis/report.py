@@ -280,10 +280,13 @@ def consequence_report(out: dict, arrays: dict, messages: dict, run_dir: Path, v
 def run_score_sheet(run_dir: Path, arrays: dict[str, Any], messages: dict[str, Any], vessel: Vessel) -> Any:
     """The score sheet of a run (``analysis/score.py``) with its guidance parameters."""
     from marine_bringup.analysis.score import score_sheet
+    from marine_operator.guidance.consequence_reading import reading_of
 
     announced = messages.get(ALLOCATION_CAPACITY.name, [])
     capacities = [(stamp_to_ns(m.header.stamp) / 1e9, list(m.thrusters_in_use)) for _, m in announced]
-    return score_sheet(arrays, sorted(capacities), vessel, effective_config(run_dir, GUIDANCE))
+    answers = [reading_of(m, stamp_to_ns(m.header.stamp) / 1e9) for _, m in messages.get(CONSEQUENCE.name, [])]
+    answers.sort(key=lambda r: r.t_s)
+    return score_sheet(arrays, sorted(capacities), vessel, effective_config(run_dir, GUIDANCE), answers)
 
 
 def score_lines(sheet: dict[str, Any]) -> list[str]:

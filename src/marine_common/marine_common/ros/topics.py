@@ -99,7 +99,12 @@ SNAPSHOTS = {
     for node in LOOP_NODES
 }
 CONSEQUENCE = Topic(
-    "/consequence", "marine_msgs/msg/ConsequenceAnalysis", (CONSEQUENCE_NODE,), (), per_step=False, optional=True
+    "/consequence",
+    "marine_msgs/msg/ConsequenceAnalysis",
+    (CONSEQUENCE_NODE,),
+    (GUIDANCE_NODE,),
+    per_step=False,
+    optional=True,
 )
 
 TOPICS: tuple[Topic, ...] = (

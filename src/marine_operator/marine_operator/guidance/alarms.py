@@ -3,7 +3,8 @@
 Each watched quantity has a warning and an alarm level. A level is raised
 when the value reaches it and cleared when the value falls below
 ``CLEAR_RATIO`` of it, so that a value hovering at a limit does not raise it
-over and over.
+over and over. An alarm another part has already decided (the consequence
+analysis's) is held as it says (``AlarmBoard.hold``).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ class Alarm:
     value: float  # the value when raised
     limit: float
     cleared_s: float = math.nan  # NaN while active
+    below: bool = False  # raised for a value below its limit (a margin), not above
 
     @property
     def active(self) -> bool:
@@ -31,7 +33,8 @@ class Alarm:
     def describe(self) -> str:
         what = "alarm" if self.level == ALARM else "warning"
         end = "active" if self.active else f"cleared at {self.cleared_s:.2f} s"
-        return f"{self.name} {what} at {self.raised_s:.2f} s ({self.value:.4g} >= {self.limit:.4g}), {end}"
+        relation = "<" if self.below else ">="
+        return f"{self.name} {what} at {self.raised_s:.2f} s ({self.value:.4g} {relation} {self.limit:.4g}), {end}"
 
 
 class AlarmBoard:
@@ -54,6 +57,22 @@ class AlarmBoard:
                 del self._active[key]
                 changed.append(current)
         return changed
+
+    def hold(
+        self, t_s: float, name: str, level: int, on: bool, value: float, limit: float, below: bool = False
+    ) -> list[Alarm]:
+        """The alarm ``name`` at ``level`` raised or cleared at ``t_s`` (s) as ``on`` says."""
+        key = (name, level)
+        current = self._active.get(key)
+        if on and current is None:
+            current = self._active[key] = Alarm(name, level, t_s, value, limit, below=below)
+            self.history.append(current)
+            return [current]
+        if not on and current is not None:
+            current.cleared_s = t_s
+            del self._active[key]
+            return [current]
+        return []
 
     @property
     def active(self) -> list[Alarm]:

@@ -4,6 +4,13 @@ Inputs per step (all from the graph's own topics): the mode and the station
 in command, the measured pose and the setpoint (/controller_state), the
 command tau (body frame, N, N, Nm) and each thruster's setpoint force
 (/thruster_setpoints). The thrusters in use come from /allocation_capacity.
+
+In a run with the online consequence analysis (/consequence), each of its
+answers also holds two alarms, apart from the limit state (which is the
+ship's own): ``consequence_static`` (ALARM) while the worst single failure
+would leave less thrust than the load needs, ``consequence_dynamic``
+(WARNING) while a failure now is predicted to take the ship past an alarm
+limit. Each frame carries the latest answer.
 """
 
 from __future__ import annotations
@@ -18,7 +25,8 @@ from marine_common.frames import wrap_angle
 from marine_common.thruster_geometry import direction_to_paper_angle
 from marine_common.thruster_health import with_capacity
 from marine_common.vessel import Vessel
-from marine_operator.guidance.alarms import Alarm, AlarmBoard
+from marine_operator.guidance.alarms import ALARM, WARNING, Alarm, AlarmBoard
+from marine_operator.guidance.consequence_reading import ConsequenceReading
 from marine_operator.guidance.limits import OperationalLimits
 from marine_operator.guidance.thruster_load import load
 
@@ -49,12 +57,16 @@ class GuidanceFrame:
     state: int  # 0 green, 1 amber, 2 red
     changed: list[Alarm] = field(default_factory=list)  # raised or cleared at this frame
     active: list[Alarm] = field(default_factory=list)
+    consequence: ConsequenceReading | None = None  # the analysis's latest answer (None: none in this run)
 
 
 class GuidanceCore:
     def __init__(self, vessel: Vessel, limits: OperationalLimits) -> None:
         self.base, self.limits = vessel, limits
         self.alarms = AlarmBoard()
+        self.consequence_alarms = AlarmBoard()  # held as the analysis says; not in the limit state
+        self.consequence: ConsequenceReading | None = None
+        self._consequence_changed: list[Alarm] = []
         self._pieces = [t.regions for t in vessel.thrusters]
         self.set_in_use(vessel.thruster_names)
 
@@ -62,6 +74,33 @@ class GuidanceCore:
         """The thrusters the allocator may use now (the others count as failed)."""
         failed = {n: 0.0 for n in self.base.thruster_names if n not in set(names)}
         self._capability = ForceCapability(with_capacity(self.base, failed))
+
+    def take_consequence(self, reading: ConsequenceReading) -> None:
+        """The analysis's answer: its alarms held from its stamp, and shown by the next frame."""
+        board, t = self.consequence_alarms, reading.t_s
+        self.consequence = reading
+        self._consequence_changed += board.hold(
+            t,
+            "consequence_static",
+            ALARM,
+            reading.static_alarm,
+            reading.static_margin,
+            reading.static_alarm_margin,
+            below=True,
+        )
+        self._consequence_changed += board.hold(
+            t,
+            "consequence_dynamic",
+            WARNING,
+            reading.dynamic_alarm,
+            reading.dynamic_peak_position_m,
+            self.limits.position_alarm_m,
+        )
+
+    @property
+    def history(self) -> list[Alarm]:
+        """Every alarm raised, the analysis's among them, by the time it was raised."""
+        return sorted(self.alarms.history + self.consequence_alarms.history, key=lambda a: a.raised_s)
 
     def utilization(self, tau: np.ndarray) -> float:
         """|tau| against the capability in tau's direction: 1 / lambda*(tau) (capability LP)."""
@@ -82,6 +121,8 @@ class GuidanceCore:
         for name, value in zip(self.base.thruster_names, loads, strict=True):
             changed += board.check(t, f"thrust_load {name}", value, lim.thrust_load_warning, lim.thrust_load_alarm)
         utilization = self.utilization(step.tau) if with_utilization else math.nan
+        changed += self._consequence_changed
+        self._consequence_changed = []
         return GuidanceFrame(
             t,
             step.mode,
@@ -93,5 +134,6 @@ class GuidanceCore:
             heading,
             board.state(),
             changed,
-            board.active,
+            board.active + self.consequence_alarms.active,
+            self.consequence,
         )
