@@ -15,7 +15,8 @@
   dynamic updates done before the next cut came (goal >= 95 %) and the
   plant's steps taken late (goal: no more than without);
 - lockstep: the graph's real-time factor with and without the analysis
-  (goal >= 0.9x) and the fraction of cuts analysed.
+  (goal >= 0.9x) and the fraction of cuts analysed, ``--repeats`` pairs
+  taken in turn (the machine's speed drifts), the median ratio.
 """
 
 from __future__ import annotations
@@ -81,7 +82,7 @@ def cut_with_dynamics():
     for _ in range(3000):
         record = loop.step()
         estimate.update(record.t_s, record.applied, record.nu)
-    return loop, estimate.load
+    return loop, estimate.path(ConsequenceConfig.load_lead_s)
 
 
 def tasks(cut_and_load, detections: tuple[str, ...]) -> list[tuple]:
@@ -189,27 +190,37 @@ def dynamic_updates(bag: Path) -> tuple[int, int, int]:
     return len(cuts), len(on_time), total
 
 
-def bench_graph(mode: str, duration: float) -> None:
+def bench_realtime(duration: float) -> None:
     with tempfile.TemporaryDirectory() as folder:
-        without = graph_run(mode, duration, False, Path(folder) / "without").metrics
-        with_it = graph_run(mode, duration, True, Path(folder) / "with")
+        without = graph_run("realtime", duration, False, Path(folder) / "without").metrics
+        with_it = graph_run("realtime", duration, True, Path(folder) / "with")
         sim_without = without["node_events"].get("marine_sim", {})
         sim_with = with_it.metrics["node_events"].get("marine_sim", {})
-        done, on_time, cuts = dynamic_updates(with_it.out_dir / "bag")
-        if mode == "realtime":
-            print(
-                f"real time 1x, {duration:g} s: updates on time {on_time}/{done} "
-                f"({100 * on_time / max(done, 1):.0f} %, goal >= 95 %); steps late > 1 period: without "
-                f"{sim_without.get('steps_late_one_period', 0)}, with {sim_with.get('steps_late_one_period', 0)}; "
-                f"answered late: without {sim_without.get('steps_answered_late', 0)}, with "
-                f"{sim_with.get('steps_answered_late', 0)}"
-            )
-        else:
-            a, b = without["real_time_factor"], with_it.metrics["real_time_factor"]
-            print(
-                f"lockstep, {duration:g} s: RTF without {a:.1f}x, with {b:.1f}x ({b / a:.2f}, goal >= 0.9); "
-                f"cuts analysed {done} of {cuts}"
-            )
+        done, on_time, _ = dynamic_updates(with_it.out_dir / "bag")
+        print(
+            f"real time 1x, {duration:g} s: updates on time {on_time}/{done} "
+            f"({100 * on_time / max(done, 1):.0f} %, goal >= 95 %); steps late > 1 period: without "
+            f"{sim_without.get('steps_late_one_period', 0)}, with {sim_with.get('steps_late_one_period', 0)}; "
+            f"answered late: without {sim_without.get('steps_answered_late', 0)}, with "
+            f"{sim_with.get('steps_answered_late', 0)}"
+        )
+
+
+def bench_lockstep(duration: float, repeats: int) -> None:
+    ratios, analysed, total = [], 0, 0
+    with tempfile.TemporaryDirectory() as folder:
+        for k in range(repeats):
+            a = graph_run("lockstep", duration, False, Path(folder) / f"without{k}").metrics["real_time_factor"]
+            with_it = graph_run("lockstep", duration, True, Path(folder) / f"with{k}")
+            b = with_it.metrics["real_time_factor"]
+            done, _, cuts = dynamic_updates(with_it.out_dir / "bag")
+            analysed, total = analysed + done, total + cuts
+            ratios.append(b / a)
+            print(f"lockstep, {duration:g} s, pair {k + 1}: RTF without {a:.1f}x, with {b:.1f}x ({b / a:.2f})")
+    print(
+        f"lockstep: median ratio {statistics.median(ratios):.2f} of {repeats} pairs (goal >= 0.9); cuts analysed "
+        f"{analysed} of {total} ({100 * analysed / max(total, 1):.0f} %)"
+    )
 
 
 def main() -> int:
@@ -217,6 +228,7 @@ def main() -> int:
     parts = ("static", "dynamic", "dask", "realtime", "lockstep")
     parser.add_argument("--part", nargs="+", choices=parts, default=list(parts))
     parser.add_argument("--duration", type=float, default=120.0, help="sim s of each graph run")
+    parser.add_argument("--repeats", type=int, default=3, help="lockstep pairs, taken in turn")
     args = parser.parse_args()
     if "static" in args.part:
         bench_static()
@@ -225,9 +237,9 @@ def main() -> int:
     if "dask" in args.part:
         bench_dask()
     if "realtime" in args.part:
-        bench_graph("realtime", args.duration)
+        bench_realtime(args.duration)
     if "lockstep" in args.part:
-        bench_graph("lockstep", args.duration)
+        bench_lockstep(args.duration, args.repeats)
     return 0
 
 

@@ -64,7 +64,7 @@ def _print_table(redone) -> int:
                 )
                 mark = "=" if same else f"node: {node.verdict} {node.peak_position_m * 1e3:.2f} mm"
                 differ += not same
-            load = "[" + ", ".join(f"{x:.4f}" for x in cut.load) + "]"
+            load = "[" + ", ".join(f"{x:.4f}" for x in cut.load.now) + "]"
             print(
                 f"{cut.t_s:7.2f} {load:>24} {p.case:>15} {static:>7} {p.detection:>9} {p.peak_position_m * 1e3:8.2f} "
                 f"{p.peak_position_after_s:6.1f} {p.peak_heading_deg:8.3f} {p.recovery_s:7.1f} {p.verdict:>7}  {mark}"

@@ -90,7 +90,8 @@ def failure_row(case, t0: float, args, folder: Path, limits, static) -> tuple[st
     while loop.t_ns < round(t0 * 1e9):
         loop.step()
     at_ns = loop.t_ns - loop.sim.plant.dt_ns  # the last step before the cut, as the node takes it
-    estimate = motion_loads(read_bag(bag, TOPICS), static.vessel, ConsequenceConfig.load_window_s, [at_ns])[at_ns]
+    c = ConsequenceConfig
+    estimate = motion_loads(read_bag(bag, TOPICS), static.vessel, c.load_window_s, c.load_lead_s, [at_ns])[at_ns]
     p = predict(loop.snapshots(), case, "announced", ConsequenceConfig.horizon_s, limits, estimate)
     margin = {m.case.name: m.margin for m in static.check(estimate).cases}[case.name]
     peak, at = graph_peak(bag, t0)

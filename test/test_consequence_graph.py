@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from graph_helpers import ROOT, read_with_rosbags, stamp_s, variant
+from marine_bringup.consequence.config import ConsequenceConfig
 from marine_bringup.run.orchestrator import RunOptions, run_scenario
 from marine_common.ros.conversions import status_values
 
@@ -44,7 +45,8 @@ def test_every_loop_node_snapshots_each_cut_of_the_grid(consequence_run):
 def test_the_analysis_says_each_cases_margin_and_a_verdict_from_the_fast_time_runs(consequence_run):
     result, messages = consequence_run
     analyses = [m for _, m in messages["/consequence"]]
-    assert len(analyses) >= DURATION_S - 12  # one a second, from one load window on
+    # one a second, from two load windows on (the load estimate's two filters)
+    assert len(analyses) >= DURATION_S - 2 * ConsequenceConfig.load_window_s - 2
     last = analyses[-1]
     assert [c.name for c in last.cases] == ["tunnel", "main_port", "main_starboard"]
     assert last.load_has_direction and np.all(np.isfinite(last.load))

@@ -6,8 +6,11 @@
     vessel_file: ""
     # Sim seconds between two static checks (one /consequence each)
     static_period_s: 1.0
-    # Time constant of the load estimate's low-pass filter (s)
+    # Time constant of the load estimate's low-pass filters (s)
     load_window_s: 10.0
+    # Sim seconds the load is followed along its trend: until the next answer is in and its
+    # transient over
+    load_lead_s: 30.0
     # A case alarms when its lambda* is below this multiple of the load
     static_margin: 1.0
     # A load below this fraction of the intact vessel's capability in its direction has no direction
@@ -22,6 +25,8 @@
     workers: 2
     # A Dask scheduler's address (tcp://HOST:PORT) for the dynamic runs; '': local pool
     scheduler: ""
+    # Fraction of wall time each dynamic run computes, in (0, 1]; below 1 it rests between its steps
+    cpu_share: 1.0
     # A cut further than this behind the newest measurement is refused as stale (s)
     max_cut_age_s: 30.0
     # Position deviation warning (m); 0: IMCA M 220's sample limit at the vessel file's scale

@@ -131,7 +131,7 @@ def test_a_cut_gives_a_verdict_per_case_and_a_bad_snapshot_no_verdict_never_an_o
     runner = Immediate()
     analysis = analysis_with(runner.submit)
     loop = station_loop()
-    warmed(analysis, loop, 200)
+    warmed(analysis, loop, 250)
     for snap in cut_of(loop).values():
         analysis.take_snapshot(snap)
     assert analysis.poll() and analysis.dynamic.state == VERDICT
@@ -165,7 +165,7 @@ def test_a_verdict_older_than_the_age_limit_goes():
         config=ConsequenceConfig(horizon_s=2.0, detections="announced", load_window_s=1.0, max_cut_age_s=1.0),
     )
     loop = station_loop()
-    warmed(analysis, loop, 150)
+    warmed(analysis, loop, 250)
     for snap in cut_of(loop).values():
         analysis.take_snapshot(snap)
     analysis.poll()
@@ -184,7 +184,7 @@ def test_a_worker_killed_mid_analysis_gives_no_verdict_and_the_next_cut_is_analy
             ConsequenceConfig(horizon_s=600.0, detections="announced", load_window_s=1.0, max_cut_age_s=1e6),
         )
         loop = station_loop()
-        warmed(analysis, loop, 150)
+        warmed(analysis, loop, 250)
         for snap in cut_of(loop).values():
             analysis.take_snapshot(snap)
         assert analysis.busy
@@ -241,7 +241,7 @@ def test_a_dask_worker_killed_mid_analysis_gives_a_late_verdict_never_a_wrong_on
             config = ConsequenceConfig(horizon_s=120.0, detections="announced", load_window_s=1.0, max_cut_age_s=1e6)
             analysis = analysis_with(pool.submit, pool.failed, config)
             loop = station_loop()
-            warmed(analysis, loop, 150)
+            warmed(analysis, loop, 250)
             cut = cut_of(loop)
             for snap in cut.values():
                 analysis.take_snapshot(snap)

@@ -24,7 +24,7 @@ from marine_bringup.consequence.config import ConsequenceConfig
 from marine_bringup.consequence.cuts import Cut, CutAssembler
 from marine_bringup.consequence.dynamic_check import VERDICTS, Limits, Prediction, predict, update_tasks
 from marine_bringup.consequence.failure_cases import in_use_only
-from marine_bringup.consequence.load_estimate import LoadEstimate
+from marine_bringup.consequence.load_estimate import LoadEstimate, LoadPath
 from marine_bringup.consequence.static_check import StaticCheck, StaticResult
 from marine_common.snapshot import LoopSnapshot
 from marine_common.vessel import Vessel
@@ -41,7 +41,7 @@ class DynamicUpdate:
     state: str = "no verdict: no cut yet"
     late: bool = False
     wall_s: float = 0.0  # the last update's wall time, submission to result (s)
-    load: np.ndarray = field(default_factory=lambda: np.full(3, np.nan))  # the load its runs held (N, N, Nm)
+    load: LoadPath = field(default_factory=lambda: LoadPath.held(np.full(3, np.nan)))  # what its runs held
 
     @property
     def alarm(self) -> bool:
@@ -59,7 +59,7 @@ class _Job:
     cut: Cut
     futures: list[Any]
     started_s: float
-    load: np.ndarray
+    load: LoadPath
 
 
 def worst_by_case(predictions: list[Prediction]) -> dict[str, Prediction]:
@@ -112,7 +112,7 @@ class ConsequenceAnalysis:
         if t_ns < self._next_static_ns or not self.load.ready:
             return None
         self._next_static_ns = t_ns + round(self.config.static_period_s * 1e9)
-        self.static_result = self.static.check(self.load.load)
+        self.static_result = self.static.check(self.load.path(self.config.load_lead_s))
         return self.static_result
 
     def set_in_use(self, names: list[str]) -> None:
@@ -148,9 +148,15 @@ class ConsequenceAnalysis:
         if not self.load.ready:
             self._no_verdict("the load estimate is not ready (one load window from the start)")
             return
-        load = self.load.load.copy()
+        load = self.load.path(self.config.load_lead_s)
         tasks = update_tasks(
-            cut.snapshots, self.static.cases, self.config.detection_list(), self.config.horizon_s, self.limits, load
+            cut.snapshots,
+            self.static.cases,
+            self.config.detection_list(),
+            self.config.horizon_s,
+            self.limits,
+            load,
+            self.config.cpu_share,
         )
         futures = [self._submit(predict, *task) for task in tasks]
         self._job = _Job(cut, futures, time.monotonic(), load)

@@ -10,9 +10,10 @@ step, in one of two ways:
   graph runs without it.
 
 The environment is either the plant's own, as the snapshot holds it (to
-check the loop against the graph), or held at the load estimate
-(``load_estimate.py``): a constant body-frame Delta = L in eq. (3), with no
-current and no sea, which is what the analysis knows online.
+check the loop against the graph), or the load estimate's path
+(``load_estimate.py``): a body-frame Delta = L(t) in eq. (3), from the
+load now along its trend for the path's lead, then held, with no current
+and no sea, which is what the analysis knows online.
 
 The run gives the largest position and heading deviation from the
 controller's reference (its ``eta_error``) and when each comes, the time
@@ -20,6 +21,10 @@ from the failure until the ship is back inside the warning limits for the
 rest of the horizon (inf: not within it), and the verdict against the
 operational limits: ``alarm`` beyond an alarm limit, ``warning`` beyond a
 warning limit, else ``ok``.
+
+A run may be given a CPU share below 1 (``CpuShare``): it then rests
+between its steps, so that a loop running flat out beside it keeps the
+CPU. Its result does not depend on the share.
 """
 
 from __future__ import annotations
@@ -31,8 +36,9 @@ from typing import Any
 
 import numpy as np
 
-from marine_bringup.consequence.config import DETECTIONS
+from marine_bringup.consequence.config import DETECTIONS, ConsequenceConfig
 from marine_bringup.consequence.failure_cases import FailureCase
+from marine_bringup.consequence.load_estimate import LoadPath
 from marine_bringup.run.closed_loop import ClosedLoop
 
 VERDICTS = ("ok", "warning", "alarm")
@@ -66,16 +72,55 @@ class Prediction:
         return self.verdict == "alarm"
 
 
-def hold_load(loop: ClosedLoop, load: np.ndarray) -> None:
-    """The plant's environment replaced by the constant body-frame Delta = ``load`` (3,) (N, N, Nm):
-    no current, no sea (module docstring)."""
+class PathDisturbance:
+    """Delta(t) = the load path at ``t - t0_s`` (N, N, Nm; paper eq. (3)): on its trend, then held."""
+
+    name = "load path"
+
+    def __init__(self, path: LoadPath, t0_s: float) -> None:
+        self.path, self.t0_s = path, t0_s
+
+    def __call__(self, t: float) -> tuple[float, float, float]:
+        x, y, n = self.path.at(t - self.t0_s)
+        return float(x), float(y), float(n)
+
+
+def hold_load(loop: ClosedLoop, load: np.ndarray | LoadPath) -> None:
+    """The plant's environment replaced by the body-frame Delta of ``load``: a load (3,) (N, N, Nm)
+    held, or a load path from the loop's time now; no current, no sea (module docstring)."""
     from marine_sim.current import NoCurrent
     from marine_sim.disturbance import ConstantDisturbance
 
+    path = load if isinstance(load, LoadPath) else LoadPath.held(load)
     plant = loop.sim.plant
-    plant.disturbance = ConstantDisturbance(load)
+    if path.lead_s == 0.0 or not path.rate.any():
+        plant.disturbance = ConstantDisturbance(path.now)
+    else:
+        plant.disturbance = PathDisturbance(path, loop.t_ns / 1e9)
     plant.current = NoCurrent()
     plant.sea = None
+
+
+class CpuShare:
+    """Computing at most ``share`` of the wall time: after each burst of ``BURST_S`` of work, a rest
+    of ``burst * (1 - share) / share``."""
+
+    BURST_S = 0.05  # s of work between two rests: short against a dynamic update (seconds)
+
+    def __init__(self, share: float) -> None:
+        if not (math.isfinite(share) and 0.0 < share <= 1.0):
+            raise ValueError(f"cpu share must be in (0, 1], got {share}")
+        self.share = share
+        self._burst_start = time.perf_counter()
+
+    def tick(self) -> None:
+        """After one step's work: rest when a burst is done."""
+        if self.share >= 1.0:
+            return
+        busy = time.perf_counter() - self._burst_start
+        if busy >= self.BURST_S:
+            time.sleep(busy * (1.0 - self.share) / self.share)
+            self._burst_start = time.perf_counter()
 
 
 def fail(loop: ClosedLoop, case: FailureCase | None, detection: str) -> float:
@@ -104,14 +149,20 @@ class Trajectory:
 
 
 def trajectory(
-    snapshots: dict[str, Any], case: FailureCase | None, detection: str, steps: int, load: np.ndarray | None = None
+    snapshots: dict[str, Any],
+    case: FailureCase | None,
+    detection: str,
+    steps: int,
+    load: np.ndarray | LoadPath | None = None,
+    cpu_share: float = ConsequenceConfig.cpu_share,
 ) -> Trajectory:
     """``steps`` steps from the cut with the case's failure (module docstring); ``case`` None: no
     failure, ``load`` None: the plant's own environment. SnapshotError when the snapshots cannot be
     restored."""
+    pace = CpuShare(cpu_share)
     loop = ClosedLoop.from_snapshots(snapshots)
     if load is not None:
-        hold_load(loop, np.asarray(load, dtype=float))
+        hold_load(loop, load)
     t0 = fail(loop, case, detection)
     after, eta = np.zeros(steps), np.zeros((steps, 3))
     position, heading = np.zeros(steps), np.zeros(steps)
@@ -122,6 +173,7 @@ def trajectory(
             error = record.controller.step.output.eta_error
             position[k] = math.hypot(error[0], error[1])
             heading[k] = abs(math.degrees(error[2]))
+        pace.tick()
     return Trajectory(t0, after, eta, position, heading)
 
 
@@ -131,12 +183,13 @@ def predict(
     detection: str,
     horizon_s: float,
     limits: Limits,
-    load: np.ndarray | None = None,
+    load: np.ndarray | LoadPath | None = None,
+    cpu_share: float = ConsequenceConfig.cpu_share,
 ) -> Prediction:
     """The case's prediction over ``horizon_s`` from the cut (module docstring)."""
     started = time.perf_counter()
     dt = snapshots["marine_sim"].parameters["dt"]
-    run = trajectory(snapshots, case, detection, round(horizon_s / dt), load)
+    run = trajectory(snapshots, case, detection, round(horizon_s / dt), load, cpu_share)
     return judged(case, detection, run, limits, time.perf_counter() - started)
 
 
@@ -146,10 +199,13 @@ def update_tasks(
     detections: tuple[str, ...],
     horizon_s: float,
     limits: Limits,
-    load: np.ndarray,
+    load: np.ndarray | LoadPath,
+    cpu_share: float = ConsequenceConfig.cpu_share,
 ) -> list[tuple]:
     """One dynamic update's runs: ``predict``'s arguments for each case and detection, in that order."""
-    return [(snapshots, case, detection, horizon_s, limits, load) for case in cases for detection in detections]
+    return [
+        (snapshots, case, detection, horizon_s, limits, load, cpu_share) for case in cases for detection in detections
+    ]
 
 
 def judged(case: FailureCase | None, detection: str, run: Trajectory, limits: Limits, wall_s: float) -> Prediction:

@@ -30,6 +30,7 @@ class AnalysisPool:
         self._executor: ProcessPoolExecutor | None = None
         self.recreated = 0
         self._current: set[Future] = set()  # the futures of the local pool in use
+        self._warming: list[Future] = []  # the local workers' imports
         if scheduler:
             from distributed import Client
 
@@ -39,9 +40,14 @@ class AnalysisPool:
 
     def _new_executor(self) -> ProcessPoolExecutor:
         executor = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"))
-        for _ in range(self.workers):  # each worker imports the cores now, not at the first cut
-            executor.submit(warm_up)
+        # each worker imports the cores now, not at the first cut
+        self._warming = [executor.submit(warm_up) for _ in range(self.workers)]
         return executor
+
+    @property
+    def ready(self) -> bool:
+        """The workers have imported what a run needs (on Dask: the client is connected)."""
+        return all(f.done() for f in self._warming)
 
     @property
     def where(self) -> str:

@@ -19,7 +19,7 @@ import numpy as np
 from marine_bringup.consequence.cuts import Cut
 from marine_bringup.consequence.dynamic_check import Limits, Prediction, predict, update_tasks
 from marine_bringup.consequence.failure_cases import in_use_only
-from marine_bringup.consequence.load_estimate import LoadEstimate
+from marine_bringup.consequence.load_estimate import LoadEstimate, LoadPath
 from marine_bringup.consequence.static_check import StaticCheck, StaticResult
 from marine_common.ros.conversions import stamp_to_ns
 from marine_common.ros.graph_nodes import LOOP_NODES
@@ -32,7 +32,7 @@ TOPICS = ("/odom", "/applied_wrench", "/allocation_capacity", "/consequence", *(
 @dataclass
 class RedoneCut:
     t_s: float  # the step the cut follows (s)
-    load: np.ndarray  # (3,) the load held (N, N, Nm)
+    load: LoadPath  # the load the runs held (N, N, Nm)
     load_source: str  # "recorded" (the node's runs held it) or "estimated" (from the bag's motion)
     static: StaticResult
     predictions: list[Prediction]
@@ -49,9 +49,11 @@ def complete_cuts(messages: dict[str, list]) -> list[Cut]:
     return [cuts[t] for t in sorted(cuts) if cuts[t].complete]
 
 
-def motion_loads(messages: dict[str, list], vessel: Vessel, window_s: float, at_ns: list[int]) -> dict[int, np.ndarray]:
-    """The load estimate (``load_estimate.py``) fed the bag's motion as the node takes it, read at
-    the first step at or after each time of ``at_ns``."""
+def motion_loads(
+    messages: dict[str, list], vessel: Vessel, window_s: float, lead_s: float, at_ns: list[int]
+) -> dict[int, LoadPath]:
+    """The load estimate (``load_estimate.py``) fed the bag's motion as the node takes it, its path
+    ``lead_s`` ahead read at the first step at or after each time of ``at_ns``."""
     nu_by_stamp = {
         stamp_to_ns(m.header.stamp): np.array([m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.angular.z])
         for _, m in messages.get("/odom", [])
@@ -65,7 +67,7 @@ def motion_loads(messages: dict[str, list], vessel: Vessel, window_s: float, at_
         w = m.wrench
         estimate.update(t_ns / 1e9, np.array([w.force.x, w.force.y, w.torque.z]), nu)
         while pending and t_ns >= pending[0]:
-            out[pending.pop(0)] = estimate.load.copy()
+            out[pending.pop(0)] = estimate.path(lead_s)
     return out
 
 
@@ -92,13 +94,18 @@ def redo(
     for _, m in messages.get("/consequence", []):
         if m.dynamic_cut_s >= 0.0 and m.dynamic_state == "verdict":
             recorded.setdefault(round(m.dynamic_cut_s * 1e9), m)
-    estimated = motion_loads(messages, vessel, config.load_window_s, [c.t_ns for c in cuts])
+    estimated = motion_loads(messages, vessel, config.load_window_s, config.load_lead_s, [c.t_ns for c in cuts])
     run = run or (lambda tasks: [predict(*t) for t in tasks])
     out = []
     for cut in cuts:
         node_msg = recorded.get(cut.t_ns)
         if node_msg is not None:
-            load, source = np.array(node_msg.dynamic_load, dtype=float), "recorded"
+            load = LoadPath(
+                np.array(node_msg.dynamic_load, dtype=float),
+                np.array(node_msg.dynamic_load_rate, dtype=float),
+                node_msg.dynamic_load_lead_s,
+            )
+            source = "recorded"
         elif cut.t_ns in estimated:
             load, source = estimated[cut.t_ns], "estimated"
         else:

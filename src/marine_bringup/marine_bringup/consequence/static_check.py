@@ -8,6 +8,11 @@ a margin of 1 holds the load with nothing to spare. A load smaller than
 direction worth the name: the case then reports its worst direction's
 capability instead, over horizontal forces every ``ROSE_STEP_DEG`` and pure
 moments both ways (N or Nm, per unit direction), and raises no alarm.
+
+A load path (``LoadPath``: the load now and along its trend) is held when
+both its ends are: the capability set is convex and holds the origin, so
+lambda L0 and lambda L1 inside it put lambda L(t) inside for every point
+between. A case's margin is then the smaller of its two ends'.
 """
 
 from __future__ import annotations
@@ -18,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from marine_bringup.consequence.failure_cases import FailureCase, after_failure, failure_cases
+from marine_bringup.consequence.load_estimate import LoadPath
 from marine_common.force_capability import ForceCapability, direction
 from marine_common.vessel import Vessel
 
@@ -40,8 +46,9 @@ class CaseMargin:
 
 @dataclass(frozen=True)
 class StaticResult:
-    load: np.ndarray  # (3,) the load analysed (N, N, Nm)
+    load: np.ndarray  # (3,) the load analysed, now (N, N, Nm)
     has_direction: bool
+    ahead: np.ndarray  # (3,) the end of its path (N, N, Nm): the load on its trend
     cases: tuple[CaseMargin, ...]
 
     @property
@@ -75,18 +82,28 @@ class StaticCheck:
         rose = rose_directions()
         self._worst_direction = [min(f.lam(d) for d in rose) for f in self._capability]
 
-    def check(self, load: np.ndarray) -> StaticResult:
-        """Every case's margin for the load ``load`` (3,) (N, N, Nm)."""
+    def _directed(self, load: np.ndarray) -> tuple[np.ndarray, float] | None:
+        """(unit direction, size) of ``load`` (3,), or None: too small to have a direction."""
         size = float(np.linalg.norm(load))
-        unit = load / size if size > 0.0 else np.zeros(3)
-        has_direction = size > 0.0 and size >= self.min_load_fraction * self.intact.lam(unit)
+        if size == 0.0:
+            return None
+        unit = load / size
+        return (unit, size) if size >= self.min_load_fraction * self.intact.lam(unit) else None
+
+    def check(self, load: np.ndarray | LoadPath) -> StaticResult:
+        """Every case's margin for the load ``load`` (3,) (N, N, Nm), or for a load path (module docstring)."""
+        path = load if isinstance(load, LoadPath) else LoadPath.held(load)
+        points = (path.now,) if path.lead_s == 0.0 or not path.rate.any() else (path.now, path.ahead)
+        ends = [d for end in points if (d := self._directed(end)) is not None]
         margins = []
         for i, case in enumerate(self.cases):
-            if not has_direction:
+            if not ends:
                 margins.append(CaseMargin(case, math.nan, self._worst_direction[i], True))
                 continue
-            found = self._capability[i].capability(unit, self._hints[i])
-            self._hints[i] = found.combination  # the next load is close: its best combination first
-            margin = found.lam / size
+            margin = math.inf
+            for unit, size in ends:
+                found = self._capability[i].capability(unit, self._hints[i])
+                self._hints[i] = found.combination  # the next load is close: its best combination first
+                margin = min(margin, found.lam / size)
             margins.append(CaseMargin(case, margin, math.nan, margin >= self.margin))
-        return StaticResult(np.asarray(load, dtype=float).copy(), has_direction, tuple(margins))
+        return StaticResult(path.now.copy(), bool(ends), path.ahead.copy(), tuple(margins))

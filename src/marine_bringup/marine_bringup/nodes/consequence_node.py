@@ -26,13 +26,14 @@ from marine_common.finite import all_finite
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import Decoded, subscribe_decoded
 from marine_common.ros.conversions import set_stamp, stamp_to_ns, wrench_to_array
-from marine_common.ros.health import NodeHealth
+from marine_common.ros.health import WORKERS_READY_KEY, NodeHealth
 from marine_common.ros.parameters import (
     ConfigurationError,
     ParameterSet,
     integer,
     non_negative,
     positive,
+    real,
     spec_maker,
     text,
 )
@@ -50,6 +51,7 @@ SPECS = [
     spec("vessel_file", text(), read_only=True),
     spec("static_period_s", positive(), read_only=True),
     spec("load_window_s", positive(), read_only=True),
+    spec("load_lead_s", non_negative(), read_only=True),
     spec("static_margin", positive(), read_only=True),
     spec("min_load_fraction", positive(), read_only=True),
     spec("dynamic_period_s", non_negative(), read_only=True),
@@ -57,6 +59,7 @@ SPECS = [
     spec("detections", text(), read_only=True),
     spec("workers", integer(1), read_only=True),
     spec("scheduler", text(), read_only=True),
+    spec("cpu_share", real(0.0, 1.0, strict_min=True), read_only=True),
     spec("max_cut_age_s", positive(), read_only=True),
     *(spec(n, non_negative(), read_only=True) for n in LIMIT_NAMES),
 ]
@@ -104,6 +107,8 @@ class ConsequenceNode(Node):
         )
         self.health = NodeHealth(self)
         self.health.stamp_ns = lambda: self.analysis.newest_ns
+        self.health.extra_values = self._values
+        self._said_ready = False
         self._nu: dict[int, np.ndarray] = {}  # the last few /odom velocities by stamp (ns)
         subscribe_decoded(self, ODOM, self._on_odom, lambda why: self.health.reject("odometry", why))
         subscribe_decoded(self, APPLIED_WRENCH, self._on_applied, lambda why: self.health.reject("applied_wrench", why))
@@ -167,7 +172,14 @@ class ConsequenceNode(Node):
                 "newer cut came",
             )
 
+    def _values(self) -> dict[str, str]:
+        ready = self.pool is None or self.pool.ready
+        return {WORKERS_READY_KEY: str(ready).lower()}
+
     def _poll(self) -> None:
+        if not self._said_ready and (self.pool is None or self.pool.ready):
+            self._said_ready = True  # the orchestrator starts time once it reads this (readiness.py)
+            self.health.publish()
         if self.analysis.poll():
             if self.analysis.dynamic.state != VERDICT:
                 self.get_logger().warning(self.analysis.dynamic.state, throttle_duration_sec=5.0)
@@ -203,6 +215,7 @@ def analysis_message(a: ConsequenceAnalysis, result: StaticResult) -> AnalysisMs
     msg.header.frame_id = BODY_FRAME
     set_stamp(msg.header.stamp, a.newest_ns)
     msg.load = result.load.tolist()
+    msg.load_ahead, msg.load_lead_s = result.ahead.tolist(), a.config.load_lead_s
     msg.load_has_direction = result.has_direction
     msg.static_alarm_margin = a.static.margin
     msg.static_alarm = result.alarm
@@ -211,7 +224,8 @@ def analysis_message(a: ConsequenceAnalysis, result: StaticResult) -> AnalysisMs
     d = a.dynamic
     msg.dynamic_cut_s = -1.0 if d.cut_ns is None else d.cut_ns / 1e9
     msg.dynamic_age_s = a.dynamic_age_s if d.cut_ns is not None else -1.0
-    msg.dynamic_load, msg.dynamic_wall_s = d.load.tolist(), d.wall_s
+    msg.dynamic_load, msg.dynamic_load_rate = d.load.now.tolist(), d.load.rate.tolist()
+    msg.dynamic_load_lead_s, msg.dynamic_wall_s = d.load.lead_s, d.wall_s
     msg.dynamic_late, msg.dynamic_state, msg.dynamic_alarm = d.late, d.state, d.alarm
     msg.dynamic_worst = "" if d.worst is None else d.worst.case
     msg.cuts_analysed, msg.cuts_skipped, msg.cuts_refused = a.analysed, a.skipped, a.cuts.refused

@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from marine_bringup.analysis.report import RunRecord, write_report
-from marine_bringup.consequence.config import ConsequenceConfig
+from marine_bringup.consequence.config import LOCKSTEP_CPU_SHARE, ConsequenceConfig
 from marine_bringup.run import processes
 from marine_bringup.run.domain import DomainLock
 from marine_bringup.run.monitor import Outcome, ProgressLine, RecorderEvents, to_console, watch
@@ -266,6 +266,8 @@ class Orchestrator:
             return None
         vessel = node_values(self.scenario, ALLOCATOR, o.overrides).get("vessel_file", ConsequenceConfig.vessel_file)
         values = {"vessel_file": vessel, **(self.scenario.raw.get("limits") or {})}
+        if self.scenario.mode == "lockstep":
+            values["cpu_share"] = LOCKSTEP_CPU_SHARE  # the loop runs flat out beside the workers
         if o.scheduler:
             values["scheduler"] = o.scheduler
         return {**values, **o.overrides.get(CONSEQUENCE, {})}
@@ -309,7 +311,12 @@ class Orchestrator:
             return f"{dead[0]} exited with code {dead[1]} during start-up" if dead else None
 
         trouble, message = start_when_ready(
-            self.domain_id, o.localhost_only, time.monotonic() + o.startup_timeout, problem, lambda: self.recorder.ready
+            self.domain_id,
+            o.localhost_only,
+            time.monotonic() + o.startup_timeout,
+            problem,
+            lambda: self.recorder.ready,
+            (CONSEQUENCE,) if o.consequence else (),
         )
         if trouble is not None:
             if self._stop_signal is not None:

@@ -8,7 +8,7 @@ from collections.abc import Callable
 
 from marine_common.ros.conversions import status_values
 from marine_common.ros.graph_nodes import GUIDANCE, LOOP_NODES, RECORDER
-from marine_common.ros.health import MATCHED_KEY
+from marine_common.ros.health import MATCHED_KEY, WORKERS_READY_KEY
 from marine_common.ros.topics import DIAGNOSTICS, TOPICS
 
 ORCHESTRATOR_NODE = "run_scenario"
@@ -30,14 +30,19 @@ def missing_on_graph(node) -> str | None:
     return None
 
 
-def _missing(node, matched: dict[str, bool], recorder_ready: Callable[[], bool]) -> str | None:
-    """What the start still waits for (None: nothing): the graph, the recorder's matches, or the loop
-    nodes whose own topics have not all matched."""
+def _missing(
+    node, said: dict[str, dict[str, bool]], recorder_ready: Callable[[], bool], with_workers: tuple[str, ...]
+) -> str | None:
+    """What the start still waits for (None: nothing): the graph, the recorder's matches, the loop
+    nodes whose own topics have not all matched, or the nodes of ``with_workers`` whose worker
+    processes are not ready (a process that starts beside the running loop slows it)."""
     missing = missing_on_graph(node)
     if missing is None and not recorder_ready():
         missing = "the recorder's matches"
-    if missing is None and (waiting := [n for n in LOOP_NODES if not matched.get(n)]):
+    if missing is None and (waiting := [n for n in LOOP_NODES if not said[MATCHED_KEY].get(n)]):
         missing = f"the loop topics of {', '.join(waiting)} to match"
+    if missing is None and (waiting := [n for n in with_workers if not said[WORKERS_READY_KEY].get(n)]):
+        missing = f"the worker processes of {', '.join(waiting)}"
     return missing
 
 
@@ -47,10 +52,11 @@ def start_when_ready(
     deadline: float,
     problem: Callable[[], str | None],
     recorder_ready: Callable[[], bool],
+    with_workers: tuple[str, ...] = (),
 ) -> tuple[str | None, str]:
-    """Wait for the whole graph, the recorder's matches and each graph node's own matches (its
-    /diagnostics say ``endpoints_matched``, marine_common/ros/matching.py), then call
-    /marine_sim/start.
+    """Wait for the whole graph, the recorder's matches, each graph node's own matches (its
+    /diagnostics say ``endpoints_matched``, marine_common/ros/matching.py) and the workers of the
+    nodes ``with_workers`` (``workers_ready``), then call /marine_sim/start.
 
     ``problem()`` names a reason to give up early (a dead child, a signal). Returns
     (None, the start service's message) or (what went wrong, "").
@@ -68,17 +74,15 @@ def start_when_ready(
     missing = "the graph"
     try:
         node = rclpy.create_node(ORCHESTRATOR_NODE, context=context, start_parameter_services=False)
-        matched: dict[str, bool] = {}
-        node.create_subscription(
-            DiagnosticArray, DIAGNOSTICS.name, lambda m: _take_matched(m, matched), DIAGNOSTICS.qos()
-        )
+        said: dict[str, dict[str, bool]] = {MATCHED_KEY: {}, WORKERS_READY_KEY: {}}
+        node.create_subscription(DiagnosticArray, DIAGNOSTICS.name, lambda m: _take_said(m, said), DIAGNOSTICS.qos())
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         try:
             while time.monotonic() < deadline:
                 if (reason := problem()) is not None:
                     return reason, ""
-                missing = _missing(node, matched, recorder_ready)
+                missing = _missing(node, said, recorder_ready, with_workers)
                 if missing is None:
                     return _call_start(node, executor, deadline)
                 executor.spin_once(timeout_sec=0.05)
@@ -90,12 +94,13 @@ def start_when_ready(
         rclpy.try_shutdown(context=context)
 
 
-def _take_matched(msg, matched: dict[str, bool]) -> None:
-    """Each node's ``endpoints_matched`` (``MATCHED_KEY``) from its /diagnostics."""
+def _take_said(msg, said: dict[str, dict[str, bool]]) -> None:
+    """Each node's readiness keys (``MATCHED_KEY``, ``WORKERS_READY_KEY``) from its /diagnostics."""
     for status in msg.status:
         node, values = status_values(status)
-        if MATCHED_KEY in values:
-            matched[node] = values[MATCHED_KEY] == "true"
+        for key, by_node in said.items():
+            if key in values:
+                by_node[node] = values[key] == "true"
 
 
 def _call_start(node, executor, deadline: float) -> tuple[str | None, str]:

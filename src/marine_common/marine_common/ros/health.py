@@ -24,6 +24,7 @@ from marine_common.ros.runtime import released, wall_timer
 from marine_common.ros.topics import DIAGNOSTICS, Topic
 
 MATCHED_KEY = "endpoints_matched"  # /diagnostics key: every loop topic's graph peers matched (matching.py)
+WORKERS_READY_KEY = "workers_ready"  # /diagnostics key of a node whose worker processes must start first
 ALARM_PREFIX = "alarm."  # /diagnostics keys of the alarms in force, each with what is wrong
 WARNING_PREFIX = "warning."  # /diagnostics keys of the warnings in force (a WARN status while any holds)
 FINAL_KEY = "final"  # /diagnostics key, "true" on the counts a node publishes at shutdown (its last)
