@@ -3,8 +3,8 @@
 
     scripts/bench_consequence.py [--part static dynamic dask realtime lockstep] [--duration S]
 
-- static: one static update (every case's exact capability in the load's
-  direction), median of 200 loads near one another (goal <= 10 ms);
+- static: one static update (every case's exact capability at both ends of
+  the load's path), median of 200 load paths near one another (goal <= 10 ms);
 - dynamic: one dynamic update of Cybership II with thruster dynamics
   (rate-aware allocation), every single failure, 60 s ahead, announced
   only and announced and detected, in this process and on the local pool of
@@ -22,6 +22,7 @@
 from __future__ import annotations
 
 import argparse
+import gc
 import statistics
 import sys
 import tempfile
@@ -46,14 +47,16 @@ def limits():
 
 
 def bench_static() -> None:
+    from marine_bringup.consequence.load_estimate import LoadPath
     from marine_bringup.consequence.static_check import StaticCheck
     from marine_common.vessel import load_vessel_file
 
     check = StaticCheck(load_vessel_file(""), 1.0, 0.001)
     rng = np.random.default_rng(1)
-    base = np.array([0.3, 0.2, 0.02])
-    loads = [base + rng.normal(scale=0.01, size=3) for _ in range(200)]
-    check.check(base)
+    base, rate = np.array([0.3, 0.2, 0.02]), np.array([0.002, -0.001, 0.0001])  # N, N/s
+    loads = [LoadPath(base + rng.normal(scale=0.01, size=3), rate, ConsequenceConfig.load_lead_s) for _ in range(200)]
+    check.check(loads[0])
+    gc.freeze()  # as the node does after its start (nodes/consequence_node.py)
     times = []
     for load in loads:
         t = time.perf_counter()
@@ -61,7 +64,7 @@ def bench_static() -> None:
         times.append(time.perf_counter() - t)
     print(
         f"static update, {len(check.cases)} cases: median {statistics.median(times) * 1e3:.2f} ms, "
-        f"max {max(times) * 1e3:.2f} ms (goal <= 10 ms)"
+        f"99th percentile {np.percentile(times, 99) * 1e3:.2f} ms, max {max(times) * 1e3:.2f} ms (goal <= 10 ms)"
     )
 
 

@@ -78,7 +78,8 @@ class StaticCheck:
         self.intact = ForceCapability(vessel)
         self.cases = failure_cases(vessel)
         self._capability = [ForceCapability(after_failure(vessel, c)) for c in self.cases]
-        self._hints: list[tuple[int, ...] | None] = [None] * len(self.cases)
+        # per case, per end of the load path: the best combination of the last check, tried first
+        self._hints: list[list[tuple[int, ...] | None]] = [[None, None] for _ in self.cases]
         rose = rose_directions()
         self._worst_direction = [min(f.lam(d) for d in rose) for f in self._capability]
 
@@ -101,9 +102,9 @@ class StaticCheck:
                 margins.append(CaseMargin(case, math.nan, self._worst_direction[i], True))
                 continue
             margin = math.inf
-            for unit, size in ends:
-                found = self._capability[i].capability(unit, self._hints[i])
-                self._hints[i] = found.combination  # the next load is close: its best combination first
+            for end, (unit, size) in enumerate(ends):
+                found = self._capability[i].capability(unit, self._hints[i][end])
+                self._hints[i][end] = found.combination  # the next load is close: its best combination first
                 margin = min(margin, found.lam / size)
             margins.append(CaseMargin(case, margin, math.nan, margin >= self.margin))
         return StaticResult(path.now.copy(), bool(ends), path.ahead.copy(), tuple(margins))

@@ -11,6 +11,7 @@ check, WARN while a case's dynamic verdict is alarm.
 
 from __future__ import annotations
 
+import gc
 import math
 from typing import Any
 
@@ -119,6 +120,9 @@ class ConsequenceNode(Node):
             self.create_subscription(LoopSnapshot, topic.name, self._on_snapshot, topic.qos())
         self._pub = self.health.publisher(CONSEQUENCE)
         self.create_timer(POLL_PERIOD_S, self._poll)
+        # Start-up's objects (imports, the vessel, the capability LPs) are never garbage: frozen, a full
+        # collection walks only what the run made (12 ms of a static update otherwise, measured).
+        gc.freeze()
         cases = ", ".join(c.name for c in self.analysis.static.cases)
         self.get_logger().info(
             f"cases {cases}; static every {config.static_period_s} s (margin {config.static_margin}), "
