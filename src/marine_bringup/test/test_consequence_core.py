@@ -20,6 +20,7 @@ from marine_bringup.consequence.analysis import VERDICT, ConsequenceAnalysis
 from marine_bringup.consequence.config import ConsequenceConfig
 from marine_bringup.consequence.dynamic_check import Limits, predict
 from marine_bringup.consequence.failure_cases import failure_cases
+from marine_bringup.consequence.load_estimate import LoadEstimate, LoadPath
 from marine_bringup.consequence.pool import AnalysisPool
 from marine_bringup.consequence.static_check import StaticCheck
 from marine_bringup.nodes.consequence_node import loop_finite
@@ -96,6 +97,30 @@ def test_the_static_margin_is_the_exact_capability_in_the_loads_direction_per_fa
     tiny = check.check(np.array([1e-6, 0.0, 0.0]))
     assert not tiny.has_direction and not tiny.alarm
     assert all(math.isnan(m.margin) and m.worst_direction_capability >= 0.0 for m in tiny.cases)
+
+
+def test_the_load_estimate_follows_a_ramp_without_lag_and_gives_its_rate():
+    estimate = LoadEstimate(load_vessel(vessel_path("cybership2")), 10.0)
+    rate = np.array([0.05, -0.02, 0.003])  # N/s, N/s, Nm/s
+    for k in range(10_001):  # 100 s at rest under a thrust that builds
+        estimate.update(k * 0.01, np.array([1.0, 0.5, 0.1]) + rate * k * 0.01, np.zeros(3))
+    truth = np.array([1.0, 0.5, 0.1]) + rate * 100.0
+    assert estimate.ready
+    assert np.allclose(estimate.load, truth, atol=1e-3) and np.allclose(estimate.rate, rate, rtol=1e-2)
+    path = estimate.path(30.0)
+    assert np.allclose(path.ahead, truth + 30.0 * rate, atol=2e-3)
+    assert np.allclose(path.at(60.0), path.ahead) and np.allclose(path.at(-1.0), path.now)  # then held
+
+
+def test_a_load_path_is_held_only_as_far_as_its_worse_end():
+    vessel = load_vessel(vessel_path("cybership2"))
+    check = StaticCheck(vessel, 1.0, 0.001)
+    now, ahead = np.array([0.5, 0.2, 0.05]), np.array([2.0, 0.3, 0.05])
+    path = LoadPath(now, (ahead - now) / 30.0, 30.0)
+    both = check.check(path)
+    for margin, at_now, at_ahead in zip(both.cases, check.check(now).cases, check.check(ahead).cases, strict=True):
+        assert margin.margin == pytest.approx(min(at_now.margin, at_ahead.margin), rel=1e-9)
+    assert np.allclose(both.load, now) and np.allclose(both.ahead, path.ahead)
 
 
 def cut_of(loop: ClosedLoop) -> dict:
@@ -223,6 +248,16 @@ def test_a_prediction_from_the_true_environment_holds_and_a_failure_deviates():
     tunnel = predict(cut, failure_cases(loop.sim.vessel)[0], "detected", 10.0, LIMITS)
     assert calm.verdict == "ok" and calm.peak_position_m < 1e-3
     assert tunnel.peak_position_m > calm.peak_position_m
+    # a run that rests between its steps (a CPU share) predicts the same, to the bit
+    paced = predict(cut, failure_cases(loop.sim.vessel)[0], "detected", 10.0, LIMITS, cpu_share=0.5)
+    assert replace(paced, wall_s=0.0) == replace(tunnel, wall_s=0.0)
+    # held at the current's load the ship stays; a load that builds past what the thrusters make
+    # (3 N/s for 10 s, where they make some 10 N) moves it off
+    load = current_load(HullModel(loop.sim.vessel.rigid_body), 0.1, 0.0)
+    held = predict(cut, None, "announced", 10.0, LIMITS, LoadPath.held(load))
+    building = predict(cut, None, "announced", 10.0, LIMITS, LoadPath(load, 3.0 * load / np.linalg.norm(load), 10.0))
+    assert held.verdict == "ok" and building.verdict == "alarm"
+    assert building.peak_position_m > 100.0 * held.peak_position_m
 
 
 def test_a_dask_worker_killed_mid_analysis_gives_a_late_verdict_never_a_wrong_one():
