@@ -61,6 +61,15 @@ def test_the_analysis_says_each_cases_margin_and_a_verdict_from_the_fast_time_ru
     assert last.static_alarm and last.static_worst in ("main_port", "main_starboard")
     statuses = [s for _, d in messages["/diagnostics"] for s in d.status if s.hardware_id == "consequence_analysis"]
     assert any(s.level == 2 and "alarm.consequence_static" in status_values(s)[1] for s in statuses)
+    # its /diagnostics say its workers are ready (the key the orchestrator waits for before time starts)
+    running = [
+        status_values(s)[1]
+        for _, d in messages["/diagnostics"]
+        if stamp_s(d) > 0.0
+        for s in d.status
+        if s.hardware_id == "consequence_analysis"
+    ]
+    assert running and all(v["workers_ready"] == "true" for v in running)
 
 
 def test_scripts_consequence_redoes_the_nodes_verdicts_to_the_digit(consequence_run):

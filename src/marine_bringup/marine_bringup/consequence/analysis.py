@@ -146,7 +146,7 @@ class ConsequenceAnalysis:
         if self._submit is None:
             return
         if not self.load.ready:
-            self._no_verdict("the load estimate is not ready (one load window from the start)")
+            self._no_verdict("the load estimate is not ready (two load windows from the start)")
             return
         load = self.load.path(self.config.load_lead_s)
         tasks = update_tasks(

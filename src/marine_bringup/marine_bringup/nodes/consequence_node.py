@@ -176,12 +176,15 @@ class ConsequenceNode(Node):
                 "newer cut came",
             )
 
+    @property
+    def _workers_ready(self) -> bool:
+        return self.pool is None or self.pool.ready
+
     def _values(self) -> dict[str, str]:
-        ready = self.pool is None or self.pool.ready
-        return {WORKERS_READY_KEY: str(ready).lower()}
+        return {WORKERS_READY_KEY: str(self._workers_ready).lower()}
 
     def _poll(self) -> None:
-        if not self._said_ready and (self.pool is None or self.pool.ready):
+        if not self._said_ready and self._workers_ready:
             self._said_ready = True  # the orchestrator starts time once it reads this (readiness.py)
             self.health.publish()
         if self.analysis.poll():
