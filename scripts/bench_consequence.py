@@ -43,7 +43,7 @@ def limits():
     from marine_operator.guidance.limits import imca_defaults
 
     given = imca_defaults(load_vessel_file("").scale)
-    return Limits(given.position_warning_m, given.position_alarm_m, given.heading_warning_deg, given.heading_alarm_deg)
+    return Limits.of(given)
 
 
 def bench_static() -> None:

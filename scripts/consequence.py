@@ -97,9 +97,7 @@ def main() -> int:
     except (VesselError, ValueError) as exc:
         print(f"consequence: {exc}", file=sys.stderr)
         return 2
-    limits = Limits(
-        given.position_warning_m, given.position_alarm_m, given.heading_warning_deg, given.heading_alarm_deg
-    )
+    limits = Limits.of(given)
     pool = AnalysisPool(max(args.workers, 1), args.scheduler) if args.workers > 0 or args.scheduler else None
     messages = read_bag(bag, TOPICS)
     try:

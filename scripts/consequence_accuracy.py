@@ -122,9 +122,7 @@ def main() -> int:
 
     vessel = load_vessel_file("")
     given = imca_defaults(vessel.scale)
-    limits = Limits(
-        given.position_warning_m, given.position_alarm_m, given.heading_warning_deg, given.heading_alarm_deg
-    )
+    limits = Limits.of(given)
     folder = args.out or Path(tempfile.mkdtemp(prefix="consequence_accuracy_"))
     folder.mkdir(parents=True, exist_ok=True)
     kind = "wandering" if args.wandering else "constant"

@@ -18,3 +18,8 @@ def all_finite(values: np.ndarray | Iterable[float]) -> bool:
     if isinstance(values, np.ndarray):
         values = values.ravel().tolist()
     return all(map(math.isfinite, values))
+
+
+def finite_or_none(x: float) -> float | None:
+    """``x`` as a float, or None when it is NaN or infinite (JSON carries neither)."""
+    return float(x) if math.isfinite(x) else None

@@ -10,7 +10,7 @@ allocation changes. A thruster's state is its capacity factor: 1 whole,
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import replace
 
 import numpy as np
@@ -55,6 +55,12 @@ def with_capacity(vessel: Vessel, factors: Mapping[str, float]) -> Vessel:
 def in_use(vessel: Vessel) -> tuple[str, ...]:
     """Names of the thrusters that can give any force (not failed)."""
     return tuple(t.name for t in vessel.thrusters if not (len(t.regions) == 1 and t.regions[0].mode == FAILED_MODE))
+
+
+def in_use_only(vessel: Vessel, names: Iterable[str]) -> Vessel:
+    """``vessel`` with every thruster not in ``names`` failed: the vessel the allocator uses now."""
+    keep = set(names)
+    return with_capacity(vessel, {t: 0.0 for t in vessel.thruster_names if t not in keep})
 
 
 def attainable_box(vessel: Vessel) -> tuple[np.ndarray, np.ndarray]:

@@ -109,11 +109,9 @@ class AllocationLoop:
         self.vessel = load_vessel_file(config.vessel_file)
         self.capacity = CapacitySchedule(self.vessel, config.thruster_events)
         self.allocator = build_allocator(config, self.vessel)
-        self.detector = (
-            FaultDetector(self.vessel, config.fault_detection_threshold, config.fault_detection_steps)
-            if config.fault_detection
-            else None
-        )
+        self.detector: FaultDetector | None = None
+        if config.fault_detection:
+            self.start_fault_detection()
         # stamp (ns) -> (the forces (h, 2) N the thrusters give over the step, B of them [X, Y, N]) as
         # planned, awaiting the applied wrench
         self._sent: dict[int, tuple[np.ndarray, np.ndarray]] = {}

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from marine_common.actuator_model import mode_changes
+from marine_common.finite import finite_or_none
 from marine_common.frames import wrap_angles
 from marine_common.tracking_windows import WINDOWS_S, reported_span, window_summary
 from marine_common.vessel import Vessel
@@ -277,7 +278,7 @@ def consequence_metrics(analyses: list[Any]) -> tuple[dict[str, Any], dict[str, 
         if new_cut:
             seen_cuts.add(msg.dynamic_cut_s)
         for case in msg.cases:
-            static.setdefault(case.name, []).append([t, _finite_or_none(case.static_margin), bool(case.static_holds)])
+            static.setdefault(case.name, []).append([t, finite_or_none(case.static_margin), bool(case.static_holds)])
             if new_cut and case.dynamic_known:
                 dynamic.setdefault(case.name, []).append(
                     [msg.dynamic_cut_s, t, case.verdict, case.peak_position_m, case.peak_heading_deg, case.detection]
@@ -294,10 +295,6 @@ def consequence_metrics(analyses: list[Any]) -> tuple[dict[str, Any], dict[str, 
         "dynamic_verdicts": dynamic,
     }
     return metrics, {"static": static, "dynamic": dynamic}
-
-
-def _finite_or_none(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
 
 
 def _alarm_time(rows: list) -> float:

@@ -23,10 +23,10 @@ import numpy as np
 from marine_bringup.consequence.config import ConsequenceConfig
 from marine_bringup.consequence.cuts import Cut, CutAssembler
 from marine_bringup.consequence.dynamic_check import VERDICTS, Limits, Prediction, predict, update_tasks
-from marine_bringup.consequence.failure_cases import in_use_only
 from marine_bringup.consequence.load_estimate import LoadEstimate, LoadPath
 from marine_bringup.consequence.static_check import StaticCheck, StaticResult
 from marine_common.snapshot import LoopSnapshot
+from marine_common.thruster_health import in_use_only
 from marine_common.vessel import Vessel
 
 VERDICT = "verdict"

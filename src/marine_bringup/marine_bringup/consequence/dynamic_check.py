@@ -53,6 +53,11 @@ class Limits:
     heading_warning_deg: float
     heading_alarm_deg: float
 
+    @classmethod
+    def of(cls, given: Any) -> Limits:
+        """The position and heading limits of ``given`` (marine_operator's OperationalLimits)."""
+        return cls(given.position_warning_m, given.position_alarm_m, given.heading_warning_deg, given.heading_alarm_deg)
+
 
 @dataclass(frozen=True)
 class Prediction:
@@ -93,7 +98,7 @@ def hold_load(loop: ClosedLoop, load: np.ndarray | LoadPath) -> None:
 
     path = load if isinstance(load, LoadPath) else LoadPath.held(load)
     plant = loop.sim.plant
-    if path.lead_s == 0.0 or not path.rate.any():
+    if path.still:
         plant.disturbance = ConstantDisturbance(path.now)
     else:
         plant.disturbance = PathDisturbance(path, loop.t_ns / 1e9)

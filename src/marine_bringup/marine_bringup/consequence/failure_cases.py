@@ -31,11 +31,6 @@ def failure_cases(vessel: Vessel) -> tuple[FailureCase, ...]:
     return tuple(cases)
 
 
-def in_use_only(vessel: Vessel, names: list[str]) -> Vessel:
-    """``vessel`` with every thruster not in ``names`` failed: the vessel the allocator uses now."""
-    return with_capacity(vessel, {t: 0.0 for t in vessel.thruster_names if t not in names})
-
-
 def after_failure(vessel: Vessel, case: FailureCase) -> Vessel:
     """``vessel`` with the case's thrusters failed (their only piece the origin)."""
     return with_capacity(vessel, dict.fromkeys(case.thrusters, 0.0))

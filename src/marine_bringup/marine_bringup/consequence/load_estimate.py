@@ -49,6 +49,11 @@ class LoadPath:
     lead_s: float  # s the trend is followed
 
     @property
+    def still(self) -> bool:
+        """The path is one point: no lead or no trend."""
+        return self.lead_s == 0.0 or not self.rate.any()
+
+    @property
     def ahead(self) -> np.ndarray:
         """(3,) the load at the path's end (N, N, Nm)."""
         return self.now + self.lead_s * self.rate

@@ -18,12 +18,12 @@ import numpy as np
 
 from marine_bringup.consequence.cuts import Cut
 from marine_bringup.consequence.dynamic_check import Limits, Prediction, predict, update_tasks
-from marine_bringup.consequence.failure_cases import in_use_only
 from marine_bringup.consequence.load_estimate import LoadEstimate, LoadPath
 from marine_bringup.consequence.static_check import StaticCheck, StaticResult
-from marine_common.ros.conversions import stamp_to_ns
+from marine_common.ros.conversions import odometry_velocity, stamp_to_ns, wrench_to_array
 from marine_common.ros.graph_nodes import LOOP_NODES
 from marine_common.ros.snapshot_msg import snapshot_of
+from marine_common.thruster_health import in_use_only
 from marine_common.vessel import Vessel
 
 TOPICS = ("/odom", "/applied_wrench", "/allocation_capacity", "/consequence", *(f"/snapshot/{n}" for n in LOOP_NODES))
@@ -54,18 +54,14 @@ def motion_loads(
 ) -> dict[int, LoadPath]:
     """The load estimate (``load_estimate.py``) fed the bag's motion as the node takes it, its path
     ``lead_s`` ahead read at the first step at or after each time of ``at_ns``."""
-    nu_by_stamp = {
-        stamp_to_ns(m.header.stamp): np.array([m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.angular.z])
-        for _, m in messages.get("/odom", [])
-    }
+    nu_by_stamp = {stamp_to_ns(m.header.stamp): odometry_velocity(m) for _, m in messages.get("/odom", [])}
     estimate, out, pending = LoadEstimate(vessel, window_s), {}, sorted(at_ns)
     for _, m in messages.get("/applied_wrench", []):
         t_ns = stamp_to_ns(m.header.stamp)
         nu = nu_by_stamp.get(t_ns)
         if nu is None:
             continue
-        w = m.wrench
-        estimate.update(t_ns / 1e9, np.array([w.force.x, w.force.y, w.torque.z]), nu)
+        estimate.update(t_ns / 1e9, wrench_to_array(m.wrench), nu)
         while pending and t_ns >= pending[0]:
             out[pending.pop(0)] = estimate.path(lead_s)
     return out

@@ -94,7 +94,7 @@ class StaticCheck:
     def check(self, load: np.ndarray | LoadPath) -> StaticResult:
         """Every case's margin for the load ``load`` (3,) (N, N, Nm), or for a load path (module docstring)."""
         path = load if isinstance(load, LoadPath) else LoadPath.held(load)
-        points = (path.now,) if path.lead_s == 0.0 or not path.rate.any() else (path.now, path.ahead)
+        points = (path.now,) if path.still else (path.now, path.ahead)
         ends = [d for end in points if (d := self._directed(end)) is not None]
         margins = []
         for i, case in enumerate(self.cases):

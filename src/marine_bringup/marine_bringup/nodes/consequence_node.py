@@ -26,7 +26,7 @@ from marine_bringup.consequence.static_check import StaticResult
 from marine_common.finite import all_finite
 from marine_common.frames import BODY_FRAME
 from marine_common.ros.cdr import Decoded, subscribe_decoded
-from marine_common.ros.conversions import set_stamp, stamp_to_ns, wrench_to_array
+from marine_common.ros.conversions import odometry_velocity, set_stamp, stamp_to_ns, wrench_to_array
 from marine_common.ros.health import WORKERS_READY_KEY, NodeHealth
 from marine_common.ros.parameters import (
     ConfigurationError,
@@ -93,9 +93,7 @@ class ConsequenceNode(Node):
                 raise ValueError(f"detections: expected some of {', '.join(DETECTIONS)}, got {config.detections!r}")
         except (VesselError, ValueError) as exc:
             raise ConfigurationError(str(exc)) from None
-        limits = Limits(
-            given.position_warning_m, given.position_alarm_m, given.heading_warning_deg, given.heading_alarm_deg
-        )
+        limits = Limits.of(given)
         self.pool = AnalysisPool(config.workers, config.scheduler) if config.dynamic_period_s > 0.0 else None
         self.analysis = ConsequenceAnalysis(
             vessel,
@@ -134,8 +132,7 @@ class ConsequenceNode(Node):
         )
 
     def _on_odom(self, msg: Decoded) -> None:
-        t = msg.twist.twist
-        nu = np.array([t.linear.x, t.linear.y, t.angular.z])
+        nu = odometry_velocity(msg)
         if not all_finite(nu):
             self.health.reject("odometry", "non-finite velocity")
             return

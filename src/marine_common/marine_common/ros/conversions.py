@@ -64,6 +64,12 @@ def fill_odometry(msg: Odometry, stamp_ns: int, eta: np.ndarray, nu: np.ndarray)
     return msg
 
 
+def odometry_velocity(msg: Odometry) -> np.ndarray:
+    """nu = [u, v, r] (m/s, m/s, rad/s) of an Odometry, unchecked; shape (3,)."""
+    t = msg.twist.twist
+    return np.array([t.linear.x, t.linear.y, t.angular.z])
+
+
 def odometry_to_state(msg: Odometry) -> tuple[np.ndarray, np.ndarray]:
     """(eta, nu) from an Odometry; raises ValueError on non-finite values or a zero quaternion.
 
@@ -75,4 +81,4 @@ def odometry_to_state(msg: Odometry) -> tuple[np.ndarray, np.ndarray]:
     if not all_finite(values):
         raise ValueError("non-finite value in pose or twist")
     psi = quaternion_to_yaw(q.x, q.y, q.z, q.w)
-    return np.array([p.x, p.y, psi]), np.array([t.linear.x, t.linear.y, t.angular.z])
+    return np.array([p.x, p.y, psi]), odometry_velocity(msg)

@@ -23,7 +23,7 @@ import numpy as np
 from marine_common.force_capability import ForceCapability
 from marine_common.frames import wrap_angle
 from marine_common.thruster_geometry import direction_to_paper_angle
-from marine_common.thruster_health import with_capacity
+from marine_common.thruster_health import in_use_only
 from marine_common.vessel import Vessel
 from marine_operator.guidance.alarms import ALARM, WARNING, Alarm, AlarmBoard
 from marine_operator.guidance.consequence_reading import ConsequenceReading
@@ -72,8 +72,7 @@ class GuidanceCore:
 
     def set_in_use(self, names: tuple[str, ...] | list[str]) -> None:
         """The thrusters the allocator may use now (the others count as failed)."""
-        failed = {n: 0.0 for n in self.base.thruster_names if n not in set(names)}
-        self._capability = ForceCapability(with_capacity(self.base, failed))
+        self._capability = ForceCapability(in_use_only(self.base, names))
 
     def take_consequence(self, reading: ConsequenceReading) -> None:
         """The analysis's answer: its alarms held from its stamp, and shown by the next frame."""

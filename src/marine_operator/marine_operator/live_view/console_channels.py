@@ -15,9 +15,9 @@ A decoded message here is one of rosbags' typestore (``marine_common.ros.cdr``).
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
+from marine_common.finite import finite_or_none
 from marine_common.ros.conversions import stamp_to_ns
 from marine_operator.guidance.limits import LIMIT_NAMES
 
@@ -109,11 +109,6 @@ CONSEQUENCE_SCHEMA = {
 }
 
 
-def _maybe(x: float) -> float | None:
-    """JSON carries no NaN or infinity: null."""
-    return float(x) if math.isfinite(x) else None
-
-
 def consequence_json(msg: Any) -> dict[str, Any]:
     """A decoded marine_msgs/ConsequenceAnalysis -> the ``/console/consequence`` object."""
     return {
@@ -125,11 +120,11 @@ def consequence_json(msg: Any) -> dict[str, Any]:
         "cases": [
             {
                 "name": c.name,
-                "static_margin": _maybe(c.static_margin),
+                "static_margin": finite_or_none(c.static_margin),
                 "static_holds": bool(c.static_holds),
                 "verdict": c.verdict if c.dynamic_known else "",
-                "peak_position_m": _maybe(c.peak_position_m) if c.dynamic_known else None,
-                "peak_position_after_s": _maybe(c.peak_position_after_s) if c.dynamic_known else None,
+                "peak_position_m": finite_or_none(c.peak_position_m) if c.dynamic_known else None,
+                "peak_position_after_s": finite_or_none(c.peak_position_after_s) if c.dynamic_known else None,
             }
             for c in msg.cases
         ],
